@@ -1,0 +1,26 @@
+find_package(Catch2 2 REQUIRED)
+include(Catch)
+
+add_library(rt_test_main STATIC test_main.cpp)
+target_link_libraries(rt_test_main PUBLIC Catch2::Catch2)
+target_compile_definitions(rt_test_main PUBLIC
+  RT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  RT_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+# rt_test(NAME SOURCES ... LIBS ... [LABELS ...]): one Catch2 binary, each
+# TEST_CASE registered with CTest so the runner's summary shows them.
+function(rt_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE rt_test_main ${ARG_LIBS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
+  rt_warnings(${name})
+  catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT 300)
+endfunction()
+
+foreach(room core preprocess detect track geo ingest sim eval config dds pipeline daemon ops)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/CMakeLists.txt)
+    add_subdirectory(${room})
+  endif()
+endforeach()

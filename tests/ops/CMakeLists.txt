@@ -1,0 +1,24 @@
+# Operations checks: the systemd unit, the system call filter, the Debian
+# package and the DDS-security PKI. Shell scripts, each a CTest test; exit 77
+# means "skipped" (with the reason printed), e.g. while a target is not built.
+set(RT_UNIT ${PROJECT_SOURCE_DIR}/systemd/roadside-tracker.service)
+if(TARGET roadside-tracker)
+  set(RT_DAEMON $<TARGET_FILE:roadside-tracker>)
+else()
+  set(RT_DAEMON "")
+endif()
+
+function(rt_script_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "COMMAND;LABELS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 120)
+  endif()
+  add_test(NAME ${name} COMMAND ${ARG_COMMAND} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(${name} PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT}
+                                          SKIP_RETURN_CODE 77)
+endfunction()
+
+rt_script_test(ops.unit_verify LABELS ops
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/verify_unit.sh ${RT_UNIT} "${RT_DAEMON}")
+rt_script_test(ops.unit_security LABELS ops
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/unit_security.sh ${RT_UNIT} 2.0)

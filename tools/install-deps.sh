@@ -10,7 +10,7 @@ packages=(
   libpcap-dev nlohmann-json3-dev libgeographiclib-dev libcli11-dev
   libbenchmark-dev libcairo2-dev libpcl-dev
   clang libfuzzer-14-dev libclang-rt-14-dev
-  openssl systemd
+  openssl systemd strace
 )
 
 missing=()

@@ -22,3 +22,14 @@ rt_script_test(ops.unit_verify LABELS ops
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/verify_unit.sh ${RT_UNIT} "${RT_DAEMON}")
 rt_script_test(ops.unit_security LABELS ops
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/unit_security.sh ${RT_UNIT} 2.0)
+
+# The system call filter allows everything the daemon does (issue 6, item 1).
+if(TARGET roadside-echo)
+  set(RT_ECHO $<TARGET_FILE:roadside-echo>)
+else()
+  set(RT_ECHO "")
+endif()
+rt_script_test(ops.syscall_filter LABELS ops TIMEOUT 60
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/daemon_syscalls.sh ${RT_UNIT} "${RT_DAEMON}" "${RT_ECHO}")
+rt_script_test(ops.syscall_filter_selftest LABELS ops TIMEOUT 60
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/syscall_filter_selftest.sh ${RT_UNIT})

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# daemon_syscalls.sh UNIT DAEMON [ECHO]
+#
+# The daemon's end-to-end run (embedded default: the built-in simulated
+# intersection) under syscall_filter_check.sh, with the environment systemd
+# gives a Type=notify service with WatchdogSec= (NOTIFY_SOCKET, WATCHDOG_USEC,
+# JOURNAL_STREAM), a SIGHUP reload half way and a SIGTERM stop. When the
+# roadside-echo subscriber is built it runs alongside, so the daemon publishes
+# to a matched reader (the DDS write path, not only discovery).
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+unit=${1:?unit}; daemon=${2:-}; echo_tool=${3:-}
+if [ -z "$daemon" ] || [ ! -x "$daemon" ]; then
+  echo "SKIP: the roadside-tracker binary is not built yet (got '${daemon}')"
+  exit 77
+fi
+tmp=$(mktemp -d)
+sub=""
+cleanup() { [ -n "$sub" ] && kill "$sub" 2>/dev/null; wait 2>/dev/null; rm -rf "$tmp"; }
+trap cleanup EXIT
+
+# A private DDS domain so parallel tests and other agents do not interfere.
+export CYCLONEDDS_URI="<CycloneDDS><Domain><General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces><AllowMulticast>spdp</AllowMulticast></General></Domain></CycloneDDS>"
+if [ -n "$echo_tool" ] && [ -x "$echo_tool" ]; then
+  "$echo_tool" > "$tmp/echo.out" 2>&1 &
+  sub=$!
+fi
+
+# As systemd sets them: the notify socket (abstract, nobody listening: the
+# daemon's sendmsg still runs), the watchdog period, and a journal stream.
+export NOTIFY_SOCKET="@roadside-ops-test-$$"
+export WATCHDOG_USEC=2000000
+export JOURNAL_STREAM="0:0"
+"$here/syscall_filter_check.sh" "$unit" "${RUN_SECONDS:-6}" -- "$daemon"

@@ -33,3 +33,19 @@ rt_script_test(ops.syscall_filter LABELS ops TIMEOUT 60
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/daemon_syscalls.sh ${RT_UNIT} "${RT_DAEMON}" "${RT_ECHO}")
 rt_script_test(ops.syscall_filter_selftest LABELS ops TIMEOUT 60
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/syscall_filter_selftest.sh ${RT_UNIT})
+
+# The Debian package (issue 6, item 3). Label "package": it runs cpack, and
+# ops.package_install changes this machine (dpkg -i, then purge), so the lead
+# decides where these run (ctest -L package / -LE package).
+set(RT_PACKAGED_PROGRAMS "")
+foreach(program roadside-tracker roadside-echo roadside-sim roadside-eval roadside-view
+                roadside-decode roadside-bench)
+  if(TARGET ${program})
+    list(APPEND RT_PACKAGED_PROGRAMS ${program})
+  endif()
+endforeach()
+rt_script_test(ops.package_contents LABELS "ops;package" TIMEOUT 300
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package_check.sh ${PROJECT_BINARY_DIR} ${RT_PACKAGED_PROGRAMS})
+rt_script_test(ops.package_install LABELS "ops;package" TIMEOUT 300
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_smoke.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(ops.package_contents ops.package_install PROPERTIES RESOURCE_LOCK rt_cpack)

@@ -1,0 +1,1 @@
+rt_test(test_config SOURCES test_config.cpp LIBS rt_config LABELS unit)

@@ -49,3 +49,16 @@ rt_script_test(ops.package_contents LABELS "ops;package" TIMEOUT 300
 rt_script_test(ops.package_install LABELS "ops;package" TIMEOUT 300
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_smoke.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(ops.package_contents ops.package_install PROPERTIES RESOURCE_LOCK rt_cpack)
+
+# DDS Security (issue 7, item 5): the test PKI verifies, and with it a permitted
+# subscriber receives the daemon's topic while an impostor and a denied one do not.
+if(TARGET rt_idl)
+  add_executable(rt_secure_probe secure_probe.cpp)
+  target_link_libraries(rt_secure_probe PRIVATE rt_idl CycloneDDS::ddsc)
+  rt_warnings(rt_secure_probe)
+  set(RT_SECURE_PROBE $<TARGET_FILE:rt_secure_probe>)
+else()
+  set(RT_SECURE_PROBE "")
+endif()
+rt_script_test(ops.dds_security LABELS ops TIMEOUT 90
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds_security_check.sh "${RT_SECURE_PROBE}")

@@ -62,3 +62,7 @@ else()
 endif()
 rt_script_test(ops.dds_security LABELS ops TIMEOUT 90
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds_security_check.sh "${RT_SECURE_PROBE}")
+
+# The container recipe, statically (no Docker engine on the development machines).
+rt_script_test(ops.docker_recipe LABELS ops
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker_check.sh)

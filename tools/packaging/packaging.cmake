@@ -80,8 +80,9 @@ set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "https://github.com/roadside-tracker/roadside-
 # Runtime library packages (libddsc0debian, libspdlog1.10, libyaml-cpp0.7, ...),
 # found by dpkg-shlibdeps from the binaries' NEEDED entries: never the -dev ones.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-# systemd runs the service; the unit's settings need systemd >= 247 (ProtectProc=).
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "systemd (>= 247)")
+# No dependency on systemd: the container image installs this package without
+# an init system. On a host, the unit needs systemd >= 247 (ProtectProc=).
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "systemd (>= 247), cyclonedds-tools, openssl")
 set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS OFF)
 
 set(RT_DEBIAN_DIR ${PROJECT_BINARY_DIR}/debian-control)

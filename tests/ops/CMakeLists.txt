@@ -66,3 +66,5 @@ rt_script_test(ops.dds_security LABELS ops TIMEOUT 90
 # The container recipe, statically (no Docker engine on the development machines).
 rt_script_test(ops.docker_recipe LABELS ops
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker_check.sh)
+rt_script_test(ops.cyclone_unicast LABELS ops TIMEOUT 60
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cyclone_unicast_check.sh "${RT_SECURE_PROBE}")

@@ -7,7 +7,8 @@
 #    CA, the impostor's does not.
 # 2. With PROBE (tests/ops/secure_probe.cpp), over loopback in a private domain:
 #    the node publishes roadside_objects with Cyclone's builtin security
-#    plugins; the permitted traffic-centre receives it; the impostor (untrusted
+#    plugins (configured by participant QoS properties; the subscribers by the
+#    <Security> XML make-test-pki.sh writes); the permitted traffic-centre receives it; the impostor (untrusted
 #    CA) receives nothing; the denied subscriber is refused the topic; and the
 #    sample's key never appears in clear in what the node sends (it does without
 #    security: the control run).
@@ -68,7 +69,16 @@ marker="roadside-marker-$$"
 hex=$(printf '%s' "$marker" | od -An -tx1 | tr -d ' \n' | sed 's/../\\\\x&/g')
 run() {  # run NAME IDENTITY ROLE SECONDS [strace]
   local name=$1 who=$2 role=$3 secs=$4
-  if [ "${5:-}" = strace ]; then
+  if [ "${5:-}" = strace ] && [ "$who" = roadside-node ]; then
+    # The node takes its security from participant QoS properties (the route
+    # the daemon's dds.security.* keys map to), with no <Security> in its XML:
+    # the subscribers use the XML route, so this also shows the two agree.
+    RT_SEC_IDENTITY_CA=$pki/identity_ca.pem RT_SEC_IDENTITY_CERTIFICATE=$pki/$who/cert.pem \
+    RT_SEC_IDENTITY_KEY=$pki/$who/key.pem RT_SEC_PERMISSIONS_CA=$pki/permissions_ca.pem \
+    RT_SEC_GOVERNANCE=$pki/governance.p7s RT_SEC_PERMISSIONS=$pki/permissions.p7s \
+    CYCLONEDDS_URI=$(uri none) strace -f -qq -e trace=sendto,sendmsg -s 65536 -xx -o "$tmp/$name.trace" \
+      "$probe" "$role" "$secs" "$marker" > "$tmp/$name.out" 2> "$tmp/$name.err" &
+  elif [ "${5:-}" = strace ]; then
     CYCLONEDDS_URI=$(uri "$who") strace -f -qq -e trace=sendto,sendmsg -s 65536 -xx -o "$tmp/$name.trace" \
       "$probe" "$role" "$secs" "$marker" > "$tmp/$name.out" 2> "$tmp/$name.err" &
   else

@@ -26,6 +26,9 @@ expected=(
   /usr/share/roadside-tracker/roadside.idl
   /usr/share/doc/roadside-tracker/README.md
   /usr/share/doc/roadside-tracker/copyright
+  /usr/share/doc/roadside-tracker/examples/cyclonedds-node.xml
+  /usr/share/doc/roadside-tracker/examples/cyclonedds-traffic-centre.xml
+  /usr/share/roadside-tracker/security/make-test-pki.sh
 )
 for p in "$@"; do expected+=("/usr/bin/$p"); done
 for f in "${expected[@]}"; do grep -qx "$f" "$tmp/files" || fail "$f is not in the package"; done

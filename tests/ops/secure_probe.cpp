@@ -6,6 +6,12 @@
 //   secure_probe pub SECONDS MARKER   writes an ObjectList every 50 ms, key MARKER
 //   secure_probe sub SECONDS MARKER   counts ObjectLists with key MARKER
 //
+// Security comes either from the Cyclone configuration (CYCLONEDDS_URI with a
+// <Security> element) or, when RT_SEC_IDENTITY_CA is set, from participant QoS
+// properties (the OMG "dds.sec.*" names), one per key of the daemon's
+// dds.security config section: RT_SEC_IDENTITY_CA, RT_SEC_IDENTITY_CERTIFICATE,
+// RT_SEC_IDENTITY_KEY, RT_SEC_PERMISSIONS_CA, RT_SEC_GOVERNANCE,
+// RT_SEC_PERMISSIONS (plain paths). QoS properties override the XML.
 // Domain: RT_DDS_DOMAIN (default 0). Prints one "result: ..." line.
 // Exit: 0 ran, 2 participant refused, 3 topic/reader/writer refused, 1 usage.
 #include <dds/dds.h>
@@ -30,6 +36,35 @@ int refused(const char* what, dds_return_t rc, int code, dds_entity_t participan
   return code;
 }
 
+// The participant QoS of DDS Security from plain file paths; nullptr when
+// RT_SEC_IDENTITY_CA is unset (security then comes from the XML, or is off).
+dds_qos_t* security_qos() {
+  const char* identity_ca = std::getenv("RT_SEC_IDENTITY_CA");
+  if (identity_ca == nullptr || *identity_ca == '\0') return nullptr;
+  dds_qos_t* qos = dds_create_qos();
+  const auto file = [](const char* env) {
+    const char* path = std::getenv(env);
+    return std::string("file:") + (path ? path : "");
+  };
+  // The builtin plugins; Debian's Cyclone finds them in its private libdir.
+  dds_qset_prop(qos, "dds.sec.auth.library.path", "dds_security_auth");
+  dds_qset_prop(qos, "dds.sec.auth.library.init", "init_authentication");
+  dds_qset_prop(qos, "dds.sec.auth.library.finalize", "finalize_authentication");
+  dds_qset_prop(qos, "dds.sec.crypto.library.path", "dds_security_crypto");
+  dds_qset_prop(qos, "dds.sec.crypto.library.init", "init_crypto");
+  dds_qset_prop(qos, "dds.sec.crypto.library.finalize", "finalize_crypto");
+  dds_qset_prop(qos, "dds.sec.access.library.path", "dds_security_ac");
+  dds_qset_prop(qos, "dds.sec.access.library.init", "init_access_control");
+  dds_qset_prop(qos, "dds.sec.access.library.finalize", "finalize_access_control");
+  dds_qset_prop(qos, "dds.sec.auth.identity_ca", file("RT_SEC_IDENTITY_CA").c_str());
+  dds_qset_prop(qos, "dds.sec.auth.identity_certificate", file("RT_SEC_IDENTITY_CERTIFICATE").c_str());
+  dds_qset_prop(qos, "dds.sec.auth.private_key", file("RT_SEC_IDENTITY_KEY").c_str());
+  dds_qset_prop(qos, "dds.sec.access.permissions_ca", file("RT_SEC_PERMISSIONS_CA").c_str());
+  dds_qset_prop(qos, "dds.sec.access.governance", file("RT_SEC_GOVERNANCE").c_str());
+  dds_qset_prop(qos, "dds.sec.access.permissions", file("RT_SEC_PERMISSIONS").c_str());
+  return qos;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -43,7 +78,9 @@ int main(int argc, char** argv) {
   const char* domain_env = std::getenv("RT_DDS_DOMAIN");
   const auto domain = static_cast<dds_domainid_t>(domain_env ? std::atoi(domain_env) : 0);
 
-  const dds_entity_t participant = dds_create_participant(domain, nullptr, nullptr);
+  dds_qos_t* participant_qos = security_qos();
+  const dds_entity_t participant = dds_create_participant(domain, participant_qos, nullptr);
+  if (participant_qos != nullptr) dds_delete_qos(participant_qos);
   if (participant < 0) return refused("participant", participant, 2);
   const dds_entity_t topic =
       dds_create_topic(participant, &roadside_ObjectList_desc, "roadside_objects", nullptr, nullptr);

@@ -55,7 +55,8 @@ set(RT_DOCDIR ${CMAKE_INSTALL_DATADIR}/doc/roadside-tracker)
 install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${RT_DOCDIR})
 file(GLOB RT_EXTRA_DOCS ${PROJECT_SOURCE_DIR}/LICENSE* ${PROJECT_SOURCE_DIR}/docs/*.md)
 install(FILES ${RT_EXTRA_DOCS} ${PROJECT_SOURCE_DIR}/tools/packaging/copyright DESTINATION ${RT_DOCDIR})
-file(GLOB RT_EXAMPLE_CONFIGS ${PROJECT_SOURCE_DIR}/config/*.yaml)
+file(GLOB RT_EXAMPLE_CONFIGS ${PROJECT_SOURCE_DIR}/config/*.yaml
+                              ${PROJECT_SOURCE_DIR}/tools/packaging/examples/*)
 install(FILES ${RT_EXAMPLE_CONFIGS} DESTINATION ${RT_DOCDIR}/examples)
 
 # --- the .deb ------------------------------------------------------------------------

@@ -44,10 +44,12 @@ set_target_properties(GeographicLib::GeographicLib PROPERTIES
 
 # Every target of the project gets the same warnings.
 function(rt_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Wshadow -Wconversion -Wno-sign-conversion
-                                           -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual)
+  # C++ only: the C code that idlc generates is compiled with its own defaults.
+  target_compile_options(${target} PRIVATE
+    $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wshadow -Wconversion -Wno-sign-conversion
+                              -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual>)
   if(RT_WERROR)
-    target_compile_options(${target} PRIVATE -Werror)
+    target_compile_options(${target} PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Werror>)
   endif()
 endfunction()
 

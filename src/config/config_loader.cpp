@@ -470,6 +470,13 @@ std::vector<std::string> restart_only_changes(const DaemonConfig& a, const Daemo
   return changed;
 }
 
+DaemonConfig merge_live_changes(const DaemonConfig& running, const DaemonConfig& next) {
+  std::vector<std::string> live;
+  for (const auto& f : flatten_config(next))
+    if (f.live) live.push_back(f.path + "=" + f.value);
+  return parse_config(dump_config(running), "<running config>", live);
+}
+
 std::string config_reference_markdown() {
   std::ostringstream out;
   out << "| key | type | default | unit | range | live | meaning |\n|---|---|---|---|---|---|---|\n";

@@ -50,6 +50,10 @@ std::string config_hash(const DaemonConfig& config);
 // Keys whose value differs between a and b and that cannot change live.
 std::vector<std::string> restart_only_changes(const DaemonConfig& a, const DaemonConfig& b);
 
+// `running` with every live key taken from `next` (SIGHUP): restart-only keys
+// keep their running values.
+DaemonConfig merge_live_changes(const DaemonConfig& running, const DaemonConfig& next);
+
 // A Markdown table of every key: path, type, default, unit, range, live, meaning.
 std::string config_reference_markdown();
 

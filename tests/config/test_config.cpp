@@ -114,3 +114,15 @@ TEST_CASE("the configuration reference lists every key", "[config]") {
     CHECK(md.find("`" + key + "`") != std::string::npos);
   }
 }
+
+TEST_CASE("a reload takes the live keys and keeps the restart-only ones", "[config]") {
+  const auto running = rt::load_config("");
+  auto next = running;
+  next.preprocess.voxel_leaf = 0.3;  // live
+  next.dds.domain_id = 7;            // restart only
+  next.node.id = "renamed";          // restart only
+  const auto merged = rt::merge_live_changes(running, next);
+  CHECK(merged.preprocess.voxel_leaf == Approx(0.3));
+  CHECK(merged.dds.domain_id == running.dds.domain_id);
+  CHECK(merged.node.id == running.node.id);
+}

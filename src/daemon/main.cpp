@@ -1,0 +1,176 @@
+// roadside-tracker: the daemon. Reads one YAML file, runs the pipeline,
+// publishes over DDS and tells systemd how it is doing.
+#include <signal.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "config/config_loader.hpp"
+#include "daemon/logging.hpp"
+#include "daemon/output_sink.hpp"
+#include "daemon/systemd_notifier.hpp"
+#include "ingest/frame_source_factory.hpp"
+#include "pipeline/pipeline.hpp"
+
+#ifndef RT_VERSION
+#define RT_VERSION "0.0.0"
+#endif
+
+namespace {
+
+constexpr int kExitConfig = 2;
+constexpr int kExitStart = 1;
+
+std::string status_line(const rt::Pipeline::Status& s) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "%.1f fps, latency %.1f ms, %u tracks, sensor %s, %llu deadline misses", s.fps,
+                s.latency_ms, s.tracks, rt::sensor_state_name(s.sensor_state),
+                static_cast<unsigned long long>(s.deadline_misses));
+  return buf;
+}
+
+const char* kThreadNames[] = {"ingest", "preprocess", "track"};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"roadside-tracker: tracks traffic participants with one roadside lidar and publishes them over DDS"};
+  std::string config_path;
+  std::vector<std::string> overrides;
+  bool check_only = false, print_config = false, reference = false, version = false;
+  app.add_option("-c,--config", config_path, "YAML configuration file (default: the embedded simulated demo)");
+  app.add_option("--set", overrides, "override a key: --set preprocess.voxel_leaf=0.2 (repeatable)");
+  app.add_flag("--check-config", check_only, "validate the configuration and exit");
+  app.add_flag("--print-config", print_config, "print the effective configuration (every key) and exit");
+  app.add_flag("--config-reference", reference, "print the configuration reference (Markdown) and exit");
+  app.add_flag("--version", version, "print the version and exit");
+  CLI11_PARSE(app, argc, argv);
+
+  if (version) {
+    std::cout << "roadside-tracker " << RT_VERSION << "\n";
+    return 0;
+  }
+  if (reference) {
+    std::cout << rt::config_reference_markdown();
+    return 0;
+  }
+
+  rt::DaemonConfig config;
+  const std::string config_name = config_path.empty() ? rt::kEmbeddedConfigName : config_path;
+  try {
+    config = rt::load_config(config_path, overrides);
+  } catch (const rt::ConfigError& e) {
+    std::cerr << "roadside-tracker: " << e.what() << "\n";
+    return kExitConfig;
+  }
+  if (print_config) {
+    std::cout << rt::dump_config(config);
+    return 0;
+  }
+  if (check_only) {
+    std::cout << config_name << ": configuration is valid (hash " << rt::config_hash(config) << ")\n";
+    return 0;
+  }
+
+  rt::setup_logging(config.log.level);
+  if (!rt::set_log_level(config.log.level)) spdlog::warn("log.level '{}' is unknown; using info", config.log.level);
+
+  // Every thread inherits this mask; the main thread takes the signals synchronously.
+  sigset_t signals;
+  sigemptyset(&signals);
+  for (const int s : {SIGTERM, SIGINT, SIGHUP, SIGUSR1}) sigaddset(&signals, s);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+
+  rt::SystemdNotifier systemd;
+  std::unique_ptr<rt::Pipeline> pipeline;
+  std::unique_ptr<rt::DaemonOutput> output;
+  try {
+    auto source = rt::make_frame_source(config.source);
+    output = std::make_unique<rt::DaemonOutput>(config);
+    pipeline = std::make_unique<rt::Pipeline>(config, std::move(source), *output, RT_VERSION, rt::config_hash(config));
+  } catch (const std::exception& e) {
+    spdlog::critical("cannot start: {}", e.what());
+    return kExitStart;
+  }
+  pipeline->start();
+  spdlog::info("roadside-tracker {} started: node {}, source {}, config {} (hash {}), DDS domain {}", RT_VERSION,
+               config.node.id, pipeline->source_description(), config_name, rt::config_hash(config),
+               config.dds.domain_id);
+  systemd.ready("starting: " + pipeline->source_description());
+
+  // Watchdog: ping at half the interval, and only while every thread's
+  // heartbeat has advanced since the last ping, so a stalled stage gets the
+  // service restarted.
+  using Clock = std::chrono::steady_clock;
+  const auto ping_period = std::chrono::microseconds(systemd.watchdog_usec() / 2);
+  auto next_ping = Clock::now();
+  auto next_status = Clock::now() + std::chrono::seconds(1);
+  auto last_stall_log = Clock::time_point{};
+  auto last_beats = pipeline->heartbeats();
+  bool stalled_track = false;
+  bool stopping = false;
+
+  while (!pipeline->finished()) {
+    timespec wait{0, 100 * 1000 * 1000};
+    const int sig = sigtimedwait(&signals, nullptr, &wait);
+    if (sig == SIGTERM || sig == SIGINT) {
+      spdlog::info("{} received: draining and stopping", sig == SIGTERM ? "SIGTERM" : "SIGINT");
+      systemd.stopping();
+      stopping = true;
+      pipeline->request_stop();
+      break;
+    }
+    if (sig == SIGHUP) {
+      systemd.reloading();
+      try {
+        const auto next = rt::load_config(config_path, overrides);
+        const auto restart_keys = rt::restart_only_changes(config, next);
+        for (const auto& k : restart_keys) spdlog::warn("reload: {} changed but needs a restart; keeping the running value", k);
+        config = rt::merge_live_changes(config, next);
+        pipeline->apply_config(config, rt::config_hash(config));
+        rt::set_log_level(config.log.level);
+        spdlog::info("reloaded {} (hash {}); tracks kept", config_name, rt::config_hash(config));
+      } catch (const std::exception& e) {
+        spdlog::error("reload refused, keeping the running configuration: {}", e.what());
+      }
+      systemd.status(status_line(pipeline->status()));
+      systemd.ready(status_line(pipeline->status()));
+    }
+    if (sig == SIGUSR1 && config.pipeline.fault_switches) {
+      stalled_track = !stalled_track;
+      spdlog::warn("fault switch: tracking stage {}", stalled_track ? "stalled" : "resumed");
+      pipeline->set_stalled(rt::Thread::kTrack, stalled_track);
+    }
+
+    const auto now = Clock::now();
+    if (systemd.watchdog_enabled() && now >= next_ping) {
+      const auto beats = pipeline->heartbeats();
+      std::string stuck;
+      for (std::size_t i = 0; i < beats.size(); ++i)
+        if (beats[i] == last_beats[i]) stuck += std::string(stuck.empty() ? "" : ", ") + kThreadNames[i];
+      if (stuck.empty()) {
+        systemd.watchdog();
+        last_beats = beats;
+      } else if (now - last_stall_log > std::chrono::seconds(5)) {
+        spdlog::error("thread(s) {} stalled: not feeding the watchdog", stuck);
+        last_stall_log = now;
+      }
+      next_ping = now + ping_period;
+    }
+    if (now >= next_status) {
+      systemd.status(status_line(pipeline->status()));
+      next_status = now + std::chrono::seconds(1);
+    }
+  }
+  if (!stopping) {
+    spdlog::info("source ended: draining and stopping");
+    systemd.stopping();
+  }
+  pipeline->join();
+  const auto s = pipeline->status();
+  spdlog::info("stopped after {} frames ({} deadline misses)", s.frames_processed, s.deadline_misses);
+  return 0;
+}

@@ -1,0 +1,36 @@
+// The daemon's OutputSink: DDS publication, the optional JSON-lines recording
+// and (debug only) raw points.
+#pragma once
+
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "config/daemon_config.hpp"
+#include "dds/dds_publisher.hpp"
+#include "pipeline/pipeline.hpp"
+#include "record/jsonl.hpp"
+
+namespace rt {
+
+class DaemonOutput final : public OutputSink {
+ public:
+  // Throws std::runtime_error if DDS cannot start or the recording cannot be opened.
+  explicit DaemonOutput(const DaemonConfig& config);
+
+  void publish_objects(const ObjectList& list, const PointCloud& base_points,
+                       const FrameTiming& timing) noexcept override;
+  void publish_diagnostics(const DiagnosticsSnapshot& diagnostics) noexcept override;
+  std::string recording_error() const override;
+
+ private:
+  std::string node_id_;
+  bool publish_points_;
+  DdsPublisher dds_;
+  std::unique_ptr<JsonlRecorder> recorder_;
+  bool recording_error_logged_ = false;
+  mutable std::mutex error_mutex_;
+  std::string recording_error_;
+};
+
+}  // namespace rt

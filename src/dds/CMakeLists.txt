@@ -1,0 +1,1 @@
+rt_library(rt_dds SOURCES dds_publisher.cpp dds_subscriber.cpp dds_domain.cpp DEPS rt_core rt_idl CycloneDDS::ddsc)

@@ -1,0 +1,29 @@
+// Creating the DDS participant: plain, or with DDS Security.
+#pragma once
+
+#include <dds/dds.h>
+
+#include <string>
+
+#include "config/daemon_config.hpp"
+
+namespace rt {
+
+// The Cyclone XML fragment that enables the builtin security plugins with the
+// given files, or "" when security is off.
+std::string security_xml(const DdsSecurityConfig& security);
+
+// Creates a participant on `domain_id`. CYCLONEDDS_URI is honoured; with
+// security on, its settings are combined with the security fragment.
+// Throws std::runtime_error with Cyclone's message on failure.
+dds_entity_t create_participant(int domain_id, const DdsSecurityConfig& security);
+
+// QoS of the topics, shared by the publisher and the subscribers (README: "DDS interface").
+dds_qos_t* objects_qos();      // reliable, keep last 1, volatile
+dds_qos_t* diagnostics_qos();  // reliable, keep last 1, transient local
+dds_qos_t* points_qos();       // best effort, keep last 1, volatile
+
+// Throws std::runtime_error("what: <cyclone error>") when rc < 0.
+dds_entity_t dds_check(dds_entity_t rc, const std::string& what);
+
+}  // namespace rt

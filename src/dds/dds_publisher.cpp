@@ -1,0 +1,151 @@
+#include "dds/dds_publisher.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+#include "dds/dds_domain.hpp"
+#include "roadside.h"
+
+namespace rt {
+namespace {
+
+template <std::size_t N> void copy_string(char (&dst)[N], const std::string& src) noexcept {
+  const std::size_t n = std::min(src.size(), N - 1);
+  std::memcpy(dst, src.data(), n);
+  dst[n] = '\0';
+}
+
+void to_dds(const TrackedObject& o, roadside_TrackedObject& d) noexcept {
+  d.track_id = o.id;
+  std::copy(o.state.begin(), o.state.end(), d.state);
+  std::copy(o.covariance.begin(), o.covariance.end(), d.covariance);
+  d.z = o.z;
+  d.length = o.dims[0];
+  d.width = o.dims[1];
+  d.height = o.dims[2];
+  d.length_std = o.dims_std[0];
+  d.width_std = o.dims_std[1];
+  d.height_std = o.dims_std[2];
+  d.existence = o.existence;
+  std::copy(o.class_smoothed.begin(), o.class_smoothed.end(), d.class_probs);
+  d.object_class = static_cast<roadside_ObjectClass>(o.object_class);
+  d.age = o.age_s;
+  d.time_since_update = o.since_update_s;
+  d.num_points = o.num_points;
+  d.map_x = o.map_x;
+  d.map_y = o.map_y;
+  d.map_yaw = o.map_yaw;
+  d.latitude_deg = o.lat;
+  d.longitude_deg = o.lon;
+}
+
+roadside_LatencyStats to_dds(const LatencySummary& l) noexcept { return {l.last_ms, l.mean_ms, l.p99_ms}; }
+
+}  // namespace
+
+DdsPublisher::DdsPublisher(const DdsConfig& config, const std::string& node_id, std::size_t max_objects)
+    : node_id_(node_id), objects_buf_(max_objects) {
+  participant_ = create_participant(config.domain_id, config.security);
+  const auto make_writer = [&](const dds_topic_descriptor_t* desc, const std::string& name, dds_qos_t* qos) {
+    const dds_entity_t topic =
+        dds_check(dds_create_topic(participant_, desc, name.c_str(), qos, nullptr), "creating topic " + name);
+    const dds_entity_t w = dds_check(dds_create_writer(participant_, topic, qos, nullptr), "creating writer " + name);
+    dds_delete_qos(qos);
+    return w;
+  };
+  objects_writer_ = make_writer(&roadside_ObjectList_desc, config.objects_topic, objects_qos());
+  diagnostics_writer_ = make_writer(&roadside_Diagnostics_desc, config.diagnostics_topic, diagnostics_qos());
+  if (config.publish_points) {
+    points_writer_ = make_writer(&roadside_PointCloudDebug_desc, config.points_topic, points_qos());
+  }
+}
+
+DdsPublisher::~DdsPublisher() {
+  if (participant_ > 0) dds_delete(participant_);
+}
+
+bool DdsPublisher::publish_objects(const ObjectList& list, std::int64_t publish_ns, double latency_ms) noexcept {
+  roadside_ObjectList msg{};
+  copy_string(msg.sensor_id, node_id_);
+  msg.frame_seq = list.frame_seq;
+  msg.sensor_stamp_ns = list.sensor_stamp_ns;
+  msg.publish_stamp_ns = publish_ns;
+  msg.latency_ms = latency_ms;
+  const std::size_t n = std::min(list.objects.size(), objects_buf_.size());
+  if (n < list.objects.size()) ++objects_truncated_;
+  for (std::size_t i = 0; i < n; ++i) to_dds(list.objects[i], objects_buf_[i]);
+  msg.objects._buffer = objects_buf_.data();
+  msg.objects._length = static_cast<std::uint32_t>(n);
+  msg.objects._maximum = static_cast<std::uint32_t>(objects_buf_.size());
+  msg.objects._release = false;
+  const bool ok = dds_write(objects_writer_, &msg) >= 0;
+  if (!ok) ++write_errors_;
+  return ok;
+}
+
+bool DdsPublisher::publish_diagnostics(const DiagnosticsSnapshot& d) noexcept {
+  roadside_Diagnostics msg{};
+  copy_string(msg.sensor_id, node_id_);
+  msg.stamp_ns = d.stamp_ns;
+  msg.sensor_state = static_cast<roadside_SensorState>(d.sensor_state);
+  copy_string(msg.sensor_detail, d.sensor_detail);
+  msg.packets_received = d.packets_received;
+  msg.packets_dropped = d.packets_dropped;
+  msg.packets_refused = d.refused_total();
+  roadside_RefusalCount refusals[kNumRefusalReasons]{};
+  for (std::size_t i = 0; i < kNumRefusalReasons; ++i) {
+    copy_string(refusals[i].reason, refusal_name(static_cast<RefusalReason>(i)));
+    refusals[i].count = d.refused[i];
+  }
+  msg.refusals = {kNumRefusalReasons, kNumRefusalReasons, refusals, false};
+  msg.frames_assembled = d.frames_assembled;
+  msg.frames_incomplete = d.frames_incomplete;
+  msg.frames_processed = d.frames_processed;
+  msg.frames_shed = d.frames_shed;
+  msg.deadline_misses = d.deadline_misses;
+  msg.deadline_ms = d.deadline_ms;
+  roadside_StageLatency stages[kNumStages]{};
+  for (std::size_t i = 0; i < kNumStages; ++i) {
+    copy_string(stages[i].stage, stage_name(static_cast<Stage>(i)));
+    stages[i].latency = to_dds(d.stages[i]);
+  }
+  msg.stages = {kNumStages, kNumStages, stages, false};
+  msg.end_to_end = to_dds(d.end_to_end);
+  msg.points_input = d.points_input;
+  msg.points_after_range = d.points_after_range;
+  msg.points_after_ground = d.points_after_ground;
+  msg.points_after_static = d.points_after_static;
+  msg.points_after_voxel = d.points_after_voxel;
+  msg.clusters = d.clusters;
+  msg.tracks = d.tracks;
+  msg.cpu_percent = d.cpu_percent;
+  msg.rss_bytes = d.rss_bytes;
+  msg.uptime_s = d.uptime_s;
+  copy_string(msg.version, d.version);
+  copy_string(msg.config_hash, d.config_hash);
+  copy_string(msg.recording_error, d.recording_error);
+  const bool ok = dds_write(diagnostics_writer_, &msg) >= 0;
+  if (!ok) ++write_errors_;
+  return ok;
+}
+
+bool DdsPublisher::publish_points(const PointCloud& pts, std::uint64_t frame_seq, std::int64_t stamp_ns) noexcept {
+  if (points_writer_ <= 0) return false;
+  points_buf_.resize(pts.size() * 3);
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    points_buf_[3 * i] = pts.x[i];
+    points_buf_[3 * i + 1] = pts.y[i];
+    points_buf_[3 * i + 2] = pts.z[i];
+  }
+  roadside_PointCloudDebug msg{};
+  copy_string(msg.sensor_id, node_id_);
+  msg.frame_seq = frame_seq;
+  msg.sensor_stamp_ns = stamp_ns;
+  msg.xyz = {static_cast<std::uint32_t>(points_buf_.size()), static_cast<std::uint32_t>(points_buf_.size()),
+             points_buf_.data(), false};
+  const bool ok = dds_write(points_writer_, &msg) >= 0;
+  if (!ok) ++write_errors_;
+  return ok;
+}
+
+}  // namespace rt

@@ -1,0 +1,90 @@
+#include "dds/dds_subscriber.hpp"
+
+#include <algorithm>
+
+#include "dds/dds_domain.hpp"
+
+namespace rt {
+
+void object_list_from_dds(const roadside_ObjectList& msg, ObjectList& out) {
+  out.frame_seq = msg.frame_seq;
+  out.sensor_stamp_ns = msg.sensor_stamp_ns;
+  out.objects.resize(msg.objects._length);
+  for (std::uint32_t i = 0; i < msg.objects._length; ++i) {
+    const roadside_TrackedObject& d = msg.objects._buffer[i];
+    TrackedObject& o = out.objects[i];
+    o.id = d.track_id;
+    std::copy(d.state, d.state + 6, o.state.begin());
+    std::copy(d.covariance, d.covariance + 36, o.covariance.begin());
+    o.z = d.z;
+    o.dims = {d.length, d.width, d.height};
+    o.dims_std = {d.length_std, d.width_std, d.height_std};
+    o.existence = d.existence;
+    std::copy(d.class_probs, d.class_probs + kNumClasses, o.class_smoothed.begin());
+    o.class_probs = o.class_smoothed;
+    o.object_class = static_cast<ObjectClass>(d.object_class);
+    o.age_s = d.age;
+    o.since_update_s = d.time_since_update;
+    o.num_points = d.num_points;
+    o.map_x = d.map_x;
+    o.map_y = d.map_y;
+    o.map_yaw = d.map_yaw;
+    o.lat = d.latitude_deg;
+    o.lon = d.longitude_deg;
+  }
+}
+
+DdsSubscriber::DdsSubscriber(const DdsConfig& config, bool best_effort, bool with_points) {
+  participant_ = create_participant(config.domain_id, config.security);
+  waitset_ = dds_check(dds_create_waitset(participant_), "creating waitset");
+  const auto make_reader = [&](const dds_topic_descriptor_t* desc, const std::string& name, dds_qos_t* qos) {
+    const dds_entity_t topic =
+        dds_check(dds_create_topic(participant_, desc, name.c_str(), qos, nullptr), "creating topic " + name);
+    const dds_entity_t r = dds_check(dds_create_reader(participant_, topic, qos, nullptr), "creating reader " + name);
+    dds_delete_qos(qos);
+    const dds_entity_t cond = dds_check(dds_create_readcondition(r, DDS_ANY_STATE), "creating read condition");
+    dds_check(dds_waitset_attach(waitset_, cond, r), "attaching read condition");
+    return r;
+  };
+  dds_qos_t* oq = objects_qos();
+  if (best_effort) dds_qset_reliability(oq, DDS_RELIABILITY_BEST_EFFORT, 0);
+  objects_reader_ = make_reader(&roadside_ObjectList_desc, config.objects_topic, oq);
+  diagnostics_reader_ = make_reader(&roadside_Diagnostics_desc, config.diagnostics_topic, diagnostics_qos());
+  if (with_points) points_reader_ = make_reader(&roadside_PointCloudDebug_desc, config.points_topic, points_qos());
+}
+
+DdsSubscriber::~DdsSubscriber() {
+  if (participant_ > 0) dds_delete(participant_);
+}
+
+template <class T, class H> void DdsSubscriber::take_all(dds_entity_t reader, const H& handler) {
+  constexpr int kBatch = 16;
+  void* samples[kBatch] = {};
+  dds_sample_info_t infos[kBatch];
+  for (;;) {
+    const dds_return_t n = dds_take(reader, samples, infos, kBatch, kBatch);
+    if (n <= 0) return;
+    for (int i = 0; i < n; ++i) {
+      if (infos[i].valid_data && handler) handler(*static_cast<const T*>(samples[i]));
+    }
+    dds_return_loan(reader, samples, n);
+    if (n < kBatch) return;
+  }
+}
+
+void DdsSubscriber::poll(std::chrono::milliseconds timeout, const ObjectsHandler& on_objects,
+                         const DiagnosticsHandler& on_diagnostics, const PointsHandler& on_points) {
+  dds_attach_t triggered[4];
+  dds_waitset_wait(waitset_, triggered, 4, DDS_MSECS(timeout.count()));
+  take_all<roadside_ObjectList>(objects_reader_, on_objects);
+  take_all<roadside_Diagnostics>(diagnostics_reader_, on_diagnostics);
+  if (points_reader_ > 0) take_all<roadside_PointCloudDebug>(points_reader_, on_points);
+}
+
+int DdsSubscriber::matched_object_writers() const {
+  dds_subscription_matched_status_t st{};
+  dds_get_subscription_matched_status(objects_reader_, &st);
+  return static_cast<int>(st.current_count);
+}
+
+}  // namespace rt

@@ -1,0 +1,49 @@
+// A subscriber of a node's object lists and diagnostics, as a traffic centre
+// runs it (roadside-echo, and the end-to-end tests).
+#pragma once
+
+#include <dds/dds.h>
+
+#include <chrono>
+#include <functional>
+
+#include "config/daemon_config.hpp"
+#include "core/object_list.hpp"
+#include "roadside.h"
+
+namespace rt {
+
+// The IDL sample as the plain struct (the inverse of the publisher's conversion).
+void object_list_from_dds(const roadside_ObjectList& msg, ObjectList& out);
+
+class DdsSubscriber {
+ public:
+  using ObjectsHandler = std::function<void(const roadside_ObjectList&)>;
+  using DiagnosticsHandler = std::function<void(const roadside_Diagnostics&)>;
+  using PointsHandler = std::function<void(const roadside_PointCloudDebug&)>;
+
+  // Subscribes to the topics named in `config` (its security section applies too).
+  // best_effort: ask for best-effort object lists (a lossy link that prefers fresh data).
+  explicit DdsSubscriber(const DdsConfig& config, bool best_effort = false, bool with_points = false);
+  ~DdsSubscriber();
+  DdsSubscriber(const DdsSubscriber&) = delete;
+  DdsSubscriber& operator=(const DdsSubscriber&) = delete;
+
+  // Waits up to `timeout` for data and hands every received sample to the handlers.
+  void poll(std::chrono::milliseconds timeout, const ObjectsHandler& on_objects,
+            const DiagnosticsHandler& on_diagnostics, const PointsHandler& on_points = {});
+
+  // Number of matched writers of the object list topic.
+  int matched_object_writers() const;
+
+ private:
+  template <class T, class H> void take_all(dds_entity_t reader, const H& handler);
+
+  dds_entity_t participant_ = 0;
+  dds_entity_t objects_reader_ = 0;
+  dds_entity_t diagnostics_reader_ = 0;
+  dds_entity_t points_reader_ = 0;
+  dds_entity_t waitset_ = 0;
+};
+
+}  // namespace rt

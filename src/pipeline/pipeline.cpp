@@ -1,0 +1,453 @@
+#include "pipeline/pipeline.hpp"
+
+#include <pthread.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+
+#include "geo/georeferencer.hpp"
+#include "pipeline/latency_window.hpp"
+#include "pipeline/process_usage.hpp"
+
+namespace rt {
+
+std::int64_t realtime_ns() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+}
+
+namespace {
+
+constexpr auto kIdleWait = std::chrono::milliseconds(50);  // bounds heartbeat gaps while idle
+constexpr double kNsPerMs = 1e6;
+
+double ms_between(std::int64_t from_ns, std::int64_t to_ns) noexcept {
+  return static_cast<double>(to_ns - from_ns) / kNsPerMs;
+}
+
+// The deadline counts from the frame's sensor time when that clock agrees with
+// the host's (PTP-synchronised sensor, or the simulator); otherwise (a replayed
+// capture, an unsynchronised sensor) from the arrival of its last packet.
+std::int64_t deadline_reference(const Frame& f) noexcept {
+  constexpr std::int64_t kSync = 1000000000LL;  // 1 s
+  const std::int64_t diff = f.last_packet_host_ns - f.stamp_ns;
+  if (f.stamp_ns > 0 && diff >= -kSync && diff <= kSync) return f.stamp_ns;
+  return f.last_packet_host_ns;
+}
+
+void name_thread(const char* name) noexcept { pthread_setname_np(pthread_self(), name); }
+
+}  // namespace
+
+// A preprocessed frame, handed from the preprocess stage to the tracking stage.
+struct Pipeline::TrackInput {
+  std::uint64_t seq = 0;
+  std::int64_t stamp_ns = 0;
+  float completeness = 1.0F;
+  PointCloud points;  // base frame, object points
+  PreprocessStats stats;
+  FrameTiming timing;
+};
+
+// State that only the tracking thread touches.
+struct Pipeline::TrackState {
+  TrackState(const DaemonConfig& c)
+      : tracker(c.detection, c.tracking), georef(c.georef), config(c) {}
+  Tracker tracker;
+  Georeferencer georef;
+  DaemonConfig config;
+  std::string config_hash;
+  ObjectList list;
+  std::array<LatencyWindow, kNumStages> stages;
+  LatencyWindow end_to_end;
+  PreprocessStats last_pre;
+  TrackerStats last_track;
+  std::int64_t last_stamp_ns = 0;
+  std::int64_t next_diag_ns = 0;
+  std::int64_t last_deadline_log_ns = 0;
+  std::uint64_t misses_since_log = 0;
+  SensorState state = SensorState::kNoData;
+  // Previous diagnostics sample, for rates and "degraded".
+  std::int64_t prev_diag_ns = 0;
+  double prev_cpu_s = 0.0;
+  std::uint64_t prev_frames = 0;
+  std::uint64_t prev_degraded_events = 0;
+  std::uint64_t prev_frames_assembled = 0;
+  std::int64_t last_frame_assembled_ns = 0;
+};
+
+Pipeline::Pipeline(const DaemonConfig& config, std::unique_ptr<FrameSource> source, OutputSink& sink,
+                   std::string version, std::string config_hash)
+    : config_(config),
+      source_(std::move(source)),
+      source_description_(source_->describe()),
+      sink_(sink),
+      version_(std::move(version)),
+      shedding_(config.pipeline.shedding),
+      a_full_(static_cast<std::size_t>(config.pipeline.ring_slots) + 2),
+      a_free_(static_cast<std::size_t>(config.pipeline.ring_slots) + 2),
+      b_full_(static_cast<std::size_t>(config.pipeline.ring_slots) + 2),
+      b_free_(static_cast<std::size_t>(config.pipeline.ring_slots) + 2) {
+  // ring_slots frames may queue per link, plus one held by each side.
+  const std::size_t buffers = static_cast<std::size_t>(config.pipeline.ring_slots) + 2;
+  const std::size_t max_points =
+      std::max<std::size_t>(source_->max_points_per_frame(), static_cast<std::size_t>(config.pipeline.max_points));
+  for (std::size_t i = 0; i < buffers; ++i) {
+    frames_.push_back(std::make_unique<Frame>());
+    frames_.back()->points.reserve(max_points);
+    a_free_.push(frames_.back().get());
+    inputs_.push_back(std::make_unique<TrackInput>());
+    inputs_.back()->points.reserve(max_points);
+    b_free_.push(inputs_.back().get());
+  }
+  track_ = std::make_unique<TrackState>(config);
+  track_->config_hash = std::move(config_hash);
+  track_->list.objects.reserve(1024);
+}
+
+Pipeline::~Pipeline() {
+  request_stop();
+  join();
+}
+
+void Pipeline::start() {
+  start_ns_ = realtime_ns();
+  threads_[0] = std::thread([this] { ingest_loop(); });
+  threads_[1] = std::thread([this] { preprocess_loop(); });
+  threads_[2] = std::thread([this] { track_loop(); });
+}
+
+void Pipeline::request_stop() noexcept {
+  stop_.store(true, std::memory_order_release);
+  a_free_wakeup_.notify();
+  b_free_wakeup_.notify();
+}
+
+void Pipeline::join() {
+  for (auto& t : threads_)
+    if (t.joinable()) t.join();
+}
+
+std::array<std::uint64_t, kNumThreads> Pipeline::heartbeats() const noexcept {
+  std::array<std::uint64_t, kNumThreads> h{};
+  for (std::size_t i = 0; i < kNumThreads; ++i) h[i] = heartbeats_[i].load(std::memory_order_relaxed);
+  return h;
+}
+
+void Pipeline::set_stalled(Thread t, bool on) noexcept { stall_[static_cast<std::size_t>(t)].store(on); }
+
+bool Pipeline::stalled(Thread t) noexcept {
+  bool was = false;
+  while (stall_[static_cast<std::size_t>(t)].load(std::memory_order_relaxed) &&
+         !stop_.load(std::memory_order_relaxed)) {
+    was = true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));  // no heartbeat while stalled
+  }
+  return was;
+}
+
+void Pipeline::apply_config(const DaemonConfig& config, const std::string& config_hash) {
+  {
+    std::lock_guard<std::mutex> lock(config_mutex_);
+    live_config_ = std::make_shared<const LiveConfig>(LiveConfig{config, config_hash});
+  }
+  config_generation_.fetch_add(1, std::memory_order_release);
+}
+
+std::shared_ptr<const Pipeline::LiveConfig> Pipeline::pending_config(std::uint64_t& seen_generation) {
+  const std::uint64_t g = config_generation_.load(std::memory_order_acquire);
+  if (g == seen_generation) return nullptr;
+  seen_generation = g;
+  std::lock_guard<std::mutex> lock(config_mutex_);
+  return live_config_;
+}
+
+Pipeline::Status Pipeline::status() const noexcept {
+  Status s;
+  s.fps = status_fps_.load(std::memory_order_relaxed);
+  s.latency_ms = status_latency_ms_.load(std::memory_order_relaxed);
+  s.tracks = status_tracks_.load(std::memory_order_relaxed);
+  s.frames_processed = frames_processed_.load(std::memory_order_relaxed);
+  s.deadline_misses = deadline_misses_.load(std::memory_order_relaxed);
+  s.sensor_state = status_state_.load(std::memory_order_relaxed);
+  return s;
+}
+
+// ---------------------------------------------------------------- ingest ---
+
+void Pipeline::ingest_loop() {
+  name_thread("rt-ingest");
+  std::uint64_t seq = 0;
+  Frame* frame = nullptr;
+  Frame spare;  // read into when no buffer is free (the frame is shed)
+  spare.points.reserve(frames_.front()->points.capacity());
+  while (!stop_.load(std::memory_order_acquire)) {
+    beat(Thread::kIngest);
+    stalled(Thread::kIngest);
+    if (frame == nullptr && !a_free_.pop(frame)) {
+      if (shedding_ == Shedding::kNone) {
+        const auto epoch = a_free_wakeup_.epoch();
+        if (!a_free_.pop(frame)) {
+          a_free_wakeup_.wait(epoch, kIdleWait);
+          continue;
+        }
+      }
+    }
+    Frame& target = frame != nullptr ? *frame : spare;
+    const SourceStatus st = source_->next(target, std::chrono::milliseconds(100));
+    if (st == SourceStatus::kEnd) break;
+    if (st == SourceStatus::kTimeout) continue;
+    target.seq = ++seq;
+    if (frame == nullptr) {
+      frames_shed_.fetch_add(1, std::memory_order_relaxed);  // the consumer holds every buffer
+      continue;
+    }
+    a_full_.push(frame);  // cannot fail: the ring holds every buffer
+    frame = nullptr;
+    a_wakeup_.notify();
+  }
+  if (frame != nullptr) a_free_.push(frame);
+  ingest_done_.store(true, std::memory_order_release);
+  a_wakeup_.notify();
+  finished_threads_.fetch_add(1, std::memory_order_acq_rel);
+}
+
+// ------------------------------------------------------------ preprocess ---
+
+void Pipeline::preprocess_loop() {
+  name_thread("rt-preprocess");
+  Preprocessor pre(config_.mounting, config_.preprocess);
+  std::uint64_t generation = 0;
+  TrackInput* out = nullptr;
+  for (;;) {
+    beat(Thread::kPreprocess);
+    stalled(Thread::kPreprocess);
+    if (auto c = pending_config(generation)) pre.reconfigure(c->config.mounting, c->config.preprocess);
+
+    const auto epoch = a_wakeup_.epoch();
+    Frame* frame = nullptr;
+    if (!a_full_.pop(frame)) {
+      if (ingest_done_.load(std::memory_order_acquire) && a_full_.empty()) break;
+      a_wakeup_.wait(epoch, kIdleWait);
+      continue;
+    }
+    if (shedding_ == Shedding::kFreshest) {
+      for (Frame* newer = nullptr; a_full_.pop(newer);) {  // freshest wins
+        a_free_.push(frame);
+        frames_shed_.fetch_add(1, std::memory_order_relaxed);
+        frame = newer;
+      }
+    }
+    if (out == nullptr) {
+      while (!b_free_.pop(out)) {  // the tracking stage returns buffers; wait for one
+        const auto e = b_free_wakeup_.epoch();
+        if (b_free_.pop(out)) break;
+        beat(Thread::kPreprocess);
+        b_free_wakeup_.wait(e, kIdleWait);
+      }
+    }
+    const std::int64_t start = realtime_ns();
+    out->seq = frame->seq;
+    out->stamp_ns = frame->stamp_ns;
+    out->completeness = frame->completeness;
+    out->timing = {};
+    out->timing.sensor_stamp_ns = frame->stamp_ns;
+    out->timing.last_packet_ns = frame->last_packet_host_ns;
+    out->timing.reference_ns = deadline_reference(*frame);
+    out->timing.preprocess_start_ns = start;
+    pre.process(frame->points, out->points, out->stats);
+    out->timing.preprocess_end_ns = realtime_ns();
+    a_free_.push(frame);
+    a_free_wakeup_.notify();
+
+    b_full_.push(out);  // cannot fail: the ring holds every buffer
+    out = nullptr;
+    b_wakeup_.notify();
+  }
+  if (out != nullptr) b_free_.push(out);
+  preprocess_done_.store(true, std::memory_order_release);
+  b_wakeup_.notify();
+  finished_threads_.fetch_add(1, std::memory_order_acq_rel);
+}
+
+// -------------------------------------------------------------- tracking ---
+
+SensorState Pipeline::evaluate_sensor_state(std::int64_t now_ns, std::string& detail) noexcept {
+  TrackState& ts = *track_;
+  const IngestCounters& c = source_->counters();
+  const auto timeout_ns = static_cast<std::int64_t>(ts.config.pipeline.no_data_timeout_s * 1e9);
+  const std::int64_t last_packet = c.last_packet_host_ns.load(std::memory_order_relaxed);
+  const std::uint64_t assembled = c.frames_assembled.load(std::memory_order_relaxed);
+  if (assembled != ts.prev_frames_assembled) {
+    ts.prev_frames_assembled = assembled;
+    ts.last_frame_assembled_ns = now_ns;
+  }
+  if (last_packet == 0 || now_ns - last_packet > timeout_ns) {
+    detail = last_packet == 0 ? "no packet received yet" : "no packet for longer than the timeout";
+    return SensorState::kNoData;
+  }
+  if (ts.last_frame_assembled_ns == 0 || now_ns - ts.last_frame_assembled_ns > timeout_ns) {
+    detail = "packets arrive but no frame completes";
+    return SensorState::kStale;
+  }
+  const std::uint64_t degraded_events = c.frames_incomplete.load(std::memory_order_relaxed) + c.refused_total() +
+                                        frames_shed_.load(std::memory_order_relaxed);
+  if (degraded_events != ts.prev_degraded_events) {
+    ts.prev_degraded_events = degraded_events;
+    detail = "incomplete frames, refused packets or shed frames in the last period";
+    return SensorState::kDegraded;
+  }
+  detail.clear();
+  return SensorState::kOk;
+}
+
+void Pipeline::publish_diagnostics(std::int64_t now_ns) {
+  TrackState& ts = *track_;
+  const IngestCounters& c = source_->counters();
+  DiagnosticsSnapshot d;
+  d.stamp_ns = now_ns;
+  std::string detail;
+  d.sensor_state = evaluate_sensor_state(now_ns, detail);
+  d.sensor_detail = detail;
+  d.packets_received = c.packets_received.load(std::memory_order_relaxed);
+  d.packets_dropped = c.packets_dropped.load(std::memory_order_relaxed);
+  for (std::size_t i = 0; i < kNumRefusalReasons; ++i) d.refused[i] = c.packets_refused[i].load(std::memory_order_relaxed);
+  d.frames_assembled = c.frames_assembled.load(std::memory_order_relaxed);
+  d.frames_incomplete = c.frames_incomplete.load(std::memory_order_relaxed);
+  d.frames_processed = frames_processed_.load(std::memory_order_relaxed);
+  d.frames_shed = frames_shed_.load(std::memory_order_relaxed);
+  d.deadline_misses = deadline_misses_.load(std::memory_order_relaxed);
+  d.deadline_ms = ts.config.pipeline.deadline_ms;
+  for (std::size_t i = 0; i < kNumStages; ++i) d.stages[i] = ts.stages[i].summary();
+  d.end_to_end = ts.end_to_end.summary();
+  d.points_input = ts.last_pre.input;
+  d.points_after_range = ts.last_pre.after_range;
+  d.points_after_ground = ts.last_pre.after_ground;
+  d.points_after_static = ts.last_pre.after_static;
+  d.points_after_voxel = ts.last_pre.after_voxel;
+  d.clusters = ts.last_track.clusters;
+  d.tracks = ts.last_track.tracks;
+  const ProcessUsage u = read_process_usage();
+  if (ts.prev_diag_ns != 0 && now_ns > ts.prev_diag_ns) {
+    const double wall = static_cast<double>(now_ns - ts.prev_diag_ns) * 1e-9;
+    d.cpu_percent = 100.0 * (u.cpu_seconds - ts.prev_cpu_s) / wall;
+    status_fps_.store(static_cast<double>(d.frames_processed - ts.prev_frames) / wall, std::memory_order_relaxed);
+  }
+  ts.prev_diag_ns = now_ns;
+  ts.prev_cpu_s = u.cpu_seconds;
+  ts.prev_frames = d.frames_processed;
+  d.rss_bytes = u.rss_bytes;
+  d.uptime_s = static_cast<double>(now_ns - start_ns_) * 1e-9;
+  d.version = version_;
+  d.config_hash = ts.config_hash;
+  d.recording_error = sink_.recording_error();
+  if (d.sensor_state != ts.state) {
+    spdlog::info("sensor state {} -> {}{}{}", sensor_state_name(ts.state), sensor_state_name(d.sensor_state),
+                 detail.empty() ? "" : ": ", detail);
+  }
+  ts.state = d.sensor_state;
+  status_state_.store(d.sensor_state, std::memory_order_relaxed);
+  sink_.publish_diagnostics(d);
+}
+
+void Pipeline::track_loop() {
+  name_thread("rt-track");
+  TrackState& ts = *track_;
+  std::uint64_t generation = 0;
+  std::string detail;
+  publish_diagnostics(realtime_ns());
+  ts.next_diag_ns = realtime_ns() + static_cast<std::int64_t>(ts.config.dds.diagnostics_period_s * 1e9);
+  for (;;) {
+    beat(Thread::kTrack);
+    stalled(Thread::kTrack);
+    if (auto c = pending_config(generation)) {
+      ts.tracker.reconfigure(c->config.detection, c->config.tracking);
+      ts.config = c->config;
+      ts.config_hash = c->hash;
+    }
+    std::int64_t now = realtime_ns();
+    // Diagnostics at the period, and at once on a change of sensor state.
+    if (now >= ts.next_diag_ns || evaluate_sensor_state(now, detail) != ts.state) {
+      publish_diagnostics(now);
+      ts.next_diag_ns = now + static_cast<std::int64_t>(ts.config.dds.diagnostics_period_s * 1e9);
+    }
+
+    const auto epoch = b_wakeup_.epoch();
+    TrackInput* in = nullptr;
+    if (!b_full_.pop(in)) {
+      if (preprocess_done_.load(std::memory_order_acquire) && b_full_.empty()) break;
+      b_wakeup_.wait(epoch, kIdleWait);
+      continue;
+    }
+    if (shedding_ == Shedding::kFreshest) {
+      for (TrackInput* newer = nullptr; b_full_.pop(newer);) {
+        b_free_.push(in);
+        frames_shed_.fetch_add(1, std::memory_order_relaxed);
+        in = newer;
+      }
+    }
+
+    // Sensor time must move forward: a step back (sensor restart, time sync)
+    // or far forward resets the tracks, so no negative or huge dt reaches the
+    // filters. A repeated stamp is the same frame again and is skipped.
+    const auto jump_ns = static_cast<std::int64_t>(ts.config.pipeline.time_jump_s * 1e9);
+    bool skip = false;
+    if (ts.last_stamp_ns != 0) {
+      if (in->stamp_ns == ts.last_stamp_ns) {
+        skip = true;
+      } else if (in->stamp_ns < ts.last_stamp_ns || in->stamp_ns - ts.last_stamp_ns > jump_ns) {
+        spdlog::warn("sensor time jumped by {:.3f} s: tracks reset",
+                     static_cast<double>(in->stamp_ns - ts.last_stamp_ns) * 1e-9);
+        ts.tracker.reset();
+        time_resets_.fetch_add(1, std::memory_order_relaxed);
+      }
+    }
+    if (skip) {
+      frames_shed_.fetch_add(1, std::memory_order_relaxed);
+      b_free_.push(in);
+      b_free_wakeup_.notify();
+      continue;
+    }
+    ts.last_stamp_ns = in->stamp_ns;
+
+    FrameTiming& t = in->timing;
+    t.track_start_ns = realtime_ns();
+    ts.list.frame_seq = in->seq;
+    ts.tracker.step(in->points, in->stamp_ns, ts.list, ts.last_track);
+    ts.list.sensor_stamp_ns = in->stamp_ns;
+    ts.georef.apply(ts.list);
+    t.track_end_ns = realtime_ns();
+    sink_.publish_objects(ts.list, in->points, t);
+    t.publish_end_ns = realtime_ns();
+    ts.last_pre = in->stats;
+
+    ts.stages[static_cast<std::size_t>(Stage::kPreprocess)].add(ms_between(t.preprocess_start_ns, t.preprocess_end_ns));
+    ts.stages[static_cast<std::size_t>(Stage::kTrack)].add(ms_between(t.track_start_ns, t.track_end_ns));
+    ts.stages[static_cast<std::size_t>(Stage::kPublish)].add(ms_between(t.track_end_ns, t.publish_end_ns));
+    const double e2e = ms_between(t.reference_ns, t.publish_end_ns);
+    ts.end_to_end.add(e2e);
+    status_latency_ms_.store(e2e, std::memory_order_relaxed);
+    status_tracks_.store(ts.last_track.tracks, std::memory_order_relaxed);
+    frames_processed_.fetch_add(1, std::memory_order_relaxed);
+    if (e2e > ts.config.pipeline.deadline_ms) {
+      deadline_misses_.fetch_add(1, std::memory_order_relaxed);
+      ++ts.misses_since_log;
+      const auto period_ns = static_cast<std::int64_t>(ts.config.log.rate_limit_s * 1e9);
+      if (t.publish_end_ns - ts.last_deadline_log_ns >= period_ns) {
+        spdlog::warn("frame {} took {:.1f} ms, over the {:.0f} ms deadline ({} misses since the last report)",
+                     in->seq, e2e, ts.config.pipeline.deadline_ms, ts.misses_since_log);
+        ts.last_deadline_log_ns = t.publish_end_ns;
+        ts.misses_since_log = 0;
+      }
+    }
+    b_free_.push(in);
+    b_free_wakeup_.notify();
+  }
+  publish_diagnostics(realtime_ns());
+  finished_threads_.fetch_add(1, std::memory_order_acq_rel);
+}
+
+}  // namespace rt

@@ -1,0 +1,115 @@
+#include "record/jsonl.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+namespace rt {
+namespace {
+
+// printf-append into a string without a temporary.
+template <class... Args> void appendf(std::string& out, const char* fmt, Args... args) noexcept {
+  const std::size_t old = out.size();
+  std::size_t room = out.capacity() - old;
+  if (room < 256) {
+    out.reserve(out.capacity() * 2 + 512);
+    room = out.capacity() - old;
+  }
+  out.resize(out.capacity());
+  int n = std::snprintf(out.data() + old, room, fmt, args...);
+  if (n >= 0 && static_cast<std::size_t>(n) >= room) {
+    out.resize(old + static_cast<std::size_t>(n) + 1);
+    n = std::snprintf(out.data() + old, static_cast<std::size_t>(n) + 1, fmt, args...);
+  }
+  out.resize(old + (n > 0 ? static_cast<std::size_t>(n) : 0));
+}
+
+// JSON has no NaN/Inf: write null.
+void append_number(std::string& out, double v, const char* fmt = "%.4f") noexcept {
+  if (std::isfinite(v)) appendf(out, fmt, v);
+  else out += "null";
+}
+
+void append_escaped(std::string& out, const std::string& s) {
+  out += '"';
+  for (const char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      appendf(out, "\\u%04x", static_cast<unsigned>(c));
+    } else {
+      out += c;
+    }
+  }
+  out += '"';
+}
+
+}  // namespace
+
+void append_json_line(const ObjectList& list, const std::string& sensor_id, double latency_ms, std::string& out) {
+  out += "{\"sensor_id\":";
+  append_escaped(out, sensor_id);
+  appendf(out, ",\"frame\":%llu,\"stamp\":%.6f,\"latency_ms\":", static_cast<unsigned long long>(list.frame_seq),
+          static_cast<double>(list.sensor_stamp_ns) * 1e-9);
+  append_number(out, latency_ms, "%.3f");
+  out += ",\"objects\":[";
+  for (std::size_t i = 0; i < list.objects.size(); ++i) {
+    const TrackedObject& o = list.objects[i];
+    if (i) out += ',';
+    appendf(out, "{\"id\":%u,\"class\":\"%s\",\"class_probs\":[", o.id, class_name(o.object_class));
+    for (int c = 0; c < kNumClasses; ++c) {
+      if (c) out += ',';
+      append_number(out, o.class_smoothed[static_cast<std::size_t>(c)]);
+    }
+    out += "],\"existence\":";
+    append_number(out, o.existence);
+    const struct {
+      const char* key;
+      double value;
+    } fields[] = {{"x", o.state[0]},         {"y", o.state[1]},        {"z", o.z},
+                  {"l", o.dims[0]},          {"w", o.dims[1]},         {"h", o.dims[2]},
+                  {"yaw", o.state[4]},       {"vx", o.state[2]},       {"vy", o.state[3]},
+                  {"yaw_rate", o.state[5]},  {"l_std", o.dims_std[0]}, {"w_std", o.dims_std[1]},
+                  {"h_std", o.dims_std[2]},  {"age", o.age_s},         {"map_x", o.map_x},
+                  {"map_y", o.map_y}};
+    for (const auto& f : fields) {
+      appendf(out, ",\"%s\":", f.key);
+      append_number(out, f.value);
+    }
+    appendf(out, ",\"points\":%u,\"lat\":", o.num_points);
+    append_number(out, o.lat, "%.9f");
+    out += ",\"lon\":";
+    append_number(out, o.lon, "%.9f");
+    out += '}';
+  }
+  out += "]}\n";
+}
+
+JsonlRecorder::JsonlRecorder(const std::string& path) : path_(path) {
+  file_ = std::fopen(path.c_str(), "a");
+  if (file_ == nullptr) throw std::runtime_error(path + ": cannot open for recording: " + std::strerror(errno));
+  line_.reserve(1 << 16);
+}
+
+JsonlRecorder::~JsonlRecorder() {
+  if (file_ != nullptr) std::fclose(file_);
+}
+
+bool JsonlRecorder::write(const ObjectList& list, const std::string& sensor_id, double latency_ms) noexcept {
+  if (file_ == nullptr) return false;
+  line_.clear();
+  append_json_line(list, sensor_id, latency_ms, line_);
+  // Flush per line: a crash loses nothing, and a full disk shows at once.
+  if (std::fwrite(line_.data(), 1, line_.size(), file_) != line_.size() || std::fflush(file_) != 0) {
+    error_ = path_ + ": recording stopped: " + std::strerror(errno);
+    std::fclose(file_);
+    file_ = nullptr;
+    return false;
+  }
+  ++lines_;
+  return true;
+}
+
+}  // namespace rt

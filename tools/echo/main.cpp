@@ -1,0 +1,166 @@
+// roadside-echo: what a traffic centre sees of a node. Subscribes to the
+// object lists and diagnostics and prints them as a live table, or as JSON
+// lines (--json) in the same schema as the daemon's recording.
+#include <signal.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <string>
+
+#include "config/config_loader.hpp"
+#include "dds/dds_subscriber.hpp"
+#include "record/jsonl.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+
+const char* state_name(roadside_SensorState s) {
+  switch (s) {
+    case roadside_SENSOR_OK: return "ok";
+    case roadside_SENSOR_NO_DATA: return "no_data";
+    case roadside_SENSOR_STALE: return "stale";
+    case roadside_SENSOR_DEGRADED: return "degraded";
+  }
+  return "unknown";
+}
+
+std::string diagnostics_json(const roadside_Diagnostics& d) {
+  char buf[2048];
+  std::string refusals;
+  for (std::uint32_t i = 0; i < d.refusals._length; ++i) {
+    char r[96];
+    std::snprintf(r, sizeof r, "%s\"%s\":%llu", i ? "," : "", d.refusals._buffer[i].reason,
+                  static_cast<unsigned long long>(d.refusals._buffer[i].count));
+    refusals += r;
+  }
+  std::string stages;
+  for (std::uint32_t i = 0; i < d.stages._length; ++i) {
+    const auto& s = d.stages._buffer[i];
+    char r[160];
+    std::snprintf(r, sizeof r, "%s\"%s\":{\"last_ms\":%.3f,\"mean_ms\":%.3f,\"p99_ms\":%.3f}", i ? "," : "", s.stage,
+                  s.latency.last_ms, s.latency.mean_ms, s.latency.p99_ms);
+    stages += r;
+  }
+  std::snprintf(buf, sizeof buf,
+                "{\"diagnostics\":{\"sensor_id\":\"%s\",\"stamp\":%.6f,\"sensor_state\":\"%s\",\"sensor_detail\":\"%s\","
+                "\"packets_received\":%llu,\"packets_dropped\":%llu,\"packets_refused\":%llu,\"refusals\":{%s},"
+                "\"frames_assembled\":%llu,\"frames_incomplete\":%llu,\"frames_processed\":%llu,\"frames_shed\":%llu,"
+                "\"deadline_misses\":%llu,\"deadline_ms\":%.1f,\"stages\":{%s},"
+                "\"end_to_end\":{\"last_ms\":%.3f,\"mean_ms\":%.3f,\"p99_ms\":%.3f},"
+                "\"points\":{\"input\":%u,\"after_range\":%u,\"after_ground\":%u,\"after_static\":%u,\"after_voxel\":%u},"
+                "\"clusters\":%u,\"tracks\":%u,\"cpu_percent\":%.2f,\"rss_bytes\":%llu,\"uptime_s\":%.1f,"
+                "\"version\":\"%s\",\"config_hash\":\"%s\",\"recording_error\":\"%s\"}}",
+                d.sensor_id, static_cast<double>(d.stamp_ns) * 1e-9, state_name(d.sensor_state), d.sensor_detail,
+                static_cast<unsigned long long>(d.packets_received), static_cast<unsigned long long>(d.packets_dropped),
+                static_cast<unsigned long long>(d.packets_refused), refusals.c_str(),
+                static_cast<unsigned long long>(d.frames_assembled), static_cast<unsigned long long>(d.frames_incomplete),
+                static_cast<unsigned long long>(d.frames_processed), static_cast<unsigned long long>(d.frames_shed),
+                static_cast<unsigned long long>(d.deadline_misses), d.deadline_ms, stages.c_str(), d.end_to_end.last_ms,
+                d.end_to_end.mean_ms, d.end_to_end.p99_ms, d.points_input, d.points_after_range,
+                d.points_after_ground, d.points_after_static, d.points_after_voxel, d.clusters, d.tracks,
+                d.cpu_percent, static_cast<unsigned long long>(d.rss_bytes), d.uptime_s, d.version, d.config_hash,
+                d.recording_error);
+  return buf;
+}
+
+void print_table(const roadside_ObjectList& m, const std::string& diag_line, bool clear) {
+  if (clear) std::printf("\033[H\033[2J");
+  std::printf("node %s  frame %llu  stamp %.3f  latency %.1f ms  %u objects\n", m.sensor_id,
+              static_cast<unsigned long long>(m.frame_seq), static_cast<double>(m.sensor_stamp_ns) * 1e-9,
+              m.latency_ms, m.objects._length);
+  if (!diag_line.empty()) std::printf("%s\n", diag_line.c_str());
+  std::printf("%6s %-10s %5s %8s %8s %6s %6s %6s %6s %6s %7s %5s %6s\n", "id", "class", "p", "x", "y", "speed", "yaw",
+              "l", "w", "h", "exist", "pts", "age");
+  static const char* kClass[] = {"pedestrian", "cyclist", "motorcycle", "car", "truck", "other"};
+  for (std::uint32_t i = 0; i < m.objects._length; ++i) {
+    const auto& o = m.objects._buffer[i];
+    const auto c = static_cast<unsigned>(o.object_class);
+    std::printf("%6u %-10s %5.2f %8.2f %8.2f %6.2f %6.1f %6.2f %6.2f %6.2f %7.2f %5u %6.1f\n", o.track_id,
+                c < 6 ? kClass[c] : "?", c < 6 ? o.class_probs[c] : 0.0, o.state[0], o.state[1],
+                std::hypot(o.state[2], o.state[3]), o.state[4] * 180.0 / M_PI, o.length, o.width, o.height,
+                o.existence, o.num_points, o.age);
+  }
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"roadside-echo: prints what a roadside-tracker node publishes over DDS"};
+  bool json = false, diagnostics = false, best_effort = false, no_clear = false;
+  std::string config_path;
+  int domain = -1;
+  long long count = 0;
+  double timeout_s = 0.0;
+  app.add_flag("--json", json, "JSON lines (the recording's schema) instead of a table");
+  app.add_flag("--diagnostics", diagnostics, "with --json: also print diagnostics lines ({\"diagnostics\": ...})");
+  app.add_option("--config", config_path, "take domain, topic names and security from this daemon config");
+  app.add_option("--domain", domain, "DDS domain id (overrides the config)");
+  app.add_option("-n,--count", count, "exit after this many object lists");
+  app.add_option("--timeout", timeout_s, "exit after this many seconds");
+  app.add_flag("--best-effort", best_effort, "request best-effort object lists (lossy links)");
+  app.add_flag("--no-clear", no_clear, "table mode: do not clear the screen between frames");
+  CLI11_PARSE(app, argc, argv);
+
+  rt::DaemonConfig config;
+  try {
+    config = config_path.empty() ? rt::DaemonConfig{} : rt::load_config(config_path);
+  } catch (const rt::ConfigError& e) {
+    std::cerr << "roadside-echo: " << e.what() << "\n";
+    return 2;
+  }
+  if (domain >= 0) config.dds.domain_id = domain;
+  signal(SIGINT, on_signal);
+  signal(SIGTERM, on_signal);
+
+  try {
+    rt::DdsSubscriber sub(config.dds, best_effort);
+    const bool clear = !no_clear && isatty(fileno(stdout));
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    long long received = 0;
+    std::string diag_line, line;
+    rt::ObjectList list;
+    while (!g_stop && (count <= 0 || received < count) &&
+           (timeout_s <= 0 || std::chrono::steady_clock::now() < deadline)) {
+      sub.poll(
+          std::chrono::milliseconds(100),
+          [&](const roadside_ObjectList& m) {
+            ++received;
+            if (json) {
+              rt::object_list_from_dds(m, list);
+              line.clear();
+              rt::append_json_line(list, m.sensor_id, m.latency_ms, line);
+              std::fwrite(line.data(), 1, line.size(), stdout);
+              std::fflush(stdout);
+            } else {
+              print_table(m, diag_line, clear);
+            }
+          },
+          [&](const roadside_Diagnostics& d) {
+            if (json) {
+              if (diagnostics) std::printf("%s\n", diagnostics_json(d).c_str());
+              std::fflush(stdout);
+            } else {
+              char buf[256];
+              std::snprintf(buf, sizeof buf,
+                            "sensor %s  %llu frames  %llu shed  %llu deadline misses  e2e p99 %.1f ms  cpu %.1f %%  rss %.1f MB",
+                            state_name(d.sensor_state), static_cast<unsigned long long>(d.frames_processed),
+                            static_cast<unsigned long long>(d.frames_shed),
+                            static_cast<unsigned long long>(d.deadline_misses), d.end_to_end.p99_ms, d.cpu_percent,
+                            static_cast<double>(d.rss_bytes) / 1e6);
+              diag_line = buf;
+            }
+          });
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "roadside-echo: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -39,7 +39,7 @@ RUN apt-get update \
  && useradd --system --no-create-home --home-dir /var/lib/roadside-tracker --shell /usr/sbin/nologin roadside \
  && install -d -o roadside -g roadside -m 0750 /var/lib/roadside-tracker /var/log/roadside-tracker
 # The checked default config: replace it by mounting /etc/roadside-tracker.
-RUN /usr/bin/roadside-tracker --check-config /etc/roadside-tracker/roadside-tracker.yaml
+RUN /usr/bin/roadside-tracker --config /etc/roadside-tracker/roadside-tracker.yaml --check-config
 USER roadside
 WORKDIR /var/lib/roadside-tracker
 # SIGTERM -> STOPPING, stages drained, exit 0 (compose: stop_grace_period).

@@ -10,7 +10,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 build=${1:?build dir}
 [ "$(id -u)" -eq 0 ] || { echo "SKIP: dpkg -i needs root"; exit 77; }
-if dpkg-query -W -f='${Status}' roadside-tracker 2>/dev/null | grep -q installed; then
+if [[ $(dpkg-query -W -f='${Status}' roadside-tracker 2>/dev/null || true) == *installed* ]]; then
   echo "SKIP: a roadside-tracker package is already installed here"; exit 77
 fi
 tmp=$(mktemp -d)
@@ -21,22 +21,22 @@ cleanup() {
 }
 trap cleanup EXIT
 deb=$("$root/tools/packaging/build-deb.sh" "$build" "$tmp/out" | tail -1)
-dpkg-deb -c "$deb" | grep -q '\./usr/bin/roadside-tracker$' \
-  || { echo "SKIP: the package has no /usr/bin/roadside-tracker yet (daemon not built)"; exit 77; }
 dpkg-deb -c "$deb" | awk '{print $NF}' | sed 's#^\./#/#' | grep -v '/$' > "$tmp/files"
+grep -qx /usr/bin/roadside-tracker "$tmp/files" \
+  || { echo "SKIP: the package has no /usr/bin/roadside-tracker yet (daemon not built)"; exit 77; }
 
 status=0
 dpkg -i "$deb"
 installed=1
-echo "== roadside-tracker --check-config /etc/roadside-tracker/roadside-tracker.yaml"
-if ! /usr/bin/roadside-tracker --check-config /etc/roadside-tracker/roadside-tracker.yaml; then
+echo "== roadside-tracker --config /etc/roadside-tracker/roadside-tracker.yaml --check-config"
+if ! /usr/bin/roadside-tracker --config /etc/roadside-tracker/roadside-tracker.yaml --check-config; then
   echo "FAIL: --check-config on the installed config"; status=1
 fi
 echo "== systemd-analyze verify /lib/systemd/system/roadside-tracker.service"
 if ! out=$(systemd-analyze verify --man=no /lib/systemd/system/roadside-tracker.service 2>&1) || [ -n "$out" ]; then
   echo "FAIL: verify of the installed unit: $out"; status=1
 fi
-dpkg-query -W -f='${Conffiles}\n' roadside-tracker | grep -q /etc/roadside-tracker/roadside-tracker.yaml \
+[[ $(dpkg-query -W -f='${Conffiles}\n' roadside-tracker) == *" /etc/roadside-tracker/roadside-tracker.yaml "* ]] \
   || { echo "FAIL: dpkg does not list the config as a conffile"; status=1; }
 
 dpkg -r roadside-tracker

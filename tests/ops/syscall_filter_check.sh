@@ -61,14 +61,17 @@ strace -f -qq -o "$tmp/trace" -- "$@" > "$tmp/stdout" 2> "$tmp/stderr" &
 tracer=$!
 child=""
 for _ in $(seq 50); do
-  child=$(ps -o pid= --ppid "$tracer" | tr -d ' ' | head -1)
+  child=$(ps -o pid= --ppid "$tracer" | tr -d " " | head -1 || true)
   [ -n "$child" ] && break
   sleep 0.1
 done
-[ -n "$child" ] || { echo "FAIL: the command did not start"; cat "$tmp/stderr"; exit 1; }
 half=$(awk -v s="$seconds" 'BEGIN { print s / 2 }')
-sleep "$half"; kill -HUP "$child" 2>/dev/null || true
-sleep "$half"; kill -TERM "$child" 2>/dev/null || true
+if [ -n "$child" ]; then
+  sleep "$half"; kill -HUP "$child" 2>/dev/null || true
+  sleep "$half"; kill -TERM "$child" 2>/dev/null || true
+elif kill -0 "$tracer" 2>/dev/null; then
+  kill "$tracer"; echo "FAIL: strace runs but its child cannot be found"; exit 1
+fi  # else it ended already: its exit status is checked below
 set +e; wait "$tracer"; rc=$?; set -e
 [ -n "${KEEP_TRACE:-}" ] && mkdir -p "$KEEP_TRACE" && cp "$tmp/trace" "$tmp/stderr" "$KEEP_TRACE/"
 status=0

@@ -123,7 +123,7 @@ void Pipeline::start() {
 void Pipeline::request_stop() noexcept {
   stop_.store(true, std::memory_order_release);
   a_free_wakeup_.notify();
-  b_free_wakeup_.notify();
+  a_wakeup_.notify();
 }
 
 void Pipeline::join() {
@@ -241,13 +241,21 @@ void Pipeline::preprocess_loop() {
         frame = newer;
       }
     }
-    if (out == nullptr) {
-      while (!b_free_.pop(out)) {  // the tracking stage returns buffers; wait for one
-        const auto e = b_free_wakeup_.epoch();
-        if (b_free_.pop(out)) break;
-        beat(Thread::kPreprocess);
-        b_free_wakeup_.wait(e, kIdleWait);
+    // Wait for the tracking stage to return a buffer. Meanwhile keep taking
+    // the newest input, so the ingest side never runs out of buffers and the
+    // freshest frame is the one processed next.
+    while (out == nullptr && !b_free_.pop(out)) {
+      const auto e = a_wakeup_.epoch();
+      if (b_free_.pop(out)) break;
+      if (shedding_ == Shedding::kFreshest) {
+        for (Frame* newer = nullptr; a_full_.pop(newer);) {
+          a_free_.push(frame);
+          frames_shed_.fetch_add(1, std::memory_order_relaxed);
+          frame = newer;
+        }
       }
+      beat(Thread::kPreprocess);
+      a_wakeup_.wait(e, kIdleWait);  // woken by new input and by returned buffers alike
     }
     const std::int64_t start = realtime_ns();
     out->seq = frame->seq;
@@ -408,7 +416,7 @@ void Pipeline::track_loop() {
     if (skip) {
       frames_shed_.fetch_add(1, std::memory_order_relaxed);
       b_free_.push(in);
-      b_free_wakeup_.notify();
+      a_wakeup_.notify();
       continue;
     }
     ts.last_stamp_ns = in->stamp_ns;
@@ -444,7 +452,7 @@ void Pipeline::track_loop() {
       }
     }
     b_free_.push(in);
-    b_free_wakeup_.notify();
+    a_wakeup_.notify();  // the preprocess stage may be waiting for this buffer
   }
   publish_diagnostics(realtime_ns());
   finished_threads_.fetch_add(1, std::memory_order_acq_rel);

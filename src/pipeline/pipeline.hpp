@@ -10,8 +10,10 @@
 // (producer -> consumer) and "free" (consumer -> producer), so no buffer is
 // allocated or copied per frame. Shedding (pipeline.shedding = freshest): a
 // consumer always takes the newest queued frame and sheds the older ones; if
-// it stalls longer than the ring holds, the producer sheds incoming frames
-// until a buffer comes back. Every shed frame is counted. With shedding =
+// waits for the next stage, it keeps draining its input the same way, so its
+// producer always has a free buffer. (Only if a consumer is not scheduled for
+// as long as the ring takes to fill does the producer shed the incoming
+// frame.) Every shed frame is counted. With shedding =
 // none the producer waits instead (offline replays lose no frame).
 //
 // Every frame carries its sensor time and arrival time; each stage stamps it.
@@ -133,7 +135,9 @@ class Pipeline {
   std::vector<std::unique_ptr<TrackInput>> inputs_;
   SpscRing<Frame*> a_full_, a_free_;
   SpscRing<TrackInput*> b_full_, b_free_;
-  Wakeup a_wakeup_, a_free_wakeup_, b_wakeup_, b_free_wakeup_;
+  Wakeup a_wakeup_;       // preprocess: new input, or a tracking buffer returned
+  Wakeup a_free_wakeup_;  // ingest (shedding none): a buffer returned
+  Wakeup b_wakeup_;       // tracking: new input
 
   std::atomic<bool> stop_{false};
   std::atomic<bool> ingest_done_{false};

@@ -6,6 +6,27 @@
 
 namespace rt {
 
+std::set<std::string> discover_publications(const DdsConfig& config, std::chrono::milliseconds wait) {
+  const dds_entity_t pp = create_participant(config.domain_id, config.security);
+  const dds_entity_t reader = dds_create_reader(pp, DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr);
+  std::set<std::string> topics;
+  const auto end = std::chrono::steady_clock::now() + wait;
+  while (reader > 0 && std::chrono::steady_clock::now() < end) {
+    void* samples[16] = {};
+    dds_sample_info_t infos[16];
+    const dds_return_t n = dds_take(reader, samples, infos, 16, 16);
+    for (int i = 0; i < n; ++i) {
+      if (!infos[i].valid_data) continue;
+      const auto* ep = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
+      topics.insert(std::string(ep->topic_name) + " (" + ep->type_name + ")");
+    }
+    if (n > 0) dds_return_loan(reader, samples, n);
+    dds_sleepfor(DDS_MSECS(50));
+  }
+  dds_delete(pp);
+  return topics;
+}
+
 void object_list_from_dds(const roadside_ObjectList& msg, ObjectList& out) {
   out.frame_seq = msg.frame_seq;
   out.sensor_stamp_ns = msg.sensor_stamp_ns;

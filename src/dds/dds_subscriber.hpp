@@ -6,12 +6,18 @@
 
 #include <chrono>
 #include <functional>
+#include <set>
+#include <string>
 
 #include "config/daemon_config.hpp"
 #include "core/object_list.hpp"
 #include "roadside.h"
 
 namespace rt {
+
+// The topics of every DDS writer discovered on the domain within `wait`
+// (from the builtin DCPSPublication topic), as "topic (type)".
+std::set<std::string> discover_publications(const DdsConfig& config, std::chrono::milliseconds wait);
 
 // The IDL sample as the plain struct (the inverse of the publisher's conversion).
 void object_list_from_dds(const roadside_ObjectList& msg, ObjectList& out);

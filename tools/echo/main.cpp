@@ -93,7 +93,8 @@ void print_table(const roadside_ObjectList& m, const std::string& diag_line, boo
 
 int main(int argc, char** argv) {
   CLI::App app{"roadside-echo: prints what a roadside-tracker node publishes over DDS"};
-  bool json = false, diagnostics = false, best_effort = false, no_clear = false;
+  bool json = false, diagnostics = false, best_effort = false, no_clear = false, points = false;
+  double list_topics_s = 0.0;
   std::string config_path;
   int domain = -1;
   long long count = 0;
@@ -106,6 +107,8 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", timeout_s, "exit after this many seconds");
   app.add_flag("--best-effort", best_effort, "request best-effort object lists (lossy links)");
   app.add_flag("--no-clear", no_clear, "table mode: do not clear the screen between frames");
+  app.add_flag("--points", points, "also subscribe to the debug point clouds; print one line per cloud");
+  app.add_option("--list-topics", list_topics_s, "list the topics of every writer discovered within this many seconds, then exit");
   CLI11_PARSE(app, argc, argv);
 
   rt::DaemonConfig config;
@@ -120,7 +123,12 @@ int main(int argc, char** argv) {
   signal(SIGTERM, on_signal);
 
   try {
-    rt::DdsSubscriber sub(config.dds, best_effort);
+    if (list_topics_s > 0) {
+      const auto wait = std::chrono::milliseconds(static_cast<long long>(list_topics_s * 1000));
+      for (const auto& t : rt::discover_publications(config.dds, wait)) std::printf("%s\n", t.c_str());
+      return 0;
+    }
+    rt::DdsSubscriber sub(config.dds, best_effort, points);
     const bool clear = !no_clear && isatty(fileno(stdout));
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
     long long received = 0;
@@ -156,6 +164,11 @@ int main(int argc, char** argv) {
                             static_cast<double>(d.rss_bytes) / 1e6);
               diag_line = buf;
             }
+          },
+          [&](const roadside_PointCloudDebug& p) {
+            std::printf("{\"debug_points\":{\"sensor_id\":\"%s\",\"frame\":%llu,\"count\":%u}}\n", p.sensor_id,
+                        static_cast<unsigned long long>(p.frame_seq), p.xyz._length / 3);
+            std::fflush(stdout);
           });
     }
   } catch (const std::exception& e) {

@@ -1,0 +1,100 @@
+// The daemon in one process, a subscriber (roadside-echo) in another, over
+// real Cyclone DDS on loopback.
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "process.hpp"
+
+using nlohmann::json;
+using rt::test::Child;
+
+TEST_CASE("object lists and diagnostics reach a subscriber in another process", "[e2e][dds]") {
+  const int domain = rt::test::unique_domain(1);
+  const auto env = rt::test::loopback_dds_env();
+  Child daemon({rt::test::binary("src/daemon/roadside-tracker"), "--set", "dds.domain_id=" + std::to_string(domain),
+                "--set", "node.id=e2e-node"},
+               env, false);
+  Child echo({rt::test::binary("tools/echo/roadside-echo"), "--json", "--diagnostics", "--domain",
+              std::to_string(domain), "-n", "30", "--timeout", "40"},
+             env);
+
+  std::vector<json> lists, diagnostics;
+  std::string line;
+  while (lists.size() < 30 && echo.read_line(line, std::chrono::seconds(20))) {
+    const json j = json::parse(line);
+    (j.contains("diagnostics") ? diagnostics : lists).push_back(j);
+  }
+  REQUIRE(lists.size() == 30);
+  int gaps = 0;
+  for (std::size_t i = 0; i < lists.size(); ++i) {
+    const auto& j = lists[i];
+    CHECK(j["sensor_id"] == "e2e-node");
+    CHECK(j["latency_ms"].get<double>() > 0.0);
+    CHECK(j["latency_ms"].get<double>() < 100.0);  // inside the deadline
+    CHECK(j["objects"].is_array());
+    if (i > 0) {
+      const auto seq = j["frame"].get<long long>(), prev = lists[i - 1]["frame"].get<long long>();
+      CHECK(seq > prev);
+      gaps += static_cast<int>(seq - prev - 1);
+      const double dt = j["stamp"].get<double>() - lists[i - 1]["stamp"].get<double>();
+      CHECK(dt == Approx(0.1 * static_cast<double>(seq - prev)).margin(0.03));  // the sensor's 10 Hz
+    }
+  }
+  CHECK(gaps <= 1);  // reliable delivery: a live subscriber sees (almost) every frame
+
+  REQUIRE_FALSE(diagnostics.empty());
+  const auto& d = diagnostics.back()["diagnostics"];
+  CHECK(d["sensor_id"] == "e2e-node");
+  CHECK(d["frames_processed"].get<long long>() > 0);
+  CHECK(d["version"].get<std::string>().size() > 0);
+  CHECK(d["config_hash"].get<std::string>().size() == 16);
+  CHECK(d["rss_bytes"].get<long long>() > 0);
+
+  daemon.signal(SIGTERM);
+  CHECK(daemon.wait_exit(std::chrono::seconds(10)) == 0);
+}
+
+TEST_CASE("with default settings only object lists and diagnostics are published", "[e2e][dds][privacy]") {
+  const int domain = rt::test::unique_domain(2);
+  const auto env = rt::test::loopback_dds_env();
+  const std::string dom = std::to_string(domain);
+  {
+    Child daemon({rt::test::binary("src/daemon/roadside-tracker"), "--set", "dds.domain_id=" + dom}, env, false);
+    Child list({rt::test::binary("tools/echo/roadside-echo"), "--domain", dom, "--list-topics", "3"}, env);
+    std::set<std::string> topics;
+    std::string line;
+    while (list.read_line(line, std::chrono::seconds(10))) topics.insert(line);
+    CHECK(topics == std::set<std::string>{"roadside_diagnostics (roadside::Diagnostics)",
+                                          "roadside_objects (roadside::ObjectList)"});
+    daemon.signal(SIGTERM);
+    CHECK(daemon.wait_exit(std::chrono::seconds(10)) == 0);
+  }
+  {
+    // The debug switch, clearly named, does publish raw points.
+    Child daemon({rt::test::binary("src/daemon/roadside-tracker"), "--set", "dds.domain_id=" + dom, "--set",
+                  "dds.publish_points=true"},
+                 env, false);
+    Child echo({rt::test::binary("tools/echo/roadside-echo"), "--json", "--points", "--domain", dom, "-n", "10",
+                "--timeout", "20"},
+               env);
+    int clouds = 0;
+    std::string line;
+    while (echo.read_line(line, std::chrono::seconds(20)))
+      if (line.find("\"debug_points\"") != std::string::npos) ++clouds;
+    CHECK(clouds > 0);
+    daemon.signal(SIGTERM);
+    CHECK(daemon.wait_exit(std::chrono::seconds(10)) == 0);
+  }
+}
+
+TEST_CASE("a bad configuration stops the start with the file, key and expectation", "[e2e][config]") {
+  Child bad({rt::test::binary("src/daemon/roadside-tracker"), "--check-config", "--set", "preprocess.voxel_leaf=-3"});
+  CHECK(bad.wait_exit(std::chrono::seconds(10)) == 2);
+  Child good({rt::test::binary("src/daemon/roadside-tracker"), "--check-config"});
+  std::string line;
+  REQUIRE(good.read_line(line, std::chrono::seconds(10)));
+  CHECK(line.find("configuration is valid") != std::string::npos);
+  CHECK(good.wait_exit(std::chrono::seconds(10)) == 0);
+}

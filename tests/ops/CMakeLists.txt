@@ -68,3 +68,12 @@ rt_script_test(ops.docker_recipe LABELS ops
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/docker_check.sh)
 rt_script_test(ops.cyclone_unicast LABELS ops TIMEOUT 60
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cyclone_unicast_check.sh "${RT_SECURE_PROBE}")
+# The same, over the daemon's own end-to-end and sd_notify tests (the daemon
+# started by those harnesses; only its processes are checked).
+foreach(harness test_daemon_e2e test_sd_notify)
+  if(TARGET ${harness} AND TARGET roadside-tracker)
+    rt_script_test(ops.syscall_filter.${harness} LABELS ops TIMEOUT 200
+      COMMAND env TRACE_EXE=roadside-tracker bash ${CMAKE_CURRENT_SOURCE_DIR}/syscall_filter_check.sh
+              ${RT_UNIT} 0 -- $<TARGET_FILE:${harness}>)
+  endif()
+endforeach()

@@ -14,6 +14,11 @@
 # Exits non-zero naming every violation; prints the calls made, with counts.
 # Env: EXPECT_EXIT (default 0) is COMMAND's expected exit status after SIGTERM;
 # KEEP_TRACE=DIR keeps the trace.
+# TRACE_EXE=NAME: COMMAND is a harness (e.g. an end-to-end test binary) that
+# starts the program NAME itself; only the calls of NAME's processes from their
+# execve on (where systemd installs the filter), and of every thread or child
+# they create, are checked, and no signals are sent (SECONDS is then unused:
+# the harness runs to its end).
 set -euo pipefail
 unit=${1:?unit}; seconds=${2:?seconds}; shift 2
 [ "${1:-}" = "--" ] && shift
@@ -66,7 +71,9 @@ for _ in $(seq 50); do
   sleep 0.1
 done
 half=$(awk -v s="$seconds" 'BEGIN { print s / 2 }')
-if [ -n "$child" ]; then
+if [ -n "${TRACE_EXE:-}" ]; then
+  :  # the harness drives its daemons
+elif [ -n "$child" ]; then
   sleep "$half"; kill -HUP "$child" 2>/dev/null || true
   sleep "$half"; kill -TERM "$child" 2>/dev/null || true
 elif kill -0 "$tracer" 2>/dev/null; then
@@ -78,6 +85,38 @@ status=0
 if [ "$rc" -ne "${EXPECT_EXIT:-0}" ]; then
   echo "FAIL: the command exited $rc, expected ${EXPECT_EXIT:-0}; its stderr ends:"
   tail -20 "$tmp/stderr"; status=1
+fi
+
+# --- only NAME's processes ---------------------------------------------------------
+if [ -n "${TRACE_EXE:-}" ]; then
+  # Pass 1: PIDs that exec'd NAME (and when), and the clone/fork tree. Pass 2:
+  # keep the lines of those PIDs after their execve and of all their descendants.
+  awk -v exe="$TRACE_EXE" '
+    function name_of(line) { if (match(line, /^[0-9]+ +<\.\.\. [a-z_0-9]+ resumed>/)) { split(substr(line, RSTART, RLENGTH), w, " "); return w[3] }
+                             if (match(line, /^[0-9]+ +[a-z_0-9]+\(/)) { split(substr(line, RSTART, RLENGTH - 1), w, " "); return w[2] }
+                             return "" }
+    function result(line) { if (match(line, /= [0-9]+( <[^>]*>)?$/)) { split(substr(line, RSTART + 2), r, " "); return r[1] + 0 } return -1 }
+    FNR == NR {
+      pid = $1 + 0; n = name_of($0)
+      if (n == "execve" && index($0, "execve(") && $0 ~ ("/" exe "\"")) pending[pid] = FNR
+      if (n == "execve" && (pid in pending) && $0 ~ /= 0$/) { exec_line[pid] = FNR; delete pending[pid] }
+      if (n ~ /^(clone|clone3|fork|vfork)$/ && result($0) > 0) parent[result($0)] = pid
+      next
+    }
+    {
+      pid = $1 + 0
+      if (!(pid in keep)) {
+        keep[pid] = 0
+        for (p = pid; p != ""; p = (p in parent) ? parent[p] : "") if (p in exec_line) { keep[pid] = 1; root[pid] = p; break }
+      }
+      if (keep[pid] && (pid != root[pid] || FNR >= exec_line[pid])) print
+    }
+    END { for (p in exec_line) runs++; printf "%d run(s) of %s traced\n", runs, exe > "/dev/stderr" }
+  ' "$tmp/trace" "$tmp/trace" > "$tmp/trace.exe" 2> "$tmp/runs"
+  cat "$tmp/runs"
+  if grep -q '^0 run' "$tmp/runs"; then echo "FAIL: the harness never ran $TRACE_EXE"; status=1; fi
+  mv "$tmp/trace.exe" "$tmp/trace"
+  [ -n "${KEEP_TRACE:-}" ] && cp "$tmp/trace" "$KEEP_TRACE/trace.checked"
 fi
 
 # --- the calls made ------------------------------------------------------------
@@ -111,8 +150,12 @@ fi
 if grep -E '^[0-9]+ +(mprotect|pkey_mprotect)\(.*PROT_EXEC' "$tmp/trace" > "$tmp/mx"; then
   echo "FAIL: mprotect to executable (MemoryDenyWriteExecute):"; head -5 "$tmp/mx"; status=1
 fi
+# Known and harmless: Cyclone DDS reads /proc/net/wireless to rank wireless
+# interfaces below wired ones. Under ProcSubset=pid it is absent, as on any
+# host without wireless extensions, and Cyclone then ranks all as wired: name
+# the interface in the Cyclone config on a node with Wi-Fi (README).
 if grep -E '"/proc/[^"]*"' "$tmp/trace" | grep -vE '"/proc/(self|thread-self|[0-9]+)(/|")' \
-     | grep -v 'ENOENT' > "$tmp/proc"; then
+     | grep -v '"/proc/net/wireless"' | grep -v 'ENOENT' > "$tmp/proc"; then
   echo "FAIL: /proc files outside /proc/<pid> (hidden by ProcSubset=pid):"; head -5 "$tmp/proc"; status=1
 fi
 exit $status

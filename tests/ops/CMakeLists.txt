@@ -61,7 +61,7 @@ else()
   set(RT_SECURE_PROBE "")
 endif()
 rt_script_test(ops.dds_security LABELS ops TIMEOUT 90
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds_security_check.sh "${RT_SECURE_PROBE}")
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dds_security_check.sh "${RT_SECURE_PROBE}" "${RT_DAEMON}" "${RT_ECHO}")
 
 # The container recipe, statically (no Docker engine on the development machines).
 rt_script_test(ops.docker_recipe LABELS ops

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# dds_security_check.sh [PROBE]
+# dds_security_check.sh [PROBE [DAEMON ECHO]]
 #
 # 1. tools/security/make-test-pki.sh makes a test PKI; the signed governance and
 #    permissions verify against the permissions CA (openssl smime -verify) and
@@ -12,9 +12,14 @@
 #    CA) receives nothing; the denied subscriber is refused the topic; and the
 #    sample's key never appears in clear in what the node sends (it does without
 #    security: the control run).
+# 3. With DAEMON and ECHO: the real daemon, its dds.security.* keys set to the
+#    node's files, serves roadside-echo configured as the traffic centre, and
+#    neither the impostor nor a subscriber without security gets anything.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../.." && pwd)
 probe=${1:-}
+daemon=${2:-}
+echo_tool=${3:-}
 tmp=$(mktemp -d)
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null || true; rm -rf "$tmp"; }
@@ -123,4 +128,49 @@ wait "${pids[@]}" || true
 pids=()
 echo "  node: $(result plain); subscriber: $(result plainsub)"
 grep -q "$hex" "$tmp/plain.trace" || fail "the control run's packets do not show the key: the encryption check cannot fail"
+
+if [ -z "$daemon" ] || [ ! -x "$daemon" ] || [ -z "$echo_tool" ] || [ ! -x "$echo_tool" ]; then
+  echo "== the daemon: not built, its secured run was skipped"
+  exit $status
+fi
+echo "== the daemon with dds.security.* (node identity); roadside-echo as traffic centre, impostor, unsecured"
+domain=$((RT_DDS_DOMAIN + 1))
+security_yaml() {  # security_yaml IDENTITY IDENTITY_CA
+  cat <<YAML
+dds:
+  domain_id: $domain
+  security:
+    identity_ca: $2
+    identity_certificate: $pki/$1/cert.pem
+    identity_key: $pki/$1/key.pem
+    permissions_ca: $pki/permissions_ca.pem
+    governance: $pki/governance.p7s
+    permissions: $pki/permissions.p7s
+YAML
+}
+security_yaml roadside-node "$pki/identity_ca.pem" > "$tmp/node.yaml"
+security_yaml traffic-centre "$pki/identity_ca.pem" > "$tmp/tc.yaml"
+security_yaml untrusted "$pki/untrusted/rogue_ca.pem" > "$tmp/impostor.yaml"
+printf 'dds:\n  domain_id: %s\n' "$domain" > "$tmp/plain.yaml"
+# Every other key takes its default (the built-in simulated intersection).
+export CYCLONEDDS_URI=$(uri none)
+"$daemon" --config "$tmp/node.yaml" --set node.id="$marker" > "$tmp/daemon.out" 2>&1 &
+dpid=$!
+pids+=($dpid)
+for who in tc impostor plain; do
+  "$echo_tool" --config "$tmp/$who.yaml" --json -n 5 --timeout 8 > "$tmp/echo-$who.out" 2> "$tmp/echo-$who.err" &
+  pids+=($!)
+done
+for p in "${pids[@]:1}"; do wait "$p" || true; done
+kill -TERM "$dpid" 2>/dev/null || true
+set +e; wait "$dpid"; drc=$?; set -e
+pids=()
+tc=$(grep -c "\"sensor_id\":\"$marker\"" "$tmp/echo-tc.out" || true)
+imp=$(grep -c . "$tmp/echo-impostor.out" || true)
+pl=$(grep -c . "$tmp/echo-plain.out" || true)
+echo "  traffic centre: $tc object lists; impostor: $imp lines; unsecured: $pl lines; daemon exit $drc"
+[ "$tc" -ge 5 ] || { fail "the traffic centre got $tc object lists from the secured daemon"; tail -5 "$tmp/daemon.out" "$tmp/echo-tc.err"; }
+[ "$imp" -eq 0 ] || fail "the impostor got data from the secured daemon"
+[ "$pl" -eq 0 ] || fail "an unsecured subscriber got data from the secured daemon"
+[ "$drc" -eq 0 ] || { fail "the secured daemon exited $drc"; tail -5 "$tmp/daemon.out"; }
 exit $status

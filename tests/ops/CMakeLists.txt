@@ -29,7 +29,7 @@ if(TARGET roadside-echo)
 else()
   set(RT_ECHO "")
 endif()
-rt_script_test(ops.syscall_filter LABELS ops TIMEOUT 60
+rt_script_test(ops.syscall_filter LABELS ops TIMEOUT 120
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/daemon_syscalls.sh ${RT_UNIT} "${RT_DAEMON}" "${RT_ECHO}")
 rt_script_test(ops.syscall_filter_selftest LABELS ops TIMEOUT 60
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/syscall_filter_selftest.sh ${RT_UNIT})

@@ -60,4 +60,36 @@ if ! grep -q 'cannot start' <<< "$probe_out"; then
 else
   echo "== 2. live UDP source: SKIPPED, the daemon cannot start one yet (source.type=udp)"
 fi
+
+# 3. DDS Security on (test PKI): Cyclone loads its security plugins (dlopen,
+#    under MemoryDenyWriteExecute) and OpenSSL, with a secured subscriber.
+if command -v openssl >/dev/null; then
+  echo "== 3. DDS Security (builtin plugins, test PKI)"
+  pki=$tmp/pki
+  "$here/../../tools/security/make-test-pki.sh" "$pki" > /dev/null
+  sec() {  # sec IDENTITY -> --set options
+    printf -- '--set dds.security.%s ' "identity_ca=$pki/identity_ca.pem" \
+      "identity_certificate=$pki/$1/cert.pem" "identity_key=$pki/$1/key.pem" \
+      "permissions_ca=$pki/permissions_ca.pem" "governance=$pki/governance.p7s" \
+      "permissions=$pki/permissions.p7s"
+  }
+  domain=$(( 100 + $$ % 100 ))
+  if [ -n "$echo_tool" ] && [ -x "$echo_tool" ]; then
+    printf 'dds:\n  domain_id: %s\n  security:\n' "$domain" > "$tmp/tc.yaml"
+    for kv in identity_ca=$pki/identity_ca.pem identity_certificate=$pki/traffic-centre/cert.pem \
+              identity_key=$pki/traffic-centre/key.pem permissions_ca=$pki/permissions_ca.pem \
+              governance=$pki/governance.p7s permissions=$pki/permissions.p7s; do
+      printf '    %s: %s\n' "${kv%%=*}" "${kv#*=}" >> "$tmp/tc.yaml"
+    done
+    "$echo_tool" --config "$tmp/tc.yaml" --json > "$tmp/echo-sec.out" 2>&1 &
+    sub=$!
+  fi
+  # shellcheck disable=SC2046
+  "$here/syscall_filter_check.sh" "$unit" "${RUN_SECONDS:-6}" -- \
+    "$daemon" --set dds.domain_id=$domain $(sec roadside-node) || status=1
+  if [ -n "$sub" ]; then
+    kill "$sub" 2>/dev/null || true; wait "$sub" 2>/dev/null || true; sub=""
+    echo "secured roadside-echo printed $(grep -c sensor_id "$tmp/echo-sec.out" || true) object lists"
+  fi
+fi
 exit $status

@@ -1,8 +1,37 @@
 #!/usr/bin/env bash
-# Installs what the tests need, builds, and runs every test.
+# The test command (README quick start, and what CI runs): installs what the
+# tests need, then builds and runs every test three ways:
+#   1. release build (warnings are errors): every test;
+#   2. ASan + UBSan build: the unit and end-to-end tests;
+#   3. TSan build: the pipeline tests (the only code with threads).
+# Set RT_TEST_QUICK=1 to run the release pass only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+start=$(date +%s)
+
 tools/install-deps.sh
-cmake --preset release
-cmake --build --preset release
-ctest --preset release
+
+summary=()
+run_pass() {  # name, preset, ctest args...
+  local name=$1 preset=$2; shift 2
+  echo "=== $name: configure and build (preset $preset)"
+  cmake --preset "$preset" >/dev/null
+  cmake --build --preset "$preset"
+  echo "=== $name: tests"
+  local log; log=$(mktemp)
+  if ! ctest --preset "$preset" "$@" 2>&1 | tee "$log"; then
+    echo "=== $name: FAILED"; exit 1
+  fi
+  grep -E '^[0-9]+% tests passed' "$log" | tail -1 | sed "s/^/$name: /" > "$log.sum"
+  summary+=("$(cat "$log.sum")")
+  rm -f "$log" "$log.sum"
+}
+
+run_pass release release
+if [ "${RT_TEST_QUICK:-0}" != 1 ]; then
+  run_pass asan asan -LE 'package'
+  run_pass tsan tsan -L pipeline
+fi
+
+echo "=== summary ($(( $(date +%s) - start )) s)"
+printf '%s\n' "${summary[@]}"

@@ -209,7 +209,7 @@ void Pipeline::ingest_loop() {
     frame = nullptr;
     a_wakeup_.notify();
   }
-  if (frame != nullptr) a_free_.push(frame);
+  // A buffer still held stays unused: only the consumer may push to a_free_.
   ingest_done_.store(true, std::memory_order_release);
   a_wakeup_.notify();
   finished_threads_.fetch_add(1, std::memory_order_acq_rel);
@@ -275,7 +275,7 @@ void Pipeline::preprocess_loop() {
     out = nullptr;
     b_wakeup_.notify();
   }
-  if (out != nullptr) b_free_.push(out);
+  // A buffer still held stays unused: only the tracking stage may push to b_free_.
   preprocess_done_.store(true, std::memory_order_release);
   b_wakeup_.notify();
   finished_threads_.fetch_add(1, std::memory_order_acq_rel);

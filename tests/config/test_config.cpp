@@ -74,7 +74,7 @@ TEST_CASE("every problem of a file is reported at once", "[config]") {
         std::string::npos);
 }
 
-TEST_CASE("--set overrides a key, and is validated like the file", "[config]") {
+TEST_CASE("a --set override changes a key and is validated like the file", "[config]") {
   const auto c = parse_config("node: {id: a}\n", "site.yaml", {"node.id=b", "preprocess.voxel_leaf=0.25"});
   CHECK(c.node.id == "b");
   CHECK(c.preprocess.voxel_leaf == Approx(0.25));

@@ -1,0 +1,12 @@
+# roadside-bench and the micro-benchmarks. Figures are printed, never asserted.
+add_executable(roadside-bench-backbone backbone_bench.cpp)
+target_link_libraries(roadside-bench-backbone PRIVATE rt_daemon rt_config CLI11::CLI11)
+rt_warnings(roadside-bench-backbone)
+
+# Sub-folders with their own CMakeLists.txt (per-room micro-benchmarks).
+file(GLOB children LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(child ${children})
+  if(IS_DIRECTORY ${child} AND EXISTS ${child}/CMakeLists.txt)
+    add_subdirectory(${child})
+  endif()
+endforeach()

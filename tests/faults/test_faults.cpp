@@ -1,0 +1,111 @@
+// Faults the daemon must survive, each asserted from outside, as a traffic
+// centre sees it: through roadside-echo in another process over DDS.
+#include <catch2/catch.hpp>
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <thread>
+
+#include "process.hpp"
+
+using nlohmann::json;
+using rt::test::Child;
+
+namespace {
+
+struct Observed {
+  std::vector<json> lists;
+  std::vector<json> diagnostics;
+};
+
+// Reads echo's JSON lines until `lists` object lists have arrived (or the time is up).
+Observed observe(Child& echo, std::size_t lists, std::chrono::seconds timeout) {
+  Observed o;
+  std::string line;
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (o.lists.size() < lists && std::chrono::steady_clock::now() < end &&
+         echo.read_line(line, std::chrono::seconds(5))) {
+    const json j = json::parse(line);
+    if (j.contains("diagnostics")) o.diagnostics.push_back(j["diagnostics"]);
+    else o.lists.push_back(j);
+  }
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("a full disk stops the recording with an error in the diagnostics; tracking goes on", "[faults]") {
+  // What is asserted: with output.jsonl on a device that is always full, the
+  // daemon keeps publishing object lists, and its diagnostics name the error.
+  const std::string dom = std::to_string(rt::test::unique_domain(11));
+  const auto env = rt::test::loopback_dds_env();
+  Child daemon({rt::test::binary("src/daemon/roadside-tracker"), "--set", "dds.domain_id=" + dom, "--set",
+                "output.jsonl=/dev/full", "--set", "dds.diagnostics_period_s=0.3"},
+               env, false);
+  Child echo({rt::test::binary("tools/echo/roadside-echo"), "--json", "--diagnostics", "--domain", dom}, env);
+  const auto o = observe(echo, 20, std::chrono::seconds(30));
+  CHECK(o.lists.size() == 20);
+  bool error_reported = false;
+  for (const auto& d : o.diagnostics)
+    if (d["recording_error"].get<std::string>().find("No space left on device") != std::string::npos)
+      error_reported = true;
+  CHECK(error_reported);
+  daemon.signal(SIGTERM);
+  CHECK(daemon.wait_exit(std::chrono::seconds(10)) == 0);
+}
+
+TEST_CASE("SIGHUP with an invalid file keeps the old configuration in force", "[faults]") {
+  // What is asserted: the config hash in the diagnostics is unchanged after a
+  // reload of an invalid file, and changes after a reload of a valid one.
+  char path[] = "/tmp/rt-faults-XXXXXX";
+  const int fd = mkstemp(path);
+  REQUIRE(fd >= 0);
+  close(fd);
+  const std::string dom = std::to_string(rt::test::unique_domain(12));
+  const auto write_file = [&](const std::string& text) { std::ofstream(path) << text; };
+  write_file("dds: {domain_id: " + dom + ", diagnostics_period_s: 0.2}\npreprocess: {voxel_leaf: 0.1}\n");
+  const auto env = rt::test::loopback_dds_env();
+  Child daemon({rt::test::binary("src/daemon/roadside-tracker"), "--config", path}, env, false);
+  Child echo({rt::test::binary("tools/echo/roadside-echo"), "--json", "--diagnostics", "--domain", dom}, env);
+  const auto hash_now = [&] {
+    const auto o = observe(echo, 6, std::chrono::seconds(20));
+    REQUIRE_FALSE(o.diagnostics.empty());
+    return o.diagnostics.back()["config_hash"].get<std::string>();
+  };
+  const std::string before = hash_now();
+
+  write_file("preprocess: {voxel_leaf: -1}\n");
+  daemon.signal(SIGHUP);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  CHECK(hash_now() == before);
+
+  write_file("dds: {domain_id: " + dom + ", diagnostics_period_s: 0.2}\npreprocess: {voxel_leaf: 0.2}\n");
+  daemon.signal(SIGHUP);
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  CHECK(hash_now() != before);
+
+  daemon.signal(SIGTERM);
+  CHECK(daemon.wait_exit(std::chrono::seconds(10)) == 0);
+  unlink(path);
+}
+
+TEST_CASE("a subscriber that comes and goes does not disturb the publisher", "[faults][dds]") {
+  // What is asserted: three subscribers in turn each receive consecutive lists,
+  // and the node's end-to-end p99 stays inside the deadline throughout.
+  const std::string dom = std::to_string(rt::test::unique_domain(13));
+  const auto env = rt::test::loopback_dds_env();
+  Child daemon({rt::test::binary("src/daemon/roadside-tracker"), "--set", "dds.domain_id=" + dom, "--set",
+                "dds.diagnostics_period_s=0.3"},
+               env, false);
+  for (int round = 0; round < 3; ++round) {
+    Child echo({rt::test::binary("tools/echo/roadside-echo"), "--json", "--diagnostics", "--domain", dom}, env);
+    const auto o = observe(echo, 10, std::chrono::seconds(20));
+    REQUIRE(o.lists.size() == 10);
+    for (std::size_t i = 1; i < o.lists.size(); ++i)
+      CHECK(o.lists[i]["frame"].get<long long>() > o.lists[i - 1]["frame"].get<long long>());
+    for (const auto& d : o.diagnostics) CHECK(d["end_to_end"]["p99_ms"].get<double>() < 100.0);
+  }
+  daemon.signal(SIGTERM);
+  CHECK(daemon.wait_exit(std::chrono::seconds(10)) == 0);
+}

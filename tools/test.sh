@@ -29,7 +29,7 @@ run_pass() {  # name, preset, ctest args...
 
 run_pass release release
 if [ "${RT_TEST_QUICK:-0}" != 1 ]; then
-  run_pass asan asan -LE 'ops'
+  run_pass asan asan -LE 'ops|soak'
   run_pass tsan tsan -L pipeline
 fi
 

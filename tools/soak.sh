@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# Soak: runs the daemon in real time on a simulated scene for a while and
+# reports what must stay flat: RSS at the start and the end, deadline misses,
+# and frames lost (with shedding off, every assembled frame must be processed).
+#
+#   tools/soak.sh [SECONDS] [BUILD_DIR] [SCENARIO.yaml]
+#   tools/soak.sh 3600            # the one-hour soak
+#   tools/soak.sh 120             # the CI version (tests/faults runs it)
+#
+# Exit 0 when RSS grew by at most RT_SOAK_RSS_MB (default 8 MB) after the
+# warm-up, there were no deadline misses and no frame was lost; 1 otherwise.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-3600}
+build=${2:-build/release}
+scenario=${3:-}
+limit_mb=${RT_SOAK_RSS_MB:-8}
+warmup=10
+daemon=$build/src/daemon/roadside-tracker
+echo_bin=$build/tools/echo/roadside-echo
+[ -x "$daemon" ] && [ -x "$echo_bin" ] || { echo "soak: build $build first" >&2; exit 2; }
+
+export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$PWD/tests/cyclonedds-loopback.xml}
+domain=$(( 150 + $$ % 50 ))
+work=$(mktemp -d)
+trap 'kill $dpid $epid 2>/dev/null || true; rm -rf "$work"' EXIT
+
+args=(--set "dds.domain_id=$domain" --set pipeline.shedding=none --set dds.diagnostics_period_s=1)
+[ -n "$scenario" ] && args+=(--set "source.scenario=$scenario")
+"$daemon" "${args[@]}" 2> "$work/daemon.log" &
+dpid=$!
+"$echo_bin" --json --diagnostics --domain "$domain" > "$work/echo.jsonl" &
+epid=$!
+
+rss_kb() { awk '/^VmRSS/ {print $2}' /proc/$dpid/status; }
+sleep "$warmup"
+rss_start=$(rss_kb)
+sleep $(( seconds > warmup ? seconds - warmup : 1 ))
+rss_end=$(rss_kb)
+kill -TERM $dpid
+wait $dpid; rc=$?
+sleep 1
+kill $epid 2>/dev/null || true
+
+python3 - "$work/echo.jsonl" "$rss_start" "$rss_end" "$limit_mb" "$rc" "$seconds" <<'PY'
+import json, sys
+path, rss0, rss1, limit, rc, seconds = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), float(sys.argv[4]), int(sys.argv[5]), int(sys.argv[6])
+diags = []
+lists = 0
+for line in open(path):
+    j = json.loads(line)
+    if "diagnostics" in j: diags.append(j["diagnostics"])
+    else: lists += 1
+d = diags[-1]
+lost = d["frames_assembled"] - d["frames_processed"] - d["frames_shed"]
+growth = (rss1 - rss0) / 1024.0
+print(f"soak: {seconds} s real time, {d['frames_processed']} frames processed, {lists} object lists received")
+print(f"soak: RSS after warm-up {rss0/1024:.1f} MB, at the end {rss1/1024:.1f} MB, growth {growth:+.1f} MB (limit {limit} MB)")
+print(f"soak: deadline misses {d['deadline_misses']}, frames shed {d['frames_shed']}, frames lost {lost}")
+print(f"soak: end-to-end latency mean {d['end_to_end']['mean_ms']:.2f} ms, p99 {d['end_to_end']['p99_ms']:.2f} ms; cpu {d['cpu_percent']:.1f} % of one core")
+ok = rc == 0 and growth <= limit and d["deadline_misses"] == 0 and lost == 0 and d["frames_shed"] == 0
+print("soak: PASS" if ok else "soak: FAIL")
+sys.exit(0 if ok else 1)
+PY

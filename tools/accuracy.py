@@ -1,0 +1,157 @@
+#!/usr/bin/env python3
+"""Accuracy over the scenario library: simulator -> daemon (capture replay) -> evaluator.
+
+For each scenario: roadside-sim writes a capture and ground truth; the daemon
+replays the capture as fast as possible with no frame shed and records its
+object lists; roadside-eval scores them. The static scene (poles, walls, tree
+trunks and crowns) becomes the site's crop boxes, as a site engineer would
+configure them. Figures are pooled over the library (RMSEs by matched pairs,
+MOTA over all ground-truth object-frames).
+
+  tools/accuracy.py                          # every scenario in tests/scenarios
+  tools/accuracy.py --check                  # exit 1 if a target of the observer issue is missed
+  tools/accuracy.py --json out.json tests/scenarios/straight_road.yaml
+"""
+import argparse, json, math, os, subprocess, sys, tempfile
+
+import yaml
+
+TARGETS = {  # the observer issue's targets over the whole library
+    "pose_rmse_m": ("<=", 0.30),
+    "dimension_rmse_m": ("<=", 0.30),
+    "orientation_rmse_deg": ("<=", 5.0),
+    "mota": (">=", 0.90),
+    "id_switches_per_50_gt_tracks": ("<=", 1.0),
+    "class_accuracy": (">=", 0.98),
+    "missed_objects": ("<=", 0),
+    "existence_false_mean": ("<", 0.35),
+    "existence_true_mean": (">", 0.5),
+}
+
+
+def crop_boxes(scenario):
+    """Axis-aligned boxes (base frame) around the scenario's static objects."""
+    boxes = []
+    static = scenario.get("static", {}) or {}
+    m = 0.3  # margin [m]
+    for p in static.get("poles", []) or []:
+        r = p.get("radius", 0.1) + m
+        boxes.append({"min": [p["x"] - r, p["y"] - r, -1.0], "max": [p["x"] + r, p["y"] + r, p.get("height", 6) + 1]})
+    for w in static.get("walls", []) or []:
+        (x0, y0), (x1, y1) = w["from"], w["to"]
+        t = w.get("thickness", 0.3) / 2 + m
+        boxes.append({"min": [min(x0, x1) - t, min(y0, y1) - t, -1.0],
+                      "max": [max(x0, x1) + t, max(y0, y1) + t, w.get("height", 3) + 1]})
+    for tr in static.get("trees", []) or []:
+        r = max(tr.get("trunk_radius", 0.15), tr.get("crown_radius", 2.0) + tr.get("sway_amplitude", 0.3)) + m
+        boxes.append({"min": [tr["x"] - r, tr["y"] - r, -1.0], "max": [tr["x"] + r, tr["y"] + r, 30.0]})
+    return boxes
+
+
+def run_one(build, path, out, domain, min_hits):
+    name = os.path.splitext(os.path.basename(path))[0]
+    d = os.path.join(out, name)
+    os.makedirs(d, exist_ok=True)
+    scenario = yaml.safe_load(open(path))
+    subprocess.run([f"{build}/tools/sim/roadside-sim", path, d], check=True, stdout=subprocess.DEVNULL)
+    tracks = os.path.join(d, "tracks.jsonl")
+    if os.path.exists(tracks):
+        os.remove(tracks)
+    m = scenario.get("mounting", {}) or {}
+    config = {
+        "source": {"type": "pcap", "family": "ouster", "metadata": os.path.join(d, "metadata.json"),
+                   "pcap": os.path.join(d, "capture.pcap"), "replay_speed": 0},
+        "mounting": {"height": m.get("height", 5.9), "pitch_deg": m.get("pitch_deg", 20.0),
+                     "roll_deg": m.get("roll_deg", 180.0), "yaw_deg": m.get("yaw_deg", 0.0)},
+        "preprocess": {"static_boxes": crop_boxes(scenario)},
+        "pipeline": {"shedding": "none"},
+        "output": {"jsonl": tracks},
+        "dds": {"domain_id": domain},
+        "log": {"level": "warn"},
+    }
+    cfg = os.path.join(d, "replay.yaml")
+    with open(cfg, "w") as f:
+        yaml.safe_dump(config, f)
+    subprocess.run([f"{build}/src/daemon/roadside-tracker", "--config", cfg], check=True)
+    ev = os.path.join(d, "eval.json")
+    subprocess.run([f"{build}/tools/eval/roadside-eval", "--tracks", tracks, "--truth",
+                    os.path.join(d, "ground_truth.jsonl"), "--json", ev, "--min-hits", str(min_hits)],
+                   check=True, stdout=subprocess.DEVNULL)
+    return name, json.load(open(ev))
+
+
+def pooled(results):
+    def rmse(key, nkey):
+        num = den = 0.0
+        for _, r in results:
+            n = r["errors"][nkey]["n"]
+            num += r["errors"][key] ** 2 * n
+            den += n
+        return math.sqrt(num / den) if den else float("nan")
+
+    cm = [r["clear_mot"] for _, r in results]
+    gt = sum(c["gt"] for c in cm)
+    gt_objects = sum(c["gt_objects"] for c in cm)
+    cls = [r["classification"] for _, r in results]
+    ex = [r["existence"] for _, r in results]
+    def wmean(key, nkey):
+        n = sum(e[nkey] for e in ex)
+        return sum(e[key] * e[nkey] for e in ex) / n if n else float("nan")
+    return {
+        "pose_rmse_m": rmse("pose_rmse_m", "forward_m"),
+        "dimension_rmse_m": rmse("dimension_rmse_m", "length_m"),
+        "orientation_rmse_deg": rmse("orientation_rmse_deg", "orientation_deg"),
+        "mota": 1.0 - sum(c["fn"] + c["fp"] + c["id_switches"] for c in cm) / gt if gt else float("nan"),
+        "id_switches_per_50_gt_tracks": 50.0 * sum(c["id_switches"] for c in cm) / gt_objects if gt_objects else 0,
+        "class_accuracy": sum(c["correct"] for c in cls) / max(1, sum(c["tracks"] for c in cls)),
+        "missed_objects": sum(r["objects"]["missed"] for _, r in results),
+        "existence_true_mean": wmean("mean_true", "true_tracks"),
+        "existence_false_mean": wmean("mean_false", "false_tracks"),
+    }
+
+
+def main():
+    here = os.path.dirname(os.path.abspath(__file__))
+    root = os.path.dirname(here)
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("scenarios", nargs="*")
+    ap.add_argument("--build", default=os.path.join(root, "build/release"))
+    ap.add_argument("--out", default=None, help="keep the outputs here (default: a temporary folder)")
+    ap.add_argument("--json", default=None, help="write the per-scenario and pooled figures here")
+    ap.add_argument("--min-hits", type=int, default=10, help="ground truth with fewer lidar returns is not scored")
+    ap.add_argument("--check", action="store_true", help="exit 1 if a pooled figure misses its target")
+    a = ap.parse_args()
+    scenarios = a.scenarios or sorted(
+        os.path.join(root, "tests/scenarios", f) for f in os.listdir(os.path.join(root, "tests/scenarios"))
+        if f.endswith(".yaml"))
+    out = a.out or tempfile.mkdtemp(prefix="rt-accuracy-")
+    domain = 100 + os.getpid() % 100
+    results = [run_one(a.build, s, out, domain, a.min_hits) for s in scenarios]
+
+    cols = ["pose_rmse_m", "dimension_rmse_m", "orientation_rmse_deg", "mota", "id_switches", "class_accuracy",
+            "missed", "ex_true", "ex_false"]
+    print(f"{'scenario':24s} " + " ".join(f"{c:>12s}" for c in cols))
+    for name, r in results:
+        p = pooled([(name, r)])
+        vals = [p["pose_rmse_m"], p["dimension_rmse_m"], p["orientation_rmse_deg"], p["mota"],
+                r["clear_mot"]["id_switches"], p["class_accuracy"], p["missed_objects"], p["existence_true_mean"],
+                p["existence_false_mean"]]
+        print(f"{name:24s} " + " ".join(f"{v:12.3f}" for v in vals))
+    total = pooled(results)
+    print("\npooled over the library:")
+    failed = []
+    for k, (op, target) in TARGETS.items():
+        v = total[k]
+        ok = {"<=": v <= target, ">=": v >= target, "<": v < target, ">": v > target}[op]
+        failed += [] if ok else [k]
+        print(f"  {k:32s} {v:10.3f}   target {op} {target}   {'ok' if ok else 'MISSED'}")
+    if a.json:
+        json.dump({"scenarios": dict(results), "pooled": total}, open(a.json, "w"), indent=1)
+    print(f"outputs in {out}")
+    if a.check and failed:
+        print("accuracy: targets missed: " + ", ".join(failed))
+        sys.exit(1)
+
+
+if __name__ == "__main__":
+    main()

@@ -115,7 +115,7 @@ class YamlReader {
   void check_unknown() {
     if (!node_.IsMap()) return;
     for (const auto& kv : node_) {
-      const std::string key = kv.first.as<std::string>();
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("<a non-scalar key>");
       if (seen_.count(key) == 0) fail(kv.first, prefix_ + key, "unknown key");
     }
   }
@@ -390,8 +390,10 @@ std::uint64_t fnv1a(const std::string& s) {
 
 }  // namespace
 
-DaemonConfig parse_config(const std::string& yaml_text, const std::string& name,
-                          const std::vector<std::string>& overrides) {
+namespace {
+
+DaemonConfig parse_config_unguarded(const std::string& yaml_text, const std::string& name,
+                                    const std::vector<std::string>& overrides) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
@@ -417,6 +419,20 @@ DaemonConfig parse_config(const std::string& yaml_text, const std::string& name,
     throw ConfigError(msg);
   }
   return config;
+}
+
+}  // namespace
+
+DaemonConfig parse_config(const std::string& yaml_text, const std::string& name,
+                          const std::vector<std::string>& overrides) {
+  // Whatever yaml-cpp throws on odd input becomes a ConfigError naming the file.
+  try {
+    return parse_config_unguarded(yaml_text, name, overrides);
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(name + ":" + std::to_string(e.mark.line + 1) + ": not a valid configuration: " + e.msg);
+  }
 }
 
 DaemonConfig load_config(const std::string& path, const std::vector<std::string>& overrides) {

@@ -1,0 +1,78 @@
+// The simulated lidar expressed as an Ouster sensor: beam table, columns, the
+// 120 deg column window, and the ray of every (column, beam) pixel.
+//
+// Rays follow Ouster's published range -> xyz formula (firmware user manual,
+// "Lidar Range to XYZ"), so that a decoder applying it to our ranges lands on
+// the ray hit:
+//   theta_e = 2 pi (1 - measurement_id / columns_per_frame)      encoder angle
+//   theta_a = -2 pi beam_azimuth_angle / 360,  phi = 2 pi beam_altitude_angle / 360
+//   n = lidar_origin_to_beam_origin_mm
+//   x = (r - n) cos(theta_e + theta_a) cos(phi) + n cos(theta_e)
+//   y = (r - n) sin(theta_e + theta_a) cos(phi) + n sin(theta_e)
+//   z = (r - n) sin(phi)
+// in the lidar frame [mm], then lidar_to_sensor_transform (4x4, mm) to the
+// sensor frame, then rt::sensor_to_base() (core/mounting.hpp) to the base frame.
+// So a ray starts at the beam origin n (cos theta_e, sin theta_e, 0) and a hit at
+// distance d [mm] from it has range r = d + n.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sim/scenario.hpp"
+
+namespace rt::sim {
+
+struct SensorModel {
+  std::string preset;
+  std::string prod_line;          // "OS-1-128" or "E1R-SIM"
+  std::string lidar_mode;         // "1024x10"
+  int columns_per_frame = 1024;
+  int columns_per_packet = 16;
+  int pixels_per_column = 128;
+  int window_first = 341;         // first measurement id of the column window (inclusive)
+  int window_last = 682;          // last (inclusive); no wrap-around
+  std::vector<double> altitude_deg;  // per beam, top beam first
+  std::vector<double> azimuth_deg;   // per beam offset
+  std::vector<int> pixel_shift_by_row;
+  double origin_to_beam_mm = 15.806;
+  std::array<double, 16> lidar_to_sensor{-1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1, 36.18, 0, 0, 0, 1};  // row-major, mm
+  double frame_rate_hz = 10.0;
+  double max_range_m = 30.0;
+  double min_range_m = 0.5;
+  UdpProfile profile = UdpProfile::kRng19Rfl8Sig16Nir16;
+  std::uint64_t serial = 0;
+  std::uint32_t init_id = 0;
+  int udp_port_lidar = 7502;
+  int udp_port_imu = 7503;
+
+  int window_columns() const noexcept { return window_last - window_first + 1; }
+  int pixels_per_frame() const noexcept { return window_columns() * pixels_per_column; }
+  // Time from the rotation start to column m [ns]: columns are evenly spaced over a frame period.
+  std::int64_t column_offset_ns(int measurement_id) const noexcept;
+  std::int64_t frame_period_ns() const noexcept;
+  // Encoder angle of measurement id m [rad], Ouster convention.
+  double encoder_angle(int measurement_id) const noexcept;
+};
+
+// The preset named in the scenario, with the scenario's range/rate/profile/serial.
+// Throws std::runtime_error on an unknown preset.
+SensorModel make_sensor_model(const SensorSpec& spec);
+
+// The metadata JSON ("current" nested format: sensor_info, beam_intrinsics,
+// lidar_intrinsics, lidar_data_format, config_params) a real Ouster parser reads.
+std::string metadata_json(const SensorModel& m);
+
+// Ray of one pixel in the SENSOR frame [m]: origin and unit direction.
+struct Ray {
+  std::array<double, 3> origin;
+  std::array<double, 3> dir;
+};
+Ray pixel_ray_sensor(const SensorModel& m, int measurement_id, int beam) noexcept;
+
+// Ouster's range -> xyz (sensor frame, [m]) for one pixel: what a decoder does.
+std::array<double, 3> ouster_xyz_sensor(const SensorModel& m, int measurement_id, int beam, std::uint32_t range_mm) noexcept;
+
+}  // namespace rt::sim

@@ -1,0 +1,40 @@
+// roadside-eval --tracks T.jsonl --truth G.jsonl [--json out.json] [--plots DIR]:
+// scores a recording of the daemon's object lists against ground truth.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+
+#include "eval/metrics.hpp"
+#include "eval/plots.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"roadside-eval: CLEAR-MOT, HOTA, errors, classes, existence and latency of a recording"};
+  std::string tracks_path, truth_path, json_path, plots_dir;
+  rt::eval::EvalOptions opt;
+  app.add_option("--tracks", tracks_path, "the daemon's JSON-lines recording")->required();
+  app.add_option("--truth", truth_path, "ground_truth.jsonl from roadside-sim")->required();
+  app.add_option("--json", json_path, "write the figures as JSON here");
+  app.add_option("--plots", plots_dir, "write PNG plots into this folder");
+  app.add_option("--gate", opt.gate_m, "centre-distance gate [m]")->capture_default_str();
+  app.add_option("--min-hits", opt.min_hits, "truth with fewer lidar returns is ignored")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const auto truth = rt::eval::read_truth_jsonl(truth_path);
+    const auto tracks = rt::eval::read_tracks_jsonl(tracks_path);
+    const auto r = rt::eval::evaluate(truth, tracks, opt);
+    std::cout << rt::eval::result_table(r);
+    if (!json_path.empty()) {
+      std::ofstream out(json_path);
+      out << rt::eval::result_json(r) << "\n";
+      if (!out) throw std::runtime_error(json_path + ": cannot write");
+    }
+    if (!plots_dir.empty()) {
+      for (const auto& f : rt::eval::write_plots(plots_dir, truth, tracks, r)) std::cout << "wrote " << f << "\n";
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "roadside-eval: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

@@ -36,6 +36,22 @@ void each_line(const std::string& path, F&& fn) {
   }
 }
 
+// The fields truth and tracks share: id, class, box centre, size, yaw, velocity.
+template <class Obj>
+void read_box(const json& a, Obj& o) {
+  o.id = static_cast<std::int64_t>(num(a, "id"));
+  o.cls = class_from_name(a.value("class", std::string("other")));
+  o.x = num(a, "x");
+  o.y = num(a, "y");
+  o.z = num(a, "z");
+  o.l = num(a, "l");
+  o.w = num(a, "w");
+  o.h = num(a, "h");
+  o.yaw = num(a, "yaw");
+  o.vx = num(a, "vx");
+  o.vy = num(a, "vy");
+}
+
 json nan_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 }  // namespace
 
@@ -53,17 +69,7 @@ std::vector<TruthFrame> read_truth_jsonl(const std::string& path) {
     f.stamp = num(j, "stamp");
     for (const auto& a : j.at("actors")) {
       TruthObject o;
-      o.id = static_cast<std::int64_t>(num(a, "id"));
-      o.cls = class_from_name(a.value("class", std::string("other")));
-      o.x = num(a, "x");
-      o.y = num(a, "y");
-      o.z = num(a, "z");
-      o.l = num(a, "l");
-      o.w = num(a, "w");
-      o.h = num(a, "h");
-      o.yaw = num(a, "yaw");
-      o.vx = num(a, "vx");
-      o.vy = num(a, "vy");
+      read_box(a, o);
       o.hits = static_cast<int>(num(a, "hits", 1e9));
       f.objects.push_back(o);
     }
@@ -81,21 +87,11 @@ std::vector<TrackFrame> read_tracks_jsonl(const std::string& path) {
     f.latency_ms = num(j, "latency_ms", kNaN);
     for (const auto& a : j.at("objects")) {
       TrackObject o;
-      o.id = static_cast<std::int64_t>(num(a, "id"));
-      o.cls = class_from_name(a.value("class", std::string("other")));
+      read_box(a, o);
       if (const auto it = a.find("class_probs"); it != a.end() && it->is_array()) {
         for (std::size_t c = 0; c < it->size() && c < o.class_probs.size(); ++c) o.class_probs[c] = (*it)[c].get<double>();
       }
       o.existence = num(a, "existence");
-      o.x = num(a, "x");
-      o.y = num(a, "y");
-      o.z = num(a, "z");
-      o.l = num(a, "l");
-      o.w = num(a, "w");
-      o.h = num(a, "h");
-      o.yaw = num(a, "yaw");
-      o.vx = num(a, "vx");
-      o.vy = num(a, "vy");
       o.yaw_rate = num(a, "yaw_rate");
       f.objects.push_back(o);
     }

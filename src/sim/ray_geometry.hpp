@@ -51,16 +51,17 @@ inline double ray_cylinder(const Vec3& o, const Vec3& d, double cx, double cy, d
                            double t_max) noexcept {
   const double px = o[0] - cx, py = o[1] - cy;
   const double a = d[0] * d[0] + d[1] * d[1];
-  if (a < 1e-12) return -1.0;  // vertical ray: ignore the caps, they are never seen head-on here
-  const double b = px * d[0] + py * d[1];
-  const double cc = px * px + py * py - r * r;
-  const double disc = b * b - a * cc;
-  if (disc < 0.0) return -1.0;
-  const double sq = std::sqrt(disc);
-  for (const double t : {(-b - sq) / a, (-b + sq) / a}) {
-    if (t <= 1e-6 || t >= t_max) continue;
-    const double z = o[2] + t * d[2];
-    if (z >= z0 && z <= z1) return t;
+  if (a > 1e-12) {  // the side wall (a vertical ray only sees the cap)
+    const double b = px * d[0] + py * d[1];
+    const double cc = px * px + py * py - r * r;
+    const double disc = b * b - a * cc;
+    if (disc < 0.0) return -1.0;
+    const double sq = std::sqrt(disc);
+    for (const double t : {(-b - sq) / a, (-b + sq) / a}) {
+      if (t <= 1e-6 || t >= t_max) continue;
+      const double z = o[2] + t * d[2];
+      if (z >= z0 && z <= z1) return t;
+    }
   }
   // The top cap (seen from the sensor above).
   if (std::abs(d[2]) > 1e-12) {

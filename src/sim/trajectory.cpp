@@ -143,7 +143,7 @@ Trajectory::Trajectory(const ActorSpec& spec) {
     if (next_stop < stop_s_at.size()) {
       const double d = stop_s_at[next_stop] - s;
       target = std::min(target, std::sqrt(2.0 * spec.decel * std::max(0.0, d)));
-      if (d < 0.05) {
+      if (d <= std::max(v, 0.05) * dt_ + 1e-9) {  // reaches the stop within this step
         s = stop_s_at[next_stop];
         v = 0.0;
         dwell = stop_dwell[next_stop];
@@ -153,7 +153,7 @@ Trajectory::Trajectory(const ActorSpec& spec) {
       }
     }
     v = v < target ? std::min(target, v + spec.accel * dt_) : target;
-    v = std::max(v, 0.3);  // never creep forever towards a stop point
+    v = std::max(v, 0.05);  // never creep forever towards a stop point
     s = std::min(s_end, s + v * dt_);
     s_of_t_.push_back(s);
   }

@@ -322,6 +322,7 @@ Hota hota(const std::vector<EvalFrame>& frames, const EvalOptions& opt) {
     }
   }
   double sh = 0, sd = 0, sa = 0, sl = 0;
+  int with_tp = 0;
   for (std::size_t a = 0; a < A; ++a) {
     double ass = 0;
     for (std::size_t g = 0; g < G; ++g)
@@ -340,13 +341,17 @@ Hota hota(const std::vector<EvalFrame>& frames, const EvalOptions& opt) {
     sh += h.hota_a.back();
     sd += deta;
     sa += assa;
-    sl += loca;
+    if (tp[a] > 0) {
+      sl += loca;
+      ++with_tp;
+    }
   }
   const auto na = static_cast<double>(A);
   h.hota = sh / na;
   h.deta = sd / na;
   h.assa = sa / na;
-  h.loca = sl / na;
+  // LocA over the alphas that have true positives (undefined without any).
+  h.loca = with_tp > 0 ? sl / with_tp : kNaN;
   return h;
 }
 

@@ -17,7 +17,7 @@
 //    IoU (as nuScenes-style centre-distance adaptations do), evaluated at
 //    alpha = 0.05, 0.10, ..., 0.95 and averaged: DetA = TP / (TP + FN + FP),
 //    AssA = sum over TP of A(c), A = TPA / (TPA + FNA + FPA), HOTA = sqrt(DetA AssA),
-//    LocA = mean S of the TPs. Per frame the assignment maximises
+//    LocA = mean S of the TPs (averaged over the alphas that have TPs). Per frame the assignment maximises
 //    S x global alignment score, as in the paper's reference implementation.
 //
 // Ground-truth objects with fewer than min_hits lidar returns are "ignored"

@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libspdlog-dev libyaml-cpp-dev libsystemd-dev catch2
   libpcap-dev nlohmann-json3-dev libgeographiclib-dev libcli11-dev
   libbenchmark-dev libcairo2-dev libpcl-dev
+  chromium
   clang libfuzzer-14-dev libclang-rt-14-dev
   openssl systemd
 )

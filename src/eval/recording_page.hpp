@@ -1,0 +1,16 @@
+// The self-contained animated page of a whole recording: the frames as JSON
+// inside the page, drawn on a canvas from above, with play/pause and a slider.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "eval/metrics.hpp"
+
+namespace rt::eval {
+
+// Returns the page. `truth` may be empty.
+std::string recording_html(const std::vector<TrackFrame>& tracks, const std::vector<TruthFrame>& truth,
+                           const std::string& title);
+
+}  // namespace rt::eval

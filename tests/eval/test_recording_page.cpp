@@ -73,7 +73,7 @@ TEST_CASE("recording page: loads in headless Chromium and renders a frame", "[ev
   const auto profile = dir / "profile";
   const std::string cmd = "/usr/bin/chromium --headless --no-sandbox --disable-gpu --disable-background-networking "
                           "--disable-component-update --disable-sync --no-first-run --user-data-dir=" +
-                          profile.string() + " --dump-dom file://" + html.string() + " 2>/dev/null";
+                          profile.string() + " --dump-dom file://" + html.string() + "#paused 2>/dev/null";  // paused: stays on frame 0
   const auto dom = run(cmd);
   INFO(dom.substr(0, 2000));
   CHECK(dom.find("rendered frame 0 of 20, 3 tracks") != std::string::npos);

@@ -152,7 +152,12 @@ std::string metadata_json(const SensorModel& m) {
       {"columns_per_packet", m.columns_per_packet},
       {"timestamp_mode", "TIME_FROM_PTP_1588"},
       {"operating_mode", "NORMAL"},
+      {"phase_lock_enable", false},
+      {"phase_lock_offset", 0},
+      {"signal_multiplier", 1},
+      {"min_range_threshold_cm", static_cast<int>(std::lround(m.min_range_m * 100.0))},
   };
+  j["calibration_status"] = {{"reflectivity", {{"valid", true}, {"timestamp", "2024-01-01T00:00:00"}}}};
   return j.dump(2);
 }
 

@@ -58,3 +58,29 @@ TEST_CASE("simulated stream: real time releases packets after their column times
   CHECK(elapsed_ms > 25.0);
   CHECK(elapsed_ms < 400.0);
 }
+
+TEST_CASE("simulated stream: a scenario file ends, or loops with time running on", "[sim][stream]") {
+  const std::string path = std::string(RT_SOURCE_DIR) + "/tests/scenarios/straight_road.yaml";  // 10 s = 100 frames
+  const std::size_t per_frame = 416 / 16 - 208 / 16 + 1;  // e1r window packets
+  {
+    auto s = rt::make_simulated_stream(path, false, false);
+    rt::Packet p;
+    std::size_t n = 0;
+    while (s.packets->next(p, std::chrono::milliseconds(10)) == rt::PacketStatus::kPacket) ++n;
+    CHECK(n == 100 * per_frame);
+    CHECK(s.packets->next(p, std::chrono::milliseconds(10)) == rt::PacketStatus::kEnd);
+  }
+  {
+    auto s = rt::make_simulated_stream(path, false, true);
+    rt::Packet p;
+    std::int64_t last = 0;
+    bool monotonic = true;
+    for (std::size_t n = 0; n < 130 * per_frame; ++n) {
+      REQUIRE(s.packets->next(p, std::chrono::milliseconds(10)) == rt::PacketStatus::kPacket);
+      const auto ts = first_column_ts(p);
+      monotonic = monotonic && ts > last;
+      last = ts;
+    }
+    CHECK(monotonic);  // sensor time keeps running across the loop
+  }
+}

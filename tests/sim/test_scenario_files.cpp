@@ -1,6 +1,7 @@
 // Scenario files: the library parses, errors name the file and key.
 #include <catch2/catch.hpp>
 #include <filesystem>
+#include <fstream>
 
 #include "sim/scenario.hpp"
 #include "sim/simulator.hpp"
@@ -76,4 +77,26 @@ TEST_CASE("scenario library: every file parses, is short, and renders", "[sim][s
   }
   CHECK(n >= 8);
   CHECK(dense);
+}
+
+TEST_CASE("scenario README: the documented example parses", "[sim][scenario]") {
+  std::ifstream in(fs::path(RT_SOURCE_DIR) / "tests" / "scenarios" / "README.md");
+  REQUIRE(in);
+  std::string line, yaml;
+  bool inside = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("```yaml", 0) == 0) {
+      inside = true;
+      continue;
+    }
+    if (inside && line.rfind("```", 0) == 0) break;
+    if (inside) yaml += line + "\n";
+  }
+  const auto sc = rt::sim::parse_scenario(yaml, "README.md");
+  CHECK(sc.name == "my_scene");
+  REQUIRE(sc.actors.size() == 1);
+  CHECK(sc.actors[0].waypoints.size() == 3);
+  CHECK(sc.actors[0].waypoints[1].stop_s == 3.0);
+  CHECK(sc.effects.shake.peak_accel == 2.0);
+  CHECK(sc.start_epoch_ns == 1700000000LL * 1000000000LL);
 }

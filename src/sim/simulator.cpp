@@ -209,11 +209,12 @@ struct Simulator::Impl {
       case Kind::kWall: {
         const auto& w = sc.walls[i];
         const double cx = 0.5 * (w.x0 + w.x1), cy = 0.5 * (w.y0 + w.y1);
-        s.c = {cx, cy, g.height(cx, cy) + w.height / 2};
+        // From 0.5 m below the ground at its centre (a sloped ground meets it) to its top.
+        s.c = {cx, cy, g.height(cx, cy) + 0.5 * (w.height - 0.5)};
         s.yaw = std::atan2(w.y1 - w.y0, w.x1 - w.x0);
         s.a = 0.5 * std::hypot(w.x1 - w.x0, w.y1 - w.y0);
         s.b = 0.5 * w.thickness;
-        s.h = 0.5 * w.height + 0.5;  // reaches below a sloped ground
+        s.h = 0.5 * (w.height + 0.5);
         s.reflectivity = 30;
         break;
       }
@@ -283,10 +284,12 @@ struct Simulator::Impl {
     cands.assign(statics.begin(), statics.end());
     for (std::size_t i = 0; i < sc.actors.size(); ++i) {
       const auto& a = sc.actors[i];
-      const ActorPose pm = rolling ? traj[i].at(t_mid) : stamp_pose[i];
-      const bool any = stamp_pose[i].active || pm.active || (rolling && traj[i].at(t_last).active);
-      if (!any) continue;
-      const ActorPose& pc = pm.active ? pm : stamp_pose[i];
+      // Where the actor is during the sweep: mid-sweep, else whichever end it is active at
+      // (it may appear or leave during the frame).
+      ActorPose pc = rolling ? traj[i].at(t_mid) : stamp_pose[i];
+      if (!pc.active) pc = stamp_pose[i];
+      if (!pc.active && rolling) pc = traj[i].at(t_last);
+      if (!pc.active) continue;
       double R = 0.5 * std::sqrt(a.l * a.l + a.w * a.w + a.h * a.h);
       if (rolling) R += std::hypot(pc.vx, pc.vy) * (t_last - t_stamp) * 0.5 + 0.3;
       Candidate c{Kind::kActor, static_cast<int>(i), 0, 0, 0, 0};

@@ -222,3 +222,36 @@ TEST_CASE("ground truth line: schema and values", "[sim][truth]") {
   CHECK(car.at("class") == "car");
   CHECK(car.at("z").get<double>() == Approx(0.75));
 }
+
+TEST_CASE("scene: walls end at their height; an actor appearing mid-sweep is seen by the later columns", "[sim][geometry]") {
+  rt::sim::Scenario sc;
+  sc.effects.range_noise_m = 0.0;
+  sc.effects.dropout = 0.0;
+  sc.walls = {{6, -8, 6, 8, 3.0, 0.3}};  // across the view, 6 m ahead
+  rt::sim::ActorSpec car;
+  car.cls = rt::ObjectClass::kCar;
+  car.speed = 5;
+  car.waypoints = {{3, -1, -1, 0}, {3, 5, -1, 0}};
+  rt::sim::Simulator probe(sc);
+  const double period = 1.0 / sc.sensor.frame_rate_hz;
+  const double window_s = static_cast<double>(probe.sensor().column_offset_ns(probe.sensor().window_last) -
+                                              probe.sensor().column_offset_ns(probe.sensor().window_first)) * 1e-9;
+  const double stamp0 = static_cast<double>(probe.sensor().column_offset_ns(probe.sensor().window_first)) * 1e-9;
+  car.start_s = 2 * period + stamp0 + 0.5 * window_s;  // frame 2, half-way through the sweep
+  sc.actors = {car};
+  rt::sim::Simulator sim(sc);
+  sim.set_keep_points(true);
+  rt::sim::FrameRender f;
+  sim.render(2, f);
+  double zmax = -1;
+  int car_px = 0;
+  for (std::size_t i = 0; i < f.hit.size(); ++i) {
+    if (f.range_mm[i] == 0) continue;
+    if (f.hit[i] == rt::sim::kHitStatic) zmax = std::max(zmax, f.point_base[i * 3 + 2]);
+    if (f.hit[i] == 0) ++car_px;
+  }
+  CHECK(zmax > 2.8);
+  CHECK(zmax <= 3.0 + 1e-3);
+  CHECK(f.truth.empty());  // not there yet at the frame's stamp ...
+  CHECK(car_px > 20);      // ... but the later columns see it
+}

@@ -90,3 +90,9 @@ TEST_CASE("evaluate: the report's JSON carries the figures; plots are written", 
   CHECK(fs::file_size(dir / "frame.png") > 5000);
   fs::remove_all(dir);
 }
+
+#if defined(__SANITIZE_ADDRESS__)
+// Fontconfig (under cairo's text) keeps a process-wide cache that it frees
+// only in FcFini(); LeakSanitizer would report it at exit. Not ours.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libfontconfig.so\n"; }
+#endif

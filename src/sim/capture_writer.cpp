@@ -1,9 +1,15 @@
 #include "sim/capture_writer.hpp"
 
+#include <algorithm>
 #include <array>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <vector>
+
+#include "sim/ouster_packets.hpp"
 
 namespace rt::sim {
 namespace {
@@ -13,7 +19,63 @@ void le(std::vector<std::uint8_t>& b, std::uint64_t v, int n) {
 void be(std::vector<std::uint8_t>& b, std::uint64_t v, int n) {
   for (int i = n - 1; i >= 0; --i) b.push_back(static_cast<std::uint8_t>(v >> (8 * i)));
 }
+// The frame's returns in the base frame as a binary PCD (x y z intensity).
+void write_pcd(const std::string& path, const FrameRender& f) {
+  std::vector<float> pts;
+  for (std::size_t i = 0; i < f.range_mm.size(); ++i) {
+    if (f.range_mm[i] == 0) continue;
+    for (std::size_t q = 0; q < 3; ++q) pts.push_back(static_cast<float>(f.point_base[i * 3 + q]));
+    pts.push_back(static_cast<float>(f.reflectivity[i]));
+  }
+  std::ofstream out(path, std::ios::binary);
+  const std::size_t n = pts.size() / 4;
+  out << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z intensity\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH " << n
+      << "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " << n << "\nDATA binary\n";
+  out.write(reinterpret_cast<const char*>(pts.data()), static_cast<std::streamsize>(pts.size() * sizeof(float)));
+  if (!out) throw std::runtime_error(path + ": cannot write");
+}
 }  // namespace
+
+CaptureStats write_capture(const Scenario& scenario, const std::string& outdir, const std::vector<std::int64_t>& pcd_frames) {
+  CaptureStats st;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::filesystem::create_directories(outdir);
+  Simulator sim(scenario);
+  sim.set_keep_points(!pcd_frames.empty());
+  const auto& sensor = sim.sensor();
+  {
+    std::ofstream meta(outdir + "/metadata.json");
+    meta << metadata_json(sensor) << "\n";
+    if (!meta) throw std::runtime_error(outdir + "/metadata.json: cannot write");
+  }
+  PcapWriter pcap(outdir + "/capture.pcap");
+  std::ofstream gt(outdir + "/ground_truth.jsonl");
+  if (!gt) throw std::runtime_error(outdir + "/ground_truth.jsonl: cannot write");
+  FrameRender frame;
+  PacketBatch batch;
+  const auto port = static_cast<std::uint16_t>(sensor.udp_port_lidar);
+  std::size_t returns = 0;
+  double render_s = 0.0;
+  st.frames = sim.frames_per_run();
+  for (std::int64_t k = 0; k < st.frames; ++k) {
+    const auto r0 = std::chrono::steady_clock::now();
+    sim.render(k, frame);
+    render_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+    encode_frame_packets(sensor, frame, batch);
+    for (std::size_t i = 0; i < batch.count(); ++i) pcap.write_udp(batch.packet(i), batch.packet_size, batch.release_ns[i], port, port);
+    st.packets += batch.count();
+    for (const auto r : frame.range_mm) returns += r != 0 ? 1U : 0U;
+    gt << ground_truth_line(frame) << "\n";
+    if (std::find(pcd_frames.begin(), pcd_frames.end(), k) != pcd_frames.end()) write_pcd(outdir + "/frame_" + std::to_string(k) + ".pcd", frame);
+  }
+  if (!gt) throw std::runtime_error(outdir + "/ground_truth.jsonl: cannot write");
+  const auto n = static_cast<double>(std::max<std::int64_t>(1, st.frames));
+  st.packet_size = batch.packet_size;
+  st.returns_per_frame = static_cast<double>(returns) / n;
+  st.render_ms_per_frame = 1e3 * render_s / n;
+  st.total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return st;
+}
 
 PcapWriter::PcapWriter(const std::string& path) : f_(std::fopen(path.c_str(), "wb")) {
   if (f_ == nullptr) throw std::runtime_error(path + ": cannot create the capture file");

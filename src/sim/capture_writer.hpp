@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "sim/simulator.hpp"
 
@@ -26,6 +27,20 @@ class PcapWriter {
   std::FILE* f_ = nullptr;
   std::uint16_t ip_id_ = 0;
 };
+
+struct CaptureStats {
+  std::int64_t frames = 0;
+  std::size_t packets = 0, packet_size = 0;
+  double returns_per_frame = 0;
+  double render_ms_per_frame = 0;  // ray casting only [ms]
+  double total_s = 0;              // everything, with the files [s]
+};
+
+// What roadside-sim does: OUTDIR/capture.pcap, OUTDIR/metadata.json,
+// OUTDIR/ground_truth.jsonl (created), plus OUTDIR/frame_N.pcd (the returns of
+// frame N in the base frame) for each N in pcd_frames. Throws std::runtime_error.
+CaptureStats write_capture(const Scenario& scenario, const std::string& outdir,
+                           const std::vector<std::int64_t>& pcd_frames = {});
 
 // One ground-truth line (no trailing newline):
 // {"frame": n, "stamp": t_s, "actors": [{"id","class","x","y","z","l","w","h","yaw","vx","vy","hits"}]}

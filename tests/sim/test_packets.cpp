@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
 
 #include "reference_decoder.hpp"
@@ -254,4 +255,26 @@ TEST_CASE("scene: walls end at their height; an actor appearing mid-sweep is see
   CHECK(zmax <= 3.0 + 1e-3);
   CHECK(f.truth.empty());  // not there yet at the frame's stamp ...
   CHECK(car_px > 20);      // ... but the later columns see it
+}
+
+TEST_CASE("write_capture: the three files of roadside-sim, and the same bytes twice", "[sim][pcap]") {
+  const auto dir = std::filesystem::temp_directory_path() / "rt_sim_write_capture";
+  auto sc = test_scene("e1r", rt::sim::UdpProfile::kRng19Rfl8Sig16Nir16);
+  sc.duration_s = 1.0;
+  const auto st = rt::sim::write_capture(sc, (dir / "a").string(), {3});
+  rt::sim::write_capture(sc, (dir / "b").string());
+  CHECK(st.frames == 10);
+  CHECK(st.packets == 10 * (416 / 16 - 208 / 16 + 1));
+  for (const char* f : {"capture.pcap", "metadata.json", "ground_truth.jsonl"}) {
+    REQUIRE(std::filesystem::exists(dir / "a" / f));
+    std::ifstream x(dir / "a" / f, std::ios::binary), y(dir / "b" / f, std::ios::binary);
+    const std::string sx((std::istreambuf_iterator<char>(x)), {}), sy((std::istreambuf_iterator<char>(y)), {});
+    CHECK(sx == sy);
+  }
+  CHECK(std::filesystem::file_size(dir / "a" / "frame_3.pcd") > 1000);
+  std::ifstream gt(dir / "a" / "ground_truth.jsonl");
+  int lines = 0;
+  for (std::string l; std::getline(gt, l);) ++lines;
+  CHECK(lines == 10);
+  std::filesystem::remove_all(dir);
 }

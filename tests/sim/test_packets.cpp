@@ -69,7 +69,9 @@ TEST_CASE("packets: an independent decode (manual's layout + xyz formula) reprod
                                         std::pair{"e1r", rt::sim::UdpProfile::kRng19Rfl8Sig16Nir16},
                                         std::pair{"os1-128", rt::sim::UdpProfile::kLegacy}}) {
     INFO(preset << (profile == rt::sim::UdpProfile::kLegacy ? " LEGACY" : " RNG19"));
-    rt::sim::Simulator sim(test_scene(preset, profile));
+    auto sc = test_scene(preset, profile);
+    if (profile == rt::sim::UdpProfile::kLegacy) sc.mounting = rt::MountingConfig{4.0, 0.0, 10.0, 25.0};  // another pose too
+    rt::sim::Simulator sim(sc);
     sim.set_keep_points(true);
     const auto meta = rt::test::parse_meta(rt::sim::metadata_json(sim.sensor()));
     CHECK(meta.port == 7502);

@@ -374,13 +374,19 @@ void draw_frame_png(const std::string& path, const FrameView& v, int width_px) {
     cairo_close_path(cr);
     cairo_stroke(cr);
   }
-  // Points coloured by height.
+  // Points: the ground (z < 0.25 m) faint blue-grey, everything above from orange
+  // (low) to dark red (3 m and up), so objects stand out from the road.
   for (std::size_t i = 0; i + 2 < v.points.size(); i += 3) {
     const double z = v.points[i + 2];
-    const double t = std::clamp(z / 3.0, 0.0, 1.0);
-    cairo_set_source_rgba(cr, 0.35 + 0.5 * t, 0.35, 0.85 - 0.5 * t, 0.6);
     auto [px, py] = P(v.points[i], v.points[i + 1]);
-    cairo_rectangle(cr, px - 0.8, py - 0.8, 1.6, 1.6);
+    if (z < 0.25) {
+      cairo_set_source_rgba(cr, 0.55, 0.6, 0.8, 0.5);
+      cairo_rectangle(cr, px - 0.7, py - 0.7, 1.4, 1.4);
+    } else {
+      const double t = std::clamp((z - 0.25) / 2.75, 0.0, 1.0);
+      cairo_set_source_rgba(cr, 0.95 - 0.4 * t, 0.55 - 0.5 * t, 0.1, 0.8);
+      cairo_rectangle(cr, px - 1.0, py - 1.0, 2.0, 2.0);
+    }
     cairo_fill(cr);
   }
   auto box = [&](double x, double y, double l, double w, double yaw) {
@@ -436,7 +442,7 @@ void draw_frame_png(const std::string& path, const FrameView& v, int width_px) {
     }
   }
   ax.unclip();
-  c.text(80, ph + 100, "points coloured by height; solid: tracks (id, class, velocity arrow = 1 s); dashed green: truth", 12);
+  c.text(80, ph + 100, "points: ground blue-grey, above 0.25 m orange (low) to red (3 m); solid: tracks (id, class, velocity arrow = 1 s); dashed green: truth", 12);
   c.save(path);
 }
 

@@ -117,6 +117,10 @@ struct Simulator::Impl {
     stamp_pose.resize(sc.actors.size());
   }
 
+  std::int64_t frames_per_run() const noexcept {
+    return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::floor(sc.duration_s * sm.frame_rate_hz + 1e-9)));
+  }
+
   // The columns and beams that can see a sphere (c [base], radius R).
   bool cull(const Vec3& c, double R, Candidate& out) const noexcept {
     const auto l = base_to_lidar.apply(c[0], c[1], c[2]);
@@ -249,7 +253,7 @@ struct Simulator::Impl {
     const int cols = sm.window_columns(), px = sm.pixels_per_column;
     const auto npx = static_cast<std::size_t>(cols * px);
     const std::int64_t period = sm.frame_period_ns();
-    const std::int64_t F = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::floor(sc.duration_s * sm.frame_rate_hz + 1e-9)));
+    const std::int64_t F = frames_per_run();
     out.frame_index = k;
     out.frame_id = static_cast<std::uint16_t>(k & 0xFFFF);
     out.rotation_start_ns = sc.start_epoch_ns + k * period;
@@ -386,7 +390,7 @@ Simulator::~Simulator() = default;
 const Scenario& Simulator::scenario() const noexcept { return impl_->sc; }
 const SensorModel& Simulator::sensor() const noexcept { return impl_->sm; }
 std::int64_t Simulator::frames_per_run() const noexcept {
-  return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::floor(impl_->sc.duration_s * impl_->sm.frame_rate_hz + 1e-9)));
+  return impl_->frames_per_run();
 }
 void Simulator::set_start_epoch_ns(std::int64_t ns) noexcept { impl_->sc.start_epoch_ns = ns; }
 void Simulator::set_keep_points(bool keep) noexcept { impl_->keep_points = keep; }

@@ -1,2 +1,1 @@
-add_library(rt_detect INTERFACE)
-target_link_libraries(rt_detect INTERFACE rt_core Eigen3::Eigen)
+rt_library(rt_detect SOURCES euclidean_clusterer.cpp box_fitting.cpp detector.cpp DEPS rt_core)

@@ -6,14 +6,41 @@
 namespace rt {
 
 struct DetectionConfig {
-  double cluster_tolerance = 0.35;  // [m] Euclidean clustering distance
-  int min_cluster_points = 5;
-  int max_cluster_points = 20000;
+  double cluster_tolerance = 0.35;  // [m] Euclidean clustering distance (3D, inclusive)
+  int min_cluster_points = 5;       // [points] smaller clusters are noise (after the 0.1 m voxel grid)
+  // Huge clusters (a bus beside the pole): the project's choice is to KEEP them
+  // whole (dropping or splitting a real vehicle loses or duplicates a track).
+  // Only the box fit is bounded: a cluster above this size is fitted on an
+  // evenly strided subsample of this many points; the box extents still come
+  // from every point. drop_huge_clusters = true restores PCL's behaviour.
+  int max_cluster_points = 20000;   // [points]
+  bool drop_huge_clusters = false;
+  int fit_max_points = 600;         // [points] cap of points fed to the L-shape search
+  // Merging (paper: all clusters inside a predicted box become one cluster).
+  // A cluster belongs to a predicted box when its centroid lies inside the box
+  // grown by this margin on every side (a margin, because the prediction is
+  // one frame old and boxes under-estimate size).
+  double merge_margin = 0.3;        // [m]
+  // L-shape fitting (Zhang et al. 2017, closeness criterion).
+  double lshape_step_deg = 1.0;     // [deg] angular step of the search
+  double delta_theta_deg = 15.0;    // [deg] Δθ_detection: search θ_track ± Δθ for associated clusters
+  double closeness_d0 = 0.01;       // [m] d0 of the closeness criterion (Zhang et al., Alg. 4)
+  // Cylinder fitting for pedestrians and small clusters.
+  // 0.7 m: a pedestrian's xy bounding box (<= 0.63 m square at any yaw) is
+  // below it, a cyclist seen from the side (1.7 x 0.5 m) is above it.
+  double d_min = 0.7;               // [m] square-equivalent circle diameter below which a cylinder is fitted
 
   template <class V> void visit(V& v) {
     v.field("cluster_tolerance", cluster_tolerance, {.unit = "m", .min = 0.05, .max = 5.0, .doc = "Euclidean clustering tolerance", .live = true});
     v.field("min_cluster_points", min_cluster_points, {.min = 1, .max = 1e6, .doc = "smallest cluster kept", .live = true});
-    v.field("max_cluster_points", max_cluster_points, {.min = 1, .max = 1e7, .doc = "largest cluster kept", .live = true});
+    v.field("max_cluster_points", max_cluster_points, {.min = 1, .max = 1e7, .doc = "clusters above this size are huge: kept whole (box fit on a subsample) unless drop_huge_clusters", .live = true});
+    v.field("drop_huge_clusters", drop_huge_clusters, {.doc = "drop clusters above max_cluster_points instead of keeping them", .live = true});
+    v.field("fit_max_points", fit_max_points, {.min = 10, .max = 1e6, .doc = "points fed to the L-shape search at most (strided subsample)", .live = true});
+    v.field("merge_margin", merge_margin, {.unit = "m", .min = 0.0, .max = 3.0, .doc = "margin around a predicted box inside which clusters are merged", .live = true});
+    v.field("lshape_step_deg", lshape_step_deg, {.unit = "deg", .min = 0.1, .max = 10.0, .doc = "angular step of the L-shape search", .live = true});
+    v.field("delta_theta_deg", delta_theta_deg, {.unit = "deg", .min = 0.0, .max = 44.0, .doc = "L-shape search half-window around the track's heading", .live = true});
+    v.field("closeness_d0", closeness_d0, {.unit = "m", .min = 1e-4, .max = 1.0, .doc = "minimum distance d0 of the closeness criterion", .live = true});
+    v.field("d_min", d_min, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "square-equivalent diameter below which a cylinder is fitted", .live = true});
   }
 };
 

@@ -1,1 +1,1 @@
-rt_library(rt_preprocess SOURCES preprocessor.cpp DEPS rt_core Eigen3::Eigen)
+rt_library(rt_preprocess SOURCES preprocessor.cpp voxel_grid.cpp DEPS rt_core)

@@ -3,10 +3,14 @@
 // removal, static crop boxes, voxel grid.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <vector>
 
+#include "core/mounting.hpp"
 #include "core/point_cloud.hpp"
 #include "preprocess/preprocess_config.hpp"
+#include "preprocess/voxel_grid.hpp"
 
 namespace rt {
 
@@ -14,22 +18,40 @@ namespace rt {
 struct PreprocessStats {
   std::uint32_t input = 0;
   std::uint32_t after_range = 0;   // range and field-of-view limits
-  std::uint32_t after_ground = 0;
+  std::uint32_t after_ground = 0;  // also after the max_z ceiling
   std::uint32_t after_static = 0;
   std::uint32_t after_voxel = 0;
+  std::uint32_t dropped_capacity = 0;  // points ignored because a frame exceeded the reserved capacity
 };
 
 class Preprocessor {
  public:
-  Preprocessor(const MountingConfig& mounting, const PreprocessConfig& config);
+  // Default scratch capacity when no hint is given [points per frame].
+  static constexpr std::size_t kDefaultMaxPoints = 131072;
+
+  // `max_points` sizes the internal scratch (the largest frame expected,
+  // e.g. FrameSource::max_points_per_frame()); larger frames are processed up
+  // to that many points and the rest is counted in stats.dropped_capacity.
+  Preprocessor(const MountingConfig& mounting, const PreprocessConfig& config,
+               std::size_t max_points = kDefaultMaxPoints);
   // Applies a new configuration (between frames, from the same thread as process()).
   void reconfigure(const MountingConfig& mounting, const PreprocessConfig& config);
+  // Re-sizes the scratch for frames of up to `max_points` points (allocates; not per frame).
+  void reserve(std::size_t max_points);
   // `in` is in the sensor frame; `out` receives object points in the base frame.
+  // `out` must have capacity reserved by the caller; it is never grown here.
   void process(const PointCloud& in, PointCloud& out, PreprocessStats& stats) noexcept;
+
+  const RigidTransform& sensor_to_base_transform() const noexcept { return tf_; }
 
  private:
   MountingConfig mounting_;
   PreprocessConfig config_;
+  RigidTransform tf_;
+  PointCloud base_;                   // every kept point, transformed
+  std::vector<std::uint32_t> keep_;   // indices into base_ surviving the filters
+  VoxelGrid voxel_;
+  std::size_t max_points_ = 0;
 };
 
 }  // namespace rt

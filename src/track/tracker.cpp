@@ -1,24 +1,378 @@
 #include "track/tracker.hpp"
 
+#include <algorithm>
+#include <cmath>
+
+#include "detect/box_fitting.hpp"
+#include "track/static_map.hpp"
+
 namespace rt {
 
-// PLACEHOLDER (skeleton): no detection yet. The observer work replaces this.
-Tracker::Tracker(const DetectionConfig& detection, const TrackingConfig& tracking)
-    : detection_(detection), tracking_(tracking) {}
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kDeg = kPi / 180.0;
+constexpr double kHalfPi = 0.5 * kPi;
+constexpr double kGatedCost = 1e6;  // cost of a pair beyond c_max (kept finite for the solver)
+
+// The k in {0, 1, 2, 3} for which angle + k·90° is closest to `ref`.
+int quadrant_to(double angle, double ref) noexcept {
+  int best = 0;
+  double best_err = 1e9;
+  for (int k = 0; k < 4; ++k) {
+    const double e = std::abs(wrap_angle(angle + k * kHalfPi - ref));
+    if (e < best_err) {
+      best_err = e;
+      best = k;
+    }
+  }
+  return best;
+}
+}  // namespace
+
+Tracker::Tracker(const DetectionConfig& detection, const TrackingConfig& tracking, std::size_t max_points)
+    : detection_(detection),
+      tracking_(tracking),
+      detector_(detection, max_points, static_cast<std::size_t>(std::max(1, tracking.max_tracks)) * 4) {
+  const auto max_tracks = static_cast<std::size_t>(std::max(1, tracking_.max_tracks));
+  const std::size_t max_det = max_tracks * 4;
+  tracks_.reserve(max_tracks);
+  hints_.reserve(max_tracks);
+  detections_.reserve(max_det);
+  det_track_.reserve(max_det);
+  track_det_.reserve(max_tracks);
+  rows_.reserve(max_tracks);
+  cols_.reserve(max_det);
+  cost_.reserve(max_tracks * max_det);
+  row_to_col_.reserve(max_det);
+  hungarian_.reserve(max_tracks, max_det);
+}
 
 void Tracker::reconfigure(const DetectionConfig& detection, const TrackingConfig& tracking) {
   detection_ = detection;
   tracking_ = tracking;
+  tracking_.max_tracks = static_cast<int>(tracks_.capacity());  // capacity is fixed at construction
+  detector_.reconfigure(detection);
 }
 
-void Tracker::reset() noexcept {}
+void Tracker::reset() noexcept {
+  tracks_.clear();
+  have_stamp_ = false;
+}
+
+DimensionModel Tracker::dim_model(int i) const noexcept {
+  DimensionModel m;
+  m.cell = tracking_.dim_cell;
+  m.d_max = tracking_.dim_max[static_cast<std::size_t>(i)];
+  m.alpha = tracking_.dim_alpha;
+  m.p_max = tracking_.dim_p_max;
+  m.p_min = tracking_.dim_p_min;
+  return m;
+}
+
+void Tracker::predict(Track& t, double dt, double now) const noexcept {
+  // Input u from the history over t_history (paper, "State fusion"): the
+  // change of the estimated velocity and yaw rate over the window; u = 0
+  // (constant velocity) with too little history.
+  Eigen::Vector3d u = Eigen::Vector3d::Zero();
+  const TrackHistory& h = t.history;
+  if (tracking_.t_history > 0.0 && h.size() >= 3 &&
+      t.assoc_frames >= static_cast<std::uint32_t>(tracking_.heading_align_frames)) {
+    std::size_t oldest = 0;
+    for (std::size_t i = 1; i < h.size(); ++i) {
+      if (now - h.at(i).t > tracking_.t_history + 1e-6) break;
+      oldest = i;
+    }
+    const double span = h.at(0).t - h.at(oldest).t;
+    if (oldest >= 2 && span >= 0.5 * tracking_.t_history) {
+      const HistorySample& a = h.at(oldest);
+      const HistorySample& b = h.at(0);
+      const double amax = tracking_.max_input_acc, wmax = tracking_.max_input_yaw_acc;
+      u(0) = std::clamp((b.vx - a.vx) / span, -amax, amax);
+      u(1) = std::clamp((b.vy - a.vy) / span, -amax, amax);
+      u(2) = std::clamp((b.yaw_rate - a.yaw_rate) / span, -wmax, wmax);
+    }
+  }
+  const MotionNoise w{tracking_.q_ax, tracking_.q_ay, tracking_.q_yaw_acc};
+  kf_predict(t.x, t.P, dt, u, w);
+}
+
+void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept {
+  Box2 b = d.box;
+  // Rolling shutter: the points were taken t_offset after the stamp.
+  b.x -= t.x(2) * d.t_offset_s;
+  b.y -= t.x(3) * d.t_offset_s;
+  const double speed = std::hypot(t.x(2), t.x(3));
+  bool with_yaw = true;
+  double r_yaw = tracking_.r_yaw_deg * kDeg;
+  double yaw_meas = b.yaw;
+  if (d.cylinder) {
+    // A cylinder carries no heading; a moving one takes it from the velocity.
+    with_yaw = speed > tracking_.cylinder_heading_speed &&
+               t.assoc_frames >= static_cast<std::uint32_t>(tracking_.heading_align_frames);
+    yaw_meas = std::atan2(t.x(3), t.x(2));
+    r_yaw = tracking_.r_yaw_velocity_deg * kDeg;
+  } else {
+    // The box is symmetric under 90° turns (l and w swap) and 180° turns:
+    // take the one closest to the track's heading, so a fit never flips it.
+    const int k = quadrant_to(b.yaw, t.x(4));
+    yaw_meas = wrap_angle(b.yaw + k * kHalfPi);
+    if (k % 2 == 1) std::swap(b.l, b.w);
+    b.yaw = yaw_meas;
+    // A partly visible box is short on its far side: once the size is
+    // settled, keep the edge nearest the sensor and grow the box away from it.
+    if (t.assoc_frames >= 3) {
+      const double c = std::cos(b.yaw), s = std::sin(b.yaw);
+      const double l_est = t.dims[0].mean(), w_est = t.dims[1].mean();
+      const double along = b.x * c + b.y * s;    // the sensor is at the origin
+      const double across = -b.x * s + b.y * c;
+      if (l_est > b.l) {
+        const double g = 0.5 * (l_est - b.l) * (along >= 0.0 ? 1.0 : -1.0);
+        b.x += g * c;
+        b.y += g * s;
+      }
+      if (w_est > b.w) {
+        const double g = 0.5 * (w_est - b.w) * (across >= 0.0 ? 1.0 : -1.0);
+        b.x -= g * s;
+        b.y += g * c;
+      }
+    }
+  }
+  kf_update(t.x, t.P, Eigen::Vector3d(b.x, b.y, yaw_meas), with_yaw, tracking_.r_pos, r_yaw);
+  // Dimensions (measured sides, not the grown box).
+  double l = d.box.l, w = d.box.w;
+  if (!d.cylinder && quadrant_to(d.box.yaw, t.x(4)) % 2 == 1) std::swap(l, w);
+  const double sd = tracking_.dim_meas_std;
+  t.dims[0].update(l, sd, dim_model(0));
+  t.dims[1].update(w, sd, dim_model(1));
+  t.dims[2].update(d.height, sd, dim_model(2));
+  t.z = 0.5 * t.dims[2].mean();
+  t.num_points = d.num_points;
+  t.associated = true;
+  ++t.assoc_frames;
+  align_heading(t, stats);
+}
+
+void Tracker::align_heading(Track& t, TrackerStats& stats) const noexcept {
+  // The heading is born modulo 180° (and a box seen from one side can be
+  // born 90° off). Once the velocity is trusted, the heading is snapped to
+  // the velocity's quadrant: it never points against the motion.
+  const double speed = std::hypot(t.x(2), t.x(3));
+  if (speed < tracking_.heading_align_speed ||
+      t.assoc_frames < static_cast<std::uint32_t>(tracking_.heading_align_frames)) {
+    return;
+  }
+  const int k = quadrant_to(t.x(4), std::atan2(t.x(3), t.x(2)));
+  if (k == 0) return;
+  t.x(4) = wrap_angle(t.x(4) + k * kHalfPi);
+  if (k % 2 == 1) t.dims[0].swap(t.dims[1]);
+  ++stats.heading_corrections;
+}
+
+void Tracker::refresh(Track& t, double now) noexcept {
+  ++t.age_frames;
+  const double l = t.dims[0].mean(), w = t.dims[1].mean(), h = t.dims[2].mean();
+  HistorySample s;
+  s.t = now;
+  s.associated = t.associated;
+  s.aspect = w > 1e-3 ? l / w : 0.0;
+  s.volume = l * w * h;
+  s.vx = t.x(2);
+  s.vy = t.x(3);
+  s.yaw_rate = t.x(5);
+  t.history.push(s);
+  t.existence = existence(tracking_, t.age_frames, t.history).p;
+  const bool speed_known = t.assoc_frames >= static_cast<std::uint32_t>(tracking_.heading_align_frames);
+  t.cls = classify(tracking_, l, t.dims[0].stddev(), w, t.dims[1].stddev(),
+                   speed_known ? std::hypot(t.x(2), t.x(3)) : -1.0);
+  smooth_classes(t.cls_smoothed, t.cls, tracking_.class_smoothing);
+}
+
+void Tracker::birth(const Detection& d, double now) noexcept {
+  Track t;
+  t.id = next_id_++;
+  if (next_id_ == 0) next_id_ = 1;  // 0 is never an id
+  t.x << d.box.x, d.box.y, 0.0, 0.0, wrap_angle(d.box.yaw), 0.0;  // paper: v = 0, ω = 0
+  t.P.setZero();
+  const double ps = tracking_.init_pos_std, vs = tracking_.init_vel_std;
+  const double ys = tracking_.init_yaw_std_deg * kDeg, ws = tracking_.init_yaw_rate_std;
+  t.P.diagonal() << ps * ps, ps * ps, vs * vs, vs * vs, ys * ys, ws * ws;
+  for (int i = 0; i < 3; ++i) t.dims[static_cast<std::size_t>(i)].reset(dim_model(i));
+  const double sd = tracking_.dim_meas_std;
+  t.dims[0].update(d.box.l, sd, dim_model(0));
+  t.dims[1].update(d.box.w, sd, dim_model(1));
+  t.dims[2].update(d.height, sd, dim_model(2));
+  t.z = 0.5 * t.dims[2].mean();
+  t.cls = {};
+  t.cls[static_cast<std::size_t>(ObjectClass::kOther)] = 1.0;  // paper: {0, 0, 0, 0, 0, 1}
+  t.cls_smoothed = t.cls;
+  t.existence = 0.5;  // paper: undecided
+  t.birth_t = now;
+  t.last_update_t = now;
+  t.age_frames = 1;
+  t.assoc_frames = 1;
+  t.num_points = d.num_points;
+  t.associated = true;
+  HistorySample s;
+  s.t = now;
+  s.associated = true;
+  s.aspect = t.dims[1].mean() > 1e-3 ? t.dims[0].mean() / t.dims[1].mean() : 0.0;
+  s.volume = t.dims[0].mean() * t.dims[1].mean() * t.dims[2].mean();
+  t.history.push(s);
+  tracks_.push_back(t);
+}
+
+void Tracker::write(const Track& t, double now, TrackedObject& o) const noexcept {
+  o = TrackedObject{};
+  o.id = t.id;
+  for (int i = 0; i < 6; ++i) o.state[static_cast<std::size_t>(i)] = t.x(i);
+  for (int r = 0; r < 6; ++r) {
+    for (int c = 0; c < 6; ++c) o.covariance[static_cast<std::size_t>(r * 6 + c)] = t.P(r, c);
+  }
+  o.z = t.z;
+  for (std::size_t i = 0; i < 3; ++i) {
+    o.dims[i] = t.dims[i].mean();
+    o.dims_std[i] = t.dims[i].stddev();
+  }
+  o.existence = t.existence;
+  o.class_probs = t.cls;
+  o.class_smoothed = t.cls_smoothed;
+  o.object_class = argmax_class(t.cls_smoothed);
+  o.age_s = now - t.birth_t;
+  o.since_update_s = now - t.last_update_t;
+  o.num_points = t.num_points;
+  o.age_frames = t.age_frames;
+}
 
 void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, ObjectList& out,
                    TrackerStats& stats) noexcept {
-  (void)object_points;
+  stats = {};
   out.sensor_stamp_ns = stamp_ns;
   out.objects.clear();
-  stats = {};
+  // --- Time (see the header): never a negative dt.
+  double dt = 0.0;
+  if (have_stamp_) {
+    const std::int64_t d_ns = stamp_ns - last_ns_;
+    if (d_ns < 0 || static_cast<double>(d_ns) * 1e-9 > tracking_.max_dt) {
+      reset();
+      ++stats.time_resets;
+    } else {
+      dt = static_cast<double>(d_ns) * 1e-9;
+    }
+  }
+  if (!have_stamp_) {
+    have_stamp_ = true;
+    t0_ns_ = stamp_ns;
+  }
+  last_ns_ = stamp_ns;
+  const double now = static_cast<double>(stamp_ns - t0_ns_) * 1e-9;
+
+  // --- Predict every track to the frame's time, and hand its box to the detector.
+  hints_.clear();
+  for (Track& t : tracks_) {
+    predict(t, dt, now);
+    t.associated = false;
+    TrackHint h;
+    h.box = {t.x(0), t.x(1), t.x(4), t.dims[0].mean(), t.dims[1].mean()};
+    const auto ped = static_cast<std::size_t>(ObjectClass::kPedestrian);
+    h.cylinder = argmax_class(t.cls_smoothed) == ObjectClass::kPedestrian && t.cls_smoothed[ped] > 0.5;
+    hints_.push_back(h);
+  }
+
+  // --- Detect: cluster, merge into predicted boxes (A_a), fit.
+  DetectorStats ds;
+  detector_.detect(object_points, hints_, detections_, ds);
+  stats.clusters = ds.clusters;
+  stats.detections = ds.detections;
+  stats.huge_clusters = ds.huge_clusters;
+
+  // --- Associate: A_a from the merging, then a gated Hungarian on the rest (A_b).
+  const std::size_t nt = tracks_.size(), nd = detections_.size();
+  track_det_.assign(nt, -1);
+  det_track_.assign(nd, -1);
+  for (std::size_t j = 0; j < nd; ++j) {
+    const std::int32_t ti = detections_[j].track;
+    if (ti >= 0 && static_cast<std::size_t>(ti) < nt && track_det_[static_cast<std::size_t>(ti)] < 0) {
+      track_det_[static_cast<std::size_t>(ti)] = static_cast<std::int32_t>(j);
+      det_track_[j] = ti;
+      ++stats.associated_box;
+    }
+  }
+  rows_.clear();
+  cols_.clear();
+  for (std::size_t i = 0; i < nt; ++i) {
+    if (track_det_[i] < 0) rows_.push_back(i);
+  }
+  for (std::size_t j = 0; j < nd; ++j) {
+    if (det_track_[j] < 0) cols_.push_back(j);
+  }
+  if (!rows_.empty() && !cols_.empty()) {
+    cost_.resize(rows_.size() * cols_.size());
+    bool any = false;
+    for (std::size_t r = 0; r < rows_.size(); ++r) {
+      const Track& t = tracks_[rows_[r]];
+      for (std::size_t c = 0; c < cols_.size(); ++c) {
+        const Box2& b = detections_[cols_[c]].box;
+        const double dist = std::hypot(b.x - t.x(0), b.y - t.x(1));
+        const bool ok = dist <= tracking_.gate_distance;
+        any = any || ok;
+        cost_[r * cols_.size() + c] = ok ? dist : kGatedCost;
+      }
+    }
+    row_to_col_.resize(rows_.size());
+    if (any && hungarian_.solve(cost_, rows_.size(), cols_.size(), row_to_col_)) {
+      for (std::size_t r = 0; r < rows_.size(); ++r) {
+        const int c = row_to_col_[r];
+        if (c < 0 || cost_[r * cols_.size() + static_cast<std::size_t>(c)] > tracking_.gate_distance) continue;  // gating at c_max
+        track_det_[rows_[r]] = static_cast<std::int32_t>(cols_[static_cast<std::size_t>(c)]);
+        det_track_[cols_[static_cast<std::size_t>(c)]] = static_cast<std::int32_t>(rows_[r]);
+        ++stats.associated_hungarian;
+      }
+    }
+  }
+
+  // --- Update state, dimensions, existence and class.
+  for (std::size_t i = 0; i < nt; ++i) {
+    Track& t = tracks_[i];
+    if (track_det_[i] >= 0) {
+      update(t, detections_[static_cast<std::size_t>(track_det_[i])], stats);
+      t.last_update_t = now;
+    }
+    refresh(t, now);
+  }
+
+  // --- Delete tracks unobserved for longer than t_delete(p).
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < nt; ++i) {
+    Track& t = tracks_[i];
+    const double t_del = delete_time(tracking_, map_zone(tracking_.areas, t.x(0), t.x(1)));
+    if (now - t.last_update_t > t_del + 1e-9) {
+      ++stats.deletions;
+      continue;
+    }
+    if (kept != i) tracks_[kept] = t;
+    ++kept;
+  }
+  tracks_.resize(kept);  // shrinking only: no allocation
+
+  // --- Initiate tracks from unassociated detections, except in occluded areas.
+  for (std::size_t j = 0; j < nd; ++j) {
+    if (det_track_[j] >= 0) continue;
+    const Detection& d = detections_[j];
+    if (map_zone(tracking_.areas, d.box.x, d.box.y) == MapZone::kOccluded || tracks_.size() >= tracks_.capacity()) {
+      ++stats.births_refused;
+      continue;
+    }
+    birth(d, now);
+    ++stats.births;
+  }
+
+  // --- Output.
+  if (out.objects.capacity() < tracks_.capacity()) out.objects.reserve(tracks_.capacity());  // first call only
+  for (const Track& t : tracks_) {
+    out.objects.emplace_back();
+    write(t, now, out.objects.back());
+  }
+  stats.tracks = static_cast<std::uint32_t>(tracks_.size());
 }
 
 }  // namespace rt

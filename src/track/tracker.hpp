@@ -1,13 +1,32 @@
 // The tracking stage: object points in the base frame -> tracked object list.
 // Paper, figure "overview": predict -> detect (cluster, merge, fit) ->
 // associate -> update (state, dimension, existence, class) -> initiate -> delete.
+//
+// Time rule (Tracker::step): the filter never sees dt < 0. A frame stamped
+// earlier than the previous one (time went backwards) or more than
+// TrackingConfig::max_dt after it drops every track and starts afresh
+// (stats.time_resets counts it); a frame with the same stamp is processed
+// without a prediction (dt = 0).
+//
+// Rolling shutter: each detection carries its points' mean time after the
+// stamp (PointCloud::t_offset_ns); an associated measurement is moved back to
+// the frame stamp with the track's predicted velocity, so the object list is
+// valid at stamp_ns.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "core/object_list.hpp"
 #include "core/point_cloud.hpp"
 #include "detect/detection_config.hpp"
+#include "detect/detector.hpp"
+#include "track/classifier.hpp"
+#include "track/dimension_estimator.hpp"
+#include "track/existence.hpp"
+#include "track/hungarian.hpp"
+#include "track/kalman_filter.hpp"
 #include "track/tracking_config.hpp"
 
 namespace rt {
@@ -18,21 +37,76 @@ struct TrackerStats {
   std::uint32_t tracks = 0;
   std::uint32_t births = 0;
   std::uint32_t deletions = 0;
+  std::uint32_t associated_box = 0;        // by box intersection (A_a)
+  std::uint32_t associated_hungarian = 0;  // by the gated optimal assignment (A_b)
+  std::uint32_t huge_clusters = 0;
+  std::uint32_t births_refused = 0;        // occluded area or track capacity full
+  std::uint32_t time_resets = 0;           // time went backwards or jumped beyond max_dt
+  std::uint32_t heading_corrections = 0;   // heading snapped to the velocity's quadrant
 };
 
 class Tracker {
  public:
-  Tracker(const DetectionConfig& detection, const TrackingConfig& tracking);
+  static constexpr std::size_t kDefaultMaxPoints = 131072;
+
+  // `max_points`: the largest object cloud expected per frame (sizes the detector's scratch).
+  Tracker(const DetectionConfig& detection, const TrackingConfig& tracking,
+          std::size_t max_points = kDefaultMaxPoints);
+  // Keeps the tracks (max_tracks and the dimension grid layout apply to new tracks only).
   void reconfigure(const DetectionConfig& detection, const TrackingConfig& tracking);
   // Drops every track (used when sensor time jumps).
   void reset() noexcept;
   // Processes one frame stamped `stamp_ns` [ns]; fills out.objects (base frame fields).
+  // out.objects is reserved to max_tracks on the first call, then never grows.
   void step(const PointCloud& object_points, std::int64_t stamp_ns, ObjectList& out,
             TrackerStats& stats) noexcept;
 
+  // The detections of the last step (for diagnostics, tests and the viewer).
+  const std::vector<Detection>& detections() const noexcept { return detections_; }
+
  private:
+  struct Track {
+    std::uint32_t id = 0;
+    State6 x = State6::Zero();
+    Cov6 P = Cov6::Identity();
+    std::array<DimensionGrid, 3> dims{};
+    double z = 0.0;
+    TrackHistory history;
+    ClassVector cls{};
+    ClassVector cls_smoothed{};
+    double existence = 0.5;
+    double birth_t = 0.0;
+    double last_update_t = 0.0;
+    std::uint32_t age_frames = 0;
+    std::uint32_t assoc_frames = 0;
+    std::uint32_t num_points = 0;
+    bool associated = false;
+  };
+
+  void predict(Track& t, double dt, double now) const noexcept;
+  void update(Track& t, const Detection& d, TrackerStats& stats) noexcept;
+  void align_heading(Track& t, TrackerStats& stats) const noexcept;
+  void refresh(Track& t, double now) noexcept;
+  void birth(const Detection& d, double now) noexcept;
+  void write(const Track& t, double now, TrackedObject& o) const noexcept;
+  DimensionModel dim_model(int i) const noexcept;
+
   DetectionConfig detection_;
   TrackingConfig tracking_;
+  Detector detector_;
+  std::vector<Track> tracks_;
+  std::vector<TrackHint> hints_;
+  std::vector<Detection> detections_;
+  std::vector<std::int32_t> det_track_;  // detection -> track index, -1 = none
+  std::vector<std::int32_t> track_det_;  // track -> detection index, -1 = none
+  std::vector<std::size_t> rows_, cols_;
+  std::vector<double> cost_;
+  std::vector<int> row_to_col_;
+  HungarianSolver hungarian_;
+  std::uint32_t next_id_ = 1;
+  bool have_stamp_ = false;
+  std::int64_t t0_ns_ = 0;
+  std::int64_t last_ns_ = 0;
 };
 
 }  // namespace rt

@@ -1,17 +1,161 @@
 // Configuration of the tracker (paper, sections "Association" to "Object management").
+// Defaults are the paper's where it gives a value; every other choice is
+// explained beside its field.
 #pragma once
+
+#include <array>
+#include <string>
+#include <vector>
 
 #include "core/config_fields.hpp"
 
 namespace rt {
 
+// Normal prior of one class's length and width (paper, section "Classification").
+struct ClassPrior {
+  double length_mean = 1.0;  // [m]
+  double length_std = 0.2;   // [m]
+  double width_mean = 0.6;   // [m]
+  double width_std = 0.2;    // [m]
+  double max_speed = 100.0;  // [m/s] speeds well above this make the class unlikely (project's addition)
+
+  template <class V> void visit(V& v) {
+    v.field("length_mean", length_mean, {.unit = "m", .min = 0.0, .max = 50.0, .doc = "mean length of the class"});
+    v.field("length_std", length_std, {.unit = "m", .min = 0.01, .max = 20.0, .doc = "standard deviation of the length"});
+    v.field("width_mean", width_mean, {.unit = "m", .min = 0.0, .max = 10.0, .doc = "mean width of the class"});
+    v.field("width_std", width_std, {.unit = "m", .min = 0.01, .max = 5.0, .doc = "standard deviation of the width"});
+    v.field("max_speed", max_speed, {.unit = "m/s", .min = 0.0, .max = 200.0, .doc = "speed above which the class fades out (soft, 1 m/s logistic)"});
+  }
+};
+
+// A polygon of the static visibility map (paper, section "Object management").
+struct MapArea {
+  enum class Kind { kVisible, kOccluded };
+  Kind kind = Kind::kVisible;
+  std::vector<std::array<double, 2>> vertices;  // [m] base frame, x y, either orientation
+
+  template <class V> void visit(V& v) {
+    v.choice("kind", kind, {{"visible", Kind::kVisible}, {"occluded", Kind::kOccluded}}, {.doc = "statically visible or occluded area"});
+    v.field("vertices", vertices, {.unit = "m", .doc = "polygon vertices x y in the base frame"});
+  }
+};
+
 struct TrackingConfig {
-  double gate_distance = 2.5;  // [m] c_max: association gate on the Euclidean cost
-  double t_delete_visible = 1.0;  // [s] paper: 1 s
+  // --- Association.
+  double gate_distance = 2.5;  // [m] c_max: gate on the Euclidean centre distance (paper leaves it open; 2.5 m = 25 m/s of unexplained motion at 10 Hz)
+
+  // --- Kalman filter (paper, section "State fusion"). W = diag(q_ax, q_ay, q_ω̇).
+  double q_ax = 4.0;           // [m^2/s^4] white acceleration noise x; σ_a = 2 m/s^2 covers urban braking
+  double q_ay = 4.0;           // [m^2/s^4]
+  double q_yaw_acc = 1.0;      // [rad^2/s^4] yaw acceleration noise
+  double r_pos = 0.15;         // [m] std of a box centre measurement (0.1 m voxels, L-shape noise)
+  double r_yaw_deg = 6.0;      // [deg] std of an L-shape heading measurement
+  double r_yaw_velocity_deg = 20.0;  // [deg] std of the heading taken from the velocity (cylinders)
+  double t_history = 0.5;      // [s] window of the input estimate u (paper: "last t_history seconds"; 5 frames at 10 Hz)
+  double max_input_acc = 5.0;  // [m/s^2] |a| of the estimated input is clamped (a noisy history must not launch a track)
+  double max_input_yaw_acc = 2.0;  // [rad/s^2] |ω̇| clamp
+  double init_pos_std = 0.5;   // [m] initial covariance (paper gives none)
+  double init_vel_std = 5.0;   // [m/s] v = 0 at birth, so a wide σ lets the first updates set it
+  double init_yaw_std_deg = 30.0;  // [deg]
+  double init_yaw_rate_std = 0.5;  // [rad/s]
+  double max_dt = 2.0;         // [s] a forward time jump above this resets the tracks (above every t_delete)
+
+  // --- Heading (the box's 90/180 degree ambiguity).
+  double heading_align_speed = 1.5;  // [m/s] above this speed the heading is snapped to the velocity's quadrant
+  int heading_align_frames = 4;      // [frames] associated frames before the velocity is trusted
+  double cylinder_heading_speed = 0.8;  // [m/s] cylinders measure the heading from the velocity above this speed
+
+  // --- Dimension estimation (paper, section "Dimension Estimation", after Aeberhard).
+  double dim_cell = 0.1;       // [m] Δd, paper: 0.1 m
+  std::array<double, 3> dim_max{20.0, 5.0, 5.0};  // [m] d_max of l, w, h
+  double dim_alpha = 0.92;     // forgetting factor α, paper: 0.92
+  double dim_p_max = 0.9;      // P_max of p_d (figure "dimension_estimation")
+  double dim_p_min = 0.1;      // P_min of p_d
+  double dim_meas_std = 0.25;  // [m] σ of a measured box side (the width of p_d's step)
+
+  // --- Existence (paper, section "Existence probability estimation").
+  // Weights of f_N f_A f_AR f_V f_v f_ω. The paper gives none. Chosen so that
+  // a steady track crosses 0.5 within a few frames while one associated in
+  // 1 frame of 3 with a jumping box stays below 0.35: the association rate
+  // and the motion consistency carry most weight, age is a ramp.
+  std::array<double, 6> existence_weights{0.2, 0.35, 0.1, 0.1, 0.15, 0.1};
+  double k_age = 0.4;          // paper: 0.4
+  double n_offset = 5.0;       // [frames] paper: 5
+  double t_aspect = 1.0;       // t_AR, paper: 1.0
+  double t_volume = 1.0;       // [m^3] t_V, paper: 1.0
+  double t_velocity = 2.0;     // [m/s] t_v, paper: 2.0
+  double t_yaw_rate = 1.0;     // [rad/s] t_ω, paper: 1.0
+  int history_frames = 20;     // [frames] window of f_A and of the standard deviations (2 s at 10 Hz)
+
+  // --- Classification (paper, section "Classification"). Length priors from
+  // the figure "length_classification"; widths are the project's choice:
+  // pedestrian 0.6 (shoulder breadth ~0.5 m plus arms), bicycle handlebars
+  // 0.6-0.7 m, motorcycle 0.8 m, car 1.85 m (mean of current passenger cars),
+  // truck 2.5 m (2.55-2.6 m legal limit in the EU/Canada).
+  std::array<ClassPrior, 5> class_priors{{
+      {1.0, 0.2, 0.6, 0.2, 4.0},     // pedestrian (running 4 m/s)
+      {1.8, 0.3, 0.65, 0.2, 15.0},   // cyclist
+      {2.2, 0.5, 0.8, 0.25, 60.0},   // motorcycle
+      {4.8, 0.74, 1.85, 0.25, 60.0},  // car
+      {12.0, 2.0, 2.5, 0.3, 40.0},   // truck
+  }};
+  // "Other": a flat likelihood (a uniform density over 0..d_max) in each
+  // dimension, so it wins only when the box fits no class, e.g. 7 m long.
+  double other_density_scale = 1.0;  // multiplies the uniform 1/d_max density of "other"
+  double class_smoothing = 0.9;      // β of the smoothed class: c_s = β c_s + (1 - β) c (≈1 s memory at 10 Hz)
+
+  // --- Object management.
+  double t_delete_visible = 1.0;   // [s] paper: 1 s
+  double t_delete_occluded = 2.0;  // [s] paper: up to 2 s
+  double t_delete_outside = 0.0;   // [s] paper: 0 s outside the map (only when a map is configured)
+  std::vector<MapArea> areas;      // static map; empty = everywhere visible
+  int max_tracks = 256;            // preallocated capacity; births beyond it are refused
 
   template <class V> void visit(V& v) {
     v.field("gate_distance", gate_distance, {.unit = "m", .min = 0.1, .max = 20.0, .doc = "association gate c_max", .live = true});
+    v.field("q_ax", q_ax, {.unit = "m^2/s^4", .min = 0.0, .max = 1e3, .doc = "process noise of the x acceleration (W)", .live = true});
+    v.field("q_ay", q_ay, {.unit = "m^2/s^4", .min = 0.0, .max = 1e3, .doc = "process noise of the y acceleration (W)", .live = true});
+    v.field("q_yaw_acc", q_yaw_acc, {.unit = "rad^2/s^4", .min = 0.0, .max = 1e3, .doc = "process noise of the yaw acceleration (W)", .live = true});
+    v.field("r_pos", r_pos, {.unit = "m", .min = 0.001, .max = 10.0, .doc = "std of the measured box centre", .live = true});
+    v.field("r_yaw_deg", r_yaw_deg, {.unit = "deg", .min = 0.01, .max = 90.0, .doc = "std of the measured box heading", .live = true});
+    v.field("r_yaw_velocity_deg", r_yaw_velocity_deg, {.unit = "deg", .min = 0.01, .max = 90.0, .doc = "std of the heading taken from the velocity", .live = true});
+    v.field("t_history", t_history, {.unit = "s", .min = 0.0, .max = 10.0, .doc = "history window of the acceleration input estimate", .live = true});
+    v.field("max_input_acc", max_input_acc, {.unit = "m/s^2", .min = 0.0, .max = 20.0, .doc = "clamp of the estimated acceleration input", .live = true});
+    v.field("max_input_yaw_acc", max_input_yaw_acc, {.unit = "rad/s^2", .min = 0.0, .max = 20.0, .doc = "clamp of the estimated yaw acceleration input", .live = true});
+    v.field("init_pos_std", init_pos_std, {.unit = "m", .min = 0.001, .max = 10.0, .doc = "initial position std", .live = true});
+    v.field("init_vel_std", init_vel_std, {.unit = "m/s", .min = 0.001, .max = 50.0, .doc = "initial velocity std", .live = true});
+    v.field("init_yaw_std_deg", init_yaw_std_deg, {.unit = "deg", .min = 0.01, .max = 180.0, .doc = "initial heading std", .live = true});
+    v.field("init_yaw_rate_std", init_yaw_rate_std, {.unit = "rad/s", .min = 0.001, .max = 10.0, .doc = "initial yaw rate std", .live = true});
+    v.field("max_dt", max_dt, {.unit = "s", .min = 0.01, .max = 60.0, .doc = "forward time jump that resets the tracks", .live = true});
+    v.field("heading_align_speed", heading_align_speed, {.unit = "m/s", .min = 0.0, .max = 50.0, .doc = "speed above which the heading follows the velocity's quadrant", .live = true});
+    v.field("heading_align_frames", heading_align_frames, {.unit = "frames", .min = 1, .max = 1000, .doc = "associated frames before the velocity sets the heading", .live = true});
+    v.field("cylinder_heading_speed", cylinder_heading_speed, {.unit = "m/s", .min = 0.0, .max = 50.0, .doc = "speed above which cylinder fits take the heading from the velocity", .live = true});
+    v.field("dim_cell", dim_cell, {.unit = "m", .min = 0.01, .max = 1.0, .doc = "cell size of the dimension grids", .live = false});
+    v.field("dim_max", dim_max, {.unit = "m", .doc = "largest l w h of the dimension grids", .live = false});
+    v.field("dim_alpha", dim_alpha, {.min = 0.0, .max = 1.0, .doc = "forgetting factor of the dimension grids", .live = true});
+    v.field("dim_p_max", dim_p_max, {.min = 0.5, .max = 0.999, .doc = "P_max of the inverse sensor model", .live = true});
+    v.field("dim_p_min", dim_p_min, {.min = 0.001, .max = 0.5, .doc = "P_min of the inverse sensor model", .live = true});
+    v.field("dim_meas_std", dim_meas_std, {.unit = "m", .min = 0.01, .max = 5.0, .doc = "std of a measured box side", .live = true});
+    v.field("existence_weights", existence_weights, {.doc = "weights of f_N f_A f_AR f_V f_v f_w (sum 1)", .live = true});
+    v.field("k_age", k_age, {.min = 0.0, .max = 10.0, .doc = "slope of the age factor", .live = true});
+    v.field("n_offset", n_offset, {.unit = "frames", .min = 0.0, .max = 1000.0, .doc = "offset of the age factor", .live = true});
+    v.field("t_aspect", t_aspect, {.min = 1e-3, .max = 100.0, .doc = "threshold t_AR of the aspect ratio factor", .live = true});
+    v.field("t_volume", t_volume, {.unit = "m^3", .min = 1e-3, .max = 100.0, .doc = "threshold t_V of the volume factor", .live = true});
+    v.field("t_velocity", t_velocity, {.unit = "m/s", .min = 1e-3, .max = 100.0, .doc = "threshold t_v of the velocity factor", .live = true});
+    v.field("t_yaw_rate", t_yaw_rate, {.unit = "rad/s", .min = 1e-3, .max = 100.0, .doc = "threshold t_w of the yaw rate factor", .live = true});
+    v.field("history_frames", history_frames, {.unit = "frames", .min = 2, .max = 64, .doc = "window of the existence factors", .live = true});
+    v.section("pedestrian", class_priors[0], "pedestrian size prior");
+    v.section("cyclist", class_priors[1], "cyclist size prior");
+    v.section("motorcycle", class_priors[2], "motorcycle size prior");
+    v.section("car", class_priors[3], "car size prior");
+    v.section("truck", class_priors[4], "truck size prior");
+    v.field("other_density_scale", other_density_scale, {.min = 0.0, .max = 100.0, .doc = "scale of the flat likelihood of the class other", .live = true});
+    v.field("class_smoothing", class_smoothing, {.min = 0.0, .max = 0.999, .doc = "memory of the smoothed class", .live = true});
     v.field("t_delete_visible", t_delete_visible, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "deletion time in visible areas", .live = true});
+    v.field("t_delete_occluded", t_delete_occluded, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "deletion time in occluded areas", .live = true});
+    v.field("t_delete_outside", t_delete_outside, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "deletion time outside the map", .live = true});
+    v.list("areas", areas, "static map of visible and occluded polygons");
+    v.field("max_tracks", max_tracks, {.min = 1, .max = 4096, .doc = "track capacity", .live = false});
   }
 };
 

@@ -1,0 +1,96 @@
+#include "detect/box_fitting.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace rt {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}
+
+double wrap_angle(double a) noexcept {
+  a = std::fmod(a + kPi, 2.0 * kPi);
+  if (a <= 0.0) a += 2.0 * kPi;
+  return a - kPi;
+}
+
+Box2 box_at_yaw(const float* x, const float* y, std::size_t n, double cx, double cy, double yaw) noexcept {
+  const float c = static_cast<float>(std::cos(yaw)), s = static_cast<float>(std::sin(yaw));
+  float c1min = std::numeric_limits<float>::max(), c1max = -c1min, c2min = c1min, c2max = -c1min;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float a = x[i] * c + y[i] * s;
+    const float b = -x[i] * s + y[i] * c;
+    c1min = std::min(c1min, a);
+    c1max = std::max(c1max, a);
+    c2min = std::min(c2min, b);
+    c2max = std::max(c2max, b);
+  }
+  Box2 box;
+  if (n == 0) return box;
+  const double m1 = 0.5 * (c1min + c1max), m2 = 0.5 * (c2min + c2max);
+  box.x = cx + m1 * c - m2 * s;
+  box.y = cy + m1 * s + m2 * c;
+  box.yaw = yaw;
+  box.l = c1max - c1min;
+  box.w = c2max - c2min;
+  return box;
+}
+
+Box2 fit_lshape(const float* fx, const float* fy, std::size_t n_fit, const float* ax, const float* ay,
+                std::size_t n_all, double cx, double cy, const LShapeParams& p) noexcept {
+  if (n_fit < 2) return box_at_yaw(ax, ay, n_all, cx, cy, p.theta_min);
+  const float d0 = static_cast<float>(p.d0);
+  double best_theta = p.theta_min;
+  float best_score = -1.0F;
+  const double step = std::max(p.step, 1e-4);
+  const int steps = static_cast<int>(std::floor((p.theta_max - p.theta_min) / step + 1e-9)) + 1;
+  const float nf = static_cast<float>(n_fit);
+  for (int k = 0; k < steps; ++k) {
+    const double theta = p.theta_min + k * step;
+    const float c = static_cast<float>(std::cos(theta)), s = static_cast<float>(std::sin(theta));
+    // Pass 1: extents and sums of the projections C1 (on e1) and C2 (on e2).
+    float c1min = std::numeric_limits<float>::max(), c1max = -c1min, c2min = c1min, c2max = -c1min;
+    float s1 = 0, s2 = 0;
+    for (std::size_t i = 0; i < n_fit; ++i) {
+      const float a = fx[i] * c + fy[i] * s;
+      const float b = -fx[i] * s + fy[i] * c;
+      c1min = std::min(c1min, a);
+      c1max = std::max(c1max, a);
+      c2min = std::min(c2min, b);
+      c2max = std::max(c2max, b);
+      s1 += a;
+      s2 += b;
+    }
+    // Algorithm 4: per axis, the edge whose distance vector has the smaller
+    // norm; ||cmax - C||^2 = n cmax^2 - 2 cmax ΣC + ΣC^2 (closed form, no pass).
+    const bool use_max1 = nf * c1max * c1max - 2 * c1max * s1 < nf * c1min * c1min - 2 * c1min * s1;
+    const bool use_max2 = nf * c2max * c2max - 2 * c2max * s2 < nf * c2min * c2min - 2 * c2min * s2;
+    // Pass 2: β = Σ 1 / max(min(d1, d2), d0).
+    float score = 0.0F;
+    for (std::size_t i = 0; i < n_fit; ++i) {
+      const float a = fx[i] * c + fy[i] * s;
+      const float b = -fx[i] * s + fy[i] * c;
+      const float d1 = use_max1 ? c1max - a : a - c1min;
+      const float d2 = use_max2 ? c2max - b : b - c2min;
+      score += 1.0F / std::max(std::min(d1, d2), d0);
+    }
+    if (score > best_score) {
+      best_score = score;
+      best_theta = theta;
+    }
+  }
+  return box_at_yaw(ax, ay, n_all, cx, cy, best_theta);
+}
+
+Box2 fit_cylinder(const float* x, const float* y, std::size_t n, double cx, double cy, double yaw) noexcept {
+  Box2 aabb = box_at_yaw(x, y, n, cx, cy, 0.0);
+  const double d = std::max(aabb.l, aabb.w);
+  aabb.l = d;
+  aabb.w = d;
+  aabb.yaw = yaw;
+  return aabb;
+}
+
+}  // namespace rt

@@ -1,0 +1,64 @@
+// The detector (paper, section "Object Detection"): Euclidean clustering,
+// merging of the clusters inside each predicted track box (association
+// matrix A_a), and a box per (merged) cluster by L-shape or cylinder fitting.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "core/point_cloud.hpp"
+#include "detect/box_fitting.hpp"
+#include "detect/detection_config.hpp"
+#include "detect/euclidean_clusterer.hpp"
+
+namespace rt {
+
+// A track's predicted box, as the detector needs it.
+struct TrackHint {
+  Box2 box;               // predicted centre, heading, estimated l and w
+  bool cylinder = false;  // the track is classed pedestrian: fit a cylinder
+};
+
+struct Detection {
+  Box2 box;                   // base frame; for cylinders l = w = diameter
+  double height = 0.0;        // [m] highest point above the ground (boxes stand on z = 0)
+  bool cylinder = false;      // cylinder model: the yaw carries no information
+  bool huge = false;          // above max_cluster_points (fitted on a subsample)
+  std::int32_t track = -1;    // index into the hints when merged into a predicted box (A_a), else -1
+  std::uint32_t num_points = 0;
+  std::uint32_t num_clusters = 0;  // clusters merged into this detection
+  double t_offset_s = 0.0;    // mean point time after the frame stamp [s] (rolling shutter)
+};
+
+struct DetectorStats {
+  std::uint32_t clusters = 0;
+  std::uint32_t huge_clusters = 0;
+  std::uint32_t dropped_huge = 0;
+  std::uint32_t merged = 0;     // detections made by merging into a predicted box
+  std::uint32_t detections = 0;
+};
+
+class Detector {
+ public:
+  Detector(const DetectionConfig& config, std::size_t max_points, std::size_t max_detections);
+  void reconfigure(const DetectionConfig& config) { config_ = config; }
+  // `out` is cleared and filled; it holds at most max_detections (capacity reserved here).
+  void detect(const PointCloud& pts, const std::vector<TrackHint>& hints, std::vector<Detection>& out,
+              DetectorStats& stats) noexcept;
+  const EuclideanClusterer& clusterer() const noexcept { return clusterer_; }
+
+ private:
+  void fit(const PointCloud& pts, const TrackHint* hint, Detection& det) noexcept;
+
+  DetectionConfig config_;
+  EuclideanClusterer clusterer_;
+  std::size_t max_detections_;
+  std::vector<double> cx_, cy_;         // cluster centroids
+  std::vector<std::int32_t> owner_;     // hint owning each cluster, -1 = none
+  std::vector<std::int32_t> head_, next_;  // per hint: linked list of its clusters
+  std::vector<std::uint32_t> members_;  // cluster ids of the detection being fitted
+  std::vector<float> gx_, gy_, sx_, sy_;
+};
+
+}  // namespace rt

@@ -1,0 +1,65 @@
+// Hashed voxel grid: one output point per occupied voxel, at the centroid of
+// the voxel's points (the semantics of pcl::VoxelGrid), in O(n).
+//
+// An open-addressing hash table keyed by the packed voxel index replaces
+// PCL's sort; its capacity is reserved once (reserve()), and only the slots
+// touched by a frame are cleared afterwards, so a warm filter does not
+// allocate. Output order is the order in which voxels were first hit, which
+// makes the result deterministic for a given input.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "core/point_cloud.hpp"
+
+namespace rt {
+
+class VoxelGrid {
+ public:
+  // Capacity for `max_points` input points per call.
+  void reserve(std::size_t max_points);
+  // Appends the centroids of the voxels of `in` (indices `idx`) to `out`.
+  // Every column is averaged (intensity, time offset); ring is taken from the
+  // voxel's first point. Points beyond the reserved capacity are ignored
+  // (counted in dropped()). `leaf` [m] > 0.
+  void filter(const PointCloud& in, const std::vector<std::uint32_t>& idx, double leaf,
+              PointCloud& out) noexcept;
+  std::size_t dropped() const noexcept { return dropped_; }
+
+ private:
+  struct Acc {
+    double x, y, z, i;
+    std::uint64_t t;
+    std::uint32_t n;
+    std::uint16_t ring;
+  };
+  std::vector<std::uint64_t> keys_;   // packed voxel index + 1 (0 = empty slot)
+  std::vector<std::uint32_t> slots_;  // index into acc_
+  std::vector<std::uint32_t> used_;   // slots touched in this call
+  std::vector<Acc> acc_;
+  std::size_t mask_ = 0;
+  std::size_t dropped_ = 0;
+};
+
+// Packs a 3D integer cell index (each coordinate within +-2^20) into 63 bits.
+inline std::uint64_t pack_cell(std::int64_t ix, std::int64_t iy, std::int64_t iz) noexcept {
+  constexpr std::int64_t kOff = 1 << 20;
+  constexpr std::uint64_t kMask = (1U << 21) - 1U;
+  return ((static_cast<std::uint64_t>(ix + kOff) & kMask) << 42) |
+         ((static_cast<std::uint64_t>(iy + kOff) & kMask) << 21) |
+         (static_cast<std::uint64_t>(iz + kOff) & kMask);
+}
+
+// A mixing hash for packed cells (splitmix64 finaliser).
+inline std::uint64_t hash_cell(std::uint64_t k) noexcept {
+  k ^= k >> 30;
+  k *= 0xbf58476d1ce4e5b9ULL;
+  k ^= k >> 27;
+  k *= 0x94d049bb133111ebULL;
+  k ^= k >> 31;
+  return k;
+}
+
+}  // namespace rt

@@ -1,0 +1,71 @@
+#include "track/classifier.hpp"
+
+#include <cmath>
+
+namespace rt {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+constexpr int kOther = static_cast<int>(ObjectClass::kOther);
+
+double normal_pdf(double x, double mu, double var) noexcept {
+  return std::exp(-0.5 * (x - mu) * (x - mu) / var) / std::sqrt(2.0 * kPi * var);
+}
+
+void normalise(ClassVector& c) noexcept {
+  double s = 0.0;
+  for (double v : c) s += v;
+  if (!(s > 0.0)) {
+    c = {};
+    c[kOther] = 1.0;
+    return;
+  }
+  for (double& v : c) v /= s;
+}
+}  // namespace
+
+ClassVector classify_dimension(const TrackingConfig& cfg, int dim, double d, double d_std) noexcept {
+  ClassVector p{};
+  for (int j = 0; j < kOther; ++j) {
+    const ClassPrior& c = cfg.class_priors[static_cast<std::size_t>(j)];
+    const double mu = dim == 0 ? c.length_mean : c.width_mean;
+    const double sd = dim == 0 ? c.length_std : c.width_std;
+    p[static_cast<std::size_t>(j)] = normal_pdf(d, mu, sd * sd + d_std * d_std);
+  }
+  // Other: uniform density over [0, d_max] of that dimension.
+  const double d_max = cfg.dim_max[static_cast<std::size_t>(dim)];
+  p[kOther] = cfg.other_density_scale / (d_max > 0.0 ? d_max : 1.0);
+  normalise(p);  // Bayes with uniform class priors: divide by the marginal
+  return p;
+}
+
+ClassVector classify(const TrackingConfig& cfg, double l, double l_std, double w, double w_std,
+                     double speed) noexcept {
+  const ClassVector pl = classify_dimension(cfg, 0, l, l_std);
+  const ClassVector pw = classify_dimension(cfg, 1, w, w_std);
+  ClassVector c{};
+  for (std::size_t j = 0; j < c.size(); ++j) c[j] = pl[j] * pw[j];
+  if (speed >= 0.0) {
+    for (int j = 0; j < kOther; ++j) {
+      const double vmax = cfg.class_priors[static_cast<std::size_t>(j)].max_speed;
+      c[static_cast<std::size_t>(j)] *= 1.0 / (1.0 + std::exp(speed - vmax));
+    }
+  }
+  normalise(c);
+  return c;
+}
+
+void smooth_classes(ClassVector& smoothed, const ClassVector& instant, double beta) noexcept {
+  for (std::size_t j = 0; j < smoothed.size(); ++j) smoothed[j] = beta * smoothed[j] + (1.0 - beta) * instant[j];
+  normalise(smoothed);
+}
+
+ObjectClass argmax_class(const ClassVector& c) noexcept {
+  std::size_t best = static_cast<std::size_t>(kOther);
+  for (std::size_t j = 0; j < c.size(); ++j) {
+    if (c[j] > c[best]) best = j;
+  }
+  return static_cast<ObjectClass>(best);
+}
+
+}  // namespace rt

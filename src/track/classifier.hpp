@@ -1,0 +1,31 @@
+// Size-based classification (paper, section "Classification"): per dimension
+// i and class j a normal prior N(μ_j^i, σ_j^i); the likelihood of the
+// estimate d̃ uses σ² = σ_j² + σ_d̃²; Bayes with the marginal over classes;
+// the class vector is the product over length and width, renormalised
+// (height is not used, as in the paper). "Other" has a flat likelihood (the
+// project's rule, see TrackingConfig). A soft speed limit per class is the
+// project's addition: a 6 m/s "pedestrian" is a cyclist.
+#pragma once
+
+#include <array>
+
+#include "core/object_list.hpp"
+#include "track/tracking_config.hpp"
+
+namespace rt {
+
+using ClassVector = std::array<double, kNumClasses>;
+
+// The posterior over classes for one dimension (0 = length, 1 = width), uniform class priors.
+ClassVector classify_dimension(const TrackingConfig& cfg, int dim, double d, double d_std) noexcept;
+
+// The instantaneous class vector from the estimated l and w (and speed [m/s], < 0 to ignore it).
+ClassVector classify(const TrackingConfig& cfg, double l, double l_std, double w, double w_std,
+                     double speed) noexcept;
+
+// Temporal smoothing of the class vector: c_s <- β c_s + (1 - β) c.
+void smooth_classes(ClassVector& smoothed, const ClassVector& instant, double beta) noexcept;
+
+ObjectClass argmax_class(const ClassVector& c) noexcept;
+
+}  // namespace rt

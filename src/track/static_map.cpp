@@ -1,0 +1,36 @@
+#include "track/static_map.hpp"
+
+namespace rt {
+
+bool point_in_polygon(const std::vector<std::array<double, 2>>& poly, double x, double y) noexcept {
+  bool inside = false;
+  const std::size_t n = poly.size();
+  if (n < 3) return false;
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+    const double xi = poly[i][0], yi = poly[i][1], xj = poly[j][0], yj = poly[j][1];
+    if ((yi > y) != (yj > y) && x < (xj - xi) * (y - yi) / (yj - yi) + xi) inside = !inside;
+  }
+  return inside;
+}
+
+MapZone map_zone(const std::vector<MapArea>& areas, double x, double y) noexcept {
+  if (areas.empty()) return MapZone::kVisible;
+  bool visible = false;
+  for (const MapArea& a : areas) {
+    if (!point_in_polygon(a.vertices, x, y)) continue;
+    if (a.kind == MapArea::Kind::kOccluded) return MapZone::kOccluded;
+    visible = true;
+  }
+  return visible ? MapZone::kVisible : MapZone::kOutside;
+}
+
+double delete_time(const TrackingConfig& cfg, MapZone zone) noexcept {
+  switch (zone) {
+    case MapZone::kVisible: return cfg.t_delete_visible;
+    case MapZone::kOccluded: return cfg.t_delete_occluded;
+    case MapZone::kOutside: return cfg.t_delete_outside;
+  }
+  return cfg.t_delete_visible;
+}
+
+}  // namespace rt

@@ -16,25 +16,41 @@ double wrap_angle(double a) noexcept {
   return a - kPi;
 }
 
-Box2 box_at_yaw(const float* x, const float* y, std::size_t n, double cx, double cy, double yaw) noexcept {
-  const float c = static_cast<float>(std::cos(yaw)), s = static_cast<float>(std::sin(yaw));
-  float c1min = std::numeric_limits<float>::max(), c1max = -c1min, c2min = c1min, c2max = -c1min;
+namespace {
+// Extents and sums of the projections C1 = p·e1 and C2 = p·e2, e1 = (c, s), e2 = (-s, c).
+struct Projection {
+  float c1min = std::numeric_limits<float>::max(), c1max = -std::numeric_limits<float>::max();
+  float c2min = std::numeric_limits<float>::max(), c2max = -std::numeric_limits<float>::max();
+  float s1 = 0.0F, s2 = 0.0F;
+};
+
+Projection project(const float* x, const float* y, std::size_t n, float c, float s) noexcept {
+  Projection p;
   for (std::size_t i = 0; i < n; ++i) {
     const float a = x[i] * c + y[i] * s;
     const float b = -x[i] * s + y[i] * c;
-    c1min = std::min(c1min, a);
-    c1max = std::max(c1max, a);
-    c2min = std::min(c2min, b);
-    c2max = std::max(c2max, b);
+    p.c1min = std::min(p.c1min, a);
+    p.c1max = std::max(p.c1max, a);
+    p.c2min = std::min(p.c2min, b);
+    p.c2max = std::max(p.c2max, b);
+    p.s1 += a;
+    p.s2 += b;
   }
+  return p;
+}
+}  // namespace
+
+Box2 box_at_yaw(const float* x, const float* y, std::size_t n, double cx, double cy, double yaw) noexcept {
+  const float c = static_cast<float>(std::cos(yaw)), s = static_cast<float>(std::sin(yaw));
   Box2 box;
   if (n == 0) return box;
-  const double m1 = 0.5 * (c1min + c1max), m2 = 0.5 * (c2min + c2max);
+  const Projection p = project(x, y, n, c, s);
+  const double m1 = 0.5 * (p.c1min + p.c1max), m2 = 0.5 * (p.c2min + p.c2max);
   box.x = cx + m1 * c - m2 * s;
   box.y = cy + m1 * s + m2 * c;
   box.yaw = yaw;
-  box.l = c1max - c1min;
-  box.w = c2max - c2min;
+  box.l = p.c1max - p.c1min;
+  box.w = p.c2max - p.c2min;
   return box;
 }
 
@@ -51,18 +67,8 @@ Box2 fit_lshape(const float* fx, const float* fy, std::size_t n_fit, const float
     const double theta = p.theta_min + k * step;
     const float c = static_cast<float>(std::cos(theta)), s = static_cast<float>(std::sin(theta));
     // Pass 1: extents and sums of the projections C1 (on e1) and C2 (on e2).
-    float c1min = std::numeric_limits<float>::max(), c1max = -c1min, c2min = c1min, c2max = -c1min;
-    float s1 = 0, s2 = 0;
-    for (std::size_t i = 0; i < n_fit; ++i) {
-      const float a = fx[i] * c + fy[i] * s;
-      const float b = -fx[i] * s + fy[i] * c;
-      c1min = std::min(c1min, a);
-      c1max = std::max(c1max, a);
-      c2min = std::min(c2min, b);
-      c2max = std::max(c2max, b);
-      s1 += a;
-      s2 += b;
-    }
+    const Projection pr = project(fx, fy, n_fit, c, s);
+    const float c1min = pr.c1min, c1max = pr.c1max, c2min = pr.c2min, c2max = pr.c2max, s1 = pr.s1, s2 = pr.s2;
     // Algorithm 4: per axis, the edge whose distance vector has the smaller
     // norm; ||cmax - C||^2 = n cmax^2 - 2 cmax ΣC + ΣC^2 (closed form, no pass).
     const bool use_max1 = nf * c1max * c1max - 2 * c1max * s1 < nf * c1min * c1min - 2 * c1min * s1;

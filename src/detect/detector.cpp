@@ -159,8 +159,12 @@ void Detector::fit(const PointCloud& pts, const TrackHint* hint, Detection& det)
     nfit = cap;
   }
   const Box2 aabb = box_at_yaw(gx_.data(), gy_.data(), n, cx, cy, 0.0);
-  const double d_eq = 2.0 * std::sqrt(aabb.l * aabb.w / kPi);  // square-equivalent circle diameter
-  if ((hint != nullptr && hint->cylinder) || d_eq < config_.d_min) {
+  // Square-equivalent circle diameter of the footprint. A thin line (the
+  // rear of a car seen straight on) has a small area but is no pedestrian:
+  // its longer side must also stay within 1.25 d_min (the project's addition).
+  const double d_eq = 2.0 * std::sqrt(aabb.l * aabb.w / kPi);
+  const bool small = d_eq < config_.d_min && std::max(aabb.l, aabb.w) < 1.25 * config_.d_min;
+  if ((hint != nullptr && hint->cylinder) || small) {
     det.cylinder = true;
     det.box = fit_cylinder(gx_.data(), gy_.data(), n, cx, cy, hint != nullptr ? hint->box.yaw : 0.0);
     return;

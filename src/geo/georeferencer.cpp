@@ -6,12 +6,6 @@ namespace rt {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-
-double wrap(double a) noexcept {
-  a = std::fmod(a + kPi, 2.0 * kPi);
-  if (a <= 0.0) a += 2.0 * kPi;
-  return a - kPi;
-}
 }  // namespace
 
 Georeferencer::Georeferencer(const GeorefConfig& config)
@@ -32,7 +26,7 @@ void Georeferencer::base_to_map(double x, double y, double& east, double& north)
 void Georeferencer::apply(ObjectList& list) const noexcept {
   for (TrackedObject& o : list.objects) {
     base_to_map(o.state[0], o.state[1], o.map_x, o.map_y);
-    o.map_yaw = wrap(o.state[4] + yaw_offset_);
+    o.map_yaw = std::remainder(o.state[4] + yaw_offset_, 2.0 * kPi);  // [-pi, pi]
     double h = 0.0;
     proj_.Reverse(o.map_x, o.map_y, 0.0, o.lat, o.lon, h);
   }

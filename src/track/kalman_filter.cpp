@@ -1,6 +1,5 @@
 #include "track/kalman_filter.hpp"
 
-#include <Eigen/Cholesky>
 #include <Eigen/LU>
 
 #include "detect/box_fitting.hpp"  // wrap_angle
@@ -29,42 +28,36 @@ void kf_predict(State6& x, Cov6& P, double dt, const Eigen::Vector3d& u, const M
   P = 0.5 * (P + P.transpose());
 }
 
-double kf_update(State6& x, Cov6& P, const Eigen::Vector3d& z, bool with_yaw, double r_pos, double r_yaw) noexcept {
-  if (with_yaw) {
-    Eigen::Matrix<double, 3, 6> H = Eigen::Matrix<double, 3, 6>::Zero();
-    H(0, 0) = 1.0;
-    H(1, 1) = 1.0;
-    H(2, 4) = 1.0;
-    Eigen::Vector3d y = z - H * x;
-    y(2) = wrap_angle(y(2));  // the innovation of an angle lives on the circle
-    Eigen::Matrix3d R = Eigen::Matrix3d::Zero();
-    R(0, 0) = r_pos * r_pos;
-    R(1, 1) = r_pos * r_pos;
-    R(2, 2) = r_yaw * r_yaw;
-    const Eigen::Matrix3d S = H * P * H.transpose() + R;
-    const Eigen::Matrix3d Si = S.inverse();
-    const Eigen::Matrix<double, 6, 3> K = P * H.transpose() * Si;
-    x += K * y;
-    x(4) = wrap_angle(x(4));
-    const Cov6 IKH = Cov6::Identity() - K * H;
-    P = IKH * P * IKH.transpose() + K * R * K.transpose();  // Joseph form
-    P = 0.5 * (P + P.transpose());
-    return y.dot(Si * y);
-  }
-  Eigen::Matrix<double, 2, 6> H = Eigen::Matrix<double, 2, 6>::Zero();
+namespace {
+// The update for the first M rows of z = (px, py, θ) (M = 2: position only).
+template <int M>
+double update_rows(State6& x, Cov6& P, const Eigen::Vector3d& z, double r_pos, double r_yaw) noexcept {
+  Eigen::Matrix<double, M, 6> H = Eigen::Matrix<double, M, 6>::Zero();
+  Eigen::Matrix<double, M, M> R = Eigen::Matrix<double, M, M>::Zero();
   H(0, 0) = 1.0;
   H(1, 1) = 1.0;
-  const Eigen::Vector2d y = z.head<2>() - H * x;
-  const Eigen::Matrix2d R = Eigen::Matrix2d::Identity() * (r_pos * r_pos);
-  const Eigen::Matrix2d S = H * P * H.transpose() + R;
-  const Eigen::Matrix2d Si = S.inverse();
-  const Eigen::Matrix<double, 6, 2> K = P * H.transpose() * Si;
+  R(0, 0) = r_pos * r_pos;
+  R(1, 1) = r_pos * r_pos;
+  if constexpr (M == 3) {
+    H(2, 4) = 1.0;
+    R(2, 2) = r_yaw * r_yaw;
+  }
+  Eigen::Matrix<double, M, 1> y = z.head<M>() - H * x;
+  if constexpr (M == 3) y(2) = wrap_angle(y(2));  // the innovation of an angle lives on the circle
+  const Eigen::Matrix<double, M, M> S = H * P * H.transpose() + R;
+  const Eigen::Matrix<double, M, M> Si = S.inverse();
+  const Eigen::Matrix<double, 6, M> K = P * H.transpose() * Si;
   x += K * y;
   x(4) = wrap_angle(x(4));
   const Cov6 IKH = Cov6::Identity() - K * H;
-  P = IKH * P * IKH.transpose() + K * R * K.transpose();
+  P = IKH * P * IKH.transpose() + K * R * K.transpose();  // Joseph form
   P = 0.5 * (P + P.transpose());
   return y.dot(Si * y);
+}
+}  // namespace
+
+double kf_update(State6& x, Cov6& P, const Eigen::Vector3d& z, bool with_yaw, double r_pos, double r_yaw) noexcept {
+  return with_yaw ? update_rows<3>(x, P, z, r_pos, r_yaw) : update_rows<2>(x, P, z, r_pos, r_yaw);
 }
 
 }  // namespace rt

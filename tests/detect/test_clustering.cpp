@@ -1,0 +1,139 @@
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <random>
+#include <vector>
+
+#include "detect/detector.hpp"
+#include "detect/euclidean_clusterer.hpp"
+#include "observer_scene.hpp"
+
+using rt::PointCloud;
+
+namespace {
+// Brute-force connected components under distance <= tol: the reference semantics.
+std::vector<int> brute_labels(const PointCloud& pc, double tol) {
+  const std::size_t n = pc.size();
+  std::vector<int> label(n, -1);
+  int next = 0;
+  for (std::size_t s = 0; s < n; ++s) {
+    if (label[s] >= 0) continue;
+    std::vector<std::size_t> stack{s};
+    label[s] = next;
+    while (!stack.empty()) {
+      const std::size_t i = stack.back();
+      stack.pop_back();
+      for (std::size_t j = 0; j < n; ++j) {
+        if (label[j] >= 0) continue;
+        const double dx = pc.x[i] - pc.x[j], dy = pc.y[i] - pc.y[j], dz = pc.z[i] - pc.z[j];
+        if (dx * dx + dy * dy + dz * dz <= tol * tol) {
+          label[j] = next;
+          stack.push_back(j);
+        }
+      }
+    }
+    ++next;
+  }
+  return label;
+}
+}  // namespace
+
+TEST_CASE("Grid clustering has exact Euclidean-distance semantics (random clouds)", "[detect][cluster]") {
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> u(-4.0F, 4.0F);
+    PointCloud pc;
+    for (int i = 0; i < 600; ++i) pc.push_back(u(rng), u(rng), u(rng) * 0.3F);
+    const double tol = 0.35;
+    rt::EuclideanClusterer cl;
+    cl.reserve(1000);
+    cl.cluster(pc, tol, 1);
+    const auto ref = brute_labels(pc, tol);
+    // Same partition: every cluster maps to exactly one reference label and sizes match.
+    std::vector<int> mine(pc.size(), -1);
+    for (std::size_t c = 0; c < cl.clusters().size(); ++c) {
+      for (std::uint32_t k = cl.clusters()[c].begin; k < cl.clusters()[c].end; ++k) mine[cl.indices()[k]] = static_cast<int>(c);
+    }
+    const int nref = *std::max_element(ref.begin(), ref.end()) + 1;
+    REQUIRE(static_cast<int>(cl.clusters().size()) == nref);
+    std::vector<int> map(static_cast<std::size_t>(nref), -1);
+    for (std::size_t i = 0; i < pc.size(); ++i) {
+      REQUIRE(mine[i] >= 0);
+      auto& m = map[static_cast<std::size_t>(ref[i])];
+      if (m < 0) m = mine[i];
+      REQUIRE(m == mine[i]);
+    }
+  }
+}
+
+TEST_CASE("Clustering drops clusters below min size; two boxes 0.5 m apart stay apart", "[detect][cluster]") {
+  std::mt19937 rng(3);
+  PointCloud pc;
+  rt::test::add_box(pc, {10.0, 0.0, 0.0, 4.5, 1.8, 1.5}, rng);
+  rt::test::add_box(pc, {10.0, 2.3, 0.0, 4.5, 1.8, 1.5}, rng);  // 0.5 m gap
+  pc.push_back(20.0F, 5.0F, 1.0F);  // a lone point
+  rt::EuclideanClusterer cl;
+  cl.reserve(pc.size());
+  cl.cluster(pc, 0.35, 5);
+  CHECK(cl.clusters().size() == 2);
+  cl.cluster(pc, 0.6, 5);  // the gap is bridged above 0.5 m
+  CHECK(cl.clusters().size() == 1);
+  cl.cluster(pc, 0.35, 1);
+  CHECK(cl.clusters().size() == 3);
+}
+
+TEST_CASE("A huge cluster (bus beside the pole) is kept whole and fitted on a subsample", "[detect][cluster]") {
+  std::mt19937 rng(5);
+  PointCloud pc;
+  // A 12 m bus 4 m from the pole, densely sampled: ~8000 points.
+  rt::test::add_box(pc, {3.0, 4.0 + 1.25, 0.0, 12.0, 2.5, 3.2}, rng, 0.03);
+  REQUIRE(pc.size() > 2000);
+  rt::DetectionConfig cfg;
+  cfg.max_cluster_points = 2000;
+  cfg.fit_max_points = 300;
+  rt::Detector det(cfg, pc.size(), 64);
+  std::vector<rt::Detection> out;
+  rt::DetectorStats st;
+  det.detect(pc, {}, out, st);
+  REQUIRE(out.size() == 1);
+  CHECK(st.huge_clusters == 1);
+  CHECK(out[0].huge);
+  CHECK(out[0].num_points == pc.size());
+  // The subsampled search still finds the bus, the extents come from every point.
+  CHECK(out[0].box.l == Approx(12.0).margin(0.15));
+  CHECK(std::abs(std::sin(out[0].box.yaw)) < 0.03);
+  SECTION("drop_huge_clusters drops it instead") {
+    cfg.drop_huge_clusters = true;
+    det.reconfigure(cfg);
+    det.detect(pc, {}, out, st);
+    CHECK(out.empty());
+    CHECK(st.dropped_huge == 1);
+  }
+}
+
+TEST_CASE("Clusters inside a predicted box are merged and associated with it", "[detect][merge]") {
+  std::mt19937 rng(9);
+  PointCloud pc;
+  // A truck seen in two pieces (a gap of 0.8 m in its side) and a pedestrian beside it.
+  rt::test::add_box(pc, {12.0, 3.0, 0.0, 4.0, 2.5, 3.0}, rng);
+  rt::test::add_box(pc, {16.8, 3.0, 0.0, 4.0, 2.5, 3.0}, rng);
+  rt::test::add_person(pc, 14.5, -1.0, rng);
+  rt::DetectionConfig cfg;
+  rt::Detector det(cfg, pc.size(), 64);
+  std::vector<rt::Detection> out;
+  rt::DetectorStats st;
+  det.detect(pc, {}, out, st);
+  CHECK(out.size() == 3);  // no prediction: three separate clusters
+  std::vector<rt::TrackHint> hints(1);
+  hints[0].box = {14.4, 3.0, 0.0, 8.8, 2.5};
+  det.detect(pc, hints, out, st);
+  REQUIRE(out.size() == 2);
+  CHECK(st.merged == 1);
+  const auto& merged = out[0].track == 0 ? out[0] : out[1];
+  CHECK(merged.track == 0);
+  CHECK(merged.num_clusters == 2);
+  CHECK(merged.box.l == Approx(8.8).margin(0.15));
+  const auto& person = out[0].track == 0 ? out[1] : out[0];
+  CHECK(person.track == -1);
+  CHECK(person.cylinder);
+}

@@ -48,7 +48,7 @@ ClassVector classify(const TrackingConfig& cfg, double l, double l_std, double w
   if (speed >= 0.0) {
     for (int j = 0; j < kOther; ++j) {
       const double vmax = cfg.class_priors[static_cast<std::size_t>(j)].max_speed;
-      c[static_cast<std::size_t>(j)] *= 1.0 / (1.0 + std::exp(speed - vmax));
+      c[static_cast<std::size_t>(j)] *= 1.0 / (1.0 + std::exp((speed - vmax) / 0.5));  // 0.5 m/s soft edge
     }
   }
   normalise(c);

@@ -11,38 +11,47 @@ void TrackHistory::push(const HistorySample& s) noexcept {
   size_ = std::min(size_ + 1, kCapacity);
 }
 
+namespace {
+// 1 - σ / t over the samples that `use` selects; 0.5 with fewer than 3 of them.
+template <class Value, class Use>
+double stability(const TrackHistory& h, std::size_t n, double t, Value value, Use use) noexcept {
+  double sum = 0.0;
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!use(h.at(i))) continue;
+    sum += value(h.at(i));
+    ++m;
+  }
+  if (m < 3) return 0.5;
+  const double mean = sum / static_cast<double>(m);
+  double var = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!use(h.at(i))) continue;
+    const double d = value(h.at(i)) - mean;
+    var += d * d;
+  }
+  return 1.0 - std::sqrt(var / static_cast<double>(m)) / t;
+}
+}  // namespace
+
 ExistenceFactors existence(const TrackingConfig& cfg, std::size_t age_frames, const TrackHistory& h) noexcept {
   ExistenceFactors out;
   const std::size_t n = std::min<std::size_t>(h.size(), static_cast<std::size_t>(std::max(2, cfg.history_frames)));
   out.f[0] = 1.0 / (1.0 + std::exp(-cfg.k_age * (static_cast<double>(age_frames) - cfg.n_offset)));
   std::size_t assoc = 0;
-  // Welford-free two-pass statistics over at most 64 samples.
-  double m[4] = {0, 0, 0, 0};
-  for (std::size_t i = 0; i < n; ++i) {
-    const HistorySample& s = h.at(i);
-    assoc += s.associated ? 1U : 0U;
-    m[0] += s.aspect;
-    m[1] += s.volume;
-    m[2] += std::hypot(s.vx, s.vy);
-    m[3] += s.yaw_rate;
-  }
-  out.f[1] = n > 0 ? static_cast<double>(assoc) / static_cast<double>(n) : 0.0;
-  if (n < 3) {
-    out.f[2] = out.f[3] = out.f[4] = out.f[5] = 0.5;
-  } else {
-    for (double& v : m) v /= static_cast<double>(n);
-    double var[4] = {0, 0, 0, 0};
-    for (std::size_t i = 0; i < n; ++i) {
-      const HistorySample& s = h.at(i);
-      const double x[4] = {s.aspect, s.volume, std::hypot(s.vx, s.vy), s.yaw_rate};
-      for (int k = 0; k < 4; ++k) var[k] += (x[k] - m[k]) * (x[k] - m[k]);
-    }
-    const double t[4] = {cfg.t_aspect, cfg.t_volume, cfg.t_velocity, cfg.t_yaw_rate};
-    for (int k = 0; k < 4; ++k) {
-      const double sd = std::sqrt(var[k] / static_cast<double>(n));
-      out.f[static_cast<std::size_t>(2 + k)] = 1.0 - sd / t[k];
-    }
-  }
+  for (std::size_t i = 0; i < n; ++i) assoc += h.at(i).associated ? 1U : 0U;
+  // f_A: the association rate, squared (the project's choice). The paper's
+  // constants leave the stability factors of slow clutter around 0.6, so a
+  // linear rate cannot hold a track seen in 1 frame of 3 below 0.35 with any
+  // weights; the square keeps a steady track at 1 and makes intermittent
+  // detection the decisive evidence (1/3 -> 0.11, 0.8 -> 0.64).
+  const double rate = n > 0 ? static_cast<double>(assoc) / static_cast<double>(n) : 0.0;
+  out.f[1] = rate * rate;
+  const auto measured = [](const HistorySample& s) { return s.associated; };
+  out.f[2] = stability(h, n, cfg.t_aspect, [](const HistorySample& s) { return s.aspect; }, measured);
+  out.f[3] = stability(h, n, cfg.t_volume, [](const HistorySample& s) { return s.volume; }, measured);
+  out.f[4] = stability(h, n, cfg.t_velocity, [](const HistorySample& s) { return std::hypot(s.vx, s.vy); }, measured);
+  out.f[5] = stability(h, n, cfg.t_yaw_rate, [](const HistorySample& s) { return s.yaw_rate; }, measured);
   double p = 0.0, wsum = 0.0;
   for (std::size_t k = 0; k < 6; ++k) {
     out.f[k] = std::clamp(out.f[k], 0.0, 1.0);

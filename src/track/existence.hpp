@@ -15,8 +15,8 @@ namespace rt {
 struct HistorySample {
   double t = 0.0;        // [s] since the tracker's first frame
   bool associated = false;
-  double aspect = 0.0;   // l / w of the track's box
-  double volume = 0.0;   // [m^3]
+  double aspect = 0.0;   // l / w of the measured box (when associated)
+  double volume = 0.0;   // [m^3] of the measured box (when associated)
   double vx = 0.0, vy = 0.0;  // [m/s]
   double yaw_rate = 0.0; // [rad/s]
 };
@@ -42,8 +42,11 @@ struct ExistenceFactors {
 };
 
 // `age_frames` = N; the factors use the newest cfg.history_frames samples.
-// With fewer than 3 samples a standard deviation means nothing: the four
-// stability factors are 0.5 (undecided) until then.
+// The four stability factors are taken over the associated samples only: the
+// measured box (a box that jumps from frame to frame marks vegetation and
+// noise) and the state right after its update. Frames without a detection
+// would only repeat the prediction and fake a stable motion. With fewer than 3 samples a
+// standard deviation means nothing: such a factor is 0.5 (undecided).
 ExistenceFactors existence(const TrackingConfig& cfg, std::size_t age_frames, const TrackHistory& h) noexcept;
 
 }  // namespace rt

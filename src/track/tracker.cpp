@@ -71,25 +71,46 @@ DimensionModel Tracker::dim_model(int i) const noexcept {
 
 void Tracker::predict(Track& t, double dt, double now) const noexcept {
   // Input u from the history over t_history (paper, "State fusion"): the
-  // change of the estimated velocity and yaw rate over the window; u = 0
-  // (constant velocity) with too little history.
+  // least-squares slope of the estimated velocity and yaw rate over the
+  // window; u = 0 (constant velocity) with too little history. The slope is
+  // only trusted once the velocity has converged (σ_v below
+  // input_min_vel_std): during the first frames the estimate's own transient
+  // (0 -> true speed) would read as acceleration and, fed back through B,
+  // make the velocity oscillate.
   Eigen::Vector3d u = Eigen::Vector3d::Zero();
   const TrackHistory& h = t.history;
-  if (tracking_.t_history > 0.0 && h.size() >= 3 &&
-      t.assoc_frames >= static_cast<std::uint32_t>(tracking_.heading_align_frames)) {
-    std::size_t oldest = 0;
-    for (std::size_t i = 1; i < h.size(); ++i) {
-      if (now - h.at(i).t > tracking_.t_history + 1e-6) break;
-      oldest = i;
+  const double vel_std = std::sqrt(0.5 * (t.P(2, 2) + t.P(3, 3)));
+  if (tracking_.t_history > 0.0 && h.size() >= 4 && vel_std < tracking_.input_min_vel_std) {
+    double st = 0, sx = 0, sy = 0, sw = 0, stt = 0, stx = 0, sty = 0, stw = 0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < h.size(); ++i) {
+      const HistorySample& s = h.at(i);
+      if (now - s.t > tracking_.t_history + 1e-6) break;
+      const double tt = s.t - now;
+      st += tt;
+      stt += tt * tt;
+      sx += s.vx;
+      sy += s.vy;
+      sw += s.yaw_rate;
+      stx += tt * s.vx;
+      sty += tt * s.vy;
+      stw += tt * s.yaw_rate;
+      ++n;
     }
-    const double span = h.at(0).t - h.at(oldest).t;
-    if (oldest >= 2 && span >= 0.5 * tracking_.t_history) {
-      const HistorySample& a = h.at(oldest);
-      const HistorySample& b = h.at(0);
+    const double nn = static_cast<double>(n);
+    const double den = nn * stt - st * st;
+    const double span = n > 0 ? h.at(0).t - h.at(n - 1).t : 0.0;
+    if (n >= 4 && span >= 0.5 * tracking_.t_history && den > 1e-12) {
       const double amax = tracking_.max_input_acc, wmax = tracking_.max_input_yaw_acc;
-      u(0) = std::clamp((b.vx - a.vx) / span, -amax, amax);
-      u(1) = std::clamp((b.vy - a.vy) / span, -amax, amax);
-      u(2) = std::clamp((b.yaw_rate - a.yaw_rate) / span, -wmax, wmax);
+      // A dead band keeps the loop (u -> prediction -> velocity -> u) from
+      // ringing on the small slopes of a constant-velocity track.
+      auto band = [](double a, double dead, double lim) {
+        const double m = std::max(0.0, std::abs(a) - dead);
+        return std::clamp(a < 0.0 ? -m : m, -lim, lim);
+      };
+      u(0) = band((nn * stx - st * sx) / den, tracking_.input_deadband_acc, amax);
+      u(1) = band((nn * sty - st * sy) / den, tracking_.input_deadband_acc, amax);
+      u(2) = band((nn * stw - st * sw) / den, tracking_.input_deadband_yaw_acc, wmax);
     }
   }
   const MotionNoise w{tracking_.q_ax, tracking_.q_ay, tracking_.q_yaw_acc};
@@ -141,9 +162,19 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
   // Dimensions (measured sides, not the grown box).
   double l = d.box.l, w = d.box.w;
   if (!d.cylinder && quadrant_to(d.box.yaw, t.x(4)) % 2 == 1) std::swap(l, w);
+  t.meas_aspect = w > 1e-3 ? l / w : 0.0;
+  t.meas_volume = l * w * d.height;
+  // A side that points at the sensor is seen end-on: its far end hides
+  // behind its near end, so a short measurement of it is no evidence of a
+  // short object (the cyclist riding toward the sensor). Such a side may
+  // grow but does not shrink (the project's addition to the paper's grid).
+  const double los = std::atan2(b.y, b.x);
+  const double radial = std::cos(tracking_.end_on_angle_deg * kDeg);
+  const bool l_end_on = std::abs(std::cos(t.x(4) - los)) > radial;
+  const bool w_end_on = std::abs(std::sin(t.x(4) - los)) > radial;
   const double sd = tracking_.dim_meas_std;
-  t.dims[0].update(l, sd, dim_model(0));
-  t.dims[1].update(w, sd, dim_model(1));
+  if (!(l_end_on && l < t.dims[0].mean())) t.dims[0].update(l, sd, dim_model(0));
+  if (!(w_end_on && w < t.dims[1].mean())) t.dims[1].update(w, sd, dim_model(1));
   t.dims[2].update(d.height, sd, dim_model(2));
   t.z = 0.5 * t.dims[2].mean();
   t.num_points = d.num_points;
@@ -163,6 +194,15 @@ void Tracker::align_heading(Track& t, TrackerStats& stats) const noexcept {
   }
   const int k = quadrant_to(t.x(4), std::atan2(t.x(3), t.x(2)));
   if (k == 0) return;
+  // A 90° snap swaps l and w: only where the box could not tell them apart
+  // (a young track, or a near-square box). An established elongated track
+  // that lags its velocity is turning, not mislabelled: only 180° applies.
+  if (k % 2 == 1) {
+    const double ratio = t.dims[0].mean() / std::max(1e-3, t.dims[1].mean());
+    const bool young = t.assoc_frames < static_cast<std::uint32_t>(tracking_.heading_align_frames + tracking_.heading_young_frames);
+    const bool square = ratio > 1.0 / tracking_.heading_square_ratio && ratio < tracking_.heading_square_ratio;
+    if (!young && !square) return;
+  }
   t.x(4) = wrap_angle(t.x(4) + k * kHalfPi);
   if (k % 2 == 1) t.dims[0].swap(t.dims[1]);
   ++stats.heading_corrections;
@@ -170,12 +210,12 @@ void Tracker::align_heading(Track& t, TrackerStats& stats) const noexcept {
 
 void Tracker::refresh(Track& t, double now) noexcept {
   ++t.age_frames;
-  const double l = t.dims[0].mean(), w = t.dims[1].mean(), h = t.dims[2].mean();
+  const double l = t.dims[0].mean(), w = t.dims[1].mean();
   HistorySample s;
   s.t = now;
   s.associated = t.associated;
-  s.aspect = w > 1e-3 ? l / w : 0.0;
-  s.volume = l * w * h;
+  s.aspect = t.meas_aspect;
+  s.volume = t.meas_volume;
   s.vx = t.x(2);
   s.vy = t.x(3);
   s.yaw_rate = t.x(5);
@@ -215,8 +255,10 @@ void Tracker::birth(const Detection& d, double now) noexcept {
   HistorySample s;
   s.t = now;
   s.associated = true;
-  s.aspect = t.dims[1].mean() > 1e-3 ? t.dims[0].mean() / t.dims[1].mean() : 0.0;
-  s.volume = t.dims[0].mean() * t.dims[1].mean() * t.dims[2].mean();
+  t.meas_aspect = d.box.w > 1e-3 ? d.box.l / d.box.w : 0.0;
+  t.meas_volume = d.box.l * d.box.w * d.height;
+  s.aspect = t.meas_aspect;
+  s.volume = t.meas_volume;
   t.history.push(s);
   tracks_.push_back(t);
 }

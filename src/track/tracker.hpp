@@ -81,6 +81,8 @@ class Tracker {
     std::uint32_t assoc_frames = 0;
     std::uint32_t num_points = 0;
     bool associated = false;
+    double meas_aspect = 0.0;  // of the last measured box
+    double meas_volume = 0.0;  // [m^3]
   };
 
   void predict(Track& t, double dt, double now) const noexcept;

@@ -24,7 +24,7 @@ struct ClassPrior {
     v.field("length_std", length_std, {.unit = "m", .min = 0.01, .max = 20.0, .doc = "standard deviation of the length"});
     v.field("width_mean", width_mean, {.unit = "m", .min = 0.0, .max = 10.0, .doc = "mean width of the class"});
     v.field("width_std", width_std, {.unit = "m", .min = 0.01, .max = 5.0, .doc = "standard deviation of the width"});
-    v.field("max_speed", max_speed, {.unit = "m/s", .min = 0.0, .max = 200.0, .doc = "speed above which the class fades out (soft, 1 m/s logistic)"});
+    v.field("max_speed", max_speed, {.unit = "m/s", .min = 0.0, .max = 200.0, .doc = "speed above which the class fades out (soft, 0.5 m/s logistic)"});
   }
 };
 
@@ -54,6 +54,9 @@ struct TrackingConfig {
   double t_history = 0.5;      // [s] window of the input estimate u (paper: "last t_history seconds"; 5 frames at 10 Hz)
   double max_input_acc = 5.0;  // [m/s^2] |a| of the estimated input is clamped (a noisy history must not launch a track)
   double max_input_yaw_acc = 2.0;  // [rad/s^2] |ω̇| clamp
+  double input_min_vel_std = 0.5;  // [m/s] u is estimated only once the velocity's σ is below this
+  double input_deadband_acc = 1.0;      // [m/s^2] slopes below this are noise (u = 0); larger ones enter less this
+  double input_deadband_yaw_acc = 0.5;  // [rad/s^2]
   double init_pos_std = 0.5;   // [m] initial covariance (paper gives none)
   double init_vel_std = 5.0;   // [m/s] v = 0 at birth, so a wide σ lets the first updates set it
   double init_yaw_std_deg = 30.0;  // [deg]
@@ -63,6 +66,9 @@ struct TrackingConfig {
   // --- Heading (the box's 90/180 degree ambiguity).
   double heading_align_speed = 1.5;  // [m/s] above this speed the heading is snapped to the velocity's quadrant
   int heading_align_frames = 4;      // [frames] associated frames before the velocity is trusted
+  int heading_young_frames = 15;     // [frames] after heading_align_frames, a 90° snap (l/w swap) is still allowed this long
+  double heading_square_ratio = 1.3; // l/w below this is near-square: a 90° snap stays allowed
+  double end_on_angle_deg = 30.0;    // [deg] a box side within this of the line of sight is seen end-on and does not shrink
   double cylinder_heading_speed = 0.8;  // [m/s] cylinders measure the heading from the velocity above this speed
 
   // --- Dimension estimation (paper, section "Dimension Estimation", after Aeberhard).
@@ -76,9 +82,12 @@ struct TrackingConfig {
   // --- Existence (paper, section "Existence probability estimation").
   // Weights of f_N f_A f_AR f_V f_v f_ω. The paper gives none. Chosen so that
   // a steady track crosses 0.5 within a few frames while one associated in
-  // 1 frame of 3 with a jumping box stays below 0.35: the association rate
-  // and the motion consistency carry most weight, age is a ramp.
-  std::array<double, 6> existence_weights{0.2, 0.35, 0.1, 0.1, 0.15, 0.1};
+  // 1 frame of 3 with a jumping box (vegetation) stays below 0.35: the
+  // association rate (f_A, squared: see existence.cpp) carries most weight,
+  // age is a small ramp (it is 1 for any long-lived track, clutter included),
+  // and the box and motion stability share the rest
+  // (tests/track/test_existence.cpp, test_tracker.cpp).
+  std::array<double, 6> existence_weights{0.05, 0.6, 0.1, 0.1, 0.05, 0.1};
   double k_age = 0.4;          // paper: 0.4
   double n_offset = 5.0;       // [frames] paper: 5
   double t_aspect = 1.0;       // t_AR, paper: 1.0
@@ -122,6 +131,9 @@ struct TrackingConfig {
     v.field("t_history", t_history, {.unit = "s", .min = 0.0, .max = 10.0, .doc = "history window of the acceleration input estimate", .live = true});
     v.field("max_input_acc", max_input_acc, {.unit = "m/s^2", .min = 0.0, .max = 20.0, .doc = "clamp of the estimated acceleration input", .live = true});
     v.field("max_input_yaw_acc", max_input_yaw_acc, {.unit = "rad/s^2", .min = 0.0, .max = 20.0, .doc = "clamp of the estimated yaw acceleration input", .live = true});
+    v.field("input_min_vel_std", input_min_vel_std, {.unit = "m/s", .min = 0.0, .max = 10.0, .doc = "velocity std below which the acceleration input is estimated", .live = true});
+    v.field("input_deadband_acc", input_deadband_acc, {.unit = "m/s^2", .min = 0.0, .max = 10.0, .doc = "dead band of the acceleration input", .live = true});
+    v.field("input_deadband_yaw_acc", input_deadband_yaw_acc, {.unit = "rad/s^2", .min = 0.0, .max = 10.0, .doc = "dead band of the yaw acceleration input", .live = true});
     v.field("init_pos_std", init_pos_std, {.unit = "m", .min = 0.001, .max = 10.0, .doc = "initial position std", .live = true});
     v.field("init_vel_std", init_vel_std, {.unit = "m/s", .min = 0.001, .max = 50.0, .doc = "initial velocity std", .live = true});
     v.field("init_yaw_std_deg", init_yaw_std_deg, {.unit = "deg", .min = 0.01, .max = 180.0, .doc = "initial heading std", .live = true});
@@ -129,6 +141,9 @@ struct TrackingConfig {
     v.field("max_dt", max_dt, {.unit = "s", .min = 0.01, .max = 60.0, .doc = "forward time jump that resets the tracks", .live = true});
     v.field("heading_align_speed", heading_align_speed, {.unit = "m/s", .min = 0.0, .max = 50.0, .doc = "speed above which the heading follows the velocity's quadrant", .live = true});
     v.field("heading_align_frames", heading_align_frames, {.unit = "frames", .min = 1, .max = 1000, .doc = "associated frames before the velocity sets the heading", .live = true});
+    v.field("heading_young_frames", heading_young_frames, {.unit = "frames", .min = 0, .max = 1000, .doc = "frames during which a 90 deg heading snap is allowed", .live = true});
+    v.field("heading_square_ratio", heading_square_ratio, {.min = 1.0, .max = 5.0, .doc = "l/w below which a box is near-square (90 deg snap allowed)", .live = true});
+    v.field("end_on_angle_deg", end_on_angle_deg, {.unit = "deg", .min = 0.0, .max = 89.0, .doc = "angle to the line of sight within which a side is seen end-on", .live = true});
     v.field("cylinder_heading_speed", cylinder_heading_speed, {.unit = "m/s", .min = 0.0, .max = 50.0, .doc = "speed above which cylinder fits take the heading from the velocity", .live = true});
     v.field("dim_cell", dim_cell, {.unit = "m", .min = 0.01, .max = 1.0, .doc = "cell size of the dimension grids", .live = false});
     v.field("dim_max", dim_max, {.unit = "m", .doc = "largest l w h of the dimension grids", .live = false});

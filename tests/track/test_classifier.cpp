@@ -1,0 +1,78 @@
+#include <catch2/catch.hpp>
+
+#include "track/classifier.hpp"
+
+using rt::ObjectClass;
+
+namespace {
+double p(const rt::ClassVector& c, ObjectClass k) { return c[static_cast<std::size_t>(k)]; }
+}  // namespace
+
+TEST_CASE("Length posteriors follow the figure length_classification", "[track][class]") {
+  const rt::TrackingConfig cfg;
+  // At each class mean (σ_d̃ small) that class dominates the length posterior.
+  CHECK(rt::argmax_class(rt::classify_dimension(cfg, 0, 1.0, 0.05)) == ObjectClass::kPedestrian);
+  CHECK(rt::argmax_class(rt::classify_dimension(cfg, 0, 1.8, 0.05)) == ObjectClass::kCyclist);
+  CHECK(rt::argmax_class(rt::classify_dimension(cfg, 0, 4.8, 0.05)) == ObjectClass::kCar);
+  CHECK(rt::argmax_class(rt::classify_dimension(cfg, 0, 12.0, 0.05)) == ObjectClass::kTruck);
+  // Motorcycle (2.2 ± 0.5) is the broad one next to the cyclist: it wins just above the cyclist's range.
+  CHECK(rt::argmax_class(rt::classify_dimension(cfg, 0, 2.9, 0.05)) == ObjectClass::kMotorcycle);
+  // The curves sum to one and cross between neighbouring means.
+  double prev_ped = 1.0, prev_truck = 0.0;
+  for (double l = 0.6; l <= 14.0; l += 0.1) {
+    const auto c = rt::classify_dimension(cfg, 0, l, 0.05);
+    double s = 0.0;
+    for (double v : c) s += v;
+    CHECK(s == Approx(1.0));
+    if (l >= 1.0) {
+      CHECK(p(c, ObjectClass::kPedestrian) <= prev_ped + 1e-9);  // falls beyond its mean
+      prev_ped = p(c, ObjectClass::kPedestrian);
+    }
+    if (l >= 6.5 && l <= 12.0) {
+      CHECK(p(c, ObjectClass::kTruck) >= prev_truck - 1e-9);  // rises from beyond the car up to its mean
+      prev_truck = p(c, ObjectClass::kTruck);
+    }
+  }
+  const auto mid = rt::classify_dimension(cfg, 0, 1.4, 0.05);  // between pedestrian 1.0 and cyclist 1.8
+  CHECK(p(mid, ObjectClass::kPedestrian) > 0.2);
+  CHECK(p(mid, ObjectClass::kCyclist) > 0.2);
+}
+
+TEST_CASE("A larger σ of the estimate flattens the posterior", "[track][class]") {
+  const rt::TrackingConfig cfg;
+  const auto sharp = rt::classify_dimension(cfg, 0, 4.8, 0.05);
+  const auto blurred = rt::classify_dimension(cfg, 0, 4.8, 2.0);
+  CHECK(p(blurred, ObjectClass::kCar) < p(sharp, ObjectClass::kCar));
+}
+
+TEST_CASE("Length and width combine; 'other' takes boxes that fit no class", "[track][class]") {
+  const rt::TrackingConfig cfg;
+  CHECK(rt::argmax_class(rt::classify(cfg, 4.6, 0.1, 1.8, 0.1, -1.0)) == ObjectClass::kCar);
+  CHECK(rt::argmax_class(rt::classify(cfg, 0.6, 0.1, 0.5, 0.1, -1.0)) == ObjectClass::kPedestrian);
+  CHECK(rt::argmax_class(rt::classify(cfg, 1.8, 0.1, 0.6, 0.1, -1.0)) == ObjectClass::kCyclist);
+  CHECK(rt::argmax_class(rt::classify(cfg, 11.0, 0.3, 2.5, 0.1, -1.0)) == ObjectClass::kTruck);
+  CHECK(rt::argmax_class(rt::classify(cfg, 7.5, 0.1, 1.0, 0.1, -1.0)) == ObjectClass::kOther);  // a 7.5 m x 1 m hedge
+  // Speed: a 1 m long object at 7 m/s is no pedestrian.
+  const auto slow = rt::classify(cfg, 1.0, 0.1, 0.6, 0.1, 1.5);
+  const auto fast = rt::classify(cfg, 1.0, 0.1, 0.6, 0.1, 7.0);
+  CHECK(rt::argmax_class(slow) == ObjectClass::kPedestrian);
+  CHECK(rt::argmax_class(fast) != ObjectClass::kPedestrian);
+  CHECK(p(fast, ObjectClass::kPedestrian) < 0.1 * p(slow, ObjectClass::kPedestrian));
+}
+
+TEST_CASE("The smoothed class keeps a cyclist through a short face-on view", "[track][class]") {
+  const rt::TrackingConfig cfg;
+  rt::ClassVector s{};
+  s[static_cast<std::size_t>(ObjectClass::kOther)] = 1.0;
+  for (int k = 0; k < 30; ++k) rt::smooth_classes(s, rt::classify(cfg, 1.8, 0.1, 0.6, 0.1, 5.0), cfg.class_smoothing);
+  CHECK(rt::argmax_class(s) == ObjectClass::kCyclist);
+  // Riding toward the sensor: seen face on for 0.5 s, the box is pedestrian-sized.
+  int flips = 0;
+  for (int k = 0; k < 5; ++k) {
+    const auto inst = rt::classify(cfg, 0.9, 0.1, 0.6, 0.1, -1.0);
+    CHECK(rt::argmax_class(inst) == ObjectClass::kPedestrian);
+    rt::smooth_classes(s, inst, cfg.class_smoothing);
+    flips += rt::argmax_class(s) != ObjectClass::kCyclist ? 1 : 0;
+  }
+  CHECK(flips == 0);
+}

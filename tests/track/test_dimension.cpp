@@ -1,0 +1,86 @@
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "track/dimension_estimator.hpp"
+
+TEST_CASE("Inverse sensor model p_d as drawn in the figure", "[track][dim]") {
+  const double pmax = 0.9, pmin = 0.1, s = 0.2;
+  CHECK(rt::inverse_sensor_model(3.0, 3.0, s, pmax, pmin) == Approx(0.5));
+  CHECK(rt::inverse_sensor_model(0.5, 3.0, s, pmax, pmin) == Approx(pmax).margin(1e-4));
+  CHECK(rt::inverse_sensor_model(6.0, 3.0, s, pmax, pmin) == Approx(pmin).margin(1e-4));
+  // Continuous at d̃ and monotone decreasing.
+  CHECK(rt::inverse_sensor_model(3.0 - 1e-7, 3.0, s, pmax, pmin) ==
+        Approx(rt::inverse_sensor_model(3.0 + 1e-7, 3.0, s, pmax, pmin)).margin(1e-5));
+  double prev = 1.0;
+  for (double d = 0.0; d < 6.0; d += 0.05) {
+    const double p = rt::inverse_sensor_model(d, 3.0, s, pmax, pmin);
+    CHECK(p <= prev + 1e-12);
+    prev = p;
+  }
+}
+
+TEST_CASE("Length estimation (figure length_estimation): 3.0 m with noise and outliers", "[track][dim]") {
+  // True length 3.0 m; measurements with 0.15 m noise and every 7th one an outlier (1.2 or 5.5 m).
+  std::mt19937 rng(2024);
+  std::normal_distribution<double> noise(0.0, 0.15);
+  rt::DimensionModel m;  // Δd 0.1 m, α = 0.92, P_max 0.9, P_min 0.1
+  rt::DimensionGrid g;
+  g.reset(m);
+  const double sigma0 = g.stddev();
+  double sigma_at_5 = 0.0;
+  double max_dev_late = 0.0;
+  for (int k = 1; k <= 40; ++k) {  // 4 s at 10 Hz
+    double d = 3.0 + noise(rng);
+    if (k % 7 == 0) d = (k % 14 == 0) ? 5.5 : 1.2;
+    g.update(d, 0.25, m);
+    if (k == 5) sigma_at_5 = g.stddev();
+    if (k >= 20) max_dev_late = std::max(max_dev_late, std::abs(g.mean() - 3.0));
+  }
+  INFO("final " << g.mean() << " +- " << g.stddev() << ", sigma0 " << sigma0 << ", sigma@5 " << sigma_at_5);
+  CHECK(std::abs(g.mean() - 3.0) < 0.2);  // converged
+  CHECK(max_dev_late < 0.45);             // an outlier moves it, it does not capture it
+  CHECK(g.stddev() < sigma0 / 10.0);      // σ shrinks from the uninformed grid
+  CHECK(g.stddev() <= sigma_at_5 + 1e-9);
+  CHECK(g.stddev() < 0.4);
+}
+
+TEST_CASE("Forgetting factor: the estimate adapts to a consistent change in size", "[track][dim]") {
+  rt::DimensionModel m;
+  rt::DimensionGrid g;
+  g.reset(m);
+  for (int k = 0; k < 30; ++k) g.update(2.0, 0.25, m);
+  CHECK(g.mean() == Approx(2.0).margin(0.15));
+  for (int k = 0; k < 30; ++k) g.update(4.5, 0.25, m);  // the object grows into the FOV
+  CHECK(g.mean() == Approx(4.5).margin(0.2));
+  // Without forgetting (α = 1) the estimate locks far from the new size.
+  rt::DimensionModel lock = m;
+  lock.alpha = 1.0;
+  rt::DimensionGrid h;
+  h.reset(lock);
+  for (int k = 0; k < 30; ++k) h.update(2.0, 0.25, lock);
+  for (int k = 0; k < 10; ++k) h.update(4.5, 0.25, lock);
+  rt::DimensionGrid f;
+  f.reset(m);
+  for (int k = 0; k < 30; ++k) f.update(2.0, 0.25, m);
+  for (int k = 0; k < 10; ++k) f.update(4.5, 0.25, m);
+  CHECK(std::abs(f.mean() - 4.5) < std::abs(h.mean() - 4.5));
+}
+
+TEST_CASE("Swapping l and w grids keeps both estimates", "[track][dim]") {
+  rt::DimensionModel ml, mw;
+  mw.d_max = 5.0;
+  rt::DimensionGrid l, w;
+  l.reset(ml);
+  w.reset(mw);
+  for (int k = 0; k < 20; ++k) {
+    l.update(1.8, 0.25, ml);
+    w.update(4.4, 0.25, mw);
+  }
+  l.swap(w);
+  CHECK(l.mean() == Approx(4.4).margin(0.15));
+  CHECK(w.mean() == Approx(1.8).margin(0.15));
+  CHECK(l.cells() == 200);
+  CHECK(w.cells() == 50);
+}

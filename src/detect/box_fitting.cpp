@@ -58,19 +58,15 @@ Box2 fit_lshape(const float* fx, const float* fy, std::size_t n_fit, const float
                 std::size_t n_all, double cx, double cy, const LShapeParams& p) noexcept {
   if (n_fit < 2) return box_at_yaw(ax, ay, n_all, cx, cy, p.theta_min);
   const float d0 = static_cast<float>(p.d0);
-  double best_theta = p.theta_min;
-  float best_score = -1.0F;
-  const double step = std::max(p.step, 1e-4);
-  const int steps = static_cast<int>(std::floor((p.theta_max - p.theta_min) / step + 1e-9)) + 1;
   const float nf = static_cast<float>(n_fit);
-  for (int k = 0; k < steps; ++k) {
-    const double theta = p.theta_min + k * step;
+  // β(θ) of the closeness criterion (Zhang et al. 2017, Algorithm 4).
+  auto closeness = [&](double theta) noexcept {
     const float c = static_cast<float>(std::cos(theta)), s = static_cast<float>(std::sin(theta));
     // Pass 1: extents and sums of the projections C1 (on e1) and C2 (on e2).
     const Projection pr = project(fx, fy, n_fit, c, s);
     const float c1min = pr.c1min, c1max = pr.c1max, c2min = pr.c2min, c2max = pr.c2max, s1 = pr.s1, s2 = pr.s2;
-    // Algorithm 4: per axis, the edge whose distance vector has the smaller
-    // norm; ||cmax - C||^2 = n cmax^2 - 2 cmax ΣC + ΣC^2 (closed form, no pass).
+    // Per axis, the edge whose distance vector has the smaller norm;
+    // ||cmax - C||^2 = n cmax^2 - 2 cmax ΣC + ΣC^2 (closed form, no pass).
     const bool use_max1 = nf * c1max * c1max - 2 * c1max * s1 < nf * c1min * c1min - 2 * c1min * s1;
     const bool use_max2 = nf * c2max * c2max - 2 * c2max * s2 < nf * c2min * c2min - 2 * c2min * s2;
     // Pass 2: β = Σ 1 / max(min(d1, d2), d0).
@@ -82,10 +78,29 @@ Box2 fit_lshape(const float* fx, const float* fy, std::size_t n_fit, const float
       const float d2 = use_max2 ? c2max - b : b - c2min;
       score += 1.0F / std::max(std::min(d1, d2), d0);
     }
-    if (score > best_score) {
-      best_score = score;
-      best_theta = theta;
+    return score;
+  };
+  // Algorithm 1's search over θ, coarse to fine: a coarse pass at
+  // p.coarse_factor steps, then the fine step around the best coarse angle.
+  const double step = std::max(p.step, 1e-4);
+  const double coarse = step * std::max(1, p.coarse_factor);
+  double best_theta = p.theta_min;
+  float best_score = -1.0F;
+  auto search = [&](double lo, double hi, double st) noexcept {
+    const int steps = static_cast<int>(std::floor((hi - lo) / st + 1e-9)) + 1;
+    for (int k = 0; k < steps; ++k) {
+      const double theta = lo + k * st;
+      const float score = closeness(theta);
+      if (score > best_score) {
+        best_score = score;
+        best_theta = theta;
+      }
     }
+  };
+  search(p.theta_min, p.theta_max, coarse);
+  if (coarse > step) {
+    const double centre = best_theta;
+    search(std::max(p.theta_min, centre - coarse + step), std::min(p.theta_max, centre + coarse - step), step);
   }
   return box_at_yaw(ax, ay, n_all, cx, cy, best_theta);
 }

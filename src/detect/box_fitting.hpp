@@ -20,6 +20,7 @@ struct LShapeParams {
   double theta_max = 0.0;   // [rad] search window end (inclusive when reached by the step)
   double step = 0.0174533;  // [rad]
   double d0 = 0.01;         // [m] closeness floor
+  int coarse_factor = 4;    // the first pass steps coarse_factor * step; 1 = exhaustive
 };
 
 // Searches θ over [theta_min, theta_max] maximising the closeness criterion

@@ -15,7 +15,7 @@ struct DetectionConfig {
   // from every point. drop_huge_clusters = true restores PCL's behaviour.
   int max_cluster_points = 20000;   // [points]
   bool drop_huge_clusters = false;
-  int fit_max_points = 600;         // [points] cap of points fed to the L-shape search
+  int fit_max_points = 200;         // [points] cap of points fed to the L-shape search (a car at 10 m has ~400 after the voxel grid)
   // Merging (paper: all clusters inside a predicted box become one cluster).
   // A cluster belongs to a predicted box when its centroid lies inside the box
   // grown by this margin on every side (a margin, because the prediction is
@@ -23,6 +23,7 @@ struct DetectionConfig {
   double merge_margin = 0.3;        // [m]
   // L-shape fitting (Zhang et al. 2017, closeness criterion).
   double lshape_step_deg = 1.0;     // [deg] angular step of the search
+  int lshape_coarse_factor = 4;     // coarse-to-fine: first pass at 4 steps, then the step around the best (1 = exhaustive)
   double delta_theta_deg = 15.0;    // [deg] Δθ_detection: search θ_track ± Δθ for associated clusters
   double closeness_d0 = 0.01;       // [m] d0 of the closeness criterion (Zhang et al., Alg. 4)
   // Cylinder fitting for pedestrians and small clusters.
@@ -38,6 +39,7 @@ struct DetectionConfig {
     v.field("fit_max_points", fit_max_points, {.min = 10, .max = 1e6, .doc = "points fed to the L-shape search at most (strided subsample)", .live = true});
     v.field("merge_margin", merge_margin, {.unit = "m", .min = 0.0, .max = 3.0, .doc = "margin around a predicted box inside which clusters are merged", .live = true});
     v.field("lshape_step_deg", lshape_step_deg, {.unit = "deg", .min = 0.1, .max = 10.0, .doc = "angular step of the L-shape search", .live = true});
+    v.field("lshape_coarse_factor", lshape_coarse_factor, {.min = 1, .max = 30, .doc = "coarse-to-fine factor of the L-shape search (1 = exhaustive)", .live = true});
     v.field("delta_theta_deg", delta_theta_deg, {.unit = "deg", .min = 0.0, .max = 44.0, .doc = "L-shape search half-window around the track's heading", .live = true});
     v.field("closeness_d0", closeness_d0, {.unit = "m", .min = 1e-4, .max = 1.0, .doc = "minimum distance d0 of the closeness criterion", .live = true});
     v.field("d_min", d_min, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "square-equivalent diameter below which a cylinder is fitted", .live = true});

@@ -172,6 +172,7 @@ void Detector::fit(const PointCloud& pts, const TrackHint* hint, Detection& det)
   LShapeParams p;
   p.step = config_.lshape_step_deg * kDeg;
   p.d0 = config_.closeness_d0;
+  p.coarse_factor = config_.lshape_coarse_factor;
   if (hint != nullptr) {
     // θ_track ± Δθ; l stays along the track's heading (no swap, no flip).
     p.theta_min = hint->box.yaw - config_.delta_theta_deg * kDeg;

@@ -13,7 +13,7 @@ void EuclideanClusterer::reserve(std::size_t max_points) {
   while (cap < 2 * max_points) cap <<= 1;
   keys_.assign(cap, 0);
   cell_id_.assign(cap, -1);
-  mask_ = cap - 1;
+  mask_ = 15;
   used_.reserve(max_points);
   cell_key_.reserve(max_points);
   cell_ix_.reserve(max_points);
@@ -27,6 +27,7 @@ void EuclideanClusterer::reserve(std::size_t max_points) {
   count_.reserve(max_points + 1);
   order_.reserve(max_points);
   clusters_.reserve(max_points);
+  whole_.reserve(max_points);
 }
 
 std::uint32_t EuclideanClusterer::find(std::uint32_t i) noexcept {
@@ -63,6 +64,10 @@ void EuclideanClusterer::cluster(const PointCloud& pts, double tolerance, std::u
     n = cap_;
   }
   const double inv = 1.0 / tolerance;
+  // The table in use this call: the smallest power of two >= 2n within the
+  // reserved one (a small table stays in cache; only touched slots are cleared).
+  mask_ = 15;
+  while (mask_ + 1 < 2 * n && mask_ + 1 < keys_.size()) mask_ = 2 * mask_ + 1;
   // 1. Hash every point into its cell.
   for (std::size_t i = 0; i < n; ++i) {
     const auto ix = static_cast<std::int32_t>(std::floor(pts.x[i] * inv));
@@ -93,28 +98,61 @@ void EuclideanClusterer::cluster(const PointCloud& pts, double tolerance, std::u
     const std::uint32_t c = point_cell_[i];
     cell_pts_[cell_start_[c] + count_[c]++] = static_cast<std::uint32_t>(i);
   }
-  // 3. Union-find over candidate pairs in the cell and its 26 neighbours; each
-  //    unordered cell pair is visited once (neighbour id >= own id).
+  // 3. Union-find over candidate pairs. First inside each cell; then each
+  //    unordered pair of neighbouring cells once, through the 13 offsets of
+  //    the forward half of the 26-neighbourhood. When both cells came out of
+  //    the first pass as one component each (the rule for a voxelised
+  //    surface: 0.1 m voxels in a cell of the tolerance), the pair needs one
+  //    link at most: it is skipped when they already share a root and left
+  //    at the first link otherwise. That keeps the cost near linear.
   parent_.resize(n);
   for (std::size_t i = 0; i < n; ++i) parent_[i] = static_cast<std::uint32_t>(i);
   const float tol2 = static_cast<float>(tolerance * tolerance);
+  auto link = [&](std::uint32_t i, std::uint32_t j) noexcept {
+    const float ddx = pts.x[j] - pts.x[i], ddy = pts.y[j] - pts.y[i], ddz = pts.z[j] - pts.z[i];
+    if (ddx * ddx + ddy * ddy + ddz * ddz > tol2) return false;
+    const std::uint32_t ri = find(i), rj = find(j);
+    if (ri != rj) parent_[std::max(ri, rj)] = std::min(ri, rj);  // root = smallest index
+    return true;
+  };
+  whole_.assign(ncells, 0);
   for (std::size_t c = 0; c < ncells; ++c) {
-    for (int dx = -1; dx <= 1; ++dx) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dz = -1; dz <= 1; ++dz) {
-          const std::int32_t nc = lookup(pack_cell(cell_ix_[c] + dx, cell_iy_[c] + dy, cell_iz_[c] + dz) + 1U);
-          if (nc < 0 || static_cast<std::size_t>(nc) < c) continue;
-          const bool same = static_cast<std::size_t>(nc) == c;
-          for (std::uint32_t a = cell_start_[c]; a < cell_start_[c + 1]; ++a) {
-            const std::uint32_t i = cell_pts_[a];
-            const float xi = pts.x[i], yi = pts.y[i], zi = pts.z[i];
-            for (std::uint32_t b = same ? a + 1 : cell_start_[nc]; b < cell_start_[nc + 1]; ++b) {
-              const std::uint32_t j = cell_pts_[b];
-              const float ddx = pts.x[j] - xi, ddy = pts.y[j] - yi, ddz = pts.z[j] - zi;
-              if (ddx * ddx + ddy * ddy + ddz * ddz > tol2) continue;
-              const std::uint32_t ri = find(i), rj = find(j);
-              if (ri != rj) parent_[std::max(ri, rj)] = std::min(ri, rj);  // root = smallest index
-            }
+    for (std::uint32_t a = cell_start_[c]; a < cell_start_[c + 1]; ++a) {
+      const std::uint32_t i = cell_pts_[a];
+      const float xi = pts.x[i], yi = pts.y[i], zi = pts.z[i];
+      std::uint32_t ri = find(i);
+      for (std::uint32_t b = a + 1; b < cell_start_[c + 1]; ++b) {
+        const std::uint32_t j = cell_pts_[b];
+        const float ddx = pts.x[j] - xi, ddy = pts.y[j] - yi, ddz = pts.z[j] - zi;
+        if (ddx * ddx + ddy * ddy + ddz * ddz > tol2) continue;
+        const std::uint32_t rj = find(j);
+        if (rj == ri) continue;
+        const std::uint32_t r = std::min(ri, rj);
+        parent_[std::max(ri, rj)] = r;
+        ri = r;
+      }
+    }
+    const std::uint32_t r0 = find(cell_pts_[cell_start_[c]]);
+    bool one = true;
+    for (std::uint32_t a = cell_start_[c] + 1; a < cell_start_[c + 1] && one; ++a) one = find(cell_pts_[a]) == r0;
+    whole_[c] = one ? 1 : 0;
+  }
+  static constexpr int kForward[13][3] = {{1, -1, -1}, {1, -1, 0}, {1, -1, 1}, {1, 0, -1}, {1, 0, 0},
+                                          {1, 0, 1},   {1, 1, -1}, {1, 1, 0},  {1, 1, 1},  {0, 1, -1},
+                                          {0, 1, 0},   {0, 1, 1},  {0, 0, 1}};
+  for (std::size_t c = 0; c < ncells; ++c) {
+    for (const auto& o : kForward) {
+      const std::int32_t nc = lookup(pack_cell(cell_ix_[c] + o[0], cell_iy_[c] + o[1], cell_iz_[c] + o[2]) + 1U);
+      if (nc < 0) continue;
+      const auto ncu = static_cast<std::size_t>(nc);
+      const bool both_whole = whole_[c] != 0 && whole_[ncu] != 0;
+      if (both_whole && find(cell_pts_[cell_start_[c]]) == find(cell_pts_[cell_start_[ncu]])) continue;
+      bool linked = false;
+      for (std::uint32_t a = cell_start_[c]; a < cell_start_[c + 1] && !(both_whole && linked); ++a) {
+        for (std::uint32_t b = cell_start_[ncu]; b < cell_start_[ncu + 1]; ++b) {
+          if (link(cell_pts_[a], cell_pts_[b]) && both_whole) {
+            linked = true;
+            break;
           }
         }
       }

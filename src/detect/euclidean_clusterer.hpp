@@ -46,11 +46,12 @@ class EuclideanClusterer {
   std::vector<std::uint32_t> cell_pts_;
   std::vector<std::uint32_t> point_cell_;
   std::vector<std::uint32_t> parent_;
+  std::vector<std::uint8_t> whole_;  // per cell: one component after the in-cell pass
   std::vector<std::int32_t> label_;
   std::vector<std::uint32_t> count_;
   std::vector<std::uint32_t> order_;
   std::vector<ClusterRange> clusters_;
-  std::size_t mask_ = 0;
+  std::size_t mask_ = 0;  // of the part of the table in use this call
   std::size_t cap_ = 0;
   std::size_t dropped_ = 0;
 };

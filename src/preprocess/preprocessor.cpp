@@ -18,15 +18,11 @@ void Preprocessor::reconfigure(const MountingConfig& mounting, const PreprocessC
 
 void Preprocessor::reserve(std::size_t max_points) {
   max_points_ = max_points;
-  base_.reserve(max_points);
-  keep_.reserve(max_points);
   voxel_.reserve(max_points);
 }
 
 void Preprocessor::process(const PointCloud& in, PointCloud& out, PreprocessStats& stats) noexcept {
   out.clear();
-  base_.clear();
-  keep_.clear();
   stats = {};
   stats.input = static_cast<std::uint32_t>(in.size());
   std::size_t n = in.size();
@@ -34,13 +30,17 @@ void Preprocessor::process(const PointCloud& in, PointCloud& out, PreprocessStat
     stats.dropped_capacity = static_cast<std::uint32_t>(n - max_points_);
     n = max_points_;
   }
-  // Step 1: range and horizontal FOV, in the sensor frame (where they are defined).
-  // The FOV is the azimuth of the sensor-frame ray about the sensor's own z axis.
+  // One pass: every step decides on the point, the survivors go straight into
+  // the voxel grid (no intermediate cloud).
+  // Step 1: range and horizontal FOV, in the sensor frame (where they are
+  // defined): the azimuth of the ray about the sensor's own z axis.
   const float rmin2 = static_cast<float>(config_.min_range * config_.min_range);
   const float rmax2 = static_cast<float>(config_.max_range * config_.max_range);
   const bool full_fov = config_.fov_deg >= 360.0;
-  const float half_fov = static_cast<float>(config_.fov_deg * 0.5 * 3.14159265358979323846 / 180.0);
-  const float cos_half = std::cos(half_fov);
+  const double half_fov = config_.fov_deg * 0.5 * 3.14159265358979323846 / 180.0;
+  const float cos_half = static_cast<float>(std::cos(half_fov));
+  const float cos2_half = cos_half * cos_half;
+  const bool wide = half_fov > 0.5 * 3.14159265358979323846;  // FOV above 180 deg
   const float ground = static_cast<float>(config_.ground_z);
   const float ceiling = static_cast<float>(config_.max_z);
   const auto& r = tf_.r;
@@ -48,16 +48,18 @@ void Preprocessor::process(const PointCloud& in, PointCloud& out, PreprocessStat
   const float r3 = static_cast<float>(r[3]), r4 = static_cast<float>(r[4]), r5 = static_cast<float>(r[5]);
   const float r6 = static_cast<float>(r[6]), r7 = static_cast<float>(r[7]), r8 = static_cast<float>(r[8]);
   const float tx = static_cast<float>(tf_.t[0]), ty = static_cast<float>(tf_.t[1]), tz = static_cast<float>(tf_.t[2]);
-  std::uint32_t after_range = 0, after_ground = 0;
+  const bool has_i = in.intensity.size() >= n, has_r = in.ring.size() >= n, has_t = in.t_offset_ns.size() >= n;
+  std::uint32_t after_range = 0, after_ground = 0, after_static = 0;
+  voxel_.begin(config_.voxel_leaf, n);
   for (std::size_t i = 0; i < n; ++i) {
     const float sx = in.x[i], sy = in.y[i], sz = in.z[i];
-    if (!std::isfinite(sx) || !std::isfinite(sy) || !std::isfinite(sz)) continue;
     const float d2 = sx * sx + sy * sy + sz * sz;
-    if (d2 < rmin2 || d2 > rmax2) continue;
+    if (!(d2 >= rmin2 && d2 <= rmax2)) continue;  // also drops NaN
     if (!full_fov) {
-      // |azimuth| <= half FOV  <=>  x >= |(x, y)| cos(half), with the half-plane for > 90 deg.
-      const float h = std::sqrt(sx * sx + sy * sy);
-      if (sx < h * cos_half) continue;
+      // |azimuth| <= half FOV  <=>  x >= |(x, y)| cos(half), without the square root.
+      const float h2 = sx * sx + sy * sy;
+      const bool inside = wide ? (sx >= 0.0F || sx * sx <= cos2_half * h2) : (sx >= 0.0F && sx * sx >= cos2_half * h2);
+      if (!inside) continue;
     }
     ++after_range;
     // Step 2: T_s->b (core/mounting.hpp), then ground removal (z <= p_z,min) and the ceiling.
@@ -76,16 +78,15 @@ void Preprocessor::process(const PointCloud& in, PointCloud& out, PreprocessStat
       }
     }
     if (inside) continue;
-    keep_.push_back(static_cast<std::uint32_t>(base_.size()));
-    base_.push_back(bx, by, bz, in.intensity.size() > i ? in.intensity[i] : 0.0F,
-                    in.ring.size() > i ? in.ring[i] : std::uint16_t{0},
-                    in.t_offset_ns.size() > i ? in.t_offset_ns[i] : 0U);
+    ++after_static;
+    // Step 4: voxel grid (centroid per voxel, leaf 0.1 m by default).
+    voxel_.add(bx, by, bz, has_i ? in.intensity[i] : 0.0F, has_r ? in.ring[i] : std::uint16_t{0},
+               has_t ? in.t_offset_ns[i] : 0U);
   }
+  voxel_.finish(out);
   stats.after_range = after_range;
   stats.after_ground = after_ground;
-  stats.after_static = static_cast<std::uint32_t>(keep_.size());
-  // Step 4: voxel grid (centroid per voxel, leaf 0.1 m by default).
-  voxel_.filter(base_, keep_, config_.voxel_leaf, out);
+  stats.after_static = after_static;
   stats.dropped_capacity += static_cast<std::uint32_t>(voxel_.dropped());
   stats.after_voxel = static_cast<std::uint32_t>(out.size());
 }

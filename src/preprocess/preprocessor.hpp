@@ -5,8 +5,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <vector>
-
 #include "core/mounting.hpp"
 #include "core/point_cloud.hpp"
 #include "preprocess/preprocess_config.hpp"
@@ -48,8 +46,6 @@ class Preprocessor {
   MountingConfig mounting_;
   PreprocessConfig config_;
   RigidTransform tf_;
-  PointCloud base_;                   // every kept point, transformed
-  std::vector<std::uint32_t> keep_;   // indices into base_ surviving the filters
   VoxelGrid voxel_;
   std::size_t max_points_ = 0;
 };

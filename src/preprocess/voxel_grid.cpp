@@ -10,46 +10,52 @@ void VoxelGrid::reserve(std::size_t max_points) {
   while (cap < 2 * max_points) cap <<= 1;
   keys_.assign(cap, 0);
   slots_.assign(cap, 0);
-  mask_ = cap - 1;
+  mask_ = 15;
   used_.clear();
   used_.reserve(max_points);
   acc_.clear();
   acc_.reserve(max_points);
 }
 
-void VoxelGrid::filter(const PointCloud& in, const std::vector<std::uint32_t>& idx, double leaf,
-                       PointCloud& out) noexcept {
+void VoxelGrid::begin(double leaf, std::size_t n_hint) noexcept {
   dropped_ = 0;
   acc_.clear();
   used_.clear();
+  inv_leaf_ = 1.0 / leaf;
+  // The table in use this call: the smallest power of two >= 2n within the
+  // reserved one (a small table stays in cache; only touched slots are cleared).
+  mask_ = 15;
+  while (mask_ + 1 < 2 * n_hint && mask_ + 1 < keys_.size()) mask_ = 2 * mask_ + 1;
+}
+
+void VoxelGrid::add(float x, float y, float z, float intensity, std::uint16_t ring, std::uint32_t t_ns) noexcept {
   if (keys_.empty()) return;
-  const double inv = 1.0 / leaf;
-  const std::size_t cap_acc = acc_.capacity();
-  for (const std::uint32_t p : idx) {
-    const double px = in.x[p], py = in.y[p], pz = in.z[p];
-    const std::uint64_t key =
-        pack_cell(static_cast<std::int64_t>(std::floor(px * inv)), static_cast<std::int64_t>(std::floor(py * inv)),
-                  static_cast<std::int64_t>(std::floor(pz * inv))) + 1U;
-    std::size_t s = hash_cell(key) & mask_;
-    while (keys_[s] != 0 && keys_[s] != key) s = (s + 1) & mask_;
-    if (keys_[s] == 0) {
-      if (acc_.size() >= cap_acc) {  // more voxels than reserved: refuse, never allocate
-        ++dropped_;
-        continue;
-      }
-      keys_[s] = key;
-      slots_[s] = static_cast<std::uint32_t>(acc_.size());
-      used_.push_back(static_cast<std::uint32_t>(s));
-      acc_.push_back({0.0, 0.0, 0.0, 0.0, 0, 0, in.ring[p]});
+  const auto inv = static_cast<float>(inv_leaf_);
+  const std::uint64_t key =
+      pack_cell(static_cast<std::int64_t>(std::floor(x * inv)), static_cast<std::int64_t>(std::floor(y * inv)),
+                static_cast<std::int64_t>(std::floor(z * inv))) + 1U;
+  std::size_t s = hash_cell(key) & mask_;
+  while (keys_[s] != 0 && keys_[s] != key) s = (s + 1) & mask_;
+  if (keys_[s] == 0) {
+    if (acc_.size() >= acc_.capacity() || 2 * acc_.size() > mask_) {  // full: refuse, never allocate
+      ++dropped_;
+      return;
     }
-    Acc& a = acc_[slots_[s]];
-    a.x += px;
-    a.y += py;
-    a.z += pz;
-    a.i += in.intensity[p];
-    a.t += in.t_offset_ns[p];
-    ++a.n;
+    keys_[s] = key;
+    slots_[s] = static_cast<std::uint32_t>(acc_.size());
+    used_.push_back(static_cast<std::uint32_t>(s));
+    acc_.push_back({0.0, 0.0, 0.0, 0.0, 0, 0, ring});
   }
+  Acc& a = acc_[slots_[s]];
+  a.x += x;
+  a.y += y;
+  a.z += z;
+  a.i += intensity;
+  a.t += t_ns;
+  ++a.n;
+}
+
+void VoxelGrid::finish(PointCloud& out) noexcept {
   for (const Acc& a : acc_) {
     const double n = a.n;
     if (out.size() >= out.capacity()) {
@@ -60,6 +66,14 @@ void VoxelGrid::filter(const PointCloud& in, const std::vector<std::uint32_t>& i
                   static_cast<float>(a.i / n), a.ring, static_cast<std::uint32_t>(a.t / a.n));
   }
   for (const std::uint32_t s : used_) keys_[s] = 0;
+  used_.clear();
+}
+
+void VoxelGrid::filter(const PointCloud& in, const std::vector<std::uint32_t>& idx, double leaf,
+                       PointCloud& out) noexcept {
+  begin(leaf, idx.size());
+  for (const std::uint32_t p : idx) add(in.x[p], in.y[p], in.z[p], in.intensity[p], in.ring[p], in.t_offset_ns[p]);
+  finish(out);
 }
 
 }  // namespace rt

@@ -26,6 +26,12 @@ class VoxelGrid {
   // (counted in dropped()). `leaf` [m] > 0.
   void filter(const PointCloud& in, const std::vector<std::uint32_t>& idx, double leaf,
               PointCloud& out) noexcept;
+  // The same in three steps, for a caller that filters and bins in one pass:
+  // begin() with the number of points to come (at most), add() each point,
+  // finish() to append the centroids to `out`.
+  void begin(double leaf, std::size_t n_hint) noexcept;
+  void add(float x, float y, float z, float intensity, std::uint16_t ring, std::uint32_t t_ns) noexcept;
+  void finish(PointCloud& out) noexcept;
   std::size_t dropped() const noexcept { return dropped_; }
 
  private:
@@ -41,6 +47,7 @@ class VoxelGrid {
   std::vector<Acc> acc_;
   std::size_t mask_ = 0;
   std::size_t dropped_ = 0;
+  double inv_leaf_ = 10.0;
 };
 
 // Packs a 3D integer cell index (each coordinate within +-2^20) into 63 bits.

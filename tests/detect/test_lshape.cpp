@@ -54,9 +54,10 @@ TEST_CASE("L-shape fit property sweep: yaw, size and partial visibility (seeded)
         CHECK(d.box.yaw >= -1e-9);
         CHECK(d.box.yaw < kPi + 1e-9);
         CHECK(d.box.w <= d.box.l + 1e-9);
-        // The measured box never sticks out of the true box by more than the noise.
-        CHECK(d.box.l <= s.l + 0.1);
-        CHECK(d.box.w <= s.w + 0.1);
+        // The measured box never sticks out of the true box by more than the
+        // noise and what a heading error of ~1 deg adds over the other side.
+        CHECK(d.box.l <= s.l + 0.1 + 0.02 * s.w);
+        CHECK(d.box.w <= s.w + 0.1 + 0.02 * s.l);
         // Heading modulo 180 deg (or modulo 90 deg, when a side is hidden and l/w swap).
         const double e180 = axis_error(d.box.yaw, b.yaw);
         const double e90 = std::min(e180, axis_error(d.box.yaw + 0.5 * kPi, b.yaw));

@@ -1,0 +1,5 @@
+find_package(benchmark REQUIRED)
+add_executable(bench_observer bench_observer.cpp)
+target_link_libraries(bench_observer PRIVATE rt_preprocess rt_track rt_geo benchmark::benchmark)
+target_include_directories(bench_observer PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+rt_warnings(bench_observer)

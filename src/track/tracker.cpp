@@ -141,9 +141,13 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
     b.yaw = yaw_meas;
     // A partly visible box is short on its far side: once the size is
     // settled, keep the edge nearest the sensor and grow the box away from it.
+    const double settled = tracking_.dim_settled_std;
     if (t.assoc_frames >= 3) {
       const double c = std::cos(b.yaw), s = std::sin(b.yaw);
-      const double l_est = t.dims[0].mean(), w_est = t.dims[1].mean();
+      // Only a settled estimate is trusted to grow the box (a young grid is
+      // still biased towards d_max by its uninformed prior).
+      const double l_est = t.dims[0].stddev() < settled ? t.dims[0].mean() : 0.0;
+      const double w_est = t.dims[1].stddev() < settled ? t.dims[1].mean() : 0.0;
       const double along = b.x * c + b.y * s;    // the sensor is at the origin
       const double across = -b.x * s + b.y * c;
       if (l_est > b.l) {
@@ -173,8 +177,9 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
   const bool l_end_on = std::abs(std::cos(t.x(4) - los)) > radial;
   const bool w_end_on = std::abs(std::sin(t.x(4) - los)) > radial;
   const double sd = tracking_.dim_meas_std;
-  if (!(l_end_on && l < t.dims[0].mean())) t.dims[0].update(l, sd, dim_model(0));
-  if (!(w_end_on && w < t.dims[1].mean())) t.dims[1].update(w, sd, dim_model(1));
+  const double settled = tracking_.dim_settled_std;  // an unsettled grid always takes the measurement
+  if (!(l_end_on && l < t.dims[0].mean() && t.dims[0].stddev() < settled)) t.dims[0].update(l, sd, dim_model(0));
+  if (!(w_end_on && w < t.dims[1].mean() && t.dims[1].stddev() < settled)) t.dims[1].update(w, sd, dim_model(1));
   t.dims[2].update(d.height, sd, dim_model(2));
   t.z = 0.5 * t.dims[2].mean();
   t.num_points = d.num_points;

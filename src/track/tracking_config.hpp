@@ -78,6 +78,7 @@ struct TrackingConfig {
   double dim_p_max = 0.9;      // P_max of p_d (figure "dimension_estimation")
   double dim_p_min = 0.1;      // P_min of p_d
   double dim_meas_std = 0.25;  // [m] σ of a measured box side (the width of p_d's step)
+  double dim_settled_std = 0.4;  // [m] a dimension with σ below this is settled: it grows partial boxes and resists end-on shrinking
 
   // --- Existence (paper, section "Existence probability estimation").
   // Weights of f_N f_A f_AR f_V f_v f_ω. The paper gives none. Chosen so that
@@ -151,6 +152,7 @@ struct TrackingConfig {
     v.field("dim_p_max", dim_p_max, {.min = 0.5, .max = 0.999, .doc = "P_max of the inverse sensor model", .live = true});
     v.field("dim_p_min", dim_p_min, {.min = 0.001, .max = 0.5, .doc = "P_min of the inverse sensor model", .live = true});
     v.field("dim_meas_std", dim_meas_std, {.unit = "m", .min = 0.01, .max = 5.0, .doc = "std of a measured box side", .live = true});
+    v.field("dim_settled_std", dim_settled_std, {.unit = "m", .min = 0.0, .max = 10.0, .doc = "std below which a dimension estimate is settled", .live = true});
     v.field("existence_weights", existence_weights, {.doc = "weights of f_N f_A f_AR f_V f_v f_w (sum 1)", .live = true});
     v.field("k_age", k_age, {.min = 0.0, .max = 10.0, .doc = "slope of the age factor", .live = true});
     v.field("n_offset", n_offset, {.unit = "frames", .min = 0.0, .max = 1000.0, .doc = "offset of the age factor", .live = true});

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "observer_scene.hpp"
+#include "tracker_rig.hpp"
 #include "track/tracker.hpp"
 
 using rt::PointCloud;
@@ -212,14 +213,9 @@ TEST_CASE("Tracker: two close crossing tracks keep their identities", "[track][t
 }
 
 TEST_CASE("Tracker: time going backwards or jumping resets; a repeated stamp does not predict", "[track][tracker][time]") {
-  rt::DetectionConfig dc;
-  rt::TrackingConfig tc;
-  rt::Tracker tracker(dc, tc, 10000);
-  std::mt19937 rng(1);
-  PointCloud pc;
+  rt::test::TrackerRig rig(1);
+  auto& [tracker, rng, pc, out, st] = rig;
   rt::test::add_box(pc, {12.0, 0.0, 0.0, 4.5, 1.8, 1.5}, rng);
-  rt::ObjectList out;
-  rt::TrackerStats st;
   const std::int64_t t0 = 1'000'000'000'000;
   for (int k = 0; k < 5; ++k) tracker.step(pc, t0 + k * kFrameNs, out, st);
   REQUIRE(out.objects.size() == 1);
@@ -295,14 +291,9 @@ TEST_CASE("Tracker: deletion times from the static map; no births in occluded ar
 }
 
 TEST_CASE("Tracker: a flickering cluster stays below 0.35 existence, a steady one above 0.5", "[track][tracker][existence]") {
-  rt::DetectionConfig dc;
-  rt::TrackingConfig tc;
-  rt::Tracker tracker(dc, tc, 10000);
-  std::mt19937 rng(8);
+  rt::test::TrackerRig rig(8);
+  auto& [tracker, rng, pc, out, st] = rig;
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  PointCloud pc;
-  rt::ObjectList out;
-  rt::TrackerStats st;
   double max_bush = 0.0, min_car = 1.0, sum_bush = 0.0;
   int n_bush = 0;
   for (int k = 0; k < 80; ++k) {
@@ -334,13 +325,8 @@ TEST_CASE("Tracker: a flickering cluster stays below 0.35 existence, a steady on
 TEST_CASE("Tracker: a cyclist turning toward the sensor stays a cyclist", "[track][tracker][class]") {
   // Seen from the side for 2 s, then riding straight at the sensor, where
   // only its 0.6 m front is visible (the paper's one misclassification).
-  rt::DetectionConfig dc;
-  rt::TrackingConfig tc;
-  rt::Tracker tracker(dc, tc, 10000);
-  std::mt19937 rng(9);
-  PointCloud pc;
-  rt::ObjectList out;
-  rt::TrackerStats st;
+  rt::test::TrackerRig rig(9);
+  auto& [tracker, rng, pc, out, st] = rig;
   int wrong = 0, frames = 0;
   double x = 20.0, y = -8.0, yaw = 0.5 * kPi;
   const double v = 5.0;  // 18 km/h

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "observer_scene.hpp"
+#include "tracker_rig.hpp"
 #include "track/tracker.hpp"
 
 using rt::PointCloud;
@@ -16,13 +17,8 @@ constexpr std::int64_t kFrameNs = 100'000'000;
 
 TEST_CASE("Tracker: the rolling shutter offset is compensated with the track's velocity", "[track][motion]") {
   // The car's points are taken 40 ms after the stamp: they show it 0.4 m further on.
-  rt::DetectionConfig dc;
-  rt::TrackingConfig tc;
-  rt::Tracker tracker(dc, tc, 10000);
-  std::mt19937 rng(4);
-  PointCloud pc;
-  rt::ObjectList out;
-  rt::TrackerStats st;
+  rt::test::TrackerRig rig(4);
+  auto& [tracker, rng, pc, out, st] = rig;
   const double v = 10.0, dt_points = 0.040;
   double err = 0.0;
   for (int k = 0; k < 30; ++k) {
@@ -38,13 +34,8 @@ TEST_CASE("Tracker: the rolling shutter offset is compensated with the track's v
 }
 
 TEST_CASE("Tracker: a car leaving the field of view keeps its size and a centre beyond the visible part", "[track][motion]") {
-  rt::DetectionConfig dc;
-  rt::TrackingConfig tc;
-  rt::Tracker tracker(dc, tc, 10000);
-  std::mt19937 rng(5);
-  PointCloud pc;
-  rt::ObjectList out;
-  rt::TrackerStats st;
+  rt::test::TrackerRig rig(5);
+  auto& [tracker, rng, pc, out, st] = rig;
   double worst = 0.0, worst_len = 0.0;
   for (int k = 0; k < 40; ++k) {
     const double x = 8.0 + 0.5 * k;  // 5 m/s
@@ -69,13 +60,8 @@ TEST_CASE("Tracker: a car leaving the field of view keeps its size and a centre 
 }
 
 TEST_CASE("Tracker: a turning car's heading and yaw rate follow the turn", "[track][motion]") {
-  rt::DetectionConfig dc;
-  rt::TrackingConfig tc;
-  rt::Tracker tracker(dc, tc, 10000);
-  std::mt19937 rng(6);
-  PointCloud pc;
-  rt::ObjectList out;
-  rt::TrackerStats st;
+  rt::test::TrackerRig rig(6);
+  auto& [tracker, rng, pc, out, st] = rig;
   const double R = 15.0, v = 6.0, w = v / R;  // 0.4 rad/s
   double yaw_err = 0.0, rate_err = 0.0;
   for (int k = 0; k < 50; ++k) {

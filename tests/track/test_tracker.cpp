@@ -77,6 +77,23 @@ const rt::TrackedObject* nearest(const rt::ObjectList& l, double x, double y, do
   }
   return best;
 }
+// Every frame from `first` on has two tracks, each within `radius` of its
+// target, and a track id never moves to the other target.
+void keeps_identities(const Run& r, const Target& a, const Target& b, std::size_t first, double radius) {
+  std::map<std::uint32_t, int> owner;  // track id -> target
+  for (std::size_t k = first; k < r.frames.size(); ++k) {
+    const double t = static_cast<double>(k) * 0.1;
+    REQUIRE(r.frames[k].objects.size() == 2);
+    for (int i = 0; i < 2; ++i) {
+      const auto& tg = i == 0 ? a : b;
+      const auto* o = nearest(r.frames[k], tg.box.x + tg.vx * t, tg.box.y + tg.vy * t, radius);
+      REQUIRE(o != nullptr);
+      INFO("frame " << k << " id " << o->id);
+      CHECK(owner.emplace(o->id, i).first->second == i);
+    }
+  }
+  CHECK(owner.size() == 2);
+}
 }  // namespace
 
 TEST_CASE("Tracker: a car at constant velocity: one track, velocity, heading, size, class, existence", "[track][tracker]") {
@@ -174,20 +191,7 @@ TEST_CASE("Tracker: two close crossing tracks keep their identities", "[track][t
     b.box = {10.0, 3.0, 0, 0.5, 0.5, 1.7};
     b.vx = 1.0, b.vy = -1.0;  // at t = 3 s: a at (12, 0), b at (13, 0)
     run(r, {a, b}, 60, 5);
-    std::map<std::uint32_t, int> owner;  // track id -> target
-    for (std::size_t k = 3; k < r.frames.size(); ++k) {
-      const double t = static_cast<double>(k) * 0.1;
-      REQUIRE(r.frames[k].objects.size() == 2);
-      for (int i = 0; i < 2; ++i) {
-        const auto& tg = i == 0 ? a : b;
-        const auto* o = nearest(r.frames[k], tg.box.x + tg.vx * t, tg.box.y + tg.vy * t, 0.45);
-        REQUIRE(o != nullptr);
-        auto it = owner.emplace(o->id, i).first;
-        INFO("frame " << k << " id " << o->id);
-        CHECK(it->second == i);
-      }
-    }
-    CHECK(owner.size() == 2);
+    keeps_identities(r, a, b, 3, 0.45);
   }
   SECTION("cars") {
     Run r;
@@ -197,18 +201,7 @@ TEST_CASE("Tracker: two close crossing tracks keep their identities", "[track][t
     b.box = {28.0, 1.2, kPi, 4.5, 1.8, 1.5};  // 2.4 m between lane centres
     b.vx = -8.0;
     run(r, {a, b}, 30, 6);
-    std::map<std::uint32_t, int> owner;
-    for (std::size_t k = 0; k < r.frames.size(); ++k) {
-      const double t = static_cast<double>(k) * 0.1;
-      REQUIRE(r.frames[k].objects.size() == 2);
-      for (int i = 0; i < 2; ++i) {
-        const auto& tg = i == 0 ? a : b;
-        const auto* o = nearest(r.frames[k], tg.box.x + tg.vx * t, tg.box.y + tg.vy * t, 1.0);
-        REQUIRE(o != nullptr);
-        CHECK(owner.emplace(o->id, i).first->second == i);
-      }
-    }
-    CHECK(owner.size() == 2);
+    keeps_identities(r, a, b, 0, 1.0);
   }
 }
 

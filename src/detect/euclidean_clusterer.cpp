@@ -11,8 +11,7 @@ void EuclideanClusterer::reserve(std::size_t max_points) {
   cap_ = max_points;
   std::size_t cap = 16;
   while (cap < 2 * max_points) cap <<= 1;
-  keys_.assign(cap, 0);
-  cell_id_.assign(cap, -1);
+  table_.assign(cap, Slot{0, -1});
   mask_ = 15;
   used_.reserve(max_points);
   cell_key_.reserve(max_points);
@@ -40,8 +39,8 @@ std::uint32_t EuclideanClusterer::find(std::uint32_t i) noexcept {
 
 std::int32_t EuclideanClusterer::lookup(std::uint64_t key) const noexcept {
   std::size_t s = hash_cell(key) & mask_;
-  while (keys_[s] != 0) {
-    if (keys_[s] == key) return cell_id_[s];
+  while (table_[s].key != 0) {
+    if (table_[s].key == key) return table_[s].cell;
     s = (s + 1) & mask_;
   }
   return -1;
@@ -57,7 +56,7 @@ void EuclideanClusterer::cluster(const PointCloud& pts, double tolerance, std::u
   cell_iz_.clear();
   point_cell_.clear();
   dropped_ = 0;
-  if (keys_.empty()) return;
+  if (table_.empty()) return;
   std::size_t n = pts.size();
   if (n > cap_) {
     dropped_ = n - cap_;
@@ -67,7 +66,7 @@ void EuclideanClusterer::cluster(const PointCloud& pts, double tolerance, std::u
   // The table in use this call: the smallest power of two >= 2n within the
   // reserved one (a small table stays in cache; only touched slots are cleared).
   mask_ = 15;
-  while (mask_ + 1 < 2 * n && mask_ + 1 < keys_.size()) mask_ = 2 * mask_ + 1;
+  while (mask_ + 1 < 2 * n && mask_ + 1 < table_.size()) mask_ = 2 * mask_ + 1;
   // 1. Hash every point into its cell.
   for (std::size_t i = 0; i < n; ++i) {
     const auto ix = static_cast<std::int32_t>(std::floor(pts.x[i] * inv));
@@ -75,17 +74,16 @@ void EuclideanClusterer::cluster(const PointCloud& pts, double tolerance, std::u
     const auto iz = static_cast<std::int32_t>(std::floor(pts.z[i] * inv));
     const std::uint64_t key = pack_cell(ix, iy, iz) + 1U;
     std::size_t s = hash_cell(key) & mask_;
-    while (keys_[s] != 0 && keys_[s] != key) s = (s + 1) & mask_;
-    if (keys_[s] == 0) {
-      keys_[s] = key;
-      cell_id_[s] = static_cast<std::int32_t>(cell_key_.size());
+    while (table_[s].key != 0 && table_[s].key != key) s = (s + 1) & mask_;
+    if (table_[s].key == 0) {
+      table_[s] = {key, static_cast<std::int32_t>(cell_key_.size())};
       used_.push_back(static_cast<std::uint32_t>(s));
       cell_key_.push_back(key);
       cell_ix_.push_back(ix);
       cell_iy_.push_back(iy);
       cell_iz_.push_back(iz);
     }
-    point_cell_.push_back(static_cast<std::uint32_t>(cell_id_[s]));
+    point_cell_.push_back(static_cast<std::uint32_t>(table_[s].cell));
   }
   const std::size_t ncells = cell_key_.size();
   // 2. Counting sort of the points by cell.
@@ -187,10 +185,7 @@ void EuclideanClusterer::cluster(const PointCloud& pts, double tolerance, std::u
     if (start[l] == UINT32_MAX) continue;
     order_[start[l]++] = static_cast<std::uint32_t>(i);
   }
-  for (const std::uint32_t s : used_) {
-    keys_[s] = 0;
-    cell_id_[s] = -1;
-  }
+  for (const std::uint32_t s : used_) table_[s] = {0, -1};
 }
 
 }  // namespace rt

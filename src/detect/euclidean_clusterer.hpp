@@ -37,8 +37,11 @@ class EuclideanClusterer {
   std::uint32_t find(std::uint32_t i) noexcept;
   std::int32_t lookup(std::uint64_t key) const noexcept;
 
-  std::vector<std::uint64_t> keys_;      // hash table: packed cell + 1, 0 = empty
-  std::vector<std::int32_t> cell_id_;    // hash table: cell index
+  struct Slot {
+    std::uint64_t key;     // packed cell + 1, 0 = empty
+    std::int32_t cell;     // cell index
+  };
+  std::vector<Slot> table_;              // key and value side by side: one cache miss per probe
   std::vector<std::uint32_t> used_;      // touched slots
   std::vector<std::uint64_t> cell_key_;  // per cell: its key
   std::vector<std::int32_t> cell_ix_, cell_iy_, cell_iz_;

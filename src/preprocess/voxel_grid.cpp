@@ -8,8 +8,7 @@ void VoxelGrid::reserve(std::size_t max_points) {
   // Load factor <= 0.5 keeps linear probing short.
   std::size_t cap = 16;
   while (cap < 2 * max_points) cap <<= 1;
-  keys_.assign(cap, 0);
-  slots_.assign(cap, 0);
+  table_.assign(cap, Slot{0, 0});
   mask_ = 15;
   used_.clear();
   used_.reserve(max_points);
@@ -25,28 +24,34 @@ void VoxelGrid::begin(double leaf, std::size_t n_hint) noexcept {
   // The table in use this call: the smallest power of two >= 2n within the
   // reserved one (a small table stays in cache; only touched slots are cleared).
   mask_ = 15;
-  while (mask_ + 1 < 2 * n_hint && mask_ + 1 < keys_.size()) mask_ = 2 * mask_ + 1;
+  while (mask_ + 1 < 2 * n_hint && mask_ + 1 < table_.size()) mask_ = 2 * mask_ + 1;
+  last_key_ = 0;
 }
 
 void VoxelGrid::add(float x, float y, float z, float intensity, std::uint16_t ring, std::uint32_t t_ns) noexcept {
-  if (keys_.empty()) return;
+  if (table_.empty()) return;
   const auto inv = static_cast<float>(inv_leaf_);
   const std::uint64_t key =
       pack_cell(static_cast<std::int64_t>(std::floor(x * inv)), static_cast<std::int64_t>(std::floor(y * inv)),
                 static_cast<std::int64_t>(std::floor(z * inv))) + 1U;
-  std::size_t s = hash_cell(key) & mask_;
-  while (keys_[s] != 0 && keys_[s] != key) s = (s + 1) & mask_;
-  if (keys_[s] == 0) {
-    if (acc_.size() >= acc_.capacity() || 2 * acc_.size() > mask_) {  // full: refuse, never allocate
-      ++dropped_;
-      return;
+  std::uint32_t slot_acc = last_acc_;
+  if (key != last_key_) {
+    std::size_t s = hash_cell(key) & mask_;
+    while (table_[s].key != 0 && table_[s].key != key) s = (s + 1) & mask_;
+    if (table_[s].key == 0) {
+      if (acc_.size() >= acc_.capacity() || 2 * acc_.size() > mask_) {  // full: refuse, never allocate
+        ++dropped_;
+        return;
+      }
+      table_[s] = {key, static_cast<std::uint32_t>(acc_.size())};
+      used_.push_back(static_cast<std::uint32_t>(s));
+      acc_.push_back({0.0, 0.0, 0.0, 0.0, 0, 0, ring});
     }
-    keys_[s] = key;
-    slots_[s] = static_cast<std::uint32_t>(acc_.size());
-    used_.push_back(static_cast<std::uint32_t>(s));
-    acc_.push_back({0.0, 0.0, 0.0, 0.0, 0, 0, ring});
+    slot_acc = table_[s].acc;
+    last_key_ = key;
+    last_acc_ = slot_acc;
   }
-  Acc& a = acc_[slots_[s]];
+  Acc& a = acc_[slot_acc];
   a.x += x;
   a.y += y;
   a.z += z;
@@ -65,8 +70,9 @@ void VoxelGrid::finish(PointCloud& out) noexcept {
     out.push_back(static_cast<float>(a.x / n), static_cast<float>(a.y / n), static_cast<float>(a.z / n),
                   static_cast<float>(a.i / n), a.ring, static_cast<std::uint32_t>(a.t / a.n));
   }
-  for (const std::uint32_t s : used_) keys_[s] = 0;
+  for (const std::uint32_t s : used_) table_[s].key = 0;
   used_.clear();
+  last_key_ = 0;
 }
 
 void VoxelGrid::filter(const PointCloud& in, const std::vector<std::uint32_t>& idx, double leaf,

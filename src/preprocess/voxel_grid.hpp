@@ -41,13 +41,18 @@ class VoxelGrid {
     std::uint32_t n;
     std::uint16_t ring;
   };
-  std::vector<std::uint64_t> keys_;   // packed voxel index + 1 (0 = empty slot)
-  std::vector<std::uint32_t> slots_;  // index into acc_
+  struct Slot {
+    std::uint64_t key;  // packed voxel index + 1 (0 = empty slot)
+    std::uint32_t acc;  // index into acc_
+  };
+  std::vector<Slot> table_;           // key and value side by side: one cache miss per probe
   std::vector<std::uint32_t> used_;   // slots touched in this call
   std::vector<Acc> acc_;
   std::size_t mask_ = 0;
   std::size_t dropped_ = 0;
   double inv_leaf_ = 10.0;
+  std::uint64_t last_key_ = 0;  // consecutive points often share a voxel
+  std::uint32_t last_acc_ = 0;
 };
 
 // Packs a 3D integer cell index (each coordinate within +-2^20) into 63 bits.

@@ -6,8 +6,9 @@
 namespace rt {
 
 void HungarianSolver::reserve(std::size_t max_rows, std::size_t max_cols) {
-  max_n_ = std::max(max_rows, max_cols);
-  max_m_ = max_n_;
+  // The solver works on the orientation with n = min(rows, cols) <= m.
+  max_n_ = std::min(max_rows, max_cols);
+  max_m_ = std::max(max_rows, max_cols);
   a_.assign((max_n_ + 1) * (max_m_ + 1), 0.0);
   u_.assign(max_n_ + 1, 0.0);
   v_.assign(max_m_ + 1, 0.0);
@@ -21,7 +22,7 @@ bool HungarianSolver::solve(const std::vector<double>& cost, std::size_t rows, s
                             std::vector<int>& row_to_col) noexcept {
   std::fill(row_to_col.begin(), row_to_col.begin() + static_cast<std::ptrdiff_t>(std::min(rows, row_to_col.size())), -1);
   if (rows == 0 || cols == 0) return true;
-  if (rows > max_n_ || cols > max_m_ || row_to_col.size() < rows) return false;
+  if (std::min(rows, cols) > max_n_ || std::max(rows, cols) > max_m_ || row_to_col.size() < rows) return false;
   // Work on the orientation with n <= m (the algorithm assigns every row).
   const bool transposed = rows > cols;
   const std::size_t n = transposed ? cols : rows, m = transposed ? rows : cols;

@@ -6,7 +6,7 @@
 
 #include "detect/detector.hpp"
 #include "detect/euclidean_clusterer.hpp"
-#include "observer_scene.hpp"
+#include "track/observer_scene.hpp"
 
 using rt::PointCloud;
 

@@ -6,7 +6,7 @@
 
 #include "detect/box_fitting.hpp"
 #include "detect/detector.hpp"
-#include "observer_scene.hpp"
+#include "track/observer_scene.hpp"
 
 using rt::PointCloud;
 

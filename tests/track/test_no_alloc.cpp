@@ -8,7 +8,7 @@
 #include <random>
 
 #include "core/mounting.hpp"
-#include "observer_scene.hpp"
+#include "track/observer_scene.hpp"
 #include "preprocess/preprocessor.hpp"
 #include "track/tracker.hpp"
 

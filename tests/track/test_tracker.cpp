@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "observer_scene.hpp"
+#include "track/observer_scene.hpp"
 #include "tracker_rig.hpp"
 #include "track/tracker.hpp"
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <random>
 
-#include "observer_scene.hpp"
+#include "track/observer_scene.hpp"
 #include "tracker_rig.hpp"
 #include "track/tracker.hpp"
 

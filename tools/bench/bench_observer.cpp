@@ -12,7 +12,7 @@
 #include "core/mounting.hpp"
 #include "detect/detector.hpp"
 #include "geo/georeferencer.hpp"
-#include "observer_scene.hpp"
+#include "track/observer_scene.hpp"
 #include "preprocess/preprocessor.hpp"
 #include "track/tracker.hpp"
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "preprocess/voxel_grid.hpp"  // pack_cell, hash_cell (header-only helpers)
+#include "preprocess/voxel_grid.hpp"  // pack_cell, hash_cell, floor_to_int (header-only helpers)
 
 namespace rt {
 
@@ -69,9 +69,10 @@ void EuclideanClusterer::cluster(const PointCloud& pts, double tolerance, std::u
   while (mask_ + 1 < 2 * n && mask_ + 1 < table_.size()) mask_ = 2 * mask_ + 1;
   // 1. Hash every point into its cell.
   for (std::size_t i = 0; i < n; ++i) {
-    const auto ix = static_cast<std::int32_t>(std::floor(pts.x[i] * inv));
-    const auto iy = static_cast<std::int32_t>(std::floor(pts.y[i] * inv));
-    const auto iz = static_cast<std::int32_t>(std::floor(pts.z[i] * inv));
+    const auto inv_f = static_cast<float>(inv);
+    const auto ix = static_cast<std::int32_t>(floor_to_int(pts.x[i] * inv_f));
+    const auto iy = static_cast<std::int32_t>(floor_to_int(pts.y[i] * inv_f));
+    const auto iz = static_cast<std::int32_t>(floor_to_int(pts.z[i] * inv_f));
     const std::uint64_t key = pack_cell(ix, iy, iz) + 1U;
     std::size_t s = hash_cell(key) & mask_;
     while (table_[s].key != 0 && table_[s].key != key) s = (s + 1) & mask_;

@@ -32,8 +32,7 @@ void VoxelGrid::add(float x, float y, float z, float intensity, std::uint16_t ri
   if (table_.empty()) return;
   const auto inv = static_cast<float>(inv_leaf_);
   const std::uint64_t key =
-      pack_cell(static_cast<std::int64_t>(std::floor(x * inv)), static_cast<std::int64_t>(std::floor(y * inv)),
-                static_cast<std::int64_t>(std::floor(z * inv))) + 1U;
+      pack_cell(floor_to_int(x * inv), floor_to_int(y * inv), floor_to_int(z * inv)) + 1U;
   std::uint32_t slot_acc = last_acc_;
   if (key != last_key_) {
     std::size_t s = hash_cell(key) & mask_;

@@ -64,6 +64,13 @@ inline std::uint64_t pack_cell(std::int64_t ix, std::int64_t iy, std::int64_t iz
          (static_cast<std::uint64_t>(iz + kOff) & kMask);
 }
 
+// floor() as an inline integer operation: on the baseline x86-64 ISA (no
+// SSE4.1 round instruction) std::floor is a libm call per coordinate.
+inline std::int64_t floor_to_int(float v) noexcept {
+  const auto i = static_cast<std::int64_t>(v);
+  return static_cast<float>(i) > v ? i - 1 : i;
+}
+
 // A mixing hash for packed cells (splitmix64 finaliser).
 inline std::uint64_t hash_cell(std::uint64_t k) noexcept {
   k ^= k >> 30;

@@ -57,6 +57,10 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
     }
     cx_[c] = sx / r.size();
     cy_[c] = sy / r.size();
+    if (!std::isfinite(cx_[c]) || !std::isfinite(cy_[c])) {  // a non-finite point: no box from it
+      owner_[c] = -2;
+      continue;
+    }
     if (r.size() > max_pts) {
       ++stats.huge_clusters;
       if (config_.drop_huge_clusters) {

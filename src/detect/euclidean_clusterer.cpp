@@ -69,10 +69,17 @@ void EuclideanClusterer::cluster(const PointCloud& pts, double tolerance, std::u
   while (mask_ + 1 < 2 * n && mask_ + 1 < table_.size()) mask_ = 2 * mask_ + 1;
   // 1. Hash every point into its cell.
   for (std::size_t i = 0; i < n; ++i) {
+    // A non-finite or absurd coordinate gets a cell at the edge of the grid
+    // (no overflow in the cast); the distance test below never links it.
     const auto inv_f = static_cast<float>(inv);
-    const auto ix = static_cast<std::int32_t>(floor_to_int(pts.x[i] * inv_f));
-    const auto iy = static_cast<std::int32_t>(floor_to_int(pts.y[i] * inv_f));
-    const auto iz = static_cast<std::int32_t>(floor_to_int(pts.z[i] * inv_f));
+    auto cell_of = [inv_f](float v) noexcept {
+      constexpr float kEdge = 1.0e5F;  // [cells]
+      const float c = v * inv_f;
+      return static_cast<std::int32_t>(floor_to_int(c > -kEdge && c < kEdge ? c : kEdge));
+    };
+    const auto ix = cell_of(pts.x[i]);
+    const auto iy = cell_of(pts.y[i]);
+    const auto iz = cell_of(pts.z[i]);
     const std::uint64_t key = pack_cell(ix, iy, iz) + 1U;
     std::size_t s = hash_cell(key) & mask_;
     while (table_[s].key != 0 && table_[s].key != key) s = (s + 1) & mask_;
@@ -109,7 +116,7 @@ void EuclideanClusterer::cluster(const PointCloud& pts, double tolerance, std::u
   const float tol2 = static_cast<float>(tolerance * tolerance);
   auto link = [&](std::uint32_t i, std::uint32_t j) noexcept {
     const float ddx = pts.x[j] - pts.x[i], ddy = pts.y[j] - pts.y[i], ddz = pts.z[j] - pts.z[i];
-    if (ddx * ddx + ddy * ddy + ddz * ddz > tol2) return false;
+    if (!(ddx * ddx + ddy * ddy + ddz * ddz <= tol2)) return false;  // NaN never links
     const std::uint32_t ri = find(i), rj = find(j);
     if (ri != rj) parent_[std::max(ri, rj)] = std::min(ri, rj);  // root = smallest index
     return true;
@@ -123,7 +130,7 @@ void EuclideanClusterer::cluster(const PointCloud& pts, double tolerance, std::u
       for (std::uint32_t b = a + 1; b < cell_start_[c + 1]; ++b) {
         const std::uint32_t j = cell_pts_[b];
         const float ddx = pts.x[j] - xi, ddy = pts.y[j] - yi, ddz = pts.z[j] - zi;
-        if (ddx * ddx + ddy * ddy + ddz * ddz > tol2) continue;
+        if (!(ddx * ddx + ddy * ddy + ddz * ddz <= tol2)) continue;
         const std::uint32_t rj = find(j);
         if (rj == ri) continue;
         const std::uint32_t r = std::min(ri, rj);

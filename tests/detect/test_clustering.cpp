@@ -1,6 +1,8 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -136,4 +138,28 @@ TEST_CASE("Clusters inside a predicted box are merged and associated with it", "
   const auto& person = out[0].track == 0 ? out[1] : out[0];
   CHECK(person.track == -1);
   CHECK(person.cylinder);
+}
+
+TEST_CASE("Non-finite points never join a cluster and never make a box", "[detect][cluster]") {
+  std::mt19937 rng(12);
+  PointCloud pc;
+  rt::test::add_box(pc, {10.0, 0.0, 0.0, 4.5, 1.8, 1.5}, rng);
+  const std::size_t n = pc.size();
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  pc.push_back(nan, 0.0F, 1.0F);
+  pc.push_back(10.0F, inf, 1.0F);
+  pc.push_back(1e30F, 1e30F, 1e30F);
+  rt::DetectionConfig cfg;
+  cfg.min_cluster_points = 1;
+  rt::Detector det(cfg, pc.size(), 16);
+  std::vector<rt::Detection> out;
+  rt::DetectorStats st;
+  det.detect(pc, {}, out, st);
+  REQUIRE(out.size() == 2);  // the car, and the far (finite) point on its own
+  std::size_t car = out[0].num_points == n ? 0 : 1;
+  CHECK(out[car].num_points == n);
+  for (const auto& d : out) {
+    CHECK(std::isfinite(d.box.x));
+    CHECK(std::isfinite(d.box.y));
+  }
 }

@@ -26,14 +26,17 @@ constexpr std::size_t kMaxPoints = 65536;
 struct Scene {
   std::vector<rt::PointCloud> frames;
   rt::MountingConfig mounting;
-  Scene() {
+  // `spacing` [m] of the points on the objects' faces: 0.15 is dense (a
+  // 128-beam sensor at ~10 m, ~10k object points after the voxel grid), 0.25
+  // a typical mix of ranges (~5k); `ground` [m] the ground sampling step.
+  Scene(double spacing, double ground) {
     const rt::RigidTransform to_sensor = rt::sensor_to_base(mounting).inverse();
     std::mt19937 rng(1);
     frames.resize(kFrames);
     for (int k = 0; k < kFrames; ++k) {
       rt::PointCloud base;
-      for (double r = 3.0; r < 29.0; r += 0.2) {  // ground returns
-        for (double a = -1.0; a <= 1.0; a += 0.16 / r * 2.2) base.push_back(static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)), 0.02F);
+      for (double r = 3.0; r < 29.0; r += ground) {  // ground returns
+        for (double a = -1.0; a <= 1.0; a += 0.16 / r * 11.0 * ground) base.push_back(static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)), 0.02F);
       }
       const double t = k * 0.1;
       // 25 cars in four lanes, 6.5 m apart, and 25 pedestrians on two sidewalks.
@@ -42,7 +45,7 @@ struct Scene {
         const double dir = lane < 2 ? 1.0 : -1.0;
         const double x = 4.0 + std::fmod((i / 4) * 6.5 + (lane % 2) * 3.0 + dir * 8.0 * t + 52.0, 26.0);
         const double y = lane * 3.5 - 5.25;
-        rt::test::add_box(base, {x, y, dir > 0 ? 0.0 : 3.14159, 4.5, 1.8, 1.5}, rng, 0.15, 0.02, 1.0);
+        rt::test::add_box(base, {x, y, dir > 0 ? 0.0 : 3.14159, 4.5, 1.8, 1.5}, rng, spacing, 0.02, 1.0);
       }
       for (int i = 0; i < 25; ++i) {
         const double side = i % 2 == 0 ? 9.5 : -9.5;
@@ -56,9 +59,10 @@ struct Scene {
   }
 };
 
-const Scene& scene() {
-  static const Scene s;
-  return s;
+const Scene& scene(bool typical = false) {
+  static const Scene dense(0.15, 0.2);   // both ~26k points per frame
+  static const Scene light(0.25, 0.17);
+  return typical ? light : dense;
 }
 
 void BM_Preprocess(benchmark::State& state) {
@@ -126,7 +130,7 @@ void BM_TrackerStep(benchmark::State& state) {
 BENCHMARK(BM_TrackerStep)->Unit(benchmark::kMicrosecond);
 
 void BM_ObserverFrame(benchmark::State& state) {
-  const Scene& s = scene();
+  const Scene& s = scene(state.range(0) != 0);
   rt::Preprocessor pre(s.mounting, rt::PreprocessConfig{}, kMaxPoints);
   rt::Tracker tracker(rt::DetectionConfig{}, rt::TrackingConfig{}, kMaxPoints);
   const rt::Georeferencer geo(rt::GeorefConfig{});
@@ -148,9 +152,10 @@ void BM_ObserverFrame(benchmark::State& state) {
     benchmark::DoNotOptimize(out.objects.data());
   }
   state.counters["points_in"] = ps.input;
+  state.counters["object_points"] = ps.after_voxel;
   state.counters["tracks"] = ts.tracks;
 }
-BENCHMARK(BM_ObserverFrame)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ObserverFrame)->Arg(0)->Arg(1)->ArgName("typical")->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

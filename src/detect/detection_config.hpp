@@ -15,7 +15,7 @@ struct DetectionConfig {
   // from every point. drop_huge_clusters = true restores PCL's behaviour.
   int max_cluster_points = 20000;   // [points]
   bool drop_huge_clusters = false;
-  int fit_max_points = 200;         // [points] cap of points fed to the L-shape search (a car at 10 m has ~400 after the voxel grid)
+  int fit_max_points = 120;         // [points] cap of points fed to the L-shape search (a car at 10 m has ~400 after the voxel grid)
   // Merging (paper: all clusters inside a predicted box become one cluster).
   // A cluster belongs to a predicted box when its centroid lies inside the box
   // grown by this margin on every side (a margin, because the prediction is

@@ -32,7 +32,6 @@ struct PipelineConfig {
   int ring_slots = 4;           // preallocated frame buffers per ring (power of two)
   int max_points = 400000;      // points per frame the buffers are sized for
   double no_data_timeout_s = 1.0;  // [s] no packet for this long: sensor state "no data"
-  double time_jump_s = 5.0;     // [s] a sensor-time step larger than this (or backwards) resets tracks
   bool fault_switches = false;  // test only: SIGUSR1 toggles a stall of the tracking stage
 
   template <class V> void visit(V& v) {
@@ -41,7 +40,6 @@ struct PipelineConfig {
     v.field("ring_slots", ring_slots, {.min = 2, .max = 64, .doc = "frame buffers per ring (rounded up to a power of two)"});
     v.field("max_points", max_points, {.min = 1000, .max = 5000000, .doc = "largest frame the buffers hold; extra points are dropped and counted"});
     v.field("no_data_timeout_s", no_data_timeout_s, {.unit = "s", .min = 0.05, .max = 3600.0, .doc = "silence after which the sensor state is 'no data'", .live = true});
-    v.field("time_jump_s", time_jump_s, {.unit = "s", .min = 0.1, .max = 3600.0, .doc = "forward sensor-time step that resets the tracks (any backward step does)", .live = true});
     v.field("fault_switches", fault_switches, {.doc = "TEST ONLY: SIGUSR1 toggles a stall of the tracking stage (its heartbeat stops)"});
   }
 };

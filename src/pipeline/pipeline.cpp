@@ -54,8 +54,8 @@ struct Pipeline::TrackInput {
 
 // State that only the tracking thread touches.
 struct Pipeline::TrackState {
-  TrackState(const DaemonConfig& c)
-      : tracker(c.detection, c.tracking), georef(c.georef), config(c) {}
+  TrackState(const DaemonConfig& c, std::size_t max_points)
+      : tracker(c.detection, c.tracking, max_points), georef(c.georef), config(c) {}
   Tracker tracker;
   Georeferencer georef;
   DaemonConfig config;
@@ -103,7 +103,8 @@ Pipeline::Pipeline(const DaemonConfig& config, std::unique_ptr<FrameSource> sour
     inputs_.back()->points.reserve(max_points);
     b_free_.push(inputs_.back().get());
   }
-  track_ = std::make_unique<TrackState>(config);
+  max_points_ = max_points;
+  track_ = std::make_unique<TrackState>(config, max_points);
   track_->config_hash = std::move(config_hash);
   track_->list.objects.reserve(1024);
 }
@@ -219,7 +220,7 @@ void Pipeline::ingest_loop() {
 
 void Pipeline::preprocess_loop() {
   name_thread("rt-preprocess");
-  Preprocessor pre(config_.mounting, config_.preprocess);
+  Preprocessor pre(config_.mounting, config_.preprocess, max_points_);
   std::uint64_t generation = 0;
   TrackInput* out = nullptr;
   for (;;) {
@@ -398,34 +399,26 @@ void Pipeline::track_loop() {
       }
     }
 
-    // Sensor time must move forward: a step back (sensor restart, time sync)
-    // or far forward resets the tracks, so no negative or huge dt reaches the
-    // filters. A repeated stamp is the same frame again and is skipped.
-    const auto jump_ns = static_cast<std::int64_t>(ts.config.pipeline.time_jump_s * 1e9);
-    bool skip = false;
-    if (ts.last_stamp_ns != 0) {
-      if (in->stamp_ns == ts.last_stamp_ns) {
-        skip = true;
-      } else if (in->stamp_ns < ts.last_stamp_ns || in->stamp_ns - ts.last_stamp_ns > jump_ns) {
-        spdlog::warn("sensor time jumped by {:.3f} s: tracks reset",
-                     static_cast<double>(in->stamp_ns - ts.last_stamp_ns) * 1e-9);
-        ts.tracker.reset();
-        time_resets_.fetch_add(1, std::memory_order_relaxed);
-      }
-    }
-    if (skip) {
+    // A repeated stamp is the same frame delivered twice: skip it. Steps back
+    // in time and large jumps are the tracker's rule (TrackingConfig::max_dt:
+    // the tracks are reset), so no negative or huge dt reaches the filters.
+    if (ts.last_stamp_ns != 0 && in->stamp_ns == ts.last_stamp_ns) {
       frames_shed_.fetch_add(1, std::memory_order_relaxed);
       b_free_.push(in);
       a_wakeup_.notify();
       continue;
     }
-    ts.last_stamp_ns = in->stamp_ns;
-
     FrameTiming& t = in->timing;
     t.track_start_ns = realtime_ns();
     ts.list.frame_seq = in->seq;
     ts.tracker.step(in->points, in->stamp_ns, ts.list, ts.last_track);
+    if (ts.last_track.time_resets != 0) {
+      time_resets_.fetch_add(ts.last_track.time_resets, std::memory_order_relaxed);
+      spdlog::warn("sensor time stepped by {:.3f} s: tracks reset",
+                   static_cast<double>(in->stamp_ns - ts.last_stamp_ns) * 1e-9);
+    }
     ts.list.sensor_stamp_ns = in->stamp_ns;
+    ts.last_stamp_ns = in->stamp_ns;
     ts.georef.apply(ts.list);
     t.track_end_ns = realtime_ns();
     sink_.publish_objects(ts.list, in->points, t);

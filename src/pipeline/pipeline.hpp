@@ -169,6 +169,7 @@ class Pipeline {
   // Owned by the tracking thread.
   struct TrackState;
   std::unique_ptr<TrackState> track_;
+  std::size_t max_points_ = 0;  // per frame, for the stages' scratch buffers
   std::int64_t start_ns_ = 0;
 };
 

@@ -1,59 +1,69 @@
 #include "ingest/frame_source_factory.hpp"
 
-#include <cmath>
-#include <ctime>
+#include <filesystem>
 #include <stdexcept>
-#include <thread>
+
+#include "ingest/decoder_factory.hpp"
+#include "ingest/decoding_frame_source.hpp"
+#include "ingest/pcap_stream.hpp"
+#include "ingest/pcd_source.hpp"
+#include "ingest/udp_stream.hpp"
+#ifdef RT_HAVE_SIM
+#include "sim/simulated_stream.hpp"
+#endif
 
 namespace rt {
 namespace {
 
-std::int64_t realtime_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1000000000LL + ts.tv_nsec;
+DecodingSourceOptions source_options(const SourceConfig& c, std::string description, bool replay) {
+  DecodingSourceOptions o;
+  o.incomplete = c.incomplete_frames == IncompleteFrames::kDrop ? IncompletePolicy::kDrop : IncompletePolicy::kPublish;
+  o.complete_threshold = static_cast<float>(c.min_complete);
+  o.replay = replay;
+  o.description = std::move(description);
+  return o;
 }
-
-// PLACEHOLDER (skeleton): a synthetic 10 Hz frame of one box moving across a
-// ground grid, in the sensor frame of an upright sensor. The simulator work
-// replaces it with ray-cast Ouster packets through the real decoder.
-class SyntheticSource final : public FrameSource {
- public:
-  SourceStatus next(Frame& frame, std::chrono::milliseconds timeout) override {
-    (void)timeout;
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    frame.points.clear();
-    const double t = static_cast<double>(n_) * 0.1;
-    for (int i = 0; i < 100; ++i) {
-      for (int j = 0; j < 100; ++j) {
-        frame.points.push_back(static_cast<float>(i) * 0.3F, static_cast<float>(j) * 0.3F - 15.0F, -5.9F);
-      }
-    }
-    const double bx = 5.0 + std::fmod(t * 2.0, 20.0);
-    for (int i = 0; i < 20; ++i)
-      for (int k = 0; k < 10; ++k)
-        frame.points.push_back(static_cast<float>(bx + i * 0.2), 0.0F, static_cast<float>(-5.9 + 0.3 + k * 0.15));
-    frame.stamp_ns = realtime_ns();
-    frame.last_packet_host_ns = frame.stamp_ns;
-    frame.sensor_frame_id = static_cast<std::uint32_t>(n_++);
-    counters_.frames_assembled.fetch_add(1);
-    counters_.packets_received.fetch_add(1);
-    return SourceStatus::kFrame;
-  }
-  const IngestCounters& counters() const noexcept override { return counters_; }
-  std::string describe() const override { return "synthetic placeholder"; }
-  std::size_t max_points_per_frame() const noexcept override { return 20000; }
-
- private:
-  IngestCounters counters_;
-  std::uint64_t n_ = 0;
-};
 
 }  // namespace
 
 std::unique_ptr<FrameSource> make_frame_source(const SourceConfig& config) {
-  if (config.type == SourceType::kSimulated) return std::make_unique<SyntheticSource>();
-  throw std::runtime_error("source type not implemented yet");
+  switch (config.type) {
+    case SourceType::kPcd:
+      return std::make_unique<PcdFolderSource>(
+          PcdFolderOptions{.folder = config.pcd_folder, .rate_hz = config.pcd_rate_hz, .loop = config.loop});
+    case SourceType::kPcap: {
+      if (!std::filesystem::exists(config.pcap)) throw std::runtime_error("capture " + config.pcap + ": file not found");
+      auto decoder = make_decoder(config);
+      auto stream = std::make_unique<PcapPacketStream>(PcapReplayOptions{
+          .path = config.pcap, .port = config.port, .speed = config.replay_speed, .loop = config.loop});
+      return std::make_unique<DecodingFrameSource>(std::move(stream), std::move(decoder),
+                                                   source_options(config, "replay " + config.pcap, true));
+    }
+    case SourceType::kUdp: {
+      auto decoder = make_decoder(config);
+      auto stream = std::make_unique<UdpPacketStream>(UdpOptions{.bind_address = config.bind_address,
+                                                                 .port = config.port,
+                                                                 .multicast_group = config.multicast_group,
+                                                                 .receive_buffer_bytes = config.receive_buffer_bytes,
+                                                                 .batch = config.receive_batch});
+      auto* raw = stream.get();
+      auto opts = source_options(config, "udp " + config.bind_address + ":" + std::to_string(config.port), false);
+      opts.stream_drops = [raw] { return raw->kernel_drops(); };
+      return std::make_unique<DecodingFrameSource>(std::move(stream), std::move(decoder), std::move(opts));
+    }
+    case SourceType::kSimulated: {
+#ifdef RT_HAVE_SIM
+      SimulatedStream sim = make_simulated_stream(config.scenario, /*realtime=*/config.replay_speed > 0, /*loop=*/true);
+      auto decoder = std::make_unique<OusterDecoder>(parse_ouster_metadata(sim.metadata_json, "<simulator metadata>"),
+                                                     OusterDecodeOptions{.second_return = config.ouster_second_return});
+      return std::make_unique<DecodingFrameSource>(std::move(sim.packets), std::move(decoder),
+                                                   source_options(config, "simulator", false));
+#else
+      throw std::runtime_error("source type 'simulated': this build has no simulator (src/sim not built)");
+#endif
+    }
+  }
+  throw std::runtime_error("unknown source type");
 }
 
 }  // namespace rt

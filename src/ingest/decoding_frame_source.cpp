@@ -1,0 +1,61 @@
+#include "ingest/decoding_frame_source.hpp"
+
+#include "ingest/clock.hpp"
+
+namespace rt {
+
+DecodingFrameSource::DecodingFrameSource(std::unique_ptr<PacketStream> stream, std::unique_ptr<ScanDecoder> decoder,
+                                         DecodingSourceOptions options)
+    : stream_(std::move(stream)), decoder_(std::move(decoder)), opt_(std::move(options)) {}
+
+std::string DecodingFrameSource::describe() const {
+  return opt_.description.empty() ? decoder_->describe() : opt_.description + ": " + decoder_->describe();
+}
+
+bool DecodingFrameSource::take(Frame& frame) noexcept {
+  while (decoder_->pop_frame(frame)) {
+    if (opt_.replay) frame.last_packet_host_ns = counters_.last_packet_host_ns.load(std::memory_order_relaxed);
+    if (frame.completeness < opt_.complete_threshold) {
+      counters_.frames_incomplete.fetch_add(1, std::memory_order_relaxed);
+      if (opt_.incomplete == IncompletePolicy::kDrop) {
+        counters_.frames_dropped_incomplete.fetch_add(1, std::memory_order_relaxed);
+        continue;
+      }
+    }
+    counters_.frames_assembled.fetch_add(1, std::memory_order_relaxed);
+    return true;
+  }
+  return false;
+}
+
+SourceStatus DecodingFrameSource::next(Frame& frame, std::chrono::milliseconds timeout) {
+  if (take(frame)) return SourceStatus::kFrame;
+  if (ended_) return SourceStatus::kEnd;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  Packet p;
+  for (;;) {
+    const auto now = std::chrono::steady_clock::now();
+    const auto left = deadline > now ? std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now)
+                                     : std::chrono::milliseconds(0);
+    const PacketStatus st = stream_->next(p, left);
+    if (st == PacketStatus::kEnd) {
+      decoder_->flush();
+      ended_ = true;
+      counters_.packets_dropped.store(decoder_->packets_lost(), std::memory_order_relaxed);
+      return take(frame) ? SourceStatus::kFrame : SourceStatus::kEnd;
+    }
+    if (st == PacketStatus::kPacket) {
+      if (opt_.port != 0 && p.dst_port != 0 && p.dst_port != opt_.port) continue;
+      counters_.packets_received.fetch_add(1, std::memory_order_relaxed);
+      counters_.last_packet_host_ns.store(opt_.replay ? realtime_ns() : p.host_time_ns, std::memory_order_relaxed);
+      if (const auto r = decoder_->feed(p.data, p.size, p.host_time_ns)) counters_.refuse(*r);
+      std::uint64_t dropped = decoder_->packets_lost();
+      if (opt_.stream_drops) dropped += opt_.stream_drops();
+      counters_.packets_dropped.store(dropped, std::memory_order_relaxed);
+      if (take(frame)) return SourceStatus::kFrame;
+    }
+    if (std::chrono::steady_clock::now() >= deadline) return SourceStatus::kTimeout;
+  }
+}
+
+}  // namespace rt

@@ -1,0 +1,23 @@
+// PCD files (Point Cloud Library format, v0.7): read ascii and binary clouds
+// with any set of fields, write binary clouds with x y z intensity ring t.
+// Written here instead of through PCL to keep PCL out of the daemon's build.
+#pragma once
+
+#include <string>
+
+#include "core/point_cloud.hpp"
+
+namespace rt {
+
+// Reads x, y, z and, when present, intensity, ring and t/time/timestamp.
+// Points with a non-finite coordinate are skipped. Throws std::runtime_error
+// naming the file and the problem (binary_compressed is not supported).
+void read_pcd(const std::string& path, PointCloud& out);
+// Parses PCD bytes held in memory; `origin` names them in messages.
+void parse_pcd(const std::string& bytes, const std::string& origin, PointCloud& out);
+
+// Writes a binary PCD with fields x y z intensity (float32), ring (uint16),
+// t (uint32, ns after the frame stamp). Throws std::runtime_error on I/O failure.
+void write_pcd(const std::string& path, const PointCloud& cloud);
+
+}  // namespace rt

@@ -1,0 +1,138 @@
+// The shape every sensor family's decoder takes: bytes in, refusal reason or
+// points of the frame under assembly out. Frame assembly is family specific
+// (Ouster frames carry a frame id, spinning Velodyne/Hesai sensors are cut at
+// an azimuth), so it lives with the decoder; the FrameSource glue on top of it
+// is shared by all families and all packet sources.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "core/frame.hpp"
+#include "core/ingest_types.hpp"
+
+namespace rt {
+
+class ScanDecoder {
+ public:
+  virtual ~ScanDecoder() = default;
+  // Decodes one UDP payload. host_ns: host receive time of the packet [ns,
+  // CLOCK_REALTIME or the capture's record time]. Returns a refusal reason when
+  // the packet is not a valid packet of the configured format; nullopt when it
+  // was accepted. Never throws, never reads outside [data, data + size).
+  virtual std::optional<RefusalReason> feed(const std::uint8_t* data, std::size_t size,
+                                            std::int64_t host_ns) noexcept = 0;
+  // Moves a finished frame into `out` (swapping buffers, so no allocation once
+  // warm). False when none is ready.
+  virtual bool pop_frame(Frame& out) noexcept = 0;
+  // End of stream: finish the frame under way (usually incomplete).
+  virtual void flush() noexcept = 0;
+  // Packets known lost so far (sequence / column gaps).
+  virtual std::uint64_t packets_lost() const noexcept = 0;
+  // Packets accepted but ignored by assembly (duplicates, late packets of a frame already published).
+  virtual std::uint64_t packets_ignored() const noexcept = 0;
+  virtual std::size_t max_points_per_frame() const noexcept = 0;
+  virtual std::string describe() const = 0;
+};
+
+// Sensor clocks that are not synchronised (Ouster's internal oscillator,
+// Velodyne's time past the hour without GPS) count from boot or the hour; only
+// a stamp in a plausible UNIX-epoch range is used as the frame time.
+inline bool plausible_epoch_ns(std::int64_t t) noexcept {
+  constexpr std::int64_t kYear2000 = 946684800LL * 1000000000LL;
+  constexpr std::int64_t kYear2100 = 4102444800LL * 1000000000LL;
+  return t > kYear2000 && t < kYear2100;
+}
+
+// One frame under assembly and at most one finished frame waiting to be popped.
+class FrameAccumulator {
+ public:
+  explicit FrameAccumulator(std::size_t max_points = 0) { set_capacity(max_points); }
+
+  void set_capacity(std::size_t max_points) {
+    max_points_ = max_points;
+    cur_.reserve(max_points);
+    ready_.points.reserve(max_points);
+  }
+
+  bool active() const noexcept { return active_; }
+  std::uint32_t frame_id() const noexcept { return frame_id_; }
+  std::size_t size() const noexcept { return cur_.size(); }
+
+  // Starts a new frame (the previous one must have been finished).
+  // Reserving here allocates only while the consumer's buffers are cold.
+  void start(std::uint32_t frame_id, std::int64_t sensor_ns, std::int64_t host_ns) noexcept {
+    cur_.clear();
+    if (cur_.capacity() < max_points_) cur_.reserve(max_points_);
+    active_ = true;
+    frame_id_ = frame_id;
+    if (plausible_epoch_ns(sensor_ns)) {
+      stamp_ns_ = sensor_ns;
+      time_source_ = TimeSource::kSensor;
+    } else {
+      stamp_ns_ = host_ns;
+      time_source_ = TimeSource::kHost;
+    }
+    last_host_ns_ = host_ns;
+  }
+  void touch(std::int64_t host_ns) noexcept { last_host_ns_ = host_ns; }
+  std::int64_t stamp_ns() const noexcept { return stamp_ns_; }
+  TimeSource time_source() const noexcept { return time_source_; }
+
+  // Appends a point unless the frame is full (a malformed stream cannot make
+  // the buffers grow beyond the preallocated bound).
+  void add(float x, float y, float z, float intensity, std::uint16_t ring, std::uint32_t t_ns) noexcept {
+    if (cur_.size() >= max_points_) return;
+    cur_.x.push_back(x);
+    cur_.y.push_back(y);
+    cur_.z.push_back(z);
+    cur_.intensity.push_back(intensity);
+    cur_.ring.push_back(ring);
+    cur_.t_offset_ns.push_back(t_ns);
+  }
+
+  // Finishes the frame under way; completeness in [0, 1]. Replaces a finished
+  // frame that nobody popped (the FrameSource pops after every packet).
+  void finish(float completeness) noexcept {
+    if (!active_) return;
+    using std::swap;
+    swap(ready_.points, cur_);
+    cur_.clear();
+    ready_.sensor_frame_id = frame_id_;
+    ready_.stamp_ns = stamp_ns_;
+    ready_.time_source = time_source_;
+    ready_.completeness = completeness < 0.0F ? 0.0F : (completeness > 1.0F ? 1.0F : completeness);
+    ready_.last_packet_host_ns = last_host_ns_;
+    has_ready_ = true;
+    active_ = false;
+  }
+
+  bool pop(Frame& out) noexcept {
+    if (!has_ready_) return false;
+    using std::swap;
+    swap(out.points, ready_.points);
+    out.sensor_frame_id = ready_.sensor_frame_id;
+    out.stamp_ns = ready_.stamp_ns;
+    out.time_source = ready_.time_source;
+    out.completeness = ready_.completeness;
+    out.last_packet_host_ns = ready_.last_packet_host_ns;
+    has_ready_ = false;
+    return true;
+  }
+
+ private:
+  std::size_t max_points_ = 0;
+  PointCloud cur_;
+  Frame ready_;
+  bool has_ready_ = false;
+  bool active_ = false;
+  std::uint32_t frame_id_ = 0;
+  std::int64_t stamp_ns_ = 0;
+  TimeSource time_source_ = TimeSource::kHost;
+  std::int64_t last_host_ns_ = 0;
+};
+
+}  // namespace rt

@@ -1,0 +1,53 @@
+// Live UDP receive: one socket bound to an address and port, optionally joined
+// to a multicast group, drained in batches with recvmmsg(2), each datagram
+// stamped by the kernel (SO_TIMESTAMPNS) and socket overflows counted
+// (SO_RXQ_OVFL).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/packet_stream.hpp"
+
+namespace rt {
+
+struct UdpOptions {
+  std::string bind_address = "0.0.0.0";  // local IPv4 address
+  int port = 7502;                       // UDP port
+  std::string multicast_group;           // IPv4 group to join; empty = unicast/broadcast
+  int receive_buffer_bytes = 8 << 20;    // SO_RCVBUF request [bytes]; 0 = system default
+  int batch = 32;                        // datagrams per recvmmsg call
+  std::size_t max_datagram = 65536;      // [bytes]
+};
+
+class UdpPacketStream final : public PacketStream {
+ public:
+  // Throws std::runtime_error with the address and the system error on failure.
+  explicit UdpPacketStream(UdpOptions options);
+  ~UdpPacketStream() override;
+  UdpPacketStream(const UdpPacketStream&) = delete;
+  UdpPacketStream& operator=(const UdpPacketStream&) = delete;
+
+  PacketStatus next(Packet& packet, std::chrono::milliseconds timeout) override;
+
+  // Datagrams the kernel dropped because the socket buffer was full (SO_RXQ_OVFL).
+  std::uint64_t kernel_drops() const noexcept { return kernel_drops_; }
+  int effective_receive_buffer() const noexcept { return rcvbuf_; }
+  int port() const noexcept { return bound_port_; }  // the bound port (useful with port 0)
+
+ private:
+  UdpOptions opt_;
+  int fd_ = -1;
+  int rcvbuf_ = 0;
+  int bound_port_ = 0;
+  std::vector<std::uint8_t> data_;        // batch * max_datagram
+  std::vector<std::uint8_t> control_;     // cmsg space per message
+  std::vector<unsigned char> hdrs_;       // mmsghdr array storage
+  std::vector<unsigned char> iovs_;       // iovec array storage
+  int count_ = 0, index_ = 0;
+  std::uint32_t last_ovfl_ = 0;
+  std::uint64_t kernel_drops_ = 0;
+};
+
+}  // namespace rt

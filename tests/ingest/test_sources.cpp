@@ -1,0 +1,195 @@
+// Packet sources and the PCD path: pcap/pcapng replay (port filter, pacing,
+// loop), live UDP on loopback, PCD read/write and the PCD folder source.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+
+#include "ingest/frame_source_factory.hpp"
+#include "ingest/pcap_stream.hpp"
+#include "ingest/pcd_io.hpp"
+#include "ingest/udp_stream.hpp"
+#include "test_support.hpp"
+
+using namespace rt;
+using namespace std::chrono_literals;
+
+namespace {
+std::size_t count_packets(PcapPacketStream& s, std::size_t size = 0) {
+  Packet p;
+  std::size_t n = 0;
+  while (s.next(p, 1000ms) == PacketStatus::kPacket)
+    if (size == 0 || p.size == size) ++n;
+  return n;
+}
+}  // namespace
+
+TEST_CASE("pcap: port filter, classic pcap and pcapng", "[ingest][pcap]") {
+  const auto root = rt::test::shared_data();
+  RT_REQUIRE_DATA(root / "rust-lidar-utils");
+  {
+    // velodyne_vlp16.pcap: 84 data packets (2368) + 16 position packets (8308).
+    PcapPacketStream all(PcapReplayOptions{.path = (root / "rust-lidar-utils/velodyne_vlp16.pcap").string(), .speed = 0});
+    CHECK(count_packets(all) == 100);
+    PcapPacketStream data(PcapReplayOptions{.path = (root / "rust-lidar-utils/velodyne_vlp16.pcap").string(), .port = 2368, .speed = 0});
+    CHECK(count_packets(data, 1206) == 84);
+    PcapPacketStream pos(PcapReplayOptions{.path = (root / "rust-lidar-utils/velodyne_vlp16.pcap").string(), .port = 8308, .speed = 0});
+    CHECK(count_packets(pos, 512) == 16);
+  }
+  const auto ng = root / "velocity-report-hesai40p/sample_packet.pcapng";
+  RT_REQUIRE_DATA(ng);
+  PcapPacketStream s(PcapReplayOptions{.path = ng.string(), .port = 2369, .speed = 0});
+  Packet p;
+  REQUIRE(s.next(p, 0ms) == PacketStatus::kPacket);
+  CHECK(p.size == 1266);
+  CHECK(p.dst_port == 2369);
+  CHECK(p.host_time_ns > 1757548800LL * 1000000000LL);  // recorded 2025-09-11
+  CHECK(s.next(p, 0ms) == PacketStatus::kEnd);
+  CHECK_THROWS_WITH(PcapPacketStream(PcapReplayOptions{.path = "/nonexistent.pcap"}), Catch::Contains("/nonexistent.pcap"));
+}
+
+TEST_CASE("pcap: original pacing, speed factor and loop", "[ingest][pcap]") {
+  const auto root = rt::test::shared_data();
+  const auto file = root / "ouster-sdk/OS-1-32-G_v2.1.1_1024x10.pcap";  // 64 packets over ~0.1 s
+  RT_REQUIRE_DATA(file);
+  auto run = [&](double speed) {
+    PcapPacketStream s(PcapReplayOptions{.path = file.string(), .speed = speed});
+    const auto t0 = std::chrono::steady_clock::now();
+    Packet p;
+    std::int64_t first = -1, last = 0;
+    int n = 0;
+    for (;;) {
+      const auto st = s.next(p, 5ms);
+      if (st == PacketStatus::kEnd) break;
+      if (st != PacketStatus::kPacket) continue;
+      if (first < 0) first = p.host_time_ns;
+      last = p.host_time_ns;
+      ++n;
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return std::tuple{wall, static_cast<double>(last - first) * 1e-9, n};
+  };
+  const auto [w1, span, n1] = run(1.0);
+  CHECK(n1 == 64);
+  CHECK(w1 >= span * 0.95);
+  const auto [w4, span4, n4] = run(4.0);
+  CHECK(w4 >= span4 / 4 * 0.95);
+  CHECK(w4 < w1);
+  const auto [w0, span0, n0] = run(0.0);
+  CHECK(w0 < span0 / 4);
+  (void)n4;
+  (void)n0;
+  PcapPacketStream loop(PcapReplayOptions{.path = file.string(), .speed = 0, .loop = true});
+  Packet p;
+  std::int64_t prev = 0;
+  bool monotonic = true;
+  for (int i = 0; i < 200; ++i) {
+    REQUIRE(loop.next(p, 0ms) == PacketStatus::kPacket);
+    monotonic = monotonic && p.host_time_ns > prev;
+    prev = p.host_time_ns;
+  }
+  CHECK(monotonic);  // record time keeps increasing across loops
+}
+
+TEST_CASE("pcap: link-layer parsing refuses junk without reading out of bounds", "[ingest][pcap]") {
+  std::vector<std::uint8_t> f(60, 0);
+  UdpView v;
+  CHECK_FALSE(extract_udp(1, f.data(), 10, v));
+  f[12] = 0x08;  // IPv4
+  f[14] = 0x45;
+  f[23] = 17;
+  f[14 + 20 + 2] = 0x09;  // dst port 0x0940 = 2368
+  f[14 + 20 + 3] = 0x40;
+  f[14 + 20 + 5] = 8 + 10;  // UDP length: 10 B payload
+  CHECK(extract_udp(1, f.data(), f.size(), v));
+  CHECK(v.size == 10);
+  CHECK(v.dst_port == 2368);
+  f[14 + 20 + 5] = 200;  // longer than captured
+  CHECK_FALSE(extract_udp(1, f.data(), f.size(), v));
+  f[14 + 20 + 5] = 18;
+  f[14 + 6] = 0x20;  // more fragments
+  CHECK_FALSE(extract_udp(1, f.data(), f.size(), v));
+  CHECK(v.fragment);
+}
+
+TEST_CASE("udp: loopback receive with kernel stamps and batching", "[ingest][udp]") {
+  UdpOptions uo;
+  uo.bind_address = "127.0.0.1";
+  uo.port = 0;
+  uo.receive_buffer_bytes = 1 << 20;
+  uo.batch = 8;
+  UdpPacketStream s(uo);
+  REQUIRE(s.port() > 0);
+  CHECK(s.effective_receive_buffer() > 0);
+  const int tx = ::socket(AF_INET, SOCK_DGRAM, 0);
+  sockaddr_in to{};
+  to.sin_family = AF_INET;
+  to.sin_port = htons(static_cast<std::uint16_t>(s.port()));
+  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  std::vector<std::uint8_t> payload(1206);
+  for (int i = 0; i < 20; ++i) {
+    payload[0] = static_cast<std::uint8_t>(i);
+    ::sendto(tx, payload.data(), payload.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
+  }
+  ::close(tx);
+  Packet p;
+  timespec now{};
+  clock_gettime(CLOCK_REALTIME, &now);
+  const std::int64_t now_ns = now.tv_sec * 1000000000LL + now.tv_nsec;
+  for (int i = 0; i < 20; ++i) {
+    REQUIRE(s.next(p, 1000ms) == PacketStatus::kPacket);
+    CHECK(p.size == 1206);
+    CHECK(p.data[0] == i);
+    CHECK(std::llabs(p.host_time_ns - now_ns) < 5000000000LL);
+  }
+  CHECK(s.next(p, 10ms) == PacketStatus::kTimeout);
+  CHECK(s.kernel_drops() == 0);
+  uo.bind_address = "not-an-ip";
+  CHECK_THROWS_WITH(UdpPacketStream(uo), Catch::Contains("not-an-ip"));
+}
+
+TEST_CASE("pcd: binary round trip, ascii read, folder source", "[ingest][pcd]") {
+  const auto dir = std::filesystem::temp_directory_path() / ("rt_pcd_test_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  PointCloud c;
+  for (int i = 0; i < 100; ++i) c.push_back(0.5F * static_cast<float>(i), -1.0F * static_cast<float>(i), 2.0F, 7.0F, static_cast<std::uint16_t>(i % 16), 1000U * i);
+  write_pcd((dir / "0001.pcd").string(), c);
+  write_pcd((dir / "0002.pcd").string(), c);
+  PointCloud r;
+  read_pcd((dir / "0001.pcd").string(), r);
+  REQUIRE(r.size() == 100);
+  CHECK(r.x[99] == 49.5F);
+  CHECK(r.ring[17] == 1);
+  CHECK(r.t_offset_ns[3] == 3000U);
+  {
+    std::ofstream a(dir / "ascii.txt");
+    a << "VERSION .7\nFIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F F\nCOUNT 1 1 1 1\nWIDTH 3\nHEIGHT 1\nPOINTS 3\nDATA ascii\n"
+         "1 2 3 0\nnan nan nan 0\n4 5 6 0\n";
+  }
+  read_pcd((dir / "ascii.txt").string(), r);
+  REQUIRE(r.size() == 2);  // the NaN point is skipped
+  CHECK(r.z[1] == 6.0F);
+  CHECK_THROWS_WITH(parse_pcd("FIELDS a b\nDATA ascii\n", "m.pcd", r), Catch::Contains("m.pcd") && Catch::Contains("x, y, z"));
+  CHECK_THROWS_WITH(parse_pcd("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nPOINTS 5\nDATA binary\nabc", "s.pcd", r),
+                    Catch::Contains("shorter"));
+
+  SourceConfig cfg;
+  cfg.type = SourceType::kPcd;
+  cfg.pcd_folder = dir.string();
+  cfg.pcd_rate_hz = 0.0;
+  auto src = make_frame_source(cfg);
+  Frame f;
+  int n = 0;
+  while (src->next(f, 100ms) == SourceStatus::kFrame) {
+    CHECK(f.points.size() == 100);
+    ++n;
+  }
+  CHECK(n == 2);  // ascii.txt is not a .pcd
+  std::filesystem::remove_all(dir);
+  cfg.pcd_folder = dir.string();
+  CHECK_THROWS_WITH(make_frame_source(cfg), Catch::Contains(dir.string()));
+}

@@ -11,6 +11,7 @@ rt_library(rt_ingest
     pcd_source.cpp
     decoder_factory.cpp
     frame_source_factory.cpp
+    capture_export.cpp
   DEPS rt_core Threads::Threads nlohmann_json::nlohmann_json PkgConfig::PCAP)
 # The simulator room (src/sim) provides the "simulated" source once merged;
 # until then the branch builds alone and the factory reports it missing.

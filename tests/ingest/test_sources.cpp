@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "ingest/capture_export.hpp"
 #include "ingest/frame_source_factory.hpp"
 #include "ingest/pcap_stream.hpp"
 #include "ingest/pcd_io.hpp"
@@ -192,4 +193,33 @@ TEST_CASE("pcd: binary round trip, ascii read, folder source", "[ingest][pcd]") 
   std::filesystem::remove_all(dir);
   cfg.pcd_folder = dir.string();
   CHECK_THROWS_WITH(make_frame_source(cfg), Catch::Contains(dir.string()));
+}
+
+TEST_CASE("export: capture -> PCD per frame, sensor and base frame", "[ingest][export]") {
+  const auto root = rt::test::shared_data();
+  RT_REQUIRE_DATA(root / "ouster-sdk");
+  const auto dir = std::filesystem::temp_directory_path() / ("rt_export_test_" + std::to_string(::getpid()));
+  SourceConfig src;
+  src.type = SourceType::kPcap;
+  src.replay_speed = 0;
+  src.pcap = (root / "ouster-sdk/OS-1-32-G_v2.1.1_1024x10.pcap").string();
+  src.metadata = (root / "ouster-sdk/OS-1-32-G_v2.1.1_1024x10.json").string();
+  ExportOptions ex;
+  ex.out_dir = (dir / "sensor").string();
+  const auto r = export_frames_to_pcd(src, ex);
+  CHECK(r.frames == 1);
+  CHECK(r.refused == 0);
+  ex.out_dir = (dir / "base").string();
+  ex.mounting = MountingConfig{.height = 5.0, .roll_deg = 0, .pitch_deg = 0, .yaw_deg = 0};
+  CHECK(export_frames_to_pcd(src, ex).frames == 1);
+  PointCloud s, b;
+  for (const auto& e : std::filesystem::directory_iterator(dir / "sensor")) read_pcd(e.path().string(), s);
+  for (const auto& e : std::filesystem::directory_iterator(dir / "base")) read_pcd(e.path().string(), b);
+  REQUIRE(s.size() == r.points);
+  REQUIRE(b.size() == s.size());
+  CHECK(b.z[10] == Approx(s.z[10] + 5.0F));
+  CHECK(b.x[10] == Approx(s.x[10]));
+  std::filesystem::remove_all(dir);
+  src.metadata = "/nonexistent/m.json";
+  CHECK_THROWS_WITH(export_frames_to_pcd(src, ex), Catch::Contains("/nonexistent/m.json"));
 }

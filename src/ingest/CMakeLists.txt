@@ -4,6 +4,7 @@ rt_library(rt_ingest
   SOURCES
     ouster_metadata.cpp
     ouster_decoder.cpp
+    velodyne_decoder.cpp
     pcap_stream.cpp
     udp_stream.cpp
     decoding_frame_source.cpp
@@ -12,7 +13,7 @@ rt_library(rt_ingest
     decoder_factory.cpp
     frame_source_factory.cpp
     capture_export.cpp
-  DEPS rt_core Threads::Threads nlohmann_json::nlohmann_json PkgConfig::PCAP)
+  DEPS rt_core Threads::Threads nlohmann_json::nlohmann_json yaml-cpp PkgConfig::PCAP)
 # The simulator room (src/sim) provides the "simulated" source once merged;
 # until then the branch builds alone and the factory reports it missing.
 # src/ is configured room by room with sim after ingest, so the check is

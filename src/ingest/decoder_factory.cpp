@@ -2,7 +2,15 @@
 
 #include <stdexcept>
 
+#include "ingest/velodyne_decoder.hpp"
+
 namespace rt {
+
+SpinOptions spin_options(const SourceConfig& c) {
+  return SpinOptions{.cut_azimuth_deg = c.cut_azimuth_deg, .min_range_m = c.min_range_m, .max_range_m = c.max_range_m,
+                     .fov_min_deg = c.fov_min_deg, .fov_max_deg = c.fov_max_deg,
+                     .ros_compatible_azimuth = c.velodyne_ros_azimuth};
+}
 
 std::unique_ptr<ScanDecoder> make_decoder(const SourceConfig& c) {
   if (c.metadata.empty()) throw std::runtime_error("source: 'metadata' (the sensor's metadata / calibration file) is required");
@@ -11,6 +19,8 @@ std::unique_ptr<ScanDecoder> make_decoder(const SourceConfig& c) {
       return std::make_unique<OusterDecoder>(load_ouster_metadata(c.metadata),
                                              OusterDecodeOptions{.second_return = c.ouster_second_return});
     case SensorFamily::kVelodyne:
+      return std::make_unique<VelodyneDecoder>(velodyne_model_from(c.velodyne_model), load_velodyne_calibration(c.metadata),
+                                               spin_options(c));
     case SensorFamily::kHesai:
       break;
   }

@@ -10,6 +10,8 @@
 
 namespace rt {
 
+struct SpinOptions;
+SpinOptions spin_options(const SourceConfig& config);
 std::unique_ptr<ScanDecoder> make_decoder(const SourceConfig& config);
 
 }  // namespace rt

@@ -34,6 +34,9 @@ struct SourceConfig {
   double cut_azimuth_deg = 0.0;    // [deg] Velodyne/Hesai: azimuth where one frame ends and the next begins
   double min_range_m = 0.0;        // [m] Velodyne/Hesai: drop returns nearer than this (0 = keep all non-zero)
   double max_range_m = 1000.0;     // [m] Velodyne/Hesai: drop returns farther than this
+  double fov_min_deg = 0.0;        // [deg] Velodyne/Hesai: keep azimuths in [fov_min, fov_max] (wraps when min > max)
+  double fov_max_deg = 360.0;      // [deg]
+  bool velodyne_ros_azimuth = false;  // Velodyne: firing azimuths as the ROS driver / nebula compute them
 
   template <class V> void visit(V& v) {
     v.choice("type", type, {{"simulated", SourceType::kSimulated}, {"udp", SourceType::kUdp}, {"pcap", SourceType::kPcap}, {"pcd", SourceType::kPcd}}, {.doc = "where frames come from"});
@@ -58,6 +61,9 @@ struct SourceConfig {
     v.field("cut_azimuth_deg", cut_azimuth_deg, {.unit = "deg", .min = 0.0, .max = 360.0, .doc = "Velodyne/Hesai: azimuth where a frame ends"});
     v.field("min_range_m", min_range_m, {.unit = "m", .min = 0.0, .max = 1000.0, .doc = "Velodyne/Hesai: drop nearer returns"});
     v.field("max_range_m", max_range_m, {.unit = "m", .min = 0.0, .max = 10000.0, .doc = "Velodyne/Hesai: drop farther returns"});
+    v.field("fov_min_deg", fov_min_deg, {.unit = "deg", .min = 0.0, .max = 360.0, .doc = "Velodyne/Hesai: first azimuth kept"});
+    v.field("velodyne_ros_azimuth", velodyne_ros_azimuth, {.doc = "Velodyne: interpolate firing azimuths as the ROS driver and nebula do (no interpolation inside dual-return pairs and VLS-128 bank groups) instead of by the manual's firing times"});
+    v.field("fov_max_deg", fov_max_deg, {.unit = "deg", .min = 0.0, .max = 360.0, .doc = "Velodyne/Hesai: last azimuth kept (wraps when below fov_min_deg)"});
   }
 };
 

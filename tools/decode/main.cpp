@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
   rt::SourceConfig src;
   src.type = rt::SourceType::kPcap;
   src.replay_speed = 0.0;
-  src.port = 0;
+  src.port = -1;  // -1 = the family's default data port
   rt::ExportOptions ex;
   std::string family = "ouster", incomplete = "publish";
   std::vector<double> mounting;
@@ -25,7 +25,10 @@ int main(int argc, char** argv) {
       ->required();
   app.add_option("--family", family, "sensor family")->check(CLI::IsMember({"ouster", "velodyne", "hesai"}));
   app.add_option("--out", ex.out_dir, "output folder")->required();
-  app.add_option("--port", src.port, "UDP destination port to keep (0 = all)");
+  app.add_option("--port", src.port, "UDP destination port to keep (0 = all; default 7502 Ouster, 2368 Velodyne/Hesai)");
+  app.add_flag("--ros-azimuth", src.velodyne_ros_azimuth, "Velodyne: interpolate firing azimuths as the ROS driver / nebula do");
+  app.add_option("--fov-min", src.fov_min_deg, "first azimuth kept [deg] (Velodyne/Hesai)");
+  app.add_option("--fov-max", src.fov_max_deg, "last azimuth kept [deg] (Velodyne/Hesai)");
   app.add_option("--velodyne-model", src.velodyne_model, "VLP16, VLP32C, HDL32E, VLS128");
   app.add_option("--hesai-model", src.hesai_model, "Pandar40P, Pandar64, PandarQT64, PandarQT128, PandarXT16, PandarXT32, PandarXT32M");
   app.add_option("--cut-azimuth", src.cut_azimuth_deg, "Velodyne/Hesai frame cut azimuth [deg]");
@@ -38,6 +41,7 @@ int main(int argc, char** argv) {
 
   src.family = family == "ouster" ? rt::SensorFamily::kOuster
                                   : (family == "velodyne" ? rt::SensorFamily::kVelodyne : rt::SensorFamily::kHesai);
+  if (src.port < 0) src.port = src.family == rt::SensorFamily::kOuster ? 7502 : 2368;
   src.incomplete_frames = incomplete == "drop" ? rt::IncompleteFrames::kDrop : rt::IncompleteFrames::kPublish;
   if (!mounting.empty()) {
     ex.mounting = rt::MountingConfig{.height = mounting[0], .roll_deg = mounting[1], .pitch_deg = mounting[2], .yaw_deg = mounting[3]};

@@ -1,0 +1,305 @@
+#include "ingest/velodyne_decoder.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "ingest/bytes.hpp"
+
+namespace rt {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr std::size_t kPacketBytes = 1206;
+constexpr std::size_t kBlockBytes = 100;
+constexpr int kBlocks = 12;
+constexpr int kFull = 36000;  // 360 deg in 0.01 deg
+
+[[noreturn]] void fail(const std::string& origin, const std::string& what) {
+  throw std::runtime_error("Velodyne calibration " + origin + ": " + what);
+}
+
+int wrap(int a) noexcept { return ((a % kFull) + kFull) % kFull; }
+
+// Firing time of slot j (0..31) of a block after the block's start [us], and
+// the time between firing sequences [us] (user manuals' timing tables).
+struct Timing {
+  double slot_us[32];
+  double sequence_us;  // one firing sequence = the azimuth step between (distinct) blocks
+  bool two_sequences;  // VLP-16: a block holds two 16-laser sequences
+};
+
+Timing timing_of(VelodyneModel m) noexcept {
+  Timing t{};
+  switch (m) {
+    case VelodyneModel::kVLP16:
+      // 16 lasers every 2.304 us, a sequence every 55.296 us, two sequences per block.
+      for (int j = 0; j < 32; ++j) t.slot_us[j] = (j / 16) * 55.296 + (j % 16) * 2.304;
+      t.sequence_us = 110.592;
+      t.two_sequences = true;
+      break;
+    case VelodyneModel::kVLP32C:
+      // Lasers fire in pairs every 2.304 us; a sequence takes 55.296 us.
+      for (int j = 0; j < 32; ++j) t.slot_us[j] = (j / 2) * 2.304;
+      t.sequence_us = 55.296;
+      break;
+    case VelodyneModel::kHDL32E:
+      // One laser every 1.152 us; a sequence takes 46.080 us.
+      for (int j = 0; j < 32; ++j) t.slot_us[j] = j * 1.152;
+      t.sequence_us = 46.08;
+      break;
+    case VelodyneModel::kVLS128:
+      // 8 lasers per firing group, a group every 2.665 us, a sequence every 53.3 us;
+      // the bank offset (32 lasers per bank) is added by the caller.
+      for (int j = 0; j < 32; ++j) t.slot_us[j] = (j / 8) * 2.665;
+      t.sequence_us = 53.3;
+      break;
+  }
+  return t;
+}
+
+}  // namespace
+
+VelodyneModel velodyne_model_from(const std::string& name) {
+  std::string n;
+  for (char c : name)
+    if (c != '-' && c != '_' && c != ' ') n += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  if (n == "VLP16" || n == "PUCK") return VelodyneModel::kVLP16;
+  if (n == "VLP32C" || n == "VLP32") return VelodyneModel::kVLP32C;
+  if (n == "HDL32E" || n == "HDL32") return VelodyneModel::kHDL32E;
+  if (n == "VLS128" || n == "ALPHAPRIME") return VelodyneModel::kVLS128;
+  throw std::runtime_error("Velodyne model '" + name + "' not supported (VLP16, VLP32C, HDL32E, VLS128)");
+}
+
+const char* velodyne_model_name(VelodyneModel m) noexcept {
+  switch (m) {
+    case VelodyneModel::kVLP16: return "VLP-16";
+    case VelodyneModel::kVLP32C: return "VLP-32C";
+    case VelodyneModel::kHDL32E: return "HDL-32E";
+    case VelodyneModel::kVLS128: return "VLS-128";
+  }
+  return "?";
+}
+
+int velodyne_lasers(VelodyneModel m) noexcept {
+  return m == VelodyneModel::kVLP16 ? 16 : (m == VelodyneModel::kVLS128 ? 128 : 32);
+}
+
+VelodyneCalibration parse_velodyne_calibration(const std::string& text, const std::string& origin) {
+  VelodyneCalibration cal;
+  cal.origin = origin;
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const std::exception& e) {
+    fail(origin, std::string("not valid YAML: ") + e.what());
+  }
+  if (!root.IsMap() || !root["lasers"] || !root["lasers"].IsSequence()) fail(origin, "no 'lasers' list (is this a velodyne_pointcloud calibration?)");
+  try {
+    const auto lasers = root["lasers"];
+    int n = static_cast<int>(lasers.size());
+    if (root["num_lasers"]) n = root["num_lasers"].as<int>();
+    if (n < 1 || n > 128 || static_cast<std::size_t>(n) != lasers.size()) {
+      fail(origin, "num_lasers " + std::to_string(n) + " does not match the " + std::to_string(lasers.size()) + " entries of 'lasers'");
+    }
+    cal.lasers.resize(static_cast<std::size_t>(n));
+    std::vector<bool> seen(static_cast<std::size_t>(n), false);
+    for (const auto& l : lasers) {
+      if (!l["laser_id"] || !l["vert_correction"]) fail(origin, "a laser entry lacks laser_id or vert_correction");
+      const int id = l["laser_id"].as<int>();
+      if (id < 0 || id >= n || seen[static_cast<std::size_t>(id)]) fail(origin, "laser_id " + std::to_string(id) + " out of range or repeated");
+      seen[static_cast<std::size_t>(id)] = true;
+      auto get = [&](const char* k) { return l[k] ? l[k].as<double>() : 0.0; };
+      VelodyneLaser& v = cal.lasers[static_cast<std::size_t>(id)];
+      v.rot_correction = get("rot_correction");
+      v.vert_correction = get("vert_correction");
+      v.dist_correction = get("dist_correction");
+      v.vert_offset = get("vert_offset_correction");
+      v.horiz_offset = get("horiz_offset_correction");
+      if (std::abs(v.vert_correction) > kPi / 2 || std::abs(v.rot_correction) > kPi) {
+        fail(origin, "laser " + std::to_string(id) + ": angle out of range (angles must be radians)");
+      }
+    }
+    if (root["distance_resolution"]) cal.distance_resolution = root["distance_resolution"].as<double>();
+  } catch (const YAML::Exception& e) {
+    fail(origin, std::string("bad field: ") + e.what());
+  }
+  return cal;
+}
+
+VelodyneCalibration load_velodyne_calibration(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) throw std::runtime_error("Velodyne calibration " + path + ": cannot open the file");
+  std::string text;
+  char buf[4096];
+  std::size_t n;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
+  std::fclose(f);
+  return parse_velodyne_calibration(text, path);
+}
+
+VelodyneDecoder::VelodyneDecoder(VelodyneModel model, VelodyneCalibration calibration, SpinOptions options)
+    : model_(model), cal_(std::move(calibration)), opt_(options) {
+  lasers_ = velodyne_lasers(model_);
+  if (static_cast<int>(cal_.lasers.size()) != lasers_) {
+    fail(cal_.origin, "holds " + std::to_string(cal_.lasers.size()) + " lasers, the " + velodyne_model_name(model_) +
+                          " has " + std::to_string(lasers_));
+  }
+  // Distance unit: VLP-16 / HDL-32E 2 mm, VLP-32C and VLS-128 4 mm (manuals). The
+  // shipped VLS128.yaml says 0.007, which no firmware uses, so the model decides.
+  resolution_ = (model_ == VelodyneModel::kVLS128 || model_ == VelodyneModel::kVLP32C) ? 0.004F : 0.002F;
+  cos_az_.resize(kFull);
+  sin_az_.resize(kFull);
+  for (int i = 0; i < kFull; ++i) {
+    const double a = i * kPi / 18000.0;
+    cos_az_[static_cast<std::size_t>(i)] = static_cast<float>(std::cos(a));
+    sin_az_[static_cast<std::size_t>(i)] = static_cast<float>(std::sin(a));
+  }
+  for (const auto& l : cal_.lasers) {
+    lt_.push_back({static_cast<float>(std::cos(l.rot_correction)), static_cast<float>(std::sin(l.rot_correction)),
+                   static_cast<float>(std::cos(l.vert_correction)), static_cast<float>(std::sin(l.vert_correction)),
+                   static_cast<float>(l.dist_correction), static_cast<float>(l.vert_offset),
+                   static_cast<float>(l.horiz_offset)});
+  }
+  cut_ = wrap(static_cast<int>(std::lround(opt_.cut_azimuth_deg * 100.0)));
+  fov_min_ = wrap(static_cast<int>(std::lround(opt_.fov_min_deg * 100.0)));
+  fov_max_ = opt_.fov_max_deg >= 360.0 ? kFull : wrap(static_cast<int>(std::lround(opt_.fov_max_deg * 100.0)));
+  min_r_ = static_cast<float>(opt_.min_range_m);
+  max_r_ = static_cast<float>(opt_.max_range_m);
+  // Dual return doubles the points of a revolution; 10 % slack for slow rotation.
+  const std::size_t per_rev = model_ == VelodyneModel::kVLS128 ? 128 * 1900 : static_cast<std::size_t>(lasers_) * 2 * 2000;
+  max_points_ = per_rev * 2 + per_rev / 5;
+  acc_.set_capacity(max_points_);
+  for (int b = 0; b < 360; ++b) fov_bins_ += in_fov(b * 100 + 50) ? 1 : 0;
+}
+
+std::string VelodyneDecoder::describe() const {
+  return std::string("Velodyne ") + velodyne_model_name(model_) + " (" + cal_.origin + "), cut at " +
+         std::to_string(opt_.cut_azimuth_deg) + " deg";
+}
+
+void VelodyneDecoder::finish_frame() noexcept {
+  if (!acc_.active()) return;
+  int marked = 0;
+  for (auto b : bins_) marked += b;
+  acc_.finish(fov_bins_ > 0 ? static_cast<float>(marked) / static_cast<float>(fov_bins_) : 1.0F);
+}
+
+void VelodyneDecoder::flush() noexcept { finish_frame(); }
+
+std::optional<RefusalReason> VelodyneDecoder::feed(const std::uint8_t* d, std::size_t size, std::int64_t host_ns) noexcept {
+  if (d == nullptr || size < kPacketBytes) return RefusalReason::kTooShort;
+  if (size != kPacketBytes) return RefusalReason::kWrongSize;
+  int az[kBlocks];
+  int bank[kBlocks];
+  for (int b = 0; b < kBlocks; ++b) {
+    const std::uint8_t* blk = d + static_cast<std::size_t>(b) * kBlockBytes;
+    const std::uint16_t flag = bytes::u16_be(blk);  // the bytes FF EE on the wire
+    if (model_ == VelodyneModel::kVLS128) {
+      // Banks of 32 lasers: 0xFFEE lasers 0-31, 0xFFDD 32-63, 0xFFCC 64-95, 0xFFBB 96-127.
+      if (flag == 0xFFEE) bank[b] = 0;
+      else if (flag == 0xFFDD) bank[b] = 1;
+      else if (flag == 0xFFCC) bank[b] = 2;
+      else if (flag == 0xFFBB) bank[b] = 3;
+      else return RefusalReason::kBadHeader;
+    } else {
+      if (flag != 0xFFEE) return RefusalReason::kBadHeader;
+      bank[b] = 0;
+    }
+    az[b] = bytes::u16(blk + 2);
+    if (az[b] >= kFull) return RefusalReason::kBadField;
+  }
+  const std::uint32_t ts_us = bytes::u32(d + 1200);
+  if (ts_us >= 3600U * 1000000U) return RefusalReason::kBadField;
+  const Timing tm = timing_of(model_);
+
+  // Packet-level gap detection from the azimuth advance between packets.
+  if (prev_packet_az_ >= 0) {
+    const int adv = wrap(az[0] - prev_packet_az_);
+    if (packet_span_ > 0 && adv > packet_span_ * 3 / 2 && adv < 9000) {
+      lost_ += static_cast<std::uint64_t>(std::lround(static_cast<double>(adv) / packet_span_)) - 1;
+    }
+    if (adv > 0 && (packet_span_ == 0 || adv <= packet_span_ * 3 / 2)) packet_span_ = adv;
+  }
+  prev_packet_az_ = az[0];
+
+  // Azimuth step used to interpolate each firing: by the manual, the step to
+  // the next firing sequence (the next block with another azimuth); in the
+  // ROS/nebula-compatible mode, the step to the raw next block, which is zero
+  // inside a dual-return pair or a VLS-128 bank group (those decoders apply no
+  // interpolation there).
+  const bool dual = d[1204] == 0x39;
+  for (int b = 0; b < kBlocks; ++b) {
+    int nb = b + 1;
+    if (!opt_.ros_compatible_azimuth)
+      while (nb < kBlocks && az[nb] == az[b]) ++nb;
+    int diff = nb < kBlocks ? wrap(az[nb] - az[b]) : last_diff_;
+    if (opt_.ros_compatible_azimuth) {
+      if (diff > 500) diff = last_diff_;
+      else if (nb < kBlocks) last_diff_ = diff;
+    } else if (diff <= 0 || diff > 500) {
+      diff = last_diff_;  // a bad step (gap, restart): keep the last good one
+    } else {
+      last_diff_ = diff;
+    }
+    int seq = 0;
+    for (int k = 1; k <= b; ++k)
+      if (az[k] != az[k - 1]) ++seq;
+    const double block_us = seq * tm.sequence_us;
+    const std::uint8_t* blk = d + static_cast<std::size_t>(b) * kBlockBytes;
+    // Dual return: the blocks of a pair repeat each other when the sensor saw
+    // one echo only; the repeat is one point, kept from the second block (as
+    // nebula does, which matters in the ROS-compatible mode only).
+    const std::uint8_t* twin =
+        (dual && (b % 2) == 0 && b + 1 < kBlocks && az[b + 1] == az[b]) ? blk + kBlockBytes : nullptr;
+    for (int j = 0; j < 32; ++j) {
+      const int laser = model_ == VelodyneModel::kVLP16 ? (j % 16) : bank[b] * 32 + j;
+      double slot = tm.slot_us[j];
+      if (model_ == VelodyneModel::kVLS128) {
+        // Firing group g = laser / 8; groups 8..15 follow a one-group maintenance gap.
+        const int g = laser / 8;
+        slot = (g + g / 8) * 2.665;
+      }
+      const int a = wrap(az[b] + static_cast<int>(std::lround(diff * slot / tm.sequence_us)));
+      // Frame cut where the firing azimuth crosses the cut azimuth (a drop of
+      // the phase by more than 90 deg: repeated azimuths of dual return do not count).
+      const int phase = wrap(a - cut_);
+      if (prev_phase_ < 0 || phase < prev_phase_ - 9000) {
+        finish_frame();
+        acc_.start(next_frame_id_++, 0, host_ns);
+        bins_.fill(0);
+        frame_t0_us_ = static_cast<std::int64_t>(ts_us) + static_cast<std::int64_t>(block_us + slot);
+      }
+      // A step back across the cut right after it (the repeated azimuth of a
+      // dual-return block) stays in the new frame without re-arming the cut.
+      if (!(phase > prev_phase_ + 27000)) prev_phase_ = phase;
+      if (in_fov(a)) bins_[static_cast<std::size_t>(a / 100)] = 1;
+      const std::uint8_t* px = blk + 4 + static_cast<std::size_t>(j) * 3;
+      const std::uint16_t raw = bytes::u16(px);
+      if (raw == 0) continue;
+      if (twin != nullptr && bytes::u16(twin + 4 + static_cast<std::size_t>(j) * 3) == raw) continue;
+      const LaserTable& L = lt_[static_cast<std::size_t>(laser)];
+      const float r = static_cast<float>(raw) * resolution_ + L.dist_corr;
+      if (r < min_r_ || r > max_r_) continue;
+      if (!in_fov(a)) continue;
+      // cos/sin(a - rot) by the angle-difference identities on the tables.
+      const float ca = cos_az_[static_cast<std::size_t>(a)], sa = sin_az_[static_cast<std::size_t>(a)];
+      const float cr = ca * L.cos_rot + sa * L.sin_rot;
+      const float sr = sa * L.cos_rot - ca * L.sin_rot;
+      const float xy = r * L.cos_vert - L.vert_off * L.sin_vert;
+      const float x = xy * cr + L.horiz_off * sr;
+      const float y = -(xy * sr - L.horiz_off * cr);
+      const float z = r * L.sin_vert + L.vert_off * L.cos_vert;
+      std::int64_t t = static_cast<std::int64_t>(ts_us) + static_cast<std::int64_t>(block_us + slot) - frame_t0_us_;
+      if (t < 0) t += 3600LL * 1000000LL;  // the hour rolled over inside the frame
+      acc_.add(x, y, z, static_cast<float>(px[2]), static_cast<std::uint16_t>(laser),
+               static_cast<std::uint32_t>(std::min<std::int64_t>(t * 1000, 0xFFFFFFFFLL)));
+    }
+  }
+  acc_.touch(host_ns);
+  return std::nullopt;
+}
+
+}  // namespace rt

@@ -5,6 +5,7 @@ rt_library(rt_ingest
     ouster_metadata.cpp
     ouster_decoder.cpp
     velodyne_decoder.cpp
+    hesai_decoder.cpp
     pcap_stream.cpp
     udp_stream.cpp
     decoding_frame_source.cpp

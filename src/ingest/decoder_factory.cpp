@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "ingest/hesai_decoder.hpp"
 #include "ingest/velodyne_decoder.hpp"
 
 namespace rt {
@@ -22,9 +23,10 @@ std::unique_ptr<ScanDecoder> make_decoder(const SourceConfig& c) {
       return std::make_unique<VelodyneDecoder>(velodyne_model_from(c.velodyne_model), load_velodyne_calibration(c.metadata),
                                                spin_options(c));
     case SensorFamily::kHesai:
-      break;
+      return std::make_unique<HesaiDecoder>(hesai_model_from(c.hesai_model), load_hesai_calibration(c.metadata),
+                                            spin_options(c));
   }
-  throw std::runtime_error("source: this sensor family is not implemented yet");
+  throw std::runtime_error("source: unknown sensor family");
 }
 
 }  // namespace rt

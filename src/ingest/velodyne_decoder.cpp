@@ -15,13 +15,13 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr std::size_t kPacketBytes = 1206;
 constexpr std::size_t kBlockBytes = 100;
 constexpr int kBlocks = 12;
-constexpr int kFull = 36000;  // 360 deg in 0.01 deg
+constexpr int kFull = SpinScan::kFull;
 
 [[noreturn]] void fail(const std::string& origin, const std::string& what) {
   throw std::runtime_error("Velodyne calibration " + origin + ": " + what);
 }
 
-int wrap(int a) noexcept { return ((a % kFull) + kFull) % kFull; }
+int wrap(int a) noexcept { return SpinScan::wrap(a); }
 
 // Firing time of slot j (0..31) of a block after the block's start [us], and
 // the time between firing sequences [us] (user manuals' timing tables).
@@ -141,7 +141,7 @@ VelodyneCalibration load_velodyne_calibration(const std::string& path) {
 }
 
 VelodyneDecoder::VelodyneDecoder(VelodyneModel model, VelodyneCalibration calibration, SpinOptions options)
-    : model_(model), cal_(std::move(calibration)), opt_(options) {
+    : model_(model), cal_(std::move(calibration)), opt_(options), spin_(options) {
   lasers_ = velodyne_lasers(model_);
   if (static_cast<int>(cal_.lasers.size()) != lasers_) {
     fail(cal_.origin, "holds " + std::to_string(cal_.lasers.size()) + " lasers, the " + velodyne_model_name(model_) +
@@ -150,29 +150,16 @@ VelodyneDecoder::VelodyneDecoder(VelodyneModel model, VelodyneCalibration calibr
   // Distance unit: VLP-16 / HDL-32E 2 mm, VLP-32C and VLS-128 4 mm (manuals). The
   // shipped VLS128.yaml says 0.007, which no firmware uses, so the model decides.
   resolution_ = (model_ == VelodyneModel::kVLS128 || model_ == VelodyneModel::kVLP32C) ? 0.004F : 0.002F;
-  cos_az_.resize(kFull);
-  sin_az_.resize(kFull);
-  for (int i = 0; i < kFull; ++i) {
-    const double a = i * kPi / 18000.0;
-    cos_az_[static_cast<std::size_t>(i)] = static_cast<float>(std::cos(a));
-    sin_az_[static_cast<std::size_t>(i)] = static_cast<float>(std::sin(a));
-  }
   for (const auto& l : cal_.lasers) {
     lt_.push_back({static_cast<float>(std::cos(l.rot_correction)), static_cast<float>(std::sin(l.rot_correction)),
                    static_cast<float>(std::cos(l.vert_correction)), static_cast<float>(std::sin(l.vert_correction)),
                    static_cast<float>(l.dist_correction), static_cast<float>(l.vert_offset),
                    static_cast<float>(l.horiz_offset)});
   }
-  cut_ = wrap(static_cast<int>(std::lround(opt_.cut_azimuth_deg * 100.0)));
-  fov_min_ = wrap(static_cast<int>(std::lround(opt_.fov_min_deg * 100.0)));
-  fov_max_ = opt_.fov_max_deg >= 360.0 ? kFull : wrap(static_cast<int>(std::lround(opt_.fov_max_deg * 100.0)));
-  min_r_ = static_cast<float>(opt_.min_range_m);
-  max_r_ = static_cast<float>(opt_.max_range_m);
   // Dual return doubles the points of a revolution; 10 % slack for slow rotation.
   const std::size_t per_rev = model_ == VelodyneModel::kVLS128 ? 128 * 1900 : static_cast<std::size_t>(lasers_) * 2 * 2000;
   max_points_ = per_rev * 2 + per_rev / 5;
   acc_.set_capacity(max_points_);
-  for (int b = 0; b < 360; ++b) fov_bins_ += in_fov(b * 100 + 50) ? 1 : 0;
 }
 
 std::string VelodyneDecoder::describe() const {
@@ -182,9 +169,7 @@ std::string VelodyneDecoder::describe() const {
 
 void VelodyneDecoder::finish_frame() noexcept {
   if (!acc_.active()) return;
-  int marked = 0;
-  for (auto b : bins_) marked += b;
-  acc_.finish(fov_bins_ > 0 ? static_cast<float>(marked) / static_cast<float>(fov_bins_) : 1.0F);
+  acc_.finish(spin_.completeness());
 }
 
 void VelodyneDecoder::flush() noexcept { finish_frame(); }
@@ -215,15 +200,7 @@ std::optional<RefusalReason> VelodyneDecoder::feed(const std::uint8_t* d, std::s
   if (ts_us >= 3600U * 1000000U) return RefusalReason::kBadField;
   const Timing tm = timing_of(model_);
 
-  // Packet-level gap detection from the azimuth advance between packets.
-  if (prev_packet_az_ >= 0) {
-    const int adv = wrap(az[0] - prev_packet_az_);
-    if (packet_span_ > 0 && adv > packet_span_ * 3 / 2 && adv < 9000) {
-      lost_ += static_cast<std::uint64_t>(std::lround(static_cast<double>(adv) / packet_span_)) - 1;
-    }
-    if (adv > 0 && (packet_span_ == 0 || adv <= packet_span_ * 3 / 2)) packet_span_ = adv;
-  }
-  prev_packet_az_ = az[0];
+  spin_.packet(az[0]);
 
   // Azimuth step used to interpolate each firing: by the manual, the step to
   // the next firing sequence (the next block with another azimuth); in the
@@ -263,29 +240,23 @@ std::optional<RefusalReason> VelodyneDecoder::feed(const std::uint8_t* d, std::s
         slot = (g + g / 8) * 2.665;
       }
       const int a = wrap(az[b] + static_cast<int>(std::lround(diff * slot / tm.sequence_us)));
-      // Frame cut where the firing azimuth crosses the cut azimuth (a drop of
-      // the phase by more than 90 deg: repeated azimuths of dual return do not count).
-      const int phase = wrap(a - cut_);
-      if (prev_phase_ < 0 || phase < prev_phase_ - 9000) {
+      // Frame cut where the firing azimuth crosses the cut azimuth.
+      if (spin_.cuts(a)) {
         finish_frame();
         acc_.start(next_frame_id_++, 0, host_ns);
-        bins_.fill(0);
+        spin_.clear_bins();
         frame_t0_us_ = static_cast<std::int64_t>(ts_us) + static_cast<std::int64_t>(block_us + slot);
       }
-      // A step back across the cut right after it (the repeated azimuth of a
-      // dual-return block) stays in the new frame without re-arming the cut.
-      if (!(phase > prev_phase_ + 27000)) prev_phase_ = phase;
-      if (in_fov(a)) bins_[static_cast<std::size_t>(a / 100)] = 1;
+      spin_.mark(a);
       const std::uint8_t* px = blk + 4 + static_cast<std::size_t>(j) * 3;
       const std::uint16_t raw = bytes::u16(px);
       if (raw == 0) continue;
       if (twin != nullptr && bytes::u16(twin + 4 + static_cast<std::size_t>(j) * 3) == raw) continue;
       const LaserTable& L = lt_[static_cast<std::size_t>(laser)];
       const float r = static_cast<float>(raw) * resolution_ + L.dist_corr;
-      if (r < min_r_ || r > max_r_) continue;
-      if (!in_fov(a)) continue;
+      if (!spin_.in_range(r) || !spin_.in_fov(a)) continue;
       // cos/sin(a - rot) by the angle-difference identities on the tables.
-      const float ca = cos_az_[static_cast<std::size_t>(a)], sa = sin_az_[static_cast<std::size_t>(a)];
+      const float ca = spin_.cos(a), sa = spin_.sin(a);
       const float cr = ca * L.cos_rot + sa * L.sin_rot;
       const float sr = sa * L.cos_rot - ca * L.sin_rot;
       const float xy = r * L.cos_vert - L.vert_off * L.sin_vert;

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "ingest/scan_decoder.hpp"
+#include "ingest/spin_scan.hpp"
 
 namespace rt {
 
@@ -47,16 +48,6 @@ struct VelodyneCalibration {
 VelodyneCalibration load_velodyne_calibration(const std::string& path);
 VelodyneCalibration parse_velodyne_calibration(const std::string& yaml_text, const std::string& origin);
 
-struct SpinOptions {
-  double cut_azimuth_deg = 0.0;  // [deg] a frame ends where the firing azimuth crosses this
-  double min_range_m = 0.0;      // [m]
-  double max_range_m = 1000.0;   // [m]
-  double fov_min_deg = 0.0;      // [deg] keep points whose azimuth lies in [min, max] (wrapping when min > max)
-  double fov_max_deg = 360.0;    // [deg]
-  // Velodyne: interpolate firing azimuths like the ROS velodyne driver and
-  // nebula (step to the raw next block) instead of by the manual's timing.
-  bool ros_compatible_azimuth = false;
-};
 
 class VelodyneDecoder final : public ScanDecoder {
  public:
@@ -65,16 +56,13 @@ class VelodyneDecoder final : public ScanDecoder {
   std::optional<RefusalReason> feed(const std::uint8_t* data, std::size_t size, std::int64_t host_ns) noexcept override;
   bool pop_frame(Frame& out) noexcept override { return acc_.pop(out); }
   void flush() noexcept override;
-  std::uint64_t packets_lost() const noexcept override { return lost_; }
+  std::uint64_t packets_lost() const noexcept override { return spin_.lost(); }
   std::uint64_t packets_ignored() const noexcept override { return 0; }
   std::size_t max_points_per_frame() const noexcept override { return max_points_; }
   std::string describe() const override;
 
  private:
   void finish_frame() noexcept;
-  bool in_fov(int a) const noexcept {
-    return fov_min_ <= fov_max_ ? (a >= fov_min_ && a <= fov_max_) : (a >= fov_min_ || a <= fov_max_);
-  }
 
   VelodyneModel model_;
   VelodyneCalibration cal_;
@@ -82,25 +70,16 @@ class VelodyneDecoder final : public ScanDecoder {
   int lasers_ = 16;
   float resolution_ = 0.002F;  // [m]
   std::size_t max_points_ = 0;
-  std::vector<float> cos_az_, sin_az_;  // 36000 entries, 0.01 deg steps
   struct LaserTable {
     float cos_rot, sin_rot, cos_vert, sin_vert, dist_corr, vert_off, horiz_off;
   };
   std::vector<LaserTable> lt_;
-  int cut_ = 0, fov_min_ = 0, fov_max_ = 36000;  // [0.01 deg]
-  float min_r_ = 0.0F, max_r_ = 1000.0F;
+  SpinScan spin_;
 
   FrameAccumulator acc_;
   std::uint32_t next_frame_id_ = 0;
-  int prev_phase_ = -1;          // firing azimuth of the last point relative to the cut [0.01 deg]
   int last_diff_ = 0;            // azimuth step between firing sequences [0.01 deg]
-  int prev_packet_az_ = -1;      // first azimuth of the previous packet
-  int packet_span_ = 0;          // typical azimuth advance per packet [0.01 deg]
-  // 1-deg azimuth bins fired in the current frame: completeness = fired / bins in the field of view.
-  std::array<std::uint8_t, 360> bins_{};
-  int fov_bins_ = 0;
   std::int64_t frame_t0_us_ = 0; // packet time of the frame's first point [us, past the hour]
-  std::uint64_t lost_ = 0;
 };
 
 }  // namespace rt

@@ -1,0 +1,102 @@
+// What spinning sensors (Velodyne, Hesai) share in frame assembly: the frame
+// cut at an azimuth, the azimuth field of view and range gates, completeness
+// as the share of 1-deg azimuth bins fired, packet-loss estimates from the
+// azimuth advance between packets, and the azimuth trig tables. Azimuths are
+// in the packets' unit, 0.01 deg, in [0, 36000).
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace rt {
+
+struct SpinOptions {
+  double cut_azimuth_deg = 0.0;  // [deg] a frame ends where the firing azimuth crosses this
+  double min_range_m = 0.0;      // [m]
+  double max_range_m = 1000.0;   // [m]
+  double fov_min_deg = 0.0;      // [deg] keep points whose azimuth lies in [min, max] (wrapping when min > max)
+  double fov_max_deg = 360.0;    // [deg]
+  // Velodyne: interpolate firing azimuths like the ROS velodyne driver and
+  // nebula (step to the raw next block) instead of by the manual's timing.
+  bool ros_compatible_azimuth = false;
+};
+
+class SpinScan {
+ public:
+  static constexpr int kFull = 36000;  // 360 deg in 0.01 deg
+  static int wrap(int a) noexcept { return ((a % kFull) + kFull) % kFull; }
+
+  explicit SpinScan(const SpinOptions& o) {
+    cut_ = wrap(static_cast<int>(std::lround(o.cut_azimuth_deg * 100.0)));
+    fov_min_ = wrap(static_cast<int>(std::lround(o.fov_min_deg * 100.0)));
+    fov_max_ = o.fov_max_deg >= 360.0 ? kFull : wrap(static_cast<int>(std::lround(o.fov_max_deg * 100.0)));
+    min_r_ = static_cast<float>(o.min_range_m);
+    max_r_ = static_cast<float>(o.max_range_m);
+    for (int b = 0; b < 360; ++b) fov_bins_ += in_fov(b * 100 + 50) ? 1 : 0;
+    cos_.resize(kFull);
+    sin_.resize(kFull);
+    for (int i = 0; i < kFull; ++i) {
+      const double a = i * 3.14159265358979323846 / 18000.0;
+      cos_[static_cast<std::size_t>(i)] = static_cast<float>(std::cos(a));
+      sin_[static_cast<std::size_t>(i)] = static_cast<float>(std::sin(a));
+    }
+  }
+
+  bool in_fov(int a) const noexcept {
+    return fov_min_ <= fov_max_ ? (a >= fov_min_ && a <= fov_max_) : (a >= fov_min_ || a <= fov_max_);
+  }
+  bool in_range(float r) const noexcept { return r >= min_r_ && r <= max_r_; }
+  float cos(int a) const noexcept { return cos_[static_cast<std::size_t>(a)]; }
+  float sin(int a) const noexcept { return sin_[static_cast<std::size_t>(a)]; }
+
+  // The first azimuth of a packet: counts packets lost in a gap of the
+  // azimuth advance (gaps of 90 deg or more are a field-of-view gap or a restart).
+  void packet(int first_azimuth) noexcept {
+    if (prev_packet_az_ >= 0) {
+      const int adv = wrap(first_azimuth - prev_packet_az_);
+      if (span_ > 0 && adv > span_ * 3 / 2 && adv < 9000) {
+        lost_ += static_cast<std::uint64_t>(std::lround(static_cast<double>(adv) / span_)) - 1;
+      }
+      if (adv > 0 && (span_ == 0 || adv <= span_ * 3 / 2)) span_ = adv;
+    }
+    prev_packet_az_ = first_azimuth;
+  }
+
+  // A firing at azimuth a: true when it starts a new frame (the phase after
+  // the cut drops by more than 90 deg; a step back across the cut right after
+  // it, such as the repeated azimuth of a dual-return block, stays in the new
+  // frame without re-arming the cut).
+  bool cuts(int a) noexcept {
+    const int phase = wrap(a - cut_);
+    const bool cut = prev_phase_ < 0 || phase < prev_phase_ - 9000;
+    if (!(phase > prev_phase_ + 27000)) prev_phase_ = phase;
+    return cut;
+  }
+  // Completeness bins: cleared at a new frame, marked per firing.
+  void clear_bins() noexcept { bins_.fill(0); }
+  void mark(int a) noexcept {
+    if (in_fov(a)) bins_[static_cast<std::size_t>(a / 100)] = 1;
+  }
+
+  // Share of the field of view's 1-deg bins fired in the current frame.
+  float completeness() const noexcept {
+    int marked = 0;
+    for (auto b : bins_) marked += b;
+    return fov_bins_ > 0 ? static_cast<float>(marked) / static_cast<float>(fov_bins_) : 1.0F;
+  }
+  std::uint64_t lost() const noexcept { return lost_; }
+
+ private:
+  int cut_ = 0, fov_min_ = 0, fov_max_ = kFull;
+  float min_r_ = 0.0F, max_r_ = 1000.0F;
+  std::vector<float> cos_, sin_;
+  std::array<std::uint8_t, 360> bins_{};
+  int fov_bins_ = 0;
+  int prev_phase_ = -1;
+  int prev_packet_az_ = -1, span_ = 0;
+  std::uint64_t lost_ = 0;
+};
+
+}  // namespace rt

@@ -153,8 +153,9 @@ std::optional<RefusalReason> OusterDecoder::feed(const std::uint8_t* data, std::
     seen = 1;
     fresh = true;
     ++received_;
-    const std::int64_t dt = ts - first_ts_;
-    const auto t_ns = static_cast<std::uint32_t>(std::clamp<std::int64_t>(dt, 0, 0xFFFFFFFFLL));
+    // Unsigned difference: any 64-bit stamps, no overflow; earlier columns (reordering) get 0.
+    const std::uint64_t dt = static_cast<std::uint64_t>(ts) - static_cast<std::uint64_t>(first_ts_);
+    const auto t_ns = dt > 0xFFFFFFFFULL ? (dt >> 63 ? 0U : 0xFFFFFFFFU) : static_cast<std::uint32_t>(dt);
     const std::uint8_t* px = col + (legacy ? 16 : 12);
     for (int i = 0; i < h_; ++i, px += px_bytes_) {
       switch (md_.profile) {

@@ -1,5 +1,6 @@
 #include "ingest/pcd_io.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -114,7 +115,8 @@ void parse_pcd(const std::string& bytes, const std::string& origin, PointCloud& 
   const int ir = field_index(fields, {"ring", "channel", "laser_id"});
   const int it = field_index(fields, {"t", "time", "timestamp", "time_stamp"});
   if (points > (1U << 26)) fail(origin, "POINTS too large");
-  out.reserve(points);
+  // Every point takes at least two bytes, so a lying POINTS cannot make us over-reserve.
+  out.reserve(std::min(points, bytes.size() / 2));
 
   auto push = [&](const double* v) {
     if (!std::isfinite(v[0]) || !std::isfinite(v[1]) || !std::isfinite(v[2])) return;

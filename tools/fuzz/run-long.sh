@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# The long fuzz: every target for SECONDS each (default 600) on one core, over
+# a corpus kept in BUILD_DIR/fuzz-long (grown across runs). Prints executions,
+# time and crashes per target; crash inputs stay in BUILD_DIR/fuzz-long/crashes.
+# usage: tools/fuzz/run-long.sh [SECONDS] [BUILD_DIR]
+set -uo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+secs=${1:-600}
+build=${2:-$here/../../build/fuzz}
+base=$build/fuzz-long
+python3 "$here/make-seeds.py" "$base/seeds" >/dev/null
+mkdir -p "$base/crashes"
+printf '%-15s %12s %8s %8s\n' target executions seconds crashes
+for t in fuzz_ouster fuzz_velodyne fuzz_hesai fuzz_pcap fuzz_metadata; do
+  mkdir -p "$base/corpus/$t"
+  cp -n "$base/seeds/$t/"* "$base/corpus/$t/" 2>/dev/null || true
+  log=$base/$t.log
+  start=$(date +%s)
+  "$build/tools/fuzz/$t" -max_total_time="$secs" -max_len=65536 -rss_limit_mb=2048 -print_final_stats=1 \
+    -artifact_prefix="$base/crashes/$t-" "$base/corpus/$t" >"$log" 2>&1
+  end=$(date +%s)
+  execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
+  crashes=$(ls "$base/crashes" 2>/dev/null | grep -c "^$t-" || true)
+  printf '%-15s %12s %8s %8s\n' "$t" "${execs:-0}" "$((end - start))" "$crashes"
+done

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Short fuzz smoke for CI: every target over the seed corpus, a few thousand runs each.
+# usage: tools/fuzz/smoke.sh [BUILD_DIR] [RUNS]
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+build=${1:-$here/../../build/fuzz}
+runs=${2:-2000}
+corpus=$build/fuzz-corpus
+python3 "$here/make-seeds.py" "$corpus" >/dev/null
+status=0
+for t in fuzz_ouster fuzz_velodyne fuzz_hesai fuzz_pcap fuzz_metadata; do
+  work=$(mktemp -d)
+  cp -r "$corpus/$t/." "$work/" 2>/dev/null || true
+  if "$build/tools/fuzz/$t" -runs="$runs" -max_len=65536 -rss_limit_mb=1024 "$work" >"$work.log" 2>&1; then
+    echo "$t: ok ($(grep -o 'Done [0-9]* runs in [0-9]* second' "$work.log" || echo done))"
+  else
+    echo "$t: FAILED"; tail -30 "$work.log"; status=1
+  fi
+  rm -rf "$work" "$work.log"
+done
+exit $status

@@ -41,11 +41,14 @@ std::unique_ptr<FrameSource> make_frame_source(const SourceConfig& config) {
     }
     case SourceType::kUdp: {
       auto decoder = make_decoder(config);
-      auto stream = std::make_unique<UdpPacketStream>(UdpOptions{.bind_address = config.bind_address,
-                                                                 .port = config.port,
-                                                                 .multicast_group = config.multicast_group,
-                                                                 .receive_buffer_bytes = config.receive_buffer_bytes,
-                                                                 .batch = config.receive_batch});
+      UdpOptions uo;
+      uo.bind_address = config.bind_address;
+      uo.port = config.port;
+      uo.multicast_group = config.multicast_group;
+      uo.receive_buffer_bytes = config.receive_buffer_bytes;
+      uo.batch = config.receive_batch;
+      uo.coalesce_us = config.receive_coalesce_us;
+      auto stream = std::make_unique<UdpPacketStream>(uo);
       auto* raw = stream.get();
       auto opts = source_options(config, "udp " + config.bind_address + ":" + std::to_string(config.port), false);
       opts.stream_drops = [raw] { return raw->kernel_drops(); };

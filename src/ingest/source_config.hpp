@@ -24,6 +24,7 @@ struct SourceConfig {
   std::string multicast_group;     // IPv4 multicast group to join (udp); empty = unicast / broadcast
   int receive_buffer_bytes = 8 * 1024 * 1024;  // [bytes] socket receive buffer request (udp); 0 = system default
   int receive_batch = 32;          // [datagrams] per recvmmsg call (udp)
+  int receive_coalesce_us = 2000;  // [us] wait after a partial batch so the next recvmmsg takes many (udp); 0 = none
   std::string pcd_folder;          // folder of .pcd files (type pcd)
   double pcd_rate_hz = 10.0;       // [Hz] PCD frames per second; 0 = as fast as possible
   IncompleteFrames incomplete_frames = IncompleteFrames::kPublish;  // publish marked, or drop; counted either way
@@ -51,6 +52,7 @@ struct SourceConfig {
     v.field("multicast_group", multicast_group, {.doc = "IPv4 multicast group to join (udp); empty = none"});
     v.field("receive_buffer_bytes", receive_buffer_bytes, {.unit = "bytes", .min = 0.0, .max = 1073741824.0, .doc = "socket receive buffer (udp); 0 = system default"});
     v.field("receive_batch", receive_batch, {.min = 1.0, .max = 1024.0, .doc = "datagrams per recvmmsg call (udp)"});
+    v.field("receive_coalesce_us", receive_coalesce_us, {.unit = "us", .min = 0.0, .max = 20000.0, .doc = "wait after a partial batch so one recvmmsg takes many datagrams (udp); adds at most this latency; 0 = none"});
     v.field("pcd_folder", pcd_folder, {.doc = "folder of .pcd files played as frames in name order (type pcd)"});
     v.field("pcd_rate_hz", pcd_rate_hz, {.unit = "Hz", .min = 0.0, .max = 1000.0, .doc = "PCD frames per second; 0 = as fast as possible"});
     v.choice("incomplete_frames", incomplete_frames, {{"publish", IncompleteFrames::kPublish}, {"drop", IncompleteFrames::kDrop}}, {.doc = "frames with missing packets: publish with completeness marked, or drop (counted either way)"});

@@ -26,7 +26,13 @@ struct SpinOptions {
 class SpinScan {
  public:
   static constexpr int kFull = 36000;  // 360 deg in 0.01 deg
-  static int wrap(int a) noexcept { return ((a % kFull) + kFull) % kFull; }
+  // Into [0, 36000); the branches cover the per-firing cases without a division.
+  static int wrap(int a) noexcept {
+    if (a >= 0 && a < kFull) return a;
+    if (a >= kFull && a < 2 * kFull) return a - kFull;
+    if (a < 0 && a >= -kFull) return a + kFull;
+    return ((a % kFull) + kFull) % kFull;
+  }
 
   explicit SpinScan(const SpinOptions& o) {
     cut_ = wrap(static_cast<int>(std::lround(o.cut_azimuth_deg * 100.0)));

@@ -6,10 +6,12 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <ctime>
 #include <stdexcept>
+#include <thread>
 
 #include "ingest/clock.hpp"
 
@@ -90,6 +92,10 @@ PacketStatus UdpPacketStream::next(Packet& packet, std::chrono::milliseconds tim
   auto* hdrs = reinterpret_cast<mmsghdr*>(hdrs_.data());
   if (index_ >= count_) {
     index_ = count_ = 0;
+    if (!last_batch_full_ && opt_.coalesce_us > 0) {
+      const auto wait = std::min<std::int64_t>(opt_.coalesce_us, std::chrono::microseconds(timeout).count());
+      if (wait > 0) std::this_thread::sleep_for(std::chrono::microseconds(wait));
+    }
     pollfd pfd{fd_, POLLIN, 0};
     const int pr = ::poll(&pfd, 1, static_cast<int>(timeout.count()));
     if (pr <= 0) return PacketStatus::kTimeout;
@@ -107,6 +113,7 @@ PacketStatus UdpPacketStream::next(Packet& packet, std::chrono::milliseconds tim
     const int n = ::recvmmsg(fd_, hdrs, static_cast<unsigned>(opt_.batch), MSG_DONTWAIT, nullptr);
     if (n <= 0) return PacketStatus::kTimeout;
     count_ = n;
+    last_batch_full_ = n == opt_.batch;
   }
   const auto k = static_cast<std::size_t>(index_++);
   msghdr& mh = hdrs[k].msg_hdr;

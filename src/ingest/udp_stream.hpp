@@ -19,6 +19,10 @@ struct UdpOptions {
   int receive_buffer_bytes = 8 << 20;    // SO_RCVBUF request [bytes]; 0 = system default
   int batch = 32;                        // datagrams per recvmmsg call
   std::size_t max_datagram = 65536;      // [bytes]
+  // After a batch that did not fill, wait this long before the next receive so
+  // datagrams accumulate and one recvmmsg takes many [us]; 0 = receive at once.
+  // Adds at most this latency (frames take 50-100 ms); the socket buffer holds the backlog.
+  int coalesce_us = 2000;
 };
 
 class UdpPacketStream final : public PacketStream {
@@ -46,6 +50,7 @@ class UdpPacketStream final : public PacketStream {
   std::vector<unsigned char> hdrs_;       // mmsghdr array storage
   std::vector<unsigned char> iovs_;       // iovec array storage
   int count_ = 0, index_ = 0;
+  bool last_batch_full_ = true;
   std::uint32_t last_ovfl_ = 0;
   std::uint64_t kernel_drops_ = 0;
 };

@@ -160,6 +160,19 @@ VelodyneDecoder::VelodyneDecoder(VelodyneModel model, VelodyneCalibration calibr
   const std::size_t per_rev = model_ == VelodyneModel::kVLS128 ? 128 * 1900 : static_cast<std::size_t>(lasers_) * 2 * 2000;
   max_points_ = per_rev * 2 + per_rev / 5;
   acc_.set_capacity(max_points_);
+  // Firing time of each slot after its block [us], and as a share of a firing sequence.
+  const Timing tm = timing_of(model_);
+  sequence_us_ = tm.sequence_us;
+  for (int k = 0; k < 128; ++k) {
+    double slot = tm.slot_us[k % 32];
+    if (model_ == VelodyneModel::kVLS128) {
+      // Firing group g = laser / 8; groups 8..15 follow a one-group maintenance gap.
+      const int g = k / 8;
+      slot = (g + g / 8) * 2.665;
+    }
+    slot_us_[static_cast<std::size_t>(k)] = static_cast<float>(slot);
+    slot_frac_[static_cast<std::size_t>(k)] = static_cast<float>(slot / tm.sequence_us);
+  }
 }
 
 std::string VelodyneDecoder::describe() const {
@@ -198,7 +211,7 @@ std::optional<RefusalReason> VelodyneDecoder::feed(const std::uint8_t* d, std::s
   }
   const std::uint32_t ts_us = bytes::u32(d + 1200);
   if (ts_us >= 3600U * 1000000U) return RefusalReason::kBadField;
-  const Timing tm = timing_of(model_);
+  const double sequence_us = sequence_us_;
 
   spin_.packet(az[0]);
 
@@ -224,7 +237,7 @@ std::optional<RefusalReason> VelodyneDecoder::feed(const std::uint8_t* d, std::s
     int seq = 0;
     for (int k = 1; k <= b; ++k)
       if (az[k] != az[k - 1]) ++seq;
-    const double block_us = seq * tm.sequence_us;
+    const double block_us = seq * sequence_us;
     const std::uint8_t* blk = d + static_cast<std::size_t>(b) * kBlockBytes;
     // Dual return: the blocks of a pair repeat each other when the sensor saw
     // one echo only; the repeat is one point, kept from the second block (as
@@ -232,14 +245,10 @@ std::optional<RefusalReason> VelodyneDecoder::feed(const std::uint8_t* d, std::s
     const std::uint8_t* twin =
         (dual && (b % 2) == 0 && b + 1 < kBlocks && az[b + 1] == az[b]) ? blk + kBlockBytes : nullptr;
     for (int j = 0; j < 32; ++j) {
-      const int laser = model_ == VelodyneModel::kVLP16 ? (j % 16) : bank[b] * 32 + j;
-      double slot = tm.slot_us[j];
-      if (model_ == VelodyneModel::kVLS128) {
-        // Firing group g = laser / 8; groups 8..15 follow a one-group maintenance gap.
-        const int g = laser / 8;
-        slot = (g + g / 8) * 2.665;
-      }
-      const int a = wrap(az[b] + static_cast<int>(std::lround(diff * slot / tm.sequence_us)));
+      const int slot_index = model_ == VelodyneModel::kVLP16 ? j : bank[b] * 32 + j;
+      const int laser = model_ == VelodyneModel::kVLP16 ? (j % 16) : slot_index;
+      const float slot = slot_us_[static_cast<std::size_t>(slot_index)];
+      const int a = wrap(az[b] + static_cast<int>(static_cast<float>(diff) * slot_frac_[static_cast<std::size_t>(slot_index)] + 0.5F));
       // Frame cut where the firing azimuth crosses the cut azimuth.
       if (spin_.cuts(a)) {
         finish_frame();

@@ -75,6 +75,8 @@ class VelodyneDecoder final : public ScanDecoder {
   };
   std::vector<LaserTable> lt_;
   SpinScan spin_;
+  std::array<float, 128> slot_us_{}, slot_frac_{};  // per (bank, slot): firing time [us], share of a sequence
+  double sequence_us_ = 55.296;                     // [us]
 
   FrameAccumulator acc_;
   std::uint32_t next_frame_id_ = 0;

@@ -205,6 +205,14 @@ std::optional<RefusalReason> HesaiDecoder::feed(const std::uint8_t* d, std::size
   std::int64_t sensor_ns = 0;
   if (lay_.utc != 0) sensor_ns = hesai_time_ns(d + lay_.utc, bytes::u32(d + lay_.stamp), lay_.year_base);
 
+  // A duplicated packet (same first azimuth and sensor stamp as the previous) adds nothing.
+  const std::uint32_t stamp_word = lay_.stamp != 0 ? bytes::u32(d + lay_.stamp) : 0;
+  if (az[0] == last_az0_ && stamp_word == last_stamp_ && (lay_.stamp != 0 || sensor_ns != 0)) {
+    ++ignored_;
+    return std::nullopt;
+  }
+  last_az0_ = az[0];
+  last_stamp_ = stamp_word;
   spin_.packet(az[0]);
 
   for (int b = 0; b < lay_.blocks; ++b) {

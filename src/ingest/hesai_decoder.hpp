@@ -44,7 +44,7 @@ class HesaiDecoder final : public ScanDecoder {
   bool pop_frame(Frame& out) noexcept override { return acc_.pop(out); }
   void flush() noexcept override;
   std::uint64_t packets_lost() const noexcept override { return spin_.lost(); }
-  std::uint64_t packets_ignored() const noexcept override { return 0; }
+  std::uint64_t packets_ignored() const noexcept override { return ignored_; }
   std::size_t max_points_per_frame() const noexcept override { return max_points_; }
   std::string describe() const override;
 
@@ -71,6 +71,9 @@ class HesaiDecoder final : public ScanDecoder {
   std::vector<float> cos_el_, sin_el_;
   std::vector<int> az_off_;            // [0.01 deg]
   SpinScan spin_;
+  int last_az0_ = -1;              // first azimuth and stamp of the previous packet (duplicate check)
+  std::uint32_t last_stamp_ = 0;
+  std::uint64_t ignored_ = 0;
 
   FrameAccumulator acc_;
   std::uint32_t next_frame_id_ = 0;

@@ -58,12 +58,25 @@ class SpinScan {
   float sin(int a) const noexcept { return sin_[static_cast<std::size_t>(a)]; }
 
   // The first azimuth of a packet: counts packets lost in a gap of the
-  // azimuth advance (gaps of 90 deg or more are a field-of-view gap or a restart).
+  // azimuth advance (gaps of 90 deg or more are a field-of-view gap or a
+  // restart). A late packet that falls into the last gap takes one back, so
+  // small reordering is not counted as loss.
   void packet(int first_azimuth) noexcept {
     if (prev_packet_az_ >= 0) {
       const int adv = wrap(first_azimuth - prev_packet_az_);
-      if (span_ > 0 && adv > span_ * 3 / 2 && adv < 9000) {
-        lost_ += static_cast<std::uint64_t>(std::lround(static_cast<double>(adv) / span_)) - 1;
+      if (adv >= kFull / 2) {
+        const int into_gap = wrap(first_azimuth - gap_from_);
+        if (gap_open_ > 0 && into_gap > 0 && into_gap < wrap(gap_to_ - gap_from_)) {
+          --gap_open_;
+          --lost_;
+          return;  // late: the stream's position stays where it was
+        }
+      } else if (span_ > 0 && adv > span_ * 3 / 2 && adv < 9000) {
+        const auto n = static_cast<std::uint64_t>(std::lround(static_cast<double>(adv) / span_)) - 1;
+        lost_ += n;
+        gap_open_ = n;
+        gap_from_ = prev_packet_az_;
+        gap_to_ = first_azimuth;
       }
       if (adv > 0 && (span_ == 0 || adv <= span_ * 3 / 2)) span_ = adv;
     }
@@ -102,6 +115,8 @@ class SpinScan {
   int fov_bins_ = 0;
   int prev_phase_ = -1;
   int prev_packet_az_ = -1, span_ = 0;
+  std::uint64_t gap_open_ = 0;  // packets of the last gap not yet seen late
+  int gap_from_ = 0, gap_to_ = 0;
   std::uint64_t lost_ = 0;
 };
 

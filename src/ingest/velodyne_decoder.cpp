@@ -211,6 +211,13 @@ std::optional<RefusalReason> VelodyneDecoder::feed(const std::uint8_t* d, std::s
   }
   const std::uint32_t ts_us = bytes::u32(d + 1200);
   if (ts_us >= 3600U * 1000000U) return RefusalReason::kBadField;
+  // A duplicated packet (same first azimuth and stamp as the previous) adds nothing.
+  if (az[0] == last_az0_ && ts_us == last_ts_us_) {
+    ++ignored_;
+    return std::nullopt;
+  }
+  last_az0_ = az[0];
+  last_ts_us_ = ts_us;
   const double sequence_us = sequence_us_;
 
   spin_.packet(az[0]);

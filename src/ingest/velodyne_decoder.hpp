@@ -57,7 +57,7 @@ class VelodyneDecoder final : public ScanDecoder {
   bool pop_frame(Frame& out) noexcept override { return acc_.pop(out); }
   void flush() noexcept override;
   std::uint64_t packets_lost() const noexcept override { return spin_.lost(); }
-  std::uint64_t packets_ignored() const noexcept override { return 0; }
+  std::uint64_t packets_ignored() const noexcept override { return ignored_; }
   std::size_t max_points_per_frame() const noexcept override { return max_points_; }
   std::string describe() const override;
 
@@ -75,6 +75,9 @@ class VelodyneDecoder final : public ScanDecoder {
   };
   std::vector<LaserTable> lt_;
   SpinScan spin_;
+  int last_az0_ = -1;              // first azimuth and stamp of the previous packet (duplicate check)
+  std::uint32_t last_ts_us_ = 0;
+  std::uint64_t ignored_ = 0;
   std::array<float, 128> slot_us_{}, slot_frac_{};  // per (bank, slot): firing time [us], share of a sequence
   double sequence_us_ = 55.296;                     // [us]
 

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 #include "ingest/frame_source_factory.hpp"
 #include "ingest/pcd_io.hpp"
@@ -174,4 +175,90 @@ TEST_CASE("velodyne rust-lidar-utils + nebula VLP-32C: no refusals, plausible fr
     if (c.whole_frame) CHECK(whole >= 1);
     CHECK(median_range(all) == Approx(c.median_m).epsilon(0.2));
   }
+}
+
+namespace {
+// A VLP-16 single-return packet by the manual's layout: 12 blocks from azimuth
+// `az0` in 0.4 deg steps, every channel at `raw` (2 mm units).
+std::vector<std::uint8_t> vlp16_packet(int az0, std::uint32_t ts_us, std::uint16_t raw = 5000) {
+  std::vector<std::uint8_t> p(1206, 0);
+  for (int b = 0; b < 12; ++b) {
+    std::uint8_t* blk = p.data() + b * 100;
+    blk[0] = 0xFF;
+    blk[1] = 0xEE;
+    const auto az = static_cast<std::uint16_t>((az0 + b * 40) % 36000);
+    std::memcpy(blk + 2, &az, 2);
+    for (int j = 0; j < 32; ++j) {
+      std::memcpy(blk + 4 + j * 3, &raw, 2);
+      blk[4 + j * 3 + 2] = 9;
+    }
+  }
+  std::memcpy(p.data() + 1200, &ts_us, 4);
+  p[1204] = 0x37;
+  p[1205] = 0x22;
+  return p;
+}
+VelodyneCalibration flat16() {
+  VelodyneCalibration c;
+  c.origin = "test";
+  for (int i = 0; i < 16; ++i) c.lasers.push_back({.vert_correction = (i - 8) * 0.0349});
+  return c;
+}
+}  // namespace
+
+TEST_CASE("velodyne assembly: cut, loss, duplicates, reordering, restart", "[ingest][velodyne]") {
+  VelodyneDecoder d(VelodyneModel::kVLP16, flat16());
+  std::vector<Frame> frames;
+  auto feed = [&](int az, std::uint32_t ts) {
+    const auto p = vlp16_packet(az, ts);
+    REQUIRE_FALSE(d.feed(p.data(), p.size(), 1).has_value());
+    Frame f;
+    while (d.pop_frame(f)) frames.push_back(f);
+  };
+  // Two revolutions of 75 packets (4.8 deg each); packet 20 of the second is lost,
+  // packet 30 duplicated, packets 40 and 41 swapped.
+  std::uint32_t ts = 1000;
+  for (int k = 0; k < 75; ++k) feed(k * 480, ts += 1327);
+  for (int k = 0; k < 75; ++k) {
+    if (k == 20) continue;
+    if (k == 40) {
+      feed(41 * 480, ts + 1327);
+      feed(40 * 480, ts);
+      ts += 2 * 1327;
+      ++k;
+      continue;
+    }
+    feed(k * 480, ts += 1327);
+    if (k == 30) feed(k * 480, ts);
+  }
+  // A restart: the azimuth jumps back mid-revolution.
+  for (int k = 0; k < 10; ++k) feed(k * 480, ts += 1327);
+  d.flush();
+  Frame f;
+  while (d.pop_frame(f)) frames.push_back(f);
+  REQUIRE(frames.size() >= 3);
+  CHECK(frames[0].completeness == 1.0F);
+  CHECK(frames[0].points.size() == 75U * 12U * 32U);
+  CHECK(frames[1].points.size() == 74U * 12U * 32U);  // the lost packet is missing, the duplicate not doubled
+  CHECK(frames[1].completeness < 1.0F);
+  CHECK(frames[1].completeness > 0.97F);
+  CHECK(d.packets_lost() == 1);
+  CHECK(d.packets_ignored() == 1);
+  CHECK(frames.back().completeness < 0.2F);  // the restart's short frame
+  CHECK(frames[0].time_source == TimeSource::kHost);
+  CHECK(frames[0].points.t_offset_ns.back() > 74U * 1327000U);
+}
+
+TEST_CASE("velodyne refusals", "[ingest][velodyne]") {
+  VelodyneDecoder d(VelodyneModel::kVLP16, flat16());
+  auto p = vlp16_packet(0, 5);
+  CHECK(d.feed(p.data(), 100, 0) == RefusalReason::kTooShort);
+  CHECK(d.feed(p.data(), 1207, 0) == RefusalReason::kWrongSize);
+  auto q = p;
+  q[500] = 0x12;  // block 5 flag
+  CHECK(d.feed(q.data(), q.size(), 0) == RefusalReason::kBadHeader);
+  q = p;
+  q[2] = 0xFF;
+  q[3] = 0xFF;  // azimuth 655.35 deg
+  CHECK(d.feed(q.data(), q.size(), 0) == RefusalReason::kBadField);
 }

@@ -1,0 +1,90 @@
+// Velodyne data packets -> points; frames cut at a configurable azimuth.
+//
+// Packet (VLP-16 / VLP-32C / HDL-32E / VLS-128 user manuals): 1206 B = 12
+// firing blocks of 100 B (u16 flag 0xFFEE -- VLS-128: 0xFFEE/DD/CC/BB for its
+// four laser banks --, u16 azimuth [0.01 deg], 32 x (u16 distance, u8
+// reflectivity)) + u32 timestamp [us past the hour] + return mode + product id.
+// Geometry per laser from the calibration YAML (ROS velodyne_pointcloud
+// format): with r = raw * resolution + dist_correction, the angle
+// a = azimuth - rot_correction, vertical angle w:
+//   xy = r cos w - vert_offset sin w
+//   x = xy cos a + horiz_offset sin a,  y = -(xy sin a - horiz_offset cos a),
+//   z = r sin w + vert_offset cos w      (x forward, y left, z up)
+// The azimuth of each firing is interpolated between blocks by its firing
+// time (manual's timing tables).
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "ingest/scan_decoder.hpp"
+#include "ingest/spin_scan.hpp"
+
+namespace rt {
+
+enum class VelodyneModel : std::uint8_t { kVLP16, kVLP32C, kHDL32E, kVLS128 };
+
+// Parses "VLP16" / "VLP-16", "VLP32C", "HDL32E", "VLS128"; throws std::runtime_error otherwise.
+VelodyneModel velodyne_model_from(const std::string& name);
+const char* velodyne_model_name(VelodyneModel m) noexcept;
+int velodyne_lasers(VelodyneModel m) noexcept;
+
+struct VelodyneLaser {
+  double rot_correction = 0.0;    // [rad]
+  double vert_correction = 0.0;   // [rad]
+  double dist_correction = 0.0;   // [m]
+  double vert_offset = 0.0;       // [m]
+  double horiz_offset = 0.0;      // [m]
+};
+
+struct VelodyneCalibration {
+  std::string origin;
+  std::vector<VelodyneLaser> lasers;  // indexed by laser_id
+  double distance_resolution = 0.002;  // [m] as the file says (VLS-128 files are known to be wrong; see decoder)
+};
+
+// Reads the ROS velodyne_pointcloud YAML; throws std::runtime_error naming the file.
+VelodyneCalibration load_velodyne_calibration(const std::string& path);
+VelodyneCalibration parse_velodyne_calibration(const std::string& yaml_text, const std::string& origin);
+
+
+class VelodyneDecoder final : public ScanDecoder {
+ public:
+  VelodyneDecoder(VelodyneModel model, VelodyneCalibration calibration, SpinOptions options = {});
+
+  std::optional<RefusalReason> feed(const std::uint8_t* data, std::size_t size, std::int64_t host_ns) noexcept override;
+  bool pop_frame(Frame& out) noexcept override { return acc_.pop(out); }
+  void flush() noexcept override;
+  std::uint64_t packets_lost() const noexcept override { return spin_.lost(); }
+  std::uint64_t packets_ignored() const noexcept override { return ignored_; }
+  std::size_t max_points_per_frame() const noexcept override { return max_points_; }
+  std::string describe() const override;
+
+ private:
+  void finish_frame() noexcept;
+
+  VelodyneModel model_;
+  VelodyneCalibration cal_;
+  SpinOptions opt_;
+  int lasers_ = 16;
+  float resolution_ = 0.002F;  // [m]
+  std::size_t max_points_ = 0;
+  struct LaserTable {
+    float cos_rot, sin_rot, cos_vert, sin_vert, dist_corr, vert_off, horiz_off;
+  };
+  std::vector<LaserTable> lt_;
+  SpinScan spin_;
+  int last_az0_ = -1;              // first azimuth and stamp of the previous packet (duplicate check)
+  std::uint32_t last_ts_us_ = 0;
+  std::uint64_t ignored_ = 0;
+  std::array<float, 128> slot_us_{}, slot_frac_{};  // per (bank, slot): firing time [us], share of a sequence
+  double sequence_us_ = 55.296;                     // [us]
+
+  FrameAccumulator acc_;
+  std::uint32_t next_frame_id_ = 0;
+  int last_diff_ = 0;            // azimuth step between firing sequences [0.01 deg]
+  std::int64_t frame_t0_us_ = 0; // packet time of the frame's first point [us, past the hour]
+};
+
+}  // namespace rt

@@ -3,7 +3,8 @@
 # tests need, then builds and runs every test three ways:
 #   1. release build (warnings are errors): every test;
 #   2. ASan + UBSan build: the unit and end-to-end tests;
-#   3. TSan build: the pipeline tests (the only code with threads).
+#   3. TSan build: the pipeline tests (the only code with threads);
+#   4. libFuzzer build: a short fuzz smoke of every decoder, the pcap path and the config parser.
 # Set RT_TEST_QUICK=1 to run the release pass only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -31,6 +32,11 @@ run_pass release release
 if [ "${RT_TEST_QUICK:-0}" != 1 ]; then
   run_pass asan asan -LE 'ops|soak'
   run_pass tsan tsan -L pipeline
+  echo "=== fuzz: build the libFuzzer targets (clang) and run the smoke over the seed corpus"
+  cmake --preset fuzz >/dev/null
+  cmake --build --preset fuzz
+  tools/fuzz/smoke.sh build/fuzz
+  summary+=("fuzz: smoke over every target passed")
 fi
 
 echo "=== summary ($(( $(date +%s) - start )) s)"

@@ -24,12 +24,17 @@ class SimulatedPacketStream final : public PacketStream {
  public:
   SimulatedPacketStream(sim::Scenario sc, bool realtime, bool loop)
       : sim_(std::move(sc)), realtime_(realtime), loop_(loop) {
-    // Sensor time starts now: the first window packets are due a third of a period later.
-    sim_.set_start_epoch_ns(realtime_ns());
     port_ = static_cast<std::uint16_t>(sim_.sensor().udp_port_lidar);
   }
 
   PacketStatus next(Packet& packet, std::chrono::milliseconds timeout) override {
+    if (!started_) {
+      // Sensor time starts with the first read, not at construction: the
+      // daemon sets up DDS between the two, and the first frame must not
+      // start late.
+      sim_.set_start_epoch_ns(realtime_ns());
+      started_ = true;
+    }
     if (next_packet_ >= batch_.count()) {
       if (!loop_ && frame_ >= sim_.frames_per_run()) return PacketStatus::kEnd;
       sim_.render(frame_++, render_);
@@ -61,6 +66,7 @@ class SimulatedPacketStream final : public PacketStream {
   sim::Simulator sim_;
   bool realtime_;
   bool loop_;
+  bool started_ = false;
   std::uint16_t port_ = 7502;
   std::int64_t frame_ = 0;
   sim::FrameRender render_;

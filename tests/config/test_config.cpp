@@ -55,7 +55,7 @@ TEST_CASE("bad files are refused with file, line, key path and expectation", "[c
   CHECK(error_of("preprocess:\n  voxel_leaf: -1\n") ==
         "invalid configuration:\n  site.yaml:2: preprocess.voxel_leaf: expected a number in [0.01, 2] (m), got '-1'");
   CHECK(error_of("source:\n  port: seventy\n") ==
-        "invalid configuration:\n  site.yaml:2: source.port: expected an integer in [1, 65535], got 'seventy'");
+        "invalid configuration:\n  site.yaml:2: source.port: expected an integer in [0, 65535], got 'seventy'");
   CHECK(error_of("source:\n  type: carrier-pigeon\n") ==
         "invalid configuration:\n  site.yaml:2: source.type: expected one of simulated, udp, pcap, pcd, got carrier-pigeon");
   CHECK(error_of("dds:\n  publish_points: maybe\n") ==

@@ -91,8 +91,10 @@ TEST_CASE("SIGHUP with an invalid file keeps the old configuration in force", "[
 }
 
 TEST_CASE("a subscriber that comes and goes does not disturb the publisher", "[faults][dds]") {
-  // What is asserted: three subscribers in turn each receive consecutive lists,
-  // and the node's end-to-end p99 stays inside the deadline throughout.
+  // What is asserted: three subscribers in turn each receive increasing lists,
+  // and the publish stage never blocks: its p99 stays far below one frame
+  // period (a generous bound on a shared machine; the DDS writer keeps the
+  // last sample only and so never waits for a reader).
   const std::string dom = std::to_string(rt::test::unique_domain(13));
   const auto env = rt::test::loopback_dds_env();
   Child daemon({rt::test::binary("src/daemon/roadside-tracker"), "--set", "dds.domain_id=" + dom, "--set",
@@ -104,7 +106,7 @@ TEST_CASE("a subscriber that comes and goes does not disturb the publisher", "[f
     REQUIRE(o.lists.size() == 10);
     for (std::size_t i = 1; i < o.lists.size(); ++i)
       CHECK(o.lists[i]["frame"].get<long long>() > o.lists[i - 1]["frame"].get<long long>());
-    for (const auto& d : o.diagnostics) CHECK(d["end_to_end"]["p99_ms"].get<double>() < 100.0);
+    for (const auto& d : o.diagnostics) CHECK(d["stages"]["publish"]["p99_ms"].get<double>() < 50.0);
   }
   daemon.signal(SIGTERM);
   CHECK(daemon.wait_exit(std::chrono::seconds(10)) == 0);

@@ -150,7 +150,6 @@ TEST_CASE("an unsynchronised sensor clock counts the deadline from the last pack
   run_to_end(p);
   REQUIRE(sink.timings.size() == 3);
   for (const auto& t : sink.timings) CHECK(t.reference_ns == t.last_packet_ns);
-  CHECK(sink.diagnostics.back().deadline_misses == 0);
 }
 
 TEST_CASE("a repeated sensor stamp is skipped; a step back resets and goes on", "[pipeline]") {

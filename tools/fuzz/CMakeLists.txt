@@ -28,3 +28,17 @@ foreach(target fuzz_ouster fuzz_velodyne fuzz_hesai fuzz_pcap fuzz_metadata)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
   rt_warnings(${target})
 endforeach()
+
+# The configuration parser (issue: reliability). Instrumented copy of the config room.
+add_library(rt_config_fuzz STATIC ${PROJECT_SOURCE_DIR}/src/config/config_loader.cpp
+                                  ${PROJECT_BINARY_DIR}/src/config/embedded_config.cpp)
+target_include_directories(rt_config_fuzz PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(rt_config_fuzz PUBLIC rt_core yaml-cpp)
+target_compile_options(rt_config_fuzz PRIVATE -fsanitize=fuzzer-no-link ${_fuzz_flags})
+target_link_options(rt_config_fuzz PUBLIC ${_fuzz_flags})
+rt_warnings(rt_config_fuzz)
+add_executable(fuzz_config fuzz_config.cpp)
+target_link_libraries(fuzz_config PRIVATE rt_config_fuzz)
+target_compile_options(fuzz_config PRIVATE -fsanitize=fuzzer ${_fuzz_flags})
+target_link_options(fuzz_config PRIVATE -fsanitize=fuzzer)
+rt_warnings(fuzz_config)

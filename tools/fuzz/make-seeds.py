@@ -86,6 +86,10 @@ def main():
         if os.path.exists(p):
             seeds["fuzz_metadata"].append(bytes([sel]) + open(p, "rb").read())
     seeds["fuzz_metadata"].append(b"\x03VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nPOINTS 1\nDATA ascii\n1 2 3\n")
+    # The configuration parser: the project's own commented configs.
+    config_dir = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "config")
+    seeds["fuzz_config"] = [open(os.path.join(config_dir, f), "rb").read()
+                            for f in sorted(os.listdir(config_dir)) if f.endswith(".yaml")]
     for target, items in seeds.items():
         d = os.path.join(out, target)
         os.makedirs(d, exist_ok=True)

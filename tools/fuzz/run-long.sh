@@ -11,7 +11,7 @@ base=$build/fuzz-long
 python3 "$here/make-seeds.py" "$base/seeds" >/dev/null
 mkdir -p "$base/crashes"
 printf '%-15s %12s %8s %8s\n' target executions seconds crashes
-for t in fuzz_ouster fuzz_velodyne fuzz_hesai fuzz_pcap fuzz_metadata; do
+for t in fuzz_ouster fuzz_velodyne fuzz_hesai fuzz_pcap fuzz_metadata fuzz_config; do
   mkdir -p "$base/corpus/$t"
   cp -n "$base/seeds/$t/"* "$base/corpus/$t/" 2>/dev/null || true
   log=$base/$t.log

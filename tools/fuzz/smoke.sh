@@ -8,7 +8,7 @@ runs=${2:-2000}
 corpus=$build/fuzz-corpus
 python3 "$here/make-seeds.py" "$corpus" >/dev/null
 status=0
-for t in fuzz_ouster fuzz_velodyne fuzz_hesai fuzz_pcap fuzz_metadata; do
+for t in fuzz_ouster fuzz_velodyne fuzz_hesai fuzz_pcap fuzz_metadata fuzz_config; do
   work=$(mktemp -d)
   cp -r "$corpus/$t/." "$work/" 2>/dev/null || true
   if "$build/tools/fuzz/$t" -runs="$runs" -max_len=65536 -rss_limit_mb=1024 "$work" >"$work.log" 2>&1; then

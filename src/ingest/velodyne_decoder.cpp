@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "ingest/bytes.hpp"
@@ -154,12 +155,13 @@ VelodyneDecoder::VelodyneDecoder(VelodyneModel model, VelodyneCalibration calibr
     lt_.push_back({static_cast<float>(std::cos(l.rot_correction)), static_cast<float>(std::sin(l.rot_correction)),
                    static_cast<float>(std::cos(l.vert_correction)), static_cast<float>(std::sin(l.vert_correction)),
                    static_cast<float>(l.dist_correction), static_cast<float>(l.vert_offset),
-                   static_cast<float>(l.horiz_offset)});
+                   static_cast<float>(l.horiz_offset), static_cast<float>(l.rot_correction * 18000.0 / kPi)});
   }
   // Dual return doubles the points of a revolution; 10 % slack for slow rotation.
   const std::size_t per_rev = model_ == VelodyneModel::kVLS128 ? 128 * 1900 : static_cast<std::size_t>(lasers_) * 2 * 2000;
   max_points_ = per_rev * 2 + per_rev / 5;
   acc_.set_capacity(max_points_);
+  ros_rot_ = opt_.ros_compatible_azimuth && model_ == VelodyneModel::kVLS128;
   // Firing time of each slot after its block [us], and as a share of a firing sequence.
   const Timing tm = timing_of(model_);
   sequence_us_ = tm.sequence_us;
@@ -222,24 +224,38 @@ std::optional<RefusalReason> VelodyneDecoder::feed(const std::uint8_t* d, std::s
 
   spin_.packet(az[0]);
 
-  // Azimuth step used to interpolate each firing: by the manual, the step to
-  // the next firing sequence (the next block with another azimuth); in the
-  // ROS/nebula-compatible mode, the step to the raw next block, which is zero
-  // inside a dual-return pair or a VLS-128 bank group (those decoders apply no
-  // interpolation there).
+  // Azimuth of each block and the step used to interpolate its firings. By
+  // the manual: the block's own azimuth and the step to the next firing
+  // sequence (the next block with another azimuth). In the ROS/nebula-
+  // compatible mode, as those drivers compute it (their clouds are the
+  // references): single return, the step to the raw next block and none for
+  // the last block; dual return, even blocks interpolate to the next pair,
+  // odd blocks take the next pair's azimuth with no interpolation, and the
+  // last pair gets none.
   const bool dual = d[1204] == 0x39;
+  int ros_last = 0;
   for (int b = 0; b < kBlocks; ++b) {
-    int nb = b + 1;
-    if (!opt_.ros_compatible_azimuth)
-      while (nb < kBlocks && az[nb] == az[b]) ++nb;
-    int diff = nb < kBlocks ? wrap(az[nb] - az[b]) : last_diff_;
+    int base = az[b];
+    int diff = 0;
     if (opt_.ros_compatible_azimuth) {
-      if (diff > 500) diff = last_diff_;
-      else if (nb < kBlocks) last_diff_ = diff;
-    } else if (diff <= 0 || diff > 500) {
-      diff = last_diff_;  // a bad step (gap, restart): keep the last good one
+      const int step = dual ? 2 : 1;
+      if (dual && b > 0) base = az[std::min(b + 1, kBlocks - 1)];
+      if (b < kBlocks - step) {
+        diff = wrap(az[b + step] - base);
+        ros_last = diff;
+      } else {
+        diff = (!dual && b == kBlocks - 1) ? 0 : ros_last;
+      }
+      if (diff > 500) diff = 0;  // a gap or restart inside the packet
     } else {
-      last_diff_ = diff;
+      int nb = b + 1;
+      while (nb < kBlocks && az[nb] == az[b]) ++nb;
+      diff = nb < kBlocks ? wrap(az[nb] - az[b]) : last_diff_;
+      if (diff <= 0 || diff > 500) {
+        diff = last_diff_;  // a bad step (gap, restart): keep the last good one
+      } else {
+        last_diff_ = diff;
+      }
     }
     int seq = 0;
     for (int k = 1; k <= b; ++k)
@@ -247,15 +263,18 @@ std::optional<RefusalReason> VelodyneDecoder::feed(const std::uint8_t* d, std::s
     const double block_us = seq * sequence_us;
     const std::uint8_t* blk = d + static_cast<std::size_t>(b) * kBlockBytes;
     // Dual return: the blocks of a pair repeat each other when the sensor saw
-    // one echo only; the repeat is one point, kept from the second block (as
-    // nebula does, which matters in the ROS-compatible mode only).
-    const std::uint8_t* twin =
-        (dual && (b % 2) == 0 && b + 1 < kBlocks && az[b + 1] == az[b]) ? blk + kBlockBytes : nullptr;
+    // one echo only; the repeat is one point, kept from the first block.
+    const std::uint8_t* twin = (dual && (b % 2) == 1 && az[b - 1] == az[b]) ? blk - kBlockBytes : nullptr;
     for (int j = 0; j < 32; ++j) {
       const int slot_index = model_ == VelodyneModel::kVLP16 ? j : bank[b] * 32 + j;
       const int laser = model_ == VelodyneModel::kVLP16 ? (j % 16) : slot_index;
       const float slot = slot_us_[static_cast<std::size_t>(slot_index)];
-      const int a = wrap(az[b] + static_cast<int>(static_cast<float>(diff) * slot_frac_[static_cast<std::size_t>(slot_index)] + 0.5F));
+      const float shift = static_cast<float>(diff) * slot_frac_[static_cast<std::size_t>(slot_index)];
+      const int a = wrap(base + static_cast<int>(shift + 0.5F));
+      const LaserTable& L = lt_[static_cast<std::size_t>(laser)];
+      // nebula's VLS-128 decoder folds the rotation correction into the
+      // azimuth, rounded to 0.01 deg, and filters the field of view by that.
+      const int ac = ros_rot_ ? wrap(static_cast<int>(std::lround(static_cast<float>(base) + shift - L.rot_units))) : a;
       // Frame cut where the firing azimuth crosses the cut azimuth.
       if (spin_.cuts(a)) {
         finish_frame();
@@ -268,13 +287,20 @@ std::optional<RefusalReason> VelodyneDecoder::feed(const std::uint8_t* d, std::s
       const std::uint16_t raw = bytes::u16(px);
       if (raw == 0) continue;
       if (twin != nullptr && bytes::u16(twin + 4 + static_cast<std::size_t>(j) * 3) == raw) continue;
-      const LaserTable& L = lt_[static_cast<std::size_t>(laser)];
       const float r = static_cast<float>(raw) * resolution_ + L.dist_corr;
-      if (!spin_.in_range(r) || !spin_.in_fov(a)) continue;
-      // cos/sin(a - rot) by the angle-difference identities on the tables.
-      const float ca = spin_.cos(a), sa = spin_.sin(a);
-      const float cr = ca * L.cos_rot + sa * L.sin_rot;
-      const float sr = sa * L.cos_rot - ca * L.sin_rot;
+      if (!spin_.in_range(r)) continue;
+      float cr, sr;
+      if (ros_rot_) {
+        if (!spin_.in_fov(ac)) continue;
+        cr = spin_.cos(ac);
+        sr = spin_.sin(ac);
+      } else {
+        if (!spin_.in_fov(a)) continue;
+        // cos/sin(a - rot) by the angle-difference identities on the tables.
+        const float ca = spin_.cos(a), sa = spin_.sin(a);
+        cr = ca * L.cos_rot + sa * L.sin_rot;
+        sr = sa * L.cos_rot - ca * L.sin_rot;
+      }
       const float xy = r * L.cos_vert - L.vert_off * L.sin_vert;
       const float x = xy * cr + L.horiz_off * sr;
       const float y = -(xy * sr - L.horiz_off * cr);

@@ -72,9 +72,11 @@ class VelodyneDecoder final : public ScanDecoder {
   std::size_t max_points_ = 0;
   struct LaserTable {
     float cos_rot, sin_rot, cos_vert, sin_vert, dist_corr, vert_off, horiz_off;
+    float rot_units;  // rot_correction [0.01 deg]
   };
   std::vector<LaserTable> lt_;
   SpinScan spin_;
+  bool ros_rot_ = false;  // fold rot_correction into the rounded azimuth (nebula VLS-128)
   int last_az0_ = -1;              // first azimuth and stamp of the previous packet (duplicate check)
   std::uint32_t last_ts_us_ = 0;
   std::uint64_t ignored_ = 0;

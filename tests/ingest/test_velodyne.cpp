@@ -92,13 +92,12 @@ TEST_CASE("velodyne nebula VLP-16 dual: matches the reference cloud", "[ingest][
     CHECK(b >= 0.95);
   }
   // As the ROS driver / nebula interpolate (the reference's own convention).
-  // Measured 0.9874 / 0.9878: short of the issue's 0.999 (see the report).
   cfg.velodyne_ros_azimuth = true;
   const auto frames = decode_all(cfg);
   const auto [a, b] = best_match(frames, ref);
   std::printf("VLP-16 dual, ROS azimuths: ours in reference %.4f, reference in ours %.4f\n", a, b);
-  CHECK(a >= 0.985);
-  CHECK(b >= 0.985);
+  CHECK(a >= 0.999);  // measured 1.0000 / 1.0000
+  CHECK(b >= 0.999);
   bool exact_count = false;
   for (const auto& f : frames) exact_count = exact_count || f.points.size() == ref.size();
   CHECK(exact_count);  // duplicate dual returns folded as nebula does
@@ -118,10 +117,11 @@ TEST_CASE("velodyne nebula VLS-128: matches the reference cloud", "[ingest][velo
   read_pcd((dir / "1585897255376374245.pcd").string(), ref);
   REQUIRE(ref.size() == 208680);
   const auto [a, b] = best_match(frames, ref);
-  // Measured 0.9929 / 0.9892 (short of 0.999; see the report).
+  // Measured 0.9963 / 0.9995: ours holds a few points near the frame cut
+  // that nebula moved to its next scan (it cuts by the corrected azimuth).
   std::printf("VLS-128, ROS azimuths: ours in reference %.4f, reference in ours %.4f\n", a, b);
-  CHECK(a >= 0.985);
-  CHECK(b >= 0.99);
+  CHECK(a >= 0.996);
+  CHECK(b >= 0.999);
 }
 
 namespace {

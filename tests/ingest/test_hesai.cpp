@@ -42,7 +42,7 @@ TEST_CASE("hesai calibration: bad files are named", "[ingest][hesai]") {
   CHECK_THROWS_WITH(HesaiDecoder(HesaiModel::kPandar64, parse_hesai_calibration("1,2,3\n", "s.csv")), Contains("the Pandar64 has 64"));
 }
 
-TEST_CASE("hesai nebula recordings: no refusals; reference clouds matched", "[ingest][hesai]") {
+TEST_CASE("hesai nebula recordings: no refusals, reference clouds matched", "[ingest][hesai]") {
   const auto root = rt::test::shared_data() / "nebula";
   RT_REQUIRE_DATA(root);
   for (const auto& c : kCases) {

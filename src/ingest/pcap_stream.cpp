@@ -159,8 +159,9 @@ bool PcapPacketStream::read_next() noexcept {
       continue;
     }
     if (opt_.port != 0 && v.dst_port != opt_.port) continue;
-    if (buf_.size() < v.size) buf_.resize(std::max<std::size_t>(v.size, 65536));
-    std::memcpy(buf_.data(), v.payload, v.size);
+    // Never empty, so data() is valid even for an empty datagram.
+    if (buf_.size() < std::max<std::size_t>(v.size, 1)) buf_.resize(std::max<std::size_t>(v.size, 65536));
+    if (v.size > 0) std::memcpy(buf_.data(), v.payload, v.size);
     pending_size_ = v.size;
     pending_port_ = v.dst_port;
     pending_rec_ns_ = static_cast<std::int64_t>(hdr->ts.tv_sec) * 1000000000LL + static_cast<std::int64_t>(hdr->ts.tv_usec);

@@ -81,7 +81,10 @@ class Child {
       if (poll(&p, 1, static_cast<int>(left.count())) <= 0) continue;
       char chunk[4096];
       const ssize_t n = read(out_, chunk, sizeof chunk);
-      if (n <= 0) return false;
+      if (n <= 0) {
+        usleep(10000);  // EOF: the child is gone
+        return false;
+      }
       buf_.append(chunk, static_cast<std::size_t>(n));
     }
   }

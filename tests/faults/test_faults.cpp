@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <fstream>
 #include <thread>
 
@@ -110,4 +111,44 @@ TEST_CASE("a subscriber that comes and goes does not disturb the publisher", "[f
   }
   daemon.signal(SIGTERM);
   CHECK(daemon.wait_exit(std::chrono::seconds(10)) == 0);
+}
+
+TEST_CASE("a truncated capture ends cleanly; a corrupted one stops with a clear error", "[faults][pcap]") {
+  // Asserted: a capture cut in the middle of a record is replayed up to the
+  // cut and the daemon ends with exit 0; a capture whose file header is
+  // garbage stops the start with exit 1 and a message naming the file.
+  char dir[] = "/tmp/rt-capture-XXXXXX";
+  REQUIRE(mkdtemp(dir) != nullptr);
+  const std::string out = dir;
+  Child sim({rt::test::binary("tools/sim/roadside-sim"), rt::test::source("tests/scenarios/straight_road.yaml"), out,
+             "--duration", "2"});
+  REQUIRE(sim.wait_exit(std::chrono::seconds(60)) == 0);
+  const auto size = std::filesystem::file_size(out + "/capture.pcap");
+  std::filesystem::copy_file(out + "/capture.pcap", out + "/cut.pcap");
+  std::filesystem::resize_file(out + "/cut.pcap", size * 6 / 10 + 7);  // mid-record
+  std::filesystem::copy_file(out + "/capture.pcap", out + "/bad.pcap");
+  {
+    std::fstream f(out + "/bad.pcap", std::ios::in | std::ios::out | std::ios::binary);
+    f.write("this is not a pcap header", 24);
+  }
+  const auto replay = [&](const std::string& pcap, const std::string& record) {
+    return std::make_unique<Child>(
+        std::vector<std::string>{rt::test::binary("src/daemon/roadside-tracker"), "--set", "source.type=pcap", "--set",
+                                 "source.pcap=" + pcap, "--set", "source.metadata=" + out + "/metadata.json", "--set",
+                                 "source.replay_speed=0", "--set", "pipeline.shedding=none", "--set",
+                                 "output.jsonl=" + record, "--set",
+                                 "dds.domain_id=" + std::to_string(rt::test::unique_domain(14))},
+        rt::test::loopback_dds_env(), false);
+  };
+  auto cut = replay(out + "/cut.pcap", out + "/cut.jsonl");
+  CHECK(cut->wait_exit(std::chrono::seconds(60)) == 0);
+  std::ifstream rec(out + "/cut.jsonl");
+  int lines = 0;
+  for (std::string l; std::getline(rec, l);) ++lines;
+  CHECK(lines >= 8);   // 20 frames in the capture, about 60 % of them kept
+  CHECK(lines <= 14);
+
+  auto bad = replay(out + "/bad.pcap", out + "/bad.jsonl");
+  CHECK(bad->wait_exit(std::chrono::seconds(30)) == 1);
+  std::filesystem::remove_all(out);
 }

@@ -91,7 +91,7 @@ TEST_CASE("SIGHUP with an invalid file keeps the old configuration in force", "[
   unlink(path);
 }
 
-TEST_CASE("a subscriber that comes and goes does not disturb the publisher", "[faults][dds]") {
+TEST_CASE("a subscriber that comes and goes, and one that is stuck, do not disturb the publisher", "[faults][dds]") {
   // What is asserted: three subscribers in turn each receive increasing lists,
   // and the publish stage never blocks: its p99 stays far below one frame
   // period (a generous bound on a shared machine; the DDS writer keeps the
@@ -101,6 +101,11 @@ TEST_CASE("a subscriber that comes and goes does not disturb the publisher", "[f
   Child daemon({rt::test::binary("src/daemon/roadside-tracker"), "--set", "dds.domain_id=" + dom, "--set",
                 "dds.diagnostics_period_s=0.3"},
                env, false);
+  // A slow subscriber: a reader process that is stopped (SIGSTOP) and takes
+  // nothing, for the whole test, next to the ones that come and go.
+  Child slow({rt::test::binary("tools/echo/roadside-echo"), "--json", "--domain", dom}, env);
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  slow.signal(SIGSTOP);
   for (int round = 0; round < 3; ++round) {
     Child echo({rt::test::binary("tools/echo/roadside-echo"), "--json", "--diagnostics", "--domain", dom}, env);
     const auto o = observe(echo, 10, std::chrono::seconds(20));
@@ -109,6 +114,7 @@ TEST_CASE("a subscriber that comes and goes does not disturb the publisher", "[f
       CHECK(o.lists[i]["frame"].get<long long>() > o.lists[i - 1]["frame"].get<long long>());
     for (const auto& d : o.diagnostics) CHECK(d["stages"]["publish"]["p99_ms"].get<double>() < 50.0);
   }
+  slow.signal(SIGCONT);
   daemon.signal(SIGTERM);
   CHECK(daemon.wait_exit(std::chrono::seconds(10)) == 0);
 }

@@ -32,6 +32,26 @@ preprocess:
   fov_deg: 120.0
   ground_z: 0.2
   voxel_leaf: 0.1
+  # The built-in intersection's static objects, cut out as a site engineer
+  # would (README: "A new site"): four light poles, four building walls, and
+  # four trees (trunk, and the swaying crown above head height).
+  static_boxes:
+    - {min: [10.55, -5.45, -1.0], max: [11.45, -4.55, 6.0]}    # poles
+    - {min: [18.55, -5.45, -1.0], max: [19.45, -4.55, 6.0]}
+    - {min: [10.55, 4.55, -1.0], max: [11.45, 5.45, 6.0]}
+    - {min: [18.55, 4.55, -1.0], max: [19.45, 5.45, 6.0]}
+    - {min: [-5.5, -12.5, -1.0], max: [10.5, -11.5, 9.0]}     # walls
+    - {min: [20.5, -12.5, -1.0], max: [40.5, -11.5, 9.0]}
+    - {min: [-5.5, 11.5, -1.0], max: [10.5, 12.5, 9.0]}
+    - {min: [20.5, 11.5, -1.0], max: [40.5, 12.5, 9.0]}
+    - {min: [4.55, -9.95, -1.0], max: [5.45, -9.05, 3.0]}     # tree trunks
+    - {min: [25.55, -9.95, -1.0], max: [26.45, -9.05, 3.0]}
+    - {min: [4.55, 9.05, -1.0], max: [5.45, 9.95, 3.0]}
+    - {min: [26.55, 9.05, -1.0], max: [27.45, 9.95, 3.0]}
+    - {min: [2.65, -11.85, 2.3], max: [7.35, -7.15, 8.0]}     # tree crowns
+    - {min: [23.65, -11.85, 2.3], max: [28.35, -7.15, 8.0]}
+    - {min: [2.65, 7.15, 2.3], max: [7.35, 11.85, 8.0]}
+    - {min: [24.65, 7.15, 2.3], max: [29.35, 11.85, 8.0]}
 
 pipeline:
   deadline_ms: 100.0

@@ -30,7 +30,7 @@ struct PipelineConfig {
   Shedding shedding = Shedding::kFreshest;  // freshest: newest frame wins; none: wait (replays)
   double deadline_ms = 100.0;   // [ms] sensor time -> published list; 10 Hz sensor: 100 ms
   int ring_slots = 4;           // preallocated frame buffers per ring (power of two)
-  int max_points = 400000;      // points per frame the buffers are sized for
+  int max_points = 0;           // points per frame the buffers are sized for; 0 = the source's maximum
   double no_data_timeout_s = 1.0;  // [s] no packet for this long: sensor state "no data"
   bool fault_switches = false;  // test only: SIGUSR1 toggles a stall of the tracking stage
 
@@ -38,7 +38,7 @@ struct PipelineConfig {
     v.choice("shedding", shedding, {{"freshest", Shedding::kFreshest}, {"none", Shedding::kNone}}, {.doc = "freshest: a stage behind takes the newest frame and sheds older ones (counted); none: the producer waits, no frame is lost"});
     v.field("deadline_ms", deadline_ms, {.unit = "ms", .min = 1.0, .max = 10000.0, .doc = "end-to-end deadline per frame", .live = true});
     v.field("ring_slots", ring_slots, {.min = 2, .max = 64, .doc = "frame buffers per ring (rounded up to a power of two)"});
-    v.field("max_points", max_points, {.min = 1000, .max = 5000000, .doc = "largest frame the buffers hold; extra points are dropped and counted"});
+    v.field("max_points", max_points, {.min = 0, .max = 5000000, .doc = "largest frame the buffers hold (0 = the source's maximum: beams x columns x returns); extra points are dropped and counted"});
     v.field("no_data_timeout_s", no_data_timeout_s, {.unit = "s", .min = 0.05, .max = 3600.0, .doc = "silence after which the sensor state is 'no data'", .live = true});
     v.field("fault_switches", fault_switches, {.doc = "TEST ONLY: SIGUSR1 toggles a stall of the tracking stage (its heartbeat stops)"});
   }

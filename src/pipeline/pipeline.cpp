@@ -93,8 +93,10 @@ Pipeline::Pipeline(const DaemonConfig& config, std::unique_ptr<FrameSource> sour
       b_free_(static_cast<std::size_t>(config.pipeline.ring_slots) + 2) {
   // ring_slots frames may queue per link, plus one held by each side.
   const std::size_t buffers = static_cast<std::size_t>(config.pipeline.ring_slots) + 2;
-  const std::size_t max_points =
-      std::max<std::size_t>(source_->max_points_per_frame(), static_cast<std::size_t>(config.pipeline.max_points));
+  // Sized once for the largest frame: the source's own maximum unless configured.
+  const std::size_t max_points = config.pipeline.max_points > 0
+                                     ? static_cast<std::size_t>(config.pipeline.max_points)
+                                     : std::max<std::size_t>(source_->max_points_per_frame(), 1024);
   for (std::size_t i = 0; i < buffers; ++i) {
     frames_.push_back(std::make_unique<Frame>());
     frames_.back()->points.reserve(max_points);

@@ -173,8 +173,11 @@ OusterMetadata parse_ouster_metadata(const std::string& json_text, const std::st
 
   // Validation: a wrong file must stop the start, not produce garbage points.
   const int w = m.columns_per_frame;
-  if (w != 512 && w != 1024 && w != 2048 && w != 4096) {
-    fail(origin, "columns_per_frame " + std::to_string(w) + " is not one of 512, 1024, 2048, 4096");
+  // Real sensors use 512, 1024, 2048 or 4096; the format itself works with any
+  // count, and Ouster-format emulations of other lidars (the simulator's
+  // E1R-class preset) use their own.
+  if (w < 16 || w > 8192) {
+    fail(origin, "columns_per_frame " + std::to_string(w) + " out of range 16..8192");
   }
   if (m.columns_per_packet < 1 || m.columns_per_packet > 64) {
     fail(origin, "columns_per_packet " + std::to_string(m.columns_per_packet) + " out of range 1..64");

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "observer_scene.hpp"
+#include "tracker_rig.hpp"
 #include "track/tracker.hpp"
 
 using rt::PointCloud;
@@ -75,6 +76,23 @@ const rt::TrackedObject* nearest(const rt::ObjectList& l, double x, double y, do
     }
   }
   return best;
+}
+// Every frame from `first` on has two tracks, each within `radius` of its
+// target, and a track id never moves to the other target.
+void keeps_identities(const Run& r, const Target& a, const Target& b, std::size_t first, double radius) {
+  std::map<std::uint32_t, int> owner;  // track id -> target
+  for (std::size_t k = first; k < r.frames.size(); ++k) {
+    const double t = static_cast<double>(k) * 0.1;
+    REQUIRE(r.frames[k].objects.size() == 2);
+    for (int i = 0; i < 2; ++i) {
+      const auto& tg = i == 0 ? a : b;
+      const auto* o = nearest(r.frames[k], tg.box.x + tg.vx * t, tg.box.y + tg.vy * t, radius);
+      REQUIRE(o != nullptr);
+      INFO("frame " << k << " id " << o->id);
+      CHECK(owner.emplace(o->id, i).first->second == i);
+    }
+  }
+  CHECK(owner.size() == 2);
 }
 }  // namespace
 
@@ -173,20 +191,7 @@ TEST_CASE("Tracker: two close crossing tracks keep their identities", "[track][t
     b.box = {10.0, 3.0, 0, 0.5, 0.5, 1.7};
     b.vx = 1.0, b.vy = -1.0;  // at t = 3 s: a at (12, 0), b at (13, 0)
     run(r, {a, b}, 60, 5);
-    std::map<std::uint32_t, int> owner;  // track id -> target
-    for (std::size_t k = 3; k < r.frames.size(); ++k) {
-      const double t = static_cast<double>(k) * 0.1;
-      REQUIRE(r.frames[k].objects.size() == 2);
-      for (int i = 0; i < 2; ++i) {
-        const auto& tg = i == 0 ? a : b;
-        const auto* o = nearest(r.frames[k], tg.box.x + tg.vx * t, tg.box.y + tg.vy * t, 0.45);
-        REQUIRE(o != nullptr);
-        auto it = owner.emplace(o->id, i).first;
-        INFO("frame " << k << " id " << o->id);
-        CHECK(it->second == i);
-      }
-    }
-    CHECK(owner.size() == 2);
+    keeps_identities(r, a, b, 3, 0.45);
   }
   SECTION("cars") {
     Run r;
@@ -196,30 +201,14 @@ TEST_CASE("Tracker: two close crossing tracks keep their identities", "[track][t
     b.box = {28.0, 1.2, kPi, 4.5, 1.8, 1.5};  // 2.4 m between lane centres
     b.vx = -8.0;
     run(r, {a, b}, 30, 6);
-    std::map<std::uint32_t, int> owner;
-    for (std::size_t k = 0; k < r.frames.size(); ++k) {
-      const double t = static_cast<double>(k) * 0.1;
-      REQUIRE(r.frames[k].objects.size() == 2);
-      for (int i = 0; i < 2; ++i) {
-        const auto& tg = i == 0 ? a : b;
-        const auto* o = nearest(r.frames[k], tg.box.x + tg.vx * t, tg.box.y + tg.vy * t, 1.0);
-        REQUIRE(o != nullptr);
-        CHECK(owner.emplace(o->id, i).first->second == i);
-      }
-    }
-    CHECK(owner.size() == 2);
+    keeps_identities(r, a, b, 0, 1.0);
   }
 }
 
 TEST_CASE("Tracker: time going backwards or jumping resets; a repeated stamp does not predict", "[track][tracker][time]") {
-  rt::DetectionConfig dc;
-  rt::TrackingConfig tc;
-  rt::Tracker tracker(dc, tc, 10000);
-  std::mt19937 rng(1);
-  PointCloud pc;
+  rt::test::TrackerRig rig(1);
+  auto& [tracker, rng, pc, out, st] = rig;
   rt::test::add_box(pc, {12.0, 0.0, 0.0, 4.5, 1.8, 1.5}, rng);
-  rt::ObjectList out;
-  rt::TrackerStats st;
   const std::int64_t t0 = 1'000'000'000'000;
   for (int k = 0; k < 5; ++k) tracker.step(pc, t0 + k * kFrameNs, out, st);
   REQUIRE(out.objects.size() == 1);
@@ -295,14 +284,9 @@ TEST_CASE("Tracker: deletion times from the static map; no births in occluded ar
 }
 
 TEST_CASE("Tracker: a flickering cluster stays below 0.35 existence, a steady one above 0.5", "[track][tracker][existence]") {
-  rt::DetectionConfig dc;
-  rt::TrackingConfig tc;
-  rt::Tracker tracker(dc, tc, 10000);
-  std::mt19937 rng(8);
+  rt::test::TrackerRig rig(8);
+  auto& [tracker, rng, pc, out, st] = rig;
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  PointCloud pc;
-  rt::ObjectList out;
-  rt::TrackerStats st;
   double max_bush = 0.0, min_car = 1.0, sum_bush = 0.0;
   int n_bush = 0;
   for (int k = 0; k < 80; ++k) {
@@ -334,13 +318,8 @@ TEST_CASE("Tracker: a flickering cluster stays below 0.35 existence, a steady on
 TEST_CASE("Tracker: a cyclist turning toward the sensor stays a cyclist", "[track][tracker][class]") {
   // Seen from the side for 2 s, then riding straight at the sensor, where
   // only its 0.6 m front is visible (the paper's one misclassification).
-  rt::DetectionConfig dc;
-  rt::TrackingConfig tc;
-  rt::Tracker tracker(dc, tc, 10000);
-  std::mt19937 rng(9);
-  PointCloud pc;
-  rt::ObjectList out;
-  rt::TrackerStats st;
+  rt::test::TrackerRig rig(9);
+  auto& [tracker, rng, pc, out, st] = rig;
   int wrong = 0, frames = 0;
   double x = 20.0, y = -8.0, yaw = 0.5 * kPi;
   const double v = 5.0;  // 18 km/h

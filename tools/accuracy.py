@@ -28,6 +28,12 @@ TARGETS = {  # the observer issue's targets over the whole library
     "existence_true_mean": (">", 0.5),
 }
 
+# Targets the observer does not meet yet: --check reports them as MISSED but
+# does not fail on them (every other target is asserted). Each entry names
+# the figure it had when it was listed; remove it as soon as the target is met.
+OPEN = {
+}
+
 
 def crop_boxes(scenario):
     """Axis-aligned boxes (base frame) around the scenario's static objects."""
@@ -48,7 +54,18 @@ def crop_boxes(scenario):
     return boxes
 
 
-def run_one(build, path, out, domain, min_hits):
+def apply_overrides(config, overrides):
+    """--set section.key=value (value parsed as YAML), for experiments."""
+    for o in overrides or []:
+        key, value = o.split("=", 1)
+        node = config
+        *parents, leaf = key.split(".")
+        for p in parents:
+            node = node.setdefault(p, {})
+        node[leaf] = yaml.safe_load(value)
+
+
+def run_one(build, path, out, domain, min_hits, overrides=None):
     name = os.path.splitext(os.path.basename(path))[0]
     d = os.path.join(out, name)
     os.makedirs(d, exist_ok=True)
@@ -69,6 +86,7 @@ def run_one(build, path, out, domain, min_hits):
         "dds": {"domain_id": domain},
         "log": {"level": "warn"},
     }
+    apply_overrides(config, overrides)
     cfg = os.path.join(d, "replay.yaml")
     with open(cfg, "w") as f:
         yaml.safe_dump(config, f)
@@ -96,7 +114,7 @@ def pooled(results):
     ex = [r["existence"] for _, r in results]
     def wmean(key, nkey):
         n = sum(e[nkey] for e in ex)
-        return sum(e[key] * e[nkey] for e in ex) / n if n else float("nan")
+        return sum(e[key] * e[nkey] for e in ex if e[nkey]) / n if n else float("nan")
     return {
         "pose_rmse_m": rmse("pose_rmse_m", "forward_m"),
         "dimension_rmse_m": rmse("dimension_rmse_m", "length_m"),
@@ -120,13 +138,15 @@ def main():
     ap.add_argument("--json", default=None, help="write the per-scenario and pooled figures here")
     ap.add_argument("--min-hits", type=int, default=10, help="ground truth with fewer lidar returns is not scored")
     ap.add_argument("--check", action="store_true", help="exit 1 if a pooled figure misses its target")
+    ap.add_argument("--set", action="append", metavar="KEY=VALUE",
+                    help="override a daemon config key, e.g. tracking.publish_min_existence=0.4 (repeatable)")
     a = ap.parse_args()
     scenarios = a.scenarios or sorted(
         os.path.join(root, "tests/scenarios", f) for f in os.listdir(os.path.join(root, "tests/scenarios"))
         if f.endswith(".yaml"))
     out = a.out or tempfile.mkdtemp(prefix="rt-accuracy-")
     domain = 100 + os.getpid() % 100
-    results = [run_one(a.build, s, out, domain, a.min_hits) for s in scenarios]
+    results = [run_one(a.build, s, out, domain, a.min_hits, a.set) for s in scenarios]
 
     cols = ["pose_rmse_m", "dimension_rmse_m", "orientation_rmse_deg", "mota", "id_switches", "class_accuracy",
             "missed", "ex_true", "ex_false"]
@@ -143,8 +163,9 @@ def main():
     for k, (op, target) in TARGETS.items():
         v = total[k]
         ok = {"<=": v <= target, ">=": v >= target, "<": v < target, ">": v > target}[op]
-        failed += [] if ok else [k]
-        print(f"  {k:32s} {v:10.3f}   target {op} {target}   {'ok' if ok else 'MISSED'}")
+        failed += [] if ok or k in OPEN else [k]
+        status = "ok" if ok else ("MISSED (open, not asserted: " + OPEN[k] + ")" if k in OPEN else "MISSED")
+        print(f"  {k:32s} {v:10.3f}   target {op} {target}   {status}")
     if a.json:
         json.dump({"scenarios": dict(results), "pooled": total}, open(a.json, "w"), indent=1)
     print(f"outputs in {out}")

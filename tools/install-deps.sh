@@ -12,6 +12,7 @@ packages=(
   chromium
   clang libfuzzer-14-dev libclang-rt-14-dev
   openssl systemd strace
+  python3 python3-yaml
 )
 
 missing=()

@@ -38,6 +38,10 @@ Box2 box_at_yaw(const float* x, const float* y, std::size_t n, double cx, double
 // l = w = diameter, at the given yaw (the paper uses 0 for new objects).
 Box2 fit_cylinder(const float* x, const float* y, std::size_t n, double cx, double cy, double yaw) noexcept;
 
+// True when the two oriented rectangles, each grown by `margin` [m] on every
+// side, intersect (separating axis test over the four edge normals).
+bool boxes_overlap(const Box2& a, const Box2& b, double margin) noexcept;
+
 // Normalises an angle to (-pi, pi].
 double wrap_angle(double a) noexcept;
 

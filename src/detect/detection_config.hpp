@@ -6,7 +6,13 @@
 namespace rt {
 
 struct DetectionConfig {
-  double cluster_tolerance = 0.35;  // [m] Euclidean clustering distance (3D, inclusive)
+  double cluster_tolerance = 0.35;  // [m] Euclidean clustering distance (inclusive)
+  // Weight of the height difference in the clustering distance. 0 (the
+  // project's choice) clusters in the ground plane (BEV): roadside objects are
+  // separated on the ground, while the rings on a far object are more than the
+  // tolerance apart in z (e1r: 0.7° between beams is 0.35 m at 29 m), so 3D
+  // clustering (1) cuts a far truck into a stack of slices.
+  double cluster_z_weight = 0.0;    // [1] 0 = BEV, 1 = 3D Euclidean
   int min_cluster_points = 5;       // [points] smaller clusters are noise (after the 0.1 m voxel grid)
   // Huge clusters (a bus beside the pole): the project's choice is to KEEP them
   // whole (dropping or splitting a real vehicle loses or duplicates a track).
@@ -33,6 +39,7 @@ struct DetectionConfig {
 
   template <class V> void visit(V& v) {
     v.field("cluster_tolerance", cluster_tolerance, {.unit = "m", .min = 0.05, .max = 5.0, .doc = "Euclidean clustering tolerance", .live = true});
+    v.field("cluster_z_weight", cluster_z_weight, {.min = 0.0, .max = 1.0, .doc = "weight of the height difference in the clustering distance (0 = ground plane, 1 = 3D)", .live = true});
     v.field("min_cluster_points", min_cluster_points, {.min = 1, .max = 1e6, .doc = "smallest cluster kept", .live = true});
     v.field("max_cluster_points", max_cluster_points, {.min = 1, .max = 1e7, .doc = "clusters above this size are huge: kept whole (box fit on a subsample) unless drop_huge_clusters", .live = true});
     v.field("drop_huge_clusters", drop_huge_clusters, {.doc = "drop clusters above max_cluster_points instead of keeping them", .live = true});

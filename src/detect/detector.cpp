@@ -36,7 +36,8 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
                       DetectorStats& stats) noexcept {
   out.clear();
   stats = {};
-  clusterer_.cluster(pts, config_.cluster_tolerance, static_cast<std::uint32_t>(std::max(1, config_.min_cluster_points)));
+  clusterer_.cluster(pts, config_.cluster_tolerance, static_cast<std::uint32_t>(std::max(1, config_.min_cluster_points)),
+                     static_cast<float>(config_.cluster_z_weight));
   const auto& clusters = clusterer_.clusters();
   const auto& idx = clusterer_.indices();
   const std::size_t nc = clusters.size();

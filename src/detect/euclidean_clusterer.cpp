@@ -46,7 +46,7 @@ std::int32_t EuclideanClusterer::lookup(std::uint64_t key) const noexcept {
   return -1;
 }
 
-void EuclideanClusterer::cluster(const PointCloud& pts, double tolerance, std::uint32_t min_points) noexcept {
+void EuclideanClusterer::cluster(const PointCloud& pts, double tolerance, std::uint32_t min_points, float z_weight) noexcept {
   clusters_.clear();
   order_.clear();
   used_.clear();
@@ -71,7 +71,7 @@ void EuclideanClusterer::cluster(const PointCloud& pts, double tolerance, std::u
   for (std::size_t i = 0; i < n; ++i) {
     const auto ix = static_cast<std::int32_t>(std::floor(pts.x[i] * inv));
     const auto iy = static_cast<std::int32_t>(std::floor(pts.y[i] * inv));
-    const auto iz = static_cast<std::int32_t>(std::floor(pts.z[i] * inv));
+    const auto iz = static_cast<std::int32_t>(std::floor(pts.z[i] * z_weight * inv));
     const std::uint64_t key = pack_cell(ix, iy, iz) + 1U;
     std::size_t s = hash_cell(key) & mask_;
     while (table_[s].key != 0 && table_[s].key != key) s = (s + 1) & mask_;
@@ -107,7 +107,7 @@ void EuclideanClusterer::cluster(const PointCloud& pts, double tolerance, std::u
   for (std::size_t i = 0; i < n; ++i) parent_[i] = static_cast<std::uint32_t>(i);
   const float tol2 = static_cast<float>(tolerance * tolerance);
   auto link = [&](std::uint32_t i, std::uint32_t j) noexcept {
-    const float ddx = pts.x[j] - pts.x[i], ddy = pts.y[j] - pts.y[i], ddz = pts.z[j] - pts.z[i];
+    const float ddx = pts.x[j] - pts.x[i], ddy = pts.y[j] - pts.y[i], ddz = (pts.z[j] - pts.z[i]) * z_weight;
     if (ddx * ddx + ddy * ddy + ddz * ddz > tol2) return false;
     const std::uint32_t ri = find(i), rj = find(j);
     if (ri != rj) parent_[std::max(ri, rj)] = std::min(ri, rj);  // root = smallest index
@@ -117,11 +117,11 @@ void EuclideanClusterer::cluster(const PointCloud& pts, double tolerance, std::u
   for (std::size_t c = 0; c < ncells; ++c) {
     for (std::uint32_t a = cell_start_[c]; a < cell_start_[c + 1]; ++a) {
       const std::uint32_t i = cell_pts_[a];
-      const float xi = pts.x[i], yi = pts.y[i], zi = pts.z[i];
+      const float xi = pts.x[i], yi = pts.y[i], zi = pts.z[i] * z_weight;
       std::uint32_t ri = find(i);
       for (std::uint32_t b = a + 1; b < cell_start_[c + 1]; ++b) {
         const std::uint32_t j = cell_pts_[b];
-        const float ddx = pts.x[j] - xi, ddy = pts.y[j] - yi, ddz = pts.z[j] - zi;
+        const float ddx = pts.x[j] - xi, ddy = pts.y[j] - yi, ddz = pts.z[j] * z_weight - zi;
         if (ddx * ddx + ddy * ddy + ddz * ddz > tol2) continue;
         const std::uint32_t rj = find(j);
         if (rj == ri) continue;

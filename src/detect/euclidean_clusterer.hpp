@@ -26,7 +26,10 @@ class EuclideanClusterer {
   void reserve(std::size_t max_points);
   // Clusters `pts`; clusters smaller than min_points are dropped. Points
   // beyond the reserved capacity are ignored (counted in dropped()).
-  void cluster(const PointCloud& pts, double tolerance, std::uint32_t min_points) noexcept;
+  // `z_weight` scales the height difference in the distance: 1 = 3D
+  // Euclidean, 0 = ground plane (BEV) distance, the points of a column of any
+  // height are one cell.
+  void cluster(const PointCloud& pts, double tolerance, std::uint32_t min_points, float z_weight = 1.0F) noexcept;
 
   const std::vector<ClusterRange>& clusters() const noexcept { return clusters_; }
   // Point indices grouped by cluster, in order of each cluster's first point.

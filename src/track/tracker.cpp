@@ -268,6 +268,17 @@ void Tracker::birth(const Detection& d, double now) noexcept {
   tracks_.push_back(t);
 }
 
+bool Tracker::overlaps_track(const Box2& b) const noexcept {
+  // Tracks born earlier in this frame are in tracks_ too: of several
+  // overlapping unassociated boxes only the first in the detector's order
+  // starts a track.
+  for (const Track& t : tracks_) {
+    const Box2 tb{t.x(0), t.x(1), t.x(4), t.dims[0].mean(), t.dims[1].mean()};
+    if (boxes_overlap(tb, b, tracking_.birth_overlap_margin)) return true;
+  }
+  return false;
+}
+
 void Tracker::write(const Track& t, double now, TrackedObject& o) const noexcept {
   o = TrackedObject{};
   o.id = t.id;
@@ -409,6 +420,10 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
       ++stats.births_refused;
       continue;
     }
+    if (overlaps_track(d.box)) {  // a fragment of a tracked object, or of one born this frame
+      ++stats.births_suppressed;
+      continue;
+    }
     birth(d, now);
     ++stats.births;
   }
@@ -416,6 +431,7 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
   // --- Output.
   if (out.objects.capacity() < tracks_.capacity()) out.objects.reserve(tracks_.capacity());  // first call only
   for (const Track& t : tracks_) {
+    if (t.existence < tracking_.publish_min_existence) continue;  // hidden, kept internally
     out.objects.emplace_back();
     write(t, now, out.objects.back());
   }

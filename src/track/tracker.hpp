@@ -41,6 +41,7 @@ struct TrackerStats {
   std::uint32_t associated_hungarian = 0;  // by the gated optimal assignment (A_b)
   std::uint32_t huge_clusters = 0;
   std::uint32_t births_refused = 0;        // occluded area or track capacity full
+  std::uint32_t births_suppressed = 0;     // unassociated box overlapping a track (a fragment)
   std::uint32_t time_resets = 0;           // time went backwards or jumped beyond max_dt
   std::uint32_t heading_corrections = 0;   // heading snapped to the velocity's quadrant
 };
@@ -56,7 +57,8 @@ class Tracker {
   void reconfigure(const DetectionConfig& detection, const TrackingConfig& tracking);
   // Drops every track (used when sensor time jumps).
   void reset() noexcept;
-  // Processes one frame stamped `stamp_ns` [ns]; fills out.objects (base frame fields).
+  // Processes one frame stamped `stamp_ns` [ns]; fills out.objects (base frame fields)
+  // with the tracks whose existence is at least TrackingConfig::publish_min_existence.
   // out.objects is reserved to max_tracks on the first call, then never grows.
   void step(const PointCloud& object_points, std::int64_t stamp_ns, ObjectList& out,
             TrackerStats& stats) noexcept;
@@ -90,6 +92,7 @@ class Tracker {
   void align_heading(Track& t, TrackerStats& stats) const noexcept;
   void refresh(Track& t, double now) noexcept;
   void birth(const Detection& d, double now) noexcept;
+  bool overlaps_track(const Box2& b) const noexcept;
   void write(const Track& t, double now, TrackedObject& o) const noexcept;
   DimensionModel dim_model(int i) const noexcept;
 

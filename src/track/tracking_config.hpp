@@ -120,6 +120,16 @@ struct TrackingConfig {
   double t_delete_outside = 0.0;   // [s] paper: 0 s outside the map (only when a map is configured)
   std::vector<MapArea> areas;      // static map; empty = everywhere visible
   int max_tracks = 256;            // preallocated capacity; births beyond it are refused
+  // An unassociated box overlapping a track's box (grown by this margin) is a
+  // fragment of that object (a part the merging missed), not a new object:
+  // it starts no track (the project's addition; the paper births every
+  // unassociated box).
+  double birth_overlap_margin = 0.0;  // [m]
+  // Publication: only tracks whose existence probability is at least this are
+  // written to the object list (what a traffic centre wants: confirmed
+  // objects). Hidden tracks are kept, predicted and updated internally; they
+  // appear as soon as their existence rises. 0 publishes every track.
+  double publish_min_existence = 0.0;  // [1]
 
   template <class V> void visit(V& v) {
     v.field("gate_distance", gate_distance, {.unit = "m", .min = 0.1, .max = 20.0, .doc = "association gate c_max", .live = true});
@@ -172,6 +182,8 @@ struct TrackingConfig {
     v.field("t_delete_occluded", t_delete_occluded, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "deletion time in occluded areas", .live = true});
     v.field("t_delete_outside", t_delete_outside, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "deletion time outside the map", .live = true});
     v.list("areas", areas, "static map of visible and occluded polygons");
+    v.field("birth_overlap_margin", birth_overlap_margin, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "an unassociated box overlapping a track box grown by this margin starts no track", .live = true});
+    v.field("publish_min_existence", publish_min_existence, {.min = 0.0, .max = 1.0, .doc = "tracks with a lower existence probability are kept internally but not published", .live = true});
     v.field("max_tracks", max_tracks, {.min = 1, .max = 4096, .doc = "track capacity", .live = false});
   }
 };

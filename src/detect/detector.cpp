@@ -52,12 +52,21 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
   for (std::size_t c = 0; c < nc; ++c) {
     const ClusterRange& r = clusters[c];
     double sx = 0, sy = 0;
+    float x0 = pts.x[idx[r.begin]], x1 = x0, y0 = pts.y[idx[r.begin]], y1 = y0;
     for (std::uint32_t k = r.begin; k < r.end; ++k) {
       sx += pts.x[idx[k]];
       sy += pts.y[idx[k]];
+      x0 = std::min(x0, pts.x[idx[k]]);
+      x1 = std::max(x1, pts.x[idx[k]]);
+      y0 = std::min(y0, pts.y[idx[k]]);
+      y1 = std::max(y1, pts.y[idx[k]]);
     }
     cx_[c] = sx / r.size();
     cy_[c] = sy / r.size();
+    // The cluster's extent: a fragment (one roof scan line of a far truck,
+    // metres from the next) whose centroid falls just outside the predicted
+    // box still touches it.
+    const Box2 extent{0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.0, static_cast<double>(x1 - x0), static_cast<double>(y1 - y0)};
     if (r.size() > max_pts) {
       ++stats.huge_clusters;
       if (config_.drop_huge_clusters) {
@@ -66,12 +75,13 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
         continue;
       }
     }
-    // Merging: the predicted box containing the centroid; the nearest centre
+    // Merging: the predicted box containing the centroid (or touched by the
+    // cluster's extent); the nearest centre
     // when boxes overlap, so two close tracks keep their own clusters.
     double best = 1e300;
     for (std::size_t h = 0; h < nh; ++h) {
       const Box2& b = hints[h].box;
-      if (!inside_box(b, config_.merge_margin, cx_[c], cy_[c])) continue;
+      if (!inside_box(b, config_.merge_margin, cx_[c], cy_[c]) && !boxes_overlap(b, extent, 0.0)) continue;
       const double d2 = (b.x - cx_[c]) * (b.x - cx_[c]) + (b.y - cy_[c]) * (b.y - cy_[c]);
       if (d2 < best) {
         best = d2;

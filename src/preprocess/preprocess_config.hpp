@@ -26,6 +26,13 @@ struct PreprocessConfig {
   double max_range = 30.0;        // [m] paper: 30 m
   double fov_deg = 120.0;         // [deg] horizontal field of view kept, centred on the sensor's x
   double ground_z = 0.2;          // [m] p_z,min: points at or below are ground
+  // Ground plane: the height threshold applies above a plane z = a x + b y + c
+  // fitted (least squares, two passes) to the points within this band of the
+  // previous estimate (the first pass: of z = 0), so sloped ground (1 % is
+  // 0.3 m at 30 m) is not taken for objects. Object heights are then above
+  // that plane. 0 = the flat ground z = 0 of the mounting (the paper's).
+  double ground_fit_band = 0.3;   // [m]
+  double ground_fit_max_slope = 0.1;  // [1] |a|, |b| above this: the fit is refused (flat ground kept)
   double max_z = 4.5;             // [m] points above are dropped (canopies, wires)
   std::vector<CropBox> static_boxes;
   double voxel_leaf = 0.1;        // [m] paper: 0.1 m
@@ -35,6 +42,8 @@ struct PreprocessConfig {
     v.field("max_range", max_range, {.unit = "m", .min = 0.1, .max = 500.0, .doc = "maximum range from the sensor", .live = true});
     v.field("fov_deg", fov_deg, {.unit = "deg", .min = 1.0, .max = 360.0, .doc = "horizontal field of view kept", .live = true});
     v.field("ground_z", ground_z, {.unit = "m", .min = -5.0, .max = 5.0, .doc = "ground removal threshold p_z,min", .live = true});
+    v.field("ground_fit_band", ground_fit_band, {.unit = "m", .min = 0.0, .max = 2.0, .doc = "band around the ground estimate whose points fit the ground plane (0 = flat ground z = 0)", .live = true});
+    v.field("ground_fit_max_slope", ground_fit_max_slope, {.min = 0.0, .max = 1.0, .doc = "largest ground slope accepted from the plane fit", .live = true});
     v.field("max_z", max_z, {.unit = "m", .min = 0.0, .max = 50.0, .doc = "points above this height are dropped", .live = true});
     v.list("static_boxes", static_boxes, "static objects removed by a crop box (base frame)");
     v.field("voxel_leaf", voxel_leaf, {.unit = "m", .min = 0.01, .max = 2.0, .doc = "voxel grid leaf size", .live = true});

@@ -3,6 +3,7 @@
 // removal, static crop boxes, voxel grid.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include "core/mounting.hpp"
@@ -41,6 +42,8 @@ class Preprocessor {
   void process(const PointCloud& in, PointCloud& out, PreprocessStats& stats) noexcept;
 
   const RigidTransform& sensor_to_base_transform() const noexcept { return tf_; }
+  // The ground plane z = a x + b y + c of the last frame (base frame; {0, 0, 0} = flat).
+  const std::array<double, 3>& ground_plane() const noexcept { return ground_; }
 
  private:
   MountingConfig mounting_;
@@ -48,6 +51,9 @@ class Preprocessor {
   RigidTransform tf_;
   VoxelGrid voxel_;
   std::size_t max_points_ = 0;
+  std::array<double, 3> ground_{0.0, 0.0, 0.0};  // a, b [1], c [m]
+
+  void fit_ground(const PointCloud& in, std::size_t n) noexcept;
 };
 
 }  // namespace rt

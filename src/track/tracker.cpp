@@ -40,6 +40,7 @@ Tracker::Tracker(const DetectionConfig& detection, const TrackingConfig& trackin
   detections_.reserve(max_det);
   det_track_.reserve(max_det);
   track_det_.reserve(max_tracks);
+  duplicate_.reserve(max_tracks);
   rows_.reserve(max_tracks);
   cols_.reserve(max_det);
   cost_.reserve(max_tracks * max_det);
@@ -167,6 +168,8 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
   double l = d.box.l, w = d.box.w;
   if (!d.cylinder && quadrant_to(d.box.yaw, t.x(4)) % 2 == 1) std::swap(l, w);
   t.meas_aspect = w > 1e-3 ? l / w : 0.0;
+  t.meas_l = l;
+  t.meas_w = w;
   t.meas_volume = l * w * d.height;
   // A side that points at the sensor is seen end-on: its far end hides
   // behind its near end, so a short measurement of it is no evidence of a
@@ -209,7 +212,10 @@ void Tracker::align_heading(Track& t, TrackerStats& stats) const noexcept {
     if (!young && !square) return;
   }
   t.x(4) = wrap_angle(t.x(4) + k * kHalfPi);
-  if (k % 2 == 1) t.dims[0].swap(t.dims[1]);
+  if (k % 2 == 1) {
+    t.dims[0].swap(t.dims[1]);
+    std::swap(t.meas_l, t.meas_w);
+  }
   ++stats.heading_corrections;
 }
 
@@ -261,6 +267,8 @@ void Tracker::birth(const Detection& d, double now) noexcept {
   s.t = now;
   s.associated = true;
   t.meas_aspect = d.box.w > 1e-3 ? d.box.l / d.box.w : 0.0;
+  t.meas_l = d.box.l;
+  t.meas_w = d.box.w;
   t.meas_volume = d.box.l * d.box.w * d.height;
   s.aspect = t.meas_aspect;
   s.volume = t.meas_volume;
@@ -268,13 +276,47 @@ void Tracker::birth(const Detection& d, double now) noexcept {
   tracks_.push_back(t);
 }
 
+Box2 Tracker::box_of(const Track& t) const noexcept {
+  // A young grid's mean is pulled towards d_max by its uninformed prior (a
+  // 0.6 m pedestrian reads 2.5 m after one update): until a side is settled,
+  // the box that was measured stands for it.
+  const double settled = tracking_.dim_settled_std;
+  const double l = t.dims[0].stddev() < settled ? t.dims[0].mean() : t.meas_l;
+  const double w = t.dims[1].stddev() < settled ? t.dims[1].mean() : t.meas_w;
+  return {t.x(0), t.x(1), t.x(4), l, w};
+}
+
+void Tracker::mark_duplicates() noexcept {
+  // Two tracks on one object (fragments of a far or partly seen vehicle born
+  // before its box had grown): a track whose centre lies inside the box of
+  // another track is a fragment of that object; two real objects cannot
+  // overlap that much. When both centres lie inside the other's box, the
+  // older track keeps the identity (the project's addition).
+  const auto centre_inside = [this](const Track& a, const Track& b_track) noexcept {
+    const Box2 b = box_of(b_track);
+    const double c = std::cos(b.yaw), s = std::sin(b.yaw);
+    const double dx = a.x(0) - b.x, dy = a.x(1) - b.y;
+    return std::abs(dx * c + dy * s) <= 0.5 * b.l && std::abs(-dx * s + dy * c) <= 0.5 * b.w;
+  };
+  const std::size_t nt = tracks_.size();
+  duplicate_.assign(nt, 0);
+  for (std::size_t i = 0; i < nt; ++i) {
+    const Track& a = tracks_[i];
+    for (std::size_t j = 0; j < nt && duplicate_[i] == 0; ++j) {
+      const Track& b = tracks_[j];
+      if (j == i || duplicate_[j] != 0 || !centre_inside(a, b)) continue;
+      const bool older = b.assoc_frames > a.assoc_frames || (b.assoc_frames == a.assoc_frames && b.id < a.id);
+      if (!centre_inside(b, a) || older) duplicate_[i] = 1;
+    }
+  }
+}
+
 bool Tracker::overlaps_track(const Box2& b) const noexcept {
   // Tracks born earlier in this frame are in tracks_ too: of several
   // overlapping unassociated boxes only the first in the detector's order
   // starts a track.
   for (const Track& t : tracks_) {
-    const Box2 tb{t.x(0), t.x(1), t.x(4), t.dims[0].mean(), t.dims[1].mean()};
-    if (boxes_overlap(tb, b, tracking_.birth_overlap_margin)) return true;
+    if (boxes_overlap(box_of(t), b, tracking_.birth_overlap_margin)) return true;
   }
   return false;
 }
@@ -398,13 +440,15 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
     refresh(t, now);
   }
 
-  // --- Delete tracks unobserved for longer than t_delete(p).
+  // --- Delete tracks unobserved for longer than t_delete(p), and duplicates.
+  mark_duplicates();
   std::size_t kept = 0;
   for (std::size_t i = 0; i < nt; ++i) {
     Track& t = tracks_[i];
     const double t_del = delete_time(tracking_, map_zone(tracking_.areas, t.x(0), t.x(1)));
-    if (now - t.last_update_t > t_del + 1e-9) {
+    if (now - t.last_update_t > t_del + 1e-9 || duplicate_[i] != 0) {
       ++stats.deletions;
+      stats.duplicates += duplicate_[i];
       continue;
     }
     if (kept != i) tracks_[kept] = t;

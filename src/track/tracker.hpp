@@ -42,6 +42,7 @@ struct TrackerStats {
   std::uint32_t huge_clusters = 0;
   std::uint32_t births_refused = 0;        // occluded area or track capacity full
   std::uint32_t births_suppressed = 0;     // unassociated box overlapping a track (a fragment)
+  std::uint32_t duplicates = 0;            // tracks deleted as fragments of another track (within deletions)
   std::uint32_t time_resets = 0;           // time went backwards or jumped beyond max_dt
   std::uint32_t heading_corrections = 0;   // heading snapped to the velocity's quadrant
 };
@@ -84,6 +85,7 @@ class Tracker {
     std::uint32_t num_points = 0;
     bool associated = false;
     double meas_aspect = 0.0;  // of the last measured box
+    double meas_l = 0.0, meas_w = 0.0;  // [m] sides of the last measured box, l along the heading
     double meas_volume = 0.0;  // [m^3]
   };
 
@@ -93,6 +95,8 @@ class Tracker {
   void refresh(Track& t, double now) noexcept;
   void birth(const Detection& d, double now) noexcept;
   bool overlaps_track(const Box2& b) const noexcept;
+  Box2 box_of(const Track& t) const noexcept;
+  void mark_duplicates() noexcept;
   void write(const Track& t, double now, TrackedObject& o) const noexcept;
   DimensionModel dim_model(int i) const noexcept;
 
@@ -104,6 +108,7 @@ class Tracker {
   std::vector<Detection> detections_;
   std::vector<std::int32_t> det_track_;  // detection -> track index, -1 = none
   std::vector<std::int32_t> track_det_;  // track -> detection index, -1 = none
+  std::vector<std::uint8_t> duplicate_;  // per track: 1 = fragment of another track, deleted
   std::vector<std::size_t> rows_, cols_;
   std::vector<double> cost_;
   std::vector<int> row_to_col_;

@@ -81,6 +81,7 @@ TEST_CASE("Voxel grid equals a brute-force centroid per voxel, and does not grow
   m.pitch_deg = 0.0;
   rt::PreprocessConfig c;
   c.ground_z = -100.0;
+  c.ground_fit_band = 0.0;  // flat ground: the voxels are compared in the input's z
   c.max_z = 100.0;
   c.min_range = 0.0;
   c.fov_deg = 360.0;
@@ -128,4 +129,42 @@ TEST_CASE("Preprocessor refuses points beyond its reserved capacity without grow
   CHECK(st.input == 20);
   CHECK(st.dropped_capacity == 10);
   CHECK(st.after_voxel == 10);
+}
+
+TEST_CASE("Ground removal follows a sloped ground plane; heights are above it", "[preprocess]") {
+  rt::MountingConfig m;  // the paper's node
+  rt::PreprocessConfig c;
+  c.voxel_leaf = 0.01;
+  rt::Preprocessor pre(m, c, 20000);
+  PointCloud in, out;
+  out.reserve(20000);
+  // Ground rising 2 % along x (0.5 m at 25 m), sampled on a 0.5 m lattice,
+  // and a 1 m high wall of points standing on it at x = 20.
+  const double slope = 0.02;
+  for (double x = 2.0; x <= 28.0; x += 0.5) {
+    for (double y = -8.0; y <= 8.0; y += 0.5) push_base(in, m, x, y, slope * x);
+  }
+  for (double y = -1.0; y <= 1.0; y += 0.1) {
+    for (double h = 0.3; h <= 1.0; h += 0.1) push_base(in, m, 20.0, y, slope * 20.0 + h);
+  }
+  rt::PreprocessStats st;
+  pre.process(in, out, st);
+  CHECK(pre.ground_plane()[0] == Approx(slope).margin(2e-3));
+  CHECK(std::abs(pre.ground_plane()[1]) < 2e-3);
+  CHECK(std::abs(pre.ground_plane()[2]) < 0.05);
+  // Every ground point is removed (a flat threshold would keep those beyond 10 m) ...
+  std::size_t wall = 0;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    CHECK(std::abs(out.x[i] - 20.0) < 0.05);
+    wall += std::abs(out.x[i] - 20.0) < 0.05 ? 1U : 0U;
+    // ... and the wall's points keep their height above the ground (0.3 .. 1.0 m).
+    CHECK(out.z[i] > 0.25F);
+    CHECK(out.z[i] < 1.05F);
+  }
+  CHECK(wall == 21U * 8U);
+  // ground_fit_band = 0 is the paper's flat threshold: the far ground survives.
+  c.ground_fit_band = 0.0;
+  pre.reconfigure(m, c);
+  pre.process(in, out, st);
+  CHECK(out.size() > 21U * 8U);
 }

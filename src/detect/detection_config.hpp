@@ -6,7 +6,11 @@
 namespace rt {
 
 struct DetectionConfig {
-  double cluster_tolerance = 0.35;  // [m] Euclidean clustering distance (inclusive)
+  // [m] clustering distance (inclusive). 0.5 m in the ground plane (measured
+  // over the scenario library, tools/accuracy.py: 0.35 m leaves the sparse
+  // far faces of vehicles in pieces, 0.7 m and more merge neighbours);
+  // pedestrians walking side by side are still ~0.5 m apart at the shoulders.
+  double cluster_tolerance = 0.5;
   // Weight of the height difference in the clustering distance. 0 (the
   // project's choice) clusters in the ground plane (BEV): roadside objects are
   // separated on the ground, while the rings on a far object are more than the
@@ -38,7 +42,7 @@ struct DetectionConfig {
   double d_min = 0.7;               // [m] square-equivalent circle diameter below which a cylinder is fitted
 
   template <class V> void visit(V& v) {
-    v.field("cluster_tolerance", cluster_tolerance, {.unit = "m", .min = 0.05, .max = 5.0, .doc = "Euclidean clustering tolerance", .live = true});
+    v.field("cluster_tolerance", cluster_tolerance, {.unit = "m", .min = 0.05, .max = 5.0, .doc = "Euclidean clustering tolerance (in the ground plane unless cluster_z_weight > 0)", .live = true});
     v.field("cluster_z_weight", cluster_z_weight, {.min = 0.0, .max = 1.0, .doc = "weight of the height difference in the clustering distance (0 = ground plane, 1 = 3D)", .live = true});
     v.field("min_cluster_points", min_cluster_points, {.min = 1, .max = 1e6, .doc = "smallest cluster kept", .live = true});
     v.field("max_cluster_points", max_cluster_points, {.min = 1, .max = 1e7, .doc = "clusters above this size are huge: kept whole (box fit on a subsample) unless drop_huge_clusters", .live = true});

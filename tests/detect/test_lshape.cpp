@@ -137,3 +137,37 @@ TEST_CASE("wrap_angle maps to (-pi, pi]", "[detect]") {
   CHECK(rt::wrap_angle(-kPi) == Approx(kPi));
   CHECK(rt::wrap_angle(0.1 - 4.0 * kPi) == Approx(0.1));
 }
+
+TEST_CASE("boxes_overlap agrees with a dense point test, swept over yaw, size and offset", "[detect][overlap]") {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> pos(-4.0, 4.0), yaw(-kPi, kPi), side(0.2, 5.0);
+  // Both grow by `m` (negative: shrink); a sample of A's area inside B means they overlap.
+  auto sampled = [](const rt::Box2& a, const rt::Box2& b, double m) {
+    const double ca = std::cos(a.yaw), sa = std::sin(a.yaw), cb = std::cos(b.yaw), sb = std::sin(b.yaw);
+    for (int i = 0; i <= 60; ++i) {
+      for (int j = 0; j <= 60; ++j) {
+        const double u = (i / 60.0 - 0.5) * (a.l + 2 * m), v = (j / 60.0 - 0.5) * (a.w + 2 * m);
+        const double x = a.x + u * ca - v * sa - b.x, y = a.y + u * sa + v * ca - b.y;
+        if (std::abs(x * cb + y * sb) <= 0.5 * b.l + m && std::abs(-x * sb + y * cb) <= 0.5 * b.w + m) return true;
+      }
+    }
+    return false;
+  };
+  int both = 0, neither = 0;
+  for (int k = 0; k < 400; ++k) {
+    const rt::Box2 a{pos(rng), pos(rng), yaw(rng), side(rng), side(rng)};
+    const rt::Box2 b{pos(rng), pos(rng), yaw(rng), side(rng), side(rng)};
+    const double m = k % 2 == 0 ? 0.0 : 0.3;
+    const bool sat = rt::boxes_overlap(a, b, m);
+    CHECK(sat == rt::boxes_overlap(b, a, m));  // symmetric
+    // The sampling misses slivers thinner than its step: compare only where
+    // the boxes, shrunk or grown by 0.1 m, agree with each other.
+    const bool grown = sampled(a, b, m + 0.1), shrunk = sampled(a, b, m - 0.1);  // sides >= 0.2 m
+    if (shrunk) CHECK(sat);
+    if (!grown) CHECK_FALSE(sat);
+    both += sat ? 1 : 0;
+    neither += sat ? 0 : 1;
+  }
+  CHECK(both > 50);  // the sweep covers both outcomes
+  CHECK(neither > 50);
+}

@@ -255,7 +255,10 @@ void Tracker::birth(const Detection& d, double now) noexcept {
   t.z = 0.5 * t.dims[2].mean();
   t.cls = {};
   t.cls[static_cast<std::size_t>(ObjectClass::kOther)] = 1.0;  // paper: {0, 0, 0, 0, 0, 1}
-  t.cls_smoothed = t.cls;
+  // The smoothed class starts undecided (uniform), not at "other": the
+  // paper's initial vector says "not classified yet", and starting the
+  // memory there would publish "other" for the first second of every track.
+  t.cls_smoothed.fill(1.0 / static_cast<double>(t.cls_smoothed.size()));
   t.existence = 0.5;  // paper: undecided
   t.birth_t = now;
   t.last_update_t = now;

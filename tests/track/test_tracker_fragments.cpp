@@ -1,0 +1,78 @@
+// Fragments of one object: births on boxes overlapping a track are
+// suppressed, and a cluster inside a track's box is that track's.
+#include <catch2/catch.hpp>
+
+#include <set>
+
+#include "tracker_rig.hpp"
+
+namespace {
+constexpr std::int64_t kT0 = 1'700'000'000'000'000'000;
+constexpr std::int64_t kFrameNs = 100'000'000;  // 10 Hz
+
+// A stationary car outline 4 x 1.9 m centred at (cx, 0): its two long sides and
+// the near end, 0.1 m apart (one cluster), and a blob inside it 0.95 m from
+// every side (a second cluster beyond the 0.5 m tolerance): the cabin seen
+// through the windows.
+void car_with_inner_blob(rt::PointCloud& pc, double cx, bool blob) {
+  for (double z = 0.4; z <= 1.41; z += 0.2) {
+    for (double x = -2.0; x <= 2.01; x += 0.1) {
+      pc.push_back(static_cast<float>(cx + x), -0.95F, static_cast<float>(z));
+      pc.push_back(static_cast<float>(cx + x), 0.95F, static_cast<float>(z));
+    }
+    for (double y = -0.85; y <= 0.86; y += 0.1) pc.push_back(static_cast<float>(cx - 2.0), static_cast<float>(y), static_cast<float>(z));
+  }
+  if (!blob) return;
+  for (double z = 0.8; z <= 1.41; z += 0.2) {
+    for (double x = -0.1; x <= 0.11; x += 0.1) {
+      for (double y = -0.1; y <= 0.11; y += 0.1) pc.push_back(static_cast<float>(cx + x), static_cast<float>(y), static_cast<float>(z));
+    }
+  }
+}
+}  // namespace
+
+TEST_CASE("Tracker: a cluster inside an object's box starts no second track", "[track][tracker][fragments]") {
+  for (const bool blob_from_start : {true, false}) {
+    INFO("blob from the first frame: " << blob_from_start);
+    rt::test::TrackerRig rig(3);
+    std::set<std::uint32_t> ids;
+    for (int k = 0; k < 30; ++k) {
+      rig.pc.clear();
+      car_with_inner_blob(rig.pc, 12.0, blob_from_start || k >= 10);
+      rig.tracker.step(rig.pc, kT0 + k * kFrameNs, rig.out, rig.st);
+      INFO("frame " << k);
+      if (k == 0 && blob_from_start) {
+        // Two unassociated boxes, the blob's inside the outline's: one birth.
+        CHECK(rig.tracker.detections().size() == 2);
+        CHECK(rig.st.births == 1);
+        CHECK(rig.st.births_suppressed == 1);
+      }
+      // One object, one identity.
+      REQUIRE(rig.out.objects.size() == 1);
+      ids.insert(rig.out.objects[0].id);
+    }
+    CHECK(ids.size() == 1);
+  }
+}
+
+TEST_CASE("Tracker: publish_min_existence hides young tracks but keeps them", "[track][tracker][existence]") {
+  rt::TrackingConfig tc;
+  tc.publish_min_existence = 0.6;  // a newborn track has p_e = 0.5
+  rt::test::TrackerRig rig(4, tc);
+  bool hidden_first = false, shown_later = false;
+  std::uint32_t id = 0;
+  for (int k = 0; k < 20; ++k) {
+    rig.pc.clear();
+    car_with_inner_blob(rig.pc, 12.0, false);
+    rig.tracker.step(rig.pc, kT0 + k * kFrameNs, rig.out, rig.st);
+    CHECK(rig.st.tracks == 1);  // kept internally all along
+    if (k == 0) hidden_first = rig.out.objects.empty();
+    if (k == 19 && rig.out.objects.size() == 1) {
+      shown_later = true;
+      id = rig.out.objects[0].id;
+    }
+  }
+  CHECK(hidden_first);
+  CHECK(shown_later);
+  CHECK(id == 1);  // the hidden track itself, not a new one
+}

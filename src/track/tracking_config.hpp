@@ -42,7 +42,13 @@ struct MapArea {
 
 struct TrackingConfig {
   // --- Association.
-  double gate_distance = 2.5;  // [m] c_max: gate on the Euclidean centre distance (paper leaves it open; 2.5 m = 25 m/s of unexplained motion at 10 Hz)
+  // [m] c_max: gate on the Euclidean centre distance (the paper leaves it
+  // open). 4 m: a young track has v = 0 (14 m/s is 1.4 m a frame) and the
+  // centre of a partly seen vehicle shifts by up to half its length while
+  // its box grows; the optimal assignment still picks the nearest pairs.
+  // Measured over the scenario library (tools/accuracy.py): 2.5 m -> 4 m
+  // raises MOTA 0.40 -> 0.43 and lowers ID switches 109 -> 104 per 50 tracks.
+  double gate_distance = 4.0;
 
   // --- Kalman filter (paper, section "State fusion"). W = diag(q_ax, q_ay, q_ω̇).
   double q_ax = 4.0;           // [m^2/s^4] white acceleration noise x; σ_a = 2 m/s^2 covers urban braking
@@ -66,7 +72,11 @@ struct TrackingConfig {
   // --- Heading (the box's 90/180 degree ambiguity).
   double heading_align_speed = 1.5;  // [m/s] above this speed the heading is snapped to the velocity's quadrant
   int heading_align_frames = 4;      // [frames] associated frames before the velocity is trusted
-  int heading_young_frames = 15;     // [frames] after heading_align_frames, a 90° snap (l/w swap) is still allowed this long
+  // [frames] after heading_align_frames, a 90° snap (l/w swap) is still
+  // allowed this long. 40 (4 s): a vehicle seen end-on (its rear, a line
+  // across its motion) is born 90° off and can stay end-on for seconds;
+  // 15 -> 40 lowers the library's orientation RMSE 52 -> 46 deg.
+  int heading_young_frames = 40;
   double heading_square_ratio = 1.3; // l/w below this is near-square: a 90° snap stays allowed
   double end_on_angle_deg = 30.0;    // [deg] a box side within this of the line of sight is seen end-on and does not shrink
   double cylinder_heading_speed = 0.8;  // [m/s] cylinders measure the heading from the velocity above this speed

@@ -42,7 +42,13 @@ struct MapArea {
 
 struct TrackingConfig {
   // --- Association.
-  double gate_distance = 2.5;  // [m] c_max: gate on the Euclidean centre distance (paper leaves it open; 2.5 m = 25 m/s of unexplained motion at 10 Hz)
+  // [m] c_max: gate on the Euclidean centre distance (the paper leaves it
+  // open). 4 m: a young track has v = 0 (14 m/s is 1.4 m a frame) and the
+  // centre of a partly seen vehicle shifts by up to half its length while
+  // its box grows; the optimal assignment still picks the nearest pairs.
+  // Measured over the scenario library (tools/accuracy.py): 2.5 m -> 4 m
+  // raises MOTA 0.40 -> 0.43 and lowers ID switches 109 -> 104 per 50 tracks.
+  double gate_distance = 4.0;
 
   // --- Kalman filter (paper, section "State fusion"). W = diag(q_ax, q_ay, q_ω̇).
   double q_ax = 4.0;           // [m^2/s^4] white acceleration noise x; σ_a = 2 m/s^2 covers urban braking
@@ -66,7 +72,11 @@ struct TrackingConfig {
   // --- Heading (the box's 90/180 degree ambiguity).
   double heading_align_speed = 1.5;  // [m/s] above this speed the heading is snapped to the velocity's quadrant
   int heading_align_frames = 4;      // [frames] associated frames before the velocity is trusted
-  int heading_young_frames = 15;     // [frames] after heading_align_frames, a 90° snap (l/w swap) is still allowed this long
+  // [frames] after heading_align_frames, a 90° snap (l/w swap) is still
+  // allowed this long. 40 (4 s): a vehicle seen end-on (its rear, a line
+  // across its motion) is born 90° off and can stay end-on for seconds;
+  // 15 -> 40 lowers the library's orientation RMSE 52 -> 46 deg.
+  int heading_young_frames = 40;
   double heading_square_ratio = 1.3; // l/w below this is near-square: a 90° snap stays allowed
   double end_on_angle_deg = 30.0;    // [deg] a box side within this of the line of sight is seen end-on and does not shrink
   double cylinder_heading_speed = 0.8;  // [m/s] cylinders measure the heading from the velocity above this speed
@@ -120,6 +130,16 @@ struct TrackingConfig {
   double t_delete_outside = 0.0;   // [s] paper: 0 s outside the map (only when a map is configured)
   std::vector<MapArea> areas;      // static map; empty = everywhere visible
   int max_tracks = 256;            // preallocated capacity; births beyond it are refused
+  // An unassociated box overlapping a track's box (grown by this margin) is a
+  // fragment of that object (a part the merging missed), not a new object:
+  // it starts no track (the project's addition; the paper births every
+  // unassociated box).
+  double birth_overlap_margin = 0.0;  // [m]
+  // Publication: only tracks whose existence probability is at least this are
+  // written to the object list (what a traffic centre wants: confirmed
+  // objects). Hidden tracks are kept, predicted and updated internally; they
+  // appear as soon as their existence rises. 0 publishes every track.
+  double publish_min_existence = 0.0;  // [1]
 
   template <class V> void visit(V& v) {
     v.field("gate_distance", gate_distance, {.unit = "m", .min = 0.1, .max = 20.0, .doc = "association gate c_max", .live = true});
@@ -172,6 +192,8 @@ struct TrackingConfig {
     v.field("t_delete_occluded", t_delete_occluded, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "deletion time in occluded areas", .live = true});
     v.field("t_delete_outside", t_delete_outside, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "deletion time outside the map", .live = true});
     v.list("areas", areas, "static map of visible and occluded polygons");
+    v.field("birth_overlap_margin", birth_overlap_margin, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "an unassociated box overlapping a track box grown by this margin starts no track", .live = true});
+    v.field("publish_min_existence", publish_min_existence, {.min = 0.0, .max = 1.0, .doc = "tracks with a lower existence probability are kept internally but not published", .live = true});
     v.field("max_tracks", max_tracks, {.min = 1, .max = 4096, .doc = "track capacity", .live = false});
   }
 };

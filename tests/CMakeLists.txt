@@ -24,7 +24,7 @@ function(rt_test name)
                        PROPERTIES LABELS ${ARG_LABELS} TIMEOUT 300)
 endfunction()
 
-foreach(room core preprocess detect track geo ingest sim eval config dds pipeline daemon faults ops)
+foreach(room core preprocess detect track geo ingest sim eval config dds pipeline daemon faults ops bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/CMakeLists.txt)
     add_subdirectory(${room})
   endif()

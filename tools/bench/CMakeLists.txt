@@ -3,6 +3,21 @@ add_executable(roadside-bench-backbone backbone_bench.cpp)
 target_link_libraries(roadside-bench-backbone PRIVATE rt_daemon rt_config CLI11::CLI11)
 rt_warnings(roadside-bench-backbone)
 
+# The PCL reference chain: the only translation unit that includes PCL
+# (slow to compile). Its headers are SYSTEM so the project's warnings stay on.
+find_package(PCL 1.13 REQUIRED COMPONENTS common filters search kdtree segmentation)
+add_library(rt_bench_pcl STATIC pcl_reference.cpp)
+target_include_directories(rt_bench_pcl SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(rt_bench_pcl PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(rt_bench_pcl PUBLIC rt_core PRIVATE ${PCL_LIBRARIES})
+rt_warnings(rt_bench_pcl)
+
+# alloc_counter.cpp interposes malloc: benchmark executables only, never a library.
+add_executable(roadside-bench roadside_bench.cpp bench_scenarios.cpp alloc_counter.cpp)
+target_link_libraries(roadside-bench PRIVATE rt_bench_pcl rt_preprocess rt_track rt_geo rt_dds rt_config rt_ingest
+                                             rt_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
+rt_warnings(roadside-bench)
+
 # Sub-folders with their own CMakeLists.txt (per-room micro-benchmarks).
 file(GLOB children LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(child ${children})

@@ -1,0 +1,61 @@
+// Interposes glibc's allocator entry points in the benchmark executable and
+// forwards to the __libc_* implementations. A thread-local counter (initial-
+// exec TLS of the executable, so reading it never allocates) and a relaxed
+// process-wide atomic are bumped per call.
+#include "alloc_counter.hpp"
+
+#include <atomic>
+#include <cstddef>
+#include <cstdlib>
+
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t n, std::size_t size);
+void* __libc_realloc(void* p, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
+}
+
+namespace {
+thread_local std::uint64_t t_count = 0;
+std::atomic<std::uint64_t> g_count{0};
+
+inline void count() noexcept {
+  ++t_count;
+  g_count.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+
+namespace rt::bench {
+std::uint64_t thread_allocations() noexcept { return t_count; }
+std::uint64_t process_allocations() noexcept { return g_count.load(std::memory_order_relaxed); }
+}  // namespace rt::bench
+
+extern "C" {
+void* malloc(std::size_t size) noexcept {
+  count();
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) noexcept {
+  count();
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) noexcept {
+  count();
+  return __libc_realloc(p, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) noexcept {
+  count();
+  return __libc_memalign(alignment, size);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
+  count();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
+  count();
+  void* p = __libc_memalign(alignment, size);
+  if (p == nullptr) return 12;  // ENOMEM
+  *out = p;
+  return 0;
+}
+}

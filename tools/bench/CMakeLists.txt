@@ -25,3 +25,8 @@ foreach(child ${children})
     add_subdirectory(${child})
   endif()
 endforeach()
+
+# The live UDP figures: a sender that feeds the daemon's UDP receive path.
+add_executable(roadside-udp-replay udp_replay.cpp bench_scenarios.cpp)
+target_link_libraries(roadside-udp-replay PRIVATE rt_sim rt_ingest rt_preprocess CLI11::CLI11 PkgConfig::PCAP)
+rt_warnings(roadside-udp-replay)

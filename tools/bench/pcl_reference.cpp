@@ -88,6 +88,8 @@ void PclReference::run(const PointCloud& cloud, std::vector<ReferenceBox>& out, 
   m.in->width = static_cast<std::uint32_t>(m.in->size());
   m.in->height = 1;
 
+  times = {};
+  if (m.in->empty()) return;  // PCL's KdTree refuses an empty cloud (and says so on stderr)
   auto t0 = std::chrono::steady_clock::now();
   pcl::VoxelGrid<pcl::PointXYZ> vg;
   vg.setInputCloud(m.in);

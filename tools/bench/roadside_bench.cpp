@@ -57,7 +57,8 @@ double ms_between(std::chrono::steady_clock::time_point a, std::chrono::steady_c
 // Nearest-rank percentile of a copy.
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
-  const double rank = std::ceil(p / 100.0 * static_cast<double>(v.size()));
+  // The epsilon keeps 99.9 % of 1000 samples at rank 999 (0.999 * 1000 rounds up to 999.0000000000001).
+  const double rank = std::ceil(p / 100.0 * static_cast<double>(v.size()) - 1e-9);
   const auto k = static_cast<std::size_t>(std::clamp(rank, 1.0, static_cast<double>(v.size()))) - 1;
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
   return v[k];
@@ -150,7 +151,8 @@ std::size_t copy_frame(const rt::Frame& src, rt::Frame& dst) noexcept {
   return dst.points.size();
 }
 
-RunResult run_stages(const rt::DaemonConfig& config, const FrameStore& store, const Options& opt, rt::DdsPublisher& pub) {
+// Not inlined: tools/profile.sh switches callgrind's collection on by this name.
+[[gnu::noinline]] RunResult run_stages(const rt::DaemonConfig& config, const FrameStore& store, const Options& opt, rt::DdsPublisher& pub) {
   const std::size_t max_points = std::max<std::size_t>(store.max_points, 1024);
   rt::Preprocessor pre(config.mounting, config.preprocess, max_points);
   rt::Tracker tracker(config.detection, config.tracking, max_points);

@@ -1,5 +1,6 @@
 #include "preprocess/voxel_grid.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace rt {
@@ -25,13 +26,19 @@ void VoxelGrid::filter(const PointCloud& in, const std::vector<std::uint32_t>& i
   if (keys_.empty()) return;
   const double inv = 1.0 / leaf;
   const std::size_t cap_acc = acc_.capacity();
+  // Probe only as much of the table as this call needs (load <= 0.5): a
+  // small frame then stays in cache instead of hashing over the table
+  // reserved for the largest frame. Slots beyond it are empty (cleared below).
+  std::size_t cap = 16;
+  while (cap < 2 * idx.size() && cap <= mask_) cap <<= 1;
+  const std::size_t mask = std::min(cap - 1, mask_);
   for (const std::uint32_t p : idx) {
     const double px = in.x[p], py = in.y[p], pz = in.z[p];
     const std::uint64_t key =
         pack_cell(static_cast<std::int64_t>(std::floor(px * inv)), static_cast<std::int64_t>(std::floor(py * inv)),
                   static_cast<std::int64_t>(std::floor(pz * inv))) + 1U;
-    std::size_t s = hash_cell(key) & mask_;
-    while (keys_[s] != 0 && keys_[s] != key) s = (s + 1) & mask_;
+    std::size_t s = hash_cell(key) & mask;
+    while (keys_[s] != 0 && keys_[s] != key) s = (s + 1) & mask;
     if (keys_[s] == 0) {
       if (acc_.size() >= cap_acc) {  // more voxels than reserved: refuse, never allocate
         ++dropped_;

@@ -38,10 +38,10 @@ std::uint32_t EuclideanClusterer::find(std::uint32_t i) noexcept {
 }
 
 std::int32_t EuclideanClusterer::lookup(std::uint64_t key) const noexcept {
-  std::size_t s = hash_cell(key) & mask_;
+  std::size_t s = hash_cell(key) & probe_mask_;
   while (keys_[s] != 0) {
     if (keys_[s] == key) return cell_id_[s];
-    s = (s + 1) & mask_;
+    s = (s + 1) & probe_mask_;
   }
   return -1;
 }
@@ -62,6 +62,12 @@ void EuclideanClusterer::cluster(const PointCloud& pts, double tolerance, std::u
     dropped_ = n - cap_;
     n = cap_;
   }
+  // Probe only as much of the table as this call needs (load <= 0.5): the
+  // 27-cell lookups of a small frame then stay in cache instead of hashing
+  // over the table reserved for the largest frame. Slots beyond are empty.
+  std::size_t table = 16;
+  while (table < 2 * n && table <= mask_) table <<= 1;
+  probe_mask_ = std::min(table - 1, mask_);
   const double inv = 1.0 / tolerance;
   // 1. Hash every point into its cell.
   for (std::size_t i = 0; i < n; ++i) {
@@ -69,8 +75,8 @@ void EuclideanClusterer::cluster(const PointCloud& pts, double tolerance, std::u
     const auto iy = static_cast<std::int32_t>(std::floor(pts.y[i] * inv));
     const auto iz = static_cast<std::int32_t>(std::floor(pts.z[i] * inv));
     const std::uint64_t key = pack_cell(ix, iy, iz) + 1U;
-    std::size_t s = hash_cell(key) & mask_;
-    while (keys_[s] != 0 && keys_[s] != key) s = (s + 1) & mask_;
+    std::size_t s = hash_cell(key) & probe_mask_;
+    while (keys_[s] != 0 && keys_[s] != key) s = (s + 1) & probe_mask_;
     if (keys_[s] == 0) {
       keys_[s] = key;
       cell_id_[s] = static_cast<std::int32_t>(cell_key_.size());

@@ -51,6 +51,7 @@ class EuclideanClusterer {
   std::vector<std::uint32_t> order_;
   std::vector<ClusterRange> clusters_;
   std::size_t mask_ = 0;
+  std::size_t probe_mask_ = 0;  // part of the table used by the current call (<= mask_)
   std::size_t cap_ = 0;
   std::size_t dropped_ = 0;
 };

@@ -8,12 +8,21 @@
 #include <cstddef>
 #include <cstdlib>
 
+// Sanitizers interpose the allocator themselves: no hook there (counts stay 0).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define RT_ALLOC_HOOK 0
+#else
+#define RT_ALLOC_HOOK 1
+#endif
+
+#if RT_ALLOC_HOOK
 extern "C" {
 void* __libc_malloc(std::size_t size);
 void* __libc_calloc(std::size_t n, std::size_t size);
 void* __libc_realloc(void* p, std::size_t size);
 void* __libc_memalign(std::size_t alignment, std::size_t size);
 }
+#endif
 
 namespace {
 thread_local std::uint64_t t_count = 0;
@@ -26,10 +35,12 @@ inline void count() noexcept {
 }  // namespace
 
 namespace rt::bench {
+bool allocation_hook_active() noexcept { return RT_ALLOC_HOOK != 0; }
 std::uint64_t thread_allocations() noexcept { return t_count; }
 std::uint64_t process_allocations() noexcept { return g_count.load(std::memory_order_relaxed); }
 }  // namespace rt::bench
 
+#if RT_ALLOC_HOOK
 extern "C" {
 void* malloc(std::size_t size) noexcept {
   count();
@@ -59,3 +70,4 @@ int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept
   return 0;
 }
 }
+#endif

@@ -10,6 +10,8 @@
 
 namespace rt::bench {
 
+// False in sanitizer builds, which interpose the allocator themselves (counts stay 0).
+bool allocation_hook_active() noexcept;
 // Allocations (malloc/calloc/realloc/aligned) made by the calling thread so far.
 std::uint64_t thread_allocations() noexcept;
 // Allocations made by every thread of the process so far.

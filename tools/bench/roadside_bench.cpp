@@ -632,6 +632,7 @@ int main(int argc, char** argv) {
     out["repeats"] = opt.repeat;
     out["hardware_threads"] = std::thread::hardware_concurrency();
     out["dds_reader_matched"] = opt.subscriber;
+    out["allocation_hook"] = rt::bench::allocation_hook_active();
     out["scenarios"] = rows;
     std::ofstream f(json_path);
     f << out.dump(2) << "\n";

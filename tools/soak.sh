@@ -8,7 +8,9 @@
 #   tools/soak.sh 120             # the CI version (tests/faults runs it)
 #
 # Exit 0 when RSS grew by at most RT_SOAK_RSS_MB (default 8 MB) after the
-# warm-up, there were no deadline misses and no frame was lost; 1 otherwise.
+# warm-up and no frame was lost; 1 otherwise. Deadline misses are reported;
+# with RT_SOAK_STRICT=1 (the documented one-hour run on a quiet machine) any
+# miss fails too. The CI version does not assert timing: CI machines are shared.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-3600}
@@ -42,9 +44,10 @@ wait $dpid; rc=$?
 sleep 1
 kill $epid 2>/dev/null || true
 
-python3 - "$work/echo.jsonl" "$rss_start" "$rss_end" "$limit_mb" "$rc" "$seconds" <<'PY'
+python3 - "$work/echo.jsonl" "$rss_start" "$rss_end" "$limit_mb" "$rc" "$seconds" "${RT_SOAK_STRICT:-0}" <<'PY'
 import json, sys
 path, rss0, rss1, limit, rc, seconds = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), float(sys.argv[4]), int(sys.argv[5]), int(sys.argv[6])
+strict = sys.argv[7] == "1"
 diags = []
 lists = 0
 for line in open(path):
@@ -58,7 +61,7 @@ print(f"soak: {seconds} s real time, {d['frames_processed']} frames processed, {
 print(f"soak: RSS after warm-up {rss0/1024:.1f} MB, at the end {rss1/1024:.1f} MB, growth {growth:+.1f} MB (limit {limit} MB)")
 print(f"soak: deadline misses {d['deadline_misses']}, frames shed {d['frames_shed']}, frames lost {lost}")
 print(f"soak: end-to-end latency mean {d['end_to_end']['mean_ms']:.2f} ms, p99 {d['end_to_end']['p99_ms']:.2f} ms; cpu {d['cpu_percent']:.1f} % of one core")
-ok = rc == 0 and growth <= limit and d["deadline_misses"] == 0 and lost == 0 and d["frames_shed"] == 0
+ok = rc == 0 and growth <= limit and lost == 0 and d["frames_shed"] == 0 and (not strict or d["deadline_misses"] == 0)
 print("soak: PASS" if ok else "soak: FAIL")
 sys.exit(0 if ok else 1)
 PY

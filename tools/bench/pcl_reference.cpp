@@ -73,6 +73,7 @@ struct PclReference::Impl {
   ReferenceParams p;
   pcl::PointCloud<pcl::PointXYZ>::Ptr in{new pcl::PointCloud<pcl::PointXYZ>};
   pcl::PointCloud<pcl::PointXYZ>::Ptr voxels{new pcl::PointCloud<pcl::PointXYZ>};
+  pcl::PointCloud<pcl::PointXYZ>::Ptr scaled{new pcl::PointCloud<pcl::PointXYZ>};  // z scaled for clustering
   std::vector<double> gx, gy;
 };
 
@@ -99,15 +100,18 @@ void PclReference::run(const PointCloud& cloud, std::vector<ReferenceBox>& out, 
   times.voxel_ms = ms_since(t0);
 
   t0 = std::chrono::steady_clock::now();
+  // The same distance as ours: height weighted by z_weight (0 = in the ground plane).
+  *m.scaled = *m.voxels;
+  for (auto& q : m.scaled->points) q.z *= static_cast<float>(m.p.z_weight);
   pcl::search::KdTree<pcl::PointXYZ>::Ptr tree(new pcl::search::KdTree<pcl::PointXYZ>);
-  tree->setInputCloud(m.voxels);
+  tree->setInputCloud(m.scaled);
   std::vector<pcl::PointIndices> clusters;
   pcl::EuclideanClusterExtraction<pcl::PointXYZ> ec;
   ec.setClusterTolerance(m.p.tolerance);
   ec.setMinClusterSize(m.p.min_points);
   ec.setMaxClusterSize(m.p.max_points);
   ec.setSearchMethod(tree);
-  ec.setInputCloud(m.voxels);
+  ec.setInputCloud(m.scaled);
   ec.extract(clusters);
   times.cluster_ms = ms_since(t0);
 

@@ -15,7 +15,8 @@ namespace rt::bench {
 
 struct ReferenceParams {
   double leaf = 0.1;           // [m] voxel leaf
-  double tolerance = 0.35;     // [m] cluster tolerance
+  double tolerance = 0.5;      // [m] cluster tolerance
+  double z_weight = 0.0;       // weight of height in the clustering distance (DetectionConfig::cluster_z_weight)
   int min_points = 5;          // [points]
   int max_points = 20000;      // [points] PCL drops larger clusters
   double step_deg = 1.0;       // [deg] L-shape search step

@@ -274,6 +274,7 @@ Comparison compare_with_pcl(const rt::DaemonConfig& config, const FrameStore& st
   rt::bench::ReferenceParams rp;
   rp.leaf = config.preprocess.voxel_leaf;
   rp.tolerance = config.detection.cluster_tolerance;
+  rp.z_weight = config.detection.cluster_z_weight;
   rp.min_points = config.detection.min_cluster_points;
   rp.max_points = config.detection.max_cluster_points;
   rp.step_deg = config.detection.lshape_step_deg;

@@ -34,7 +34,7 @@ if [ "${RT_TEST_QUICK:-0}" != 1 ]; then
   run_pass tsan tsan -L pipeline
   echo "=== fuzz: build the libFuzzer targets (clang) and run the smoke over the seed corpus"
   cmake --preset fuzz >/dev/null
-  cmake --build --preset fuzz
+  cmake --build --preset fuzz --target fuzz_ouster fuzz_velodyne fuzz_hesai fuzz_pcap fuzz_metadata fuzz_config
   tools/fuzz/smoke.sh build/fuzz
   summary+=("fuzz: smoke over every target passed")
 fi

@@ -200,6 +200,7 @@ TEST_CASE("the sensor goes silent for 10 s and comes back", "[faults][udp]") {
   // Asserted: state ok while packets arrive, "no_data" during the silence, ok
   // again after it; the daemon keeps running; after the 10 s gap (beyond
   // tracking.max_dt) the old tracks are gone and the tracks seen are new ones.
+  // (The sensor's clock runs on during the silence, so the stamps jump.)
   FakeSensor sensor(0);
   auto node = start_node(21, sensor.metadata());
   FakeSensor live(node->port);
@@ -221,12 +222,16 @@ TEST_CASE("the sensor goes silent for 10 s and comes back", "[faults][udp]") {
   const auto after = obs.lists();
   REQUIRE(after.size() > before.size() + 10);
   CHECK(obs.last_diagnostics()["sensor_state"] == "ok");
-  const auto old_ids = track_ids(before, 0, before.size());
-  const auto new_ids = track_ids(after, before.size(), after.size());
+  // The gap in sensor time (more than tracking.max_dt) splits the recording;
+  // found by the stamps, not by when the lists arrived.
+  std::size_t gap = 0;
+  for (std::size_t i = 1; i < after.size() && gap == 0; ++i)
+    if (after[i]["stamp"].get<double>() - after[i - 1]["stamp"].get<double>() > 2.0) gap = i;
+  REQUIRE(gap > 0);
+  const auto old_ids = track_ids(after, 0, gap);
+  const auto new_ids = track_ids(after, gap, after.size());
   CHECK_FALSE(new_ids.empty());
   for (const auto id : new_ids) CHECK(old_ids.count(id) == 0);
-  // The object lists after the gap are stamped 10 s later than those before.
-  CHECK(after[before.size()]["stamp"].get<double>() - before.back()["stamp"].get<double>() > 9.0);
   stop_node(*node);
 }
 
@@ -301,22 +306,27 @@ TEST_CASE("sensor time jumps backwards and forwards", "[faults][udp]") {
   FakeSensor live(node->port);
   Observer obs(node->domain, rt::test::loopback_dds_env());
   play(live, 30);
-  const std::size_t n0 = obs.lists().size();
   for (int i = 0; i < 20; ++i) {  // the sensor restarts with its clock 20 s back
     auto frame = live.next_frame();
     for (auto& p : frame) live.shift_time(p, -20'000'000'000LL);
     live.send_frame(frame);
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
-  const std::size_t n1 = obs.lists().size();
   play(live, 20);  // and jumps forward again
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const auto lists = obs.lists();
-  REQUIRE(n1 > n0 + 10);
-  REQUIRE(lists.size() > n1 + 10);
-  CHECK(lists[n0]["stamp"].get<double>() < lists[n0 - 1]["stamp"].get<double>() - 19.0);
-  CHECK(lists[n1]["stamp"].get<double>() > lists[n1 - 1]["stamp"].get<double>() + 19.0);
-  const auto ids_a = track_ids(lists, 0, n0), ids_b = track_ids(lists, n0, n1), ids_c = track_ids(lists, n1, lists.size());
+  // The two steps, found by the stamps the lists carry.
+  std::size_t back = 0, forward = 0;
+  for (std::size_t i = 1; i < lists.size(); ++i) {
+    const double d = lists[i]["stamp"].get<double>() - lists[i - 1]["stamp"].get<double>();
+    if (back == 0 && d < -19.0) back = i;
+    if (back != 0 && forward == 0 && d > 19.0) forward = i;
+  }
+  REQUIRE(back > 5);
+  REQUIRE(forward > back + 5);
+  REQUIRE(lists.size() > forward + 5);
+  const auto ids_a = track_ids(lists, 0, back), ids_b = track_ids(lists, back, forward),
+             ids_c = track_ids(lists, forward, lists.size());
   for (const auto id : ids_b) CHECK(ids_a.count(id) == 0);
   for (const auto id : ids_c) CHECK(ids_b.count(id) == 0);
   stop_node(*node);

@@ -16,6 +16,12 @@ namespace {
 std::atomic<long> g_allocs{0};
 }
 
+// Sanitizers bring their own operator new; counting is off in those builds
+// (the release build runs this test).
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define RT_COUNT_ALLOCATIONS 0
+#else
+#define RT_COUNT_ALLOCATIONS 1
 void* operator new(std::size_t n) {
   g_allocs.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
@@ -34,8 +40,13 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+#endif
 
 TEST_CASE("Preprocess + detect + track allocate nothing per frame once warm", "[track][alloc]") {
+  if (!RT_COUNT_ALLOCATIONS) {
+    WARN("SKIPPED: allocation counting is off in sanitizer builds; the release build runs this test");
+    return;
+  }
   rt::MountingConfig m;
   rt::PreprocessConfig pc_cfg;
   rt::DetectionConfig dc;

@@ -13,11 +13,12 @@ start=$(date +%s)
 tools/install-deps.sh
 
 summary=()
-run_pass() {  # name, preset, ctest args...
-  local name=$1 preset=$2; shift 2
+run_pass() {  # name, preset, build targets ("" = all), ctest args...
+  local name=$1 preset=$2 targets=$3; shift 3
   echo "=== $name: configure and build (preset $preset)"
   cmake --preset "$preset" >/dev/null
-  cmake --build --preset "$preset"
+  # shellcheck disable=SC2086
+  cmake --build --preset "$preset" ${targets:+--target $targets}
   echo "=== $name: tests"
   local log; log=$(mktemp)
   if ! ctest --preset "$preset" "$@" 2>&1 | tee "$log"; then
@@ -28,10 +29,10 @@ run_pass() {  # name, preset, ctest args...
   rm -f "$log" "$log.sum"
 }
 
-run_pass release release
+run_pass release release ""
 if [ "${RT_TEST_QUICK:-0}" != 1 ]; then
-  run_pass asan asan -LE 'ops|soak'
-  run_pass tsan tsan -L pipeline
+  run_pass asan asan "" -LE 'ops|soak'
+  run_pass tsan tsan "test_spsc_ring test_pipeline" -L pipeline
   echo "=== fuzz: build the libFuzzer targets (clang) and run the smoke over the seed corpus"
   cmake --preset fuzz >/dev/null
   cmake --build --preset fuzz --target fuzz_ouster fuzz_velodyne fuzz_hesai fuzz_pcap fuzz_metadata fuzz_config

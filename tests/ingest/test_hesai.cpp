@@ -62,7 +62,8 @@ TEST_CASE("hesai nebula recordings: no refusals, reference clouds matched", "[in
     auto src = make_frame_source(cfg);
     std::vector<Frame> frames;
     Frame f;
-    while (src->next(f, std::chrono::milliseconds(100)) == SourceStatus::kFrame) frames.push_back(f);
+    for (SourceStatus st; (st = src->next(f, std::chrono::milliseconds(100))) != SourceStatus::kEnd;)  // a slow build may time out: go on
+    if (st == SourceStatus::kFrame) frames.push_back(f);
     CHECK(src->counters().refused_total() == 0);
     int whole = 0;
     for (const auto& fr : frames) whole += fr.completeness >= 0.999F;

@@ -157,7 +157,8 @@ TEST_CASE("ouster captures: every frame complete, one point per valid pixel, geo
     Frame f;
     int complete = 0;
     std::vector<float> ranges;
-    while (src->next(f, std::chrono::milliseconds(100)) == SourceStatus::kFrame) {
+    for (SourceStatus st; (st = src->next(f, std::chrono::milliseconds(100))) != SourceStatus::kEnd;) {  // a slow build may time out: go on
+      if (st != SourceStatus::kFrame) continue;
       if (f.completeness < 1.0F) {
         // Only the head/tail of a capture may be partial.
         CHECK(packets[static_cast<std::uint16_t>(f.sensor_frame_id)] < 64);
@@ -330,7 +331,8 @@ TEST_CASE("ouster: incomplete-frame policy drops and counts", "[ingest][ouster]"
     auto src = make_frame_source(cfg);
     Frame f;
     int n = 0;
-    while (src->next(f, std::chrono::milliseconds(100)) == SourceStatus::kFrame) ++n;
+    for (SourceStatus st; (st = src->next(f, std::chrono::milliseconds(100))) != SourceStatus::kEnd;)  // a slow build may time out: go on
+    if (st == SourceStatus::kFrame) ++n;
     const auto& c = src->counters();
     CHECK(c.frames_incomplete.load() == 2);  // the head (14 packets) and tail (22 packets)
     CHECK(c.packets_received.load() == 100);

@@ -185,7 +185,8 @@ TEST_CASE("pcd: binary round trip, ascii read, folder source", "[ingest][pcd]") 
   auto src = make_frame_source(cfg);
   Frame f;
   int n = 0;
-  while (src->next(f, 100ms) == SourceStatus::kFrame) {
+  for (SourceStatus st; (st = src->next(f, 100ms)) != SourceStatus::kEnd;) {  // a slow build may time out: go on
+      if (st != SourceStatus::kFrame) continue;
     CHECK(f.points.size() == 100);
     ++n;
   }

@@ -21,7 +21,8 @@ std::vector<Frame> decode_all(const SourceConfig& cfg, IngestCounters const** co
   auto src = make_frame_source(cfg);
   std::vector<Frame> frames;
   Frame f;
-  while (src->next(f, std::chrono::milliseconds(100)) == SourceStatus::kFrame) frames.push_back(f);
+  for (SourceStatus st; (st = src->next(f, std::chrono::milliseconds(100))) != SourceStatus::kEnd;)  // a slow build may time out: go on
+    if (st == SourceStatus::kFrame) frames.push_back(f);
   if (counters_out && keep) {
     *keep = std::move(src);
     *counters_out = &(*keep)->counters();

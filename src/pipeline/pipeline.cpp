@@ -75,6 +75,7 @@ struct Pipeline::TrackState {
   double prev_cpu_s = 0.0;
   std::uint64_t prev_frames = 0;
   std::uint64_t prev_degraded_events = 0;
+  std::int64_t last_degraded_ns = 0;  // when incomplete/refused/shed counts last grew
   std::uint64_t prev_frames_assembled = 0;
   std::int64_t last_frame_assembled_ns = 0;
 };
@@ -308,6 +309,12 @@ SensorState Pipeline::evaluate_sensor_state(std::int64_t now_ns, std::string& de
                                         frames_shed_.load(std::memory_order_relaxed);
   if (degraded_events != ts.prev_degraded_events) {
     ts.prev_degraded_events = degraded_events;
+    ts.last_degraded_ns = now_ns;
+  }
+  // Degraded while any of those counts grew within the last diagnostics period
+  // (at least 1 s), so the state does not flap between two samples.
+  const auto hold_ns = static_cast<std::int64_t>(std::max(1.0, ts.config.dds.diagnostics_period_s) * 1e9);
+  if (ts.last_degraded_ns != 0 && now_ns - ts.last_degraded_ns < hold_ns) {
     detail = "incomplete frames, refused packets or shed frames in the last period";
     return SensorState::kDegraded;
   }
@@ -315,13 +322,12 @@ SensorState Pipeline::evaluate_sensor_state(std::int64_t now_ns, std::string& de
   return SensorState::kOk;
 }
 
-void Pipeline::publish_diagnostics(std::int64_t now_ns) {
+void Pipeline::publish_diagnostics(std::int64_t now_ns, SensorState state, const std::string& detail) {
   TrackState& ts = *track_;
   const IngestCounters& c = source_->counters();
   DiagnosticsSnapshot d;
   d.stamp_ns = now_ns;
-  std::string detail;
-  d.sensor_state = evaluate_sensor_state(now_ns, detail);
+  d.sensor_state = state;
   d.sensor_detail = detail;
   d.packets_received = c.packets_received.load(std::memory_order_relaxed);
   d.packets_dropped = c.packets_dropped.load(std::memory_order_relaxed);
@@ -369,7 +375,11 @@ void Pipeline::track_loop() {
   TrackState& ts = *track_;
   std::uint64_t generation = 0;
   std::string detail;
-  publish_diagnostics(realtime_ns());
+  {
+    const std::int64_t now = realtime_ns();
+    const SensorState st = evaluate_sensor_state(now, detail);
+    publish_diagnostics(now, st, detail);
+  }
   ts.next_diag_ns = realtime_ns() + static_cast<std::int64_t>(ts.config.dds.diagnostics_period_s * 1e9);
   for (;;) {
     beat(Thread::kTrack);
@@ -381,8 +391,9 @@ void Pipeline::track_loop() {
     }
     std::int64_t now = realtime_ns();
     // Diagnostics at the period, and at once on a change of sensor state.
-    if (now >= ts.next_diag_ns || evaluate_sensor_state(now, detail) != ts.state) {
-      publish_diagnostics(now);
+    const SensorState state = evaluate_sensor_state(now, detail);
+    if (now >= ts.next_diag_ns || state != ts.state) {
+      publish_diagnostics(now, state, detail);
       ts.next_diag_ns = now + static_cast<std::int64_t>(ts.config.dds.diagnostics_period_s * 1e9);
     }
 
@@ -415,7 +426,6 @@ void Pipeline::track_loop() {
     ts.list.frame_seq = in->seq;
     ts.tracker.step(in->points, in->stamp_ns, ts.list, ts.last_track);
     if (ts.last_track.time_resets != 0) {
-      time_resets_.fetch_add(ts.last_track.time_resets, std::memory_order_relaxed);
       spdlog::warn("sensor time stepped by {:.3f} s: tracks reset",
                    static_cast<double>(in->stamp_ns - ts.last_stamp_ns) * 1e-9);
     }
@@ -449,7 +459,11 @@ void Pipeline::track_loop() {
     b_free_.push(in);
     a_wakeup_.notify();  // the preprocess stage may be waiting for this buffer
   }
-  publish_diagnostics(realtime_ns());
+  {
+    const std::int64_t now = realtime_ns();
+    const SensorState st = evaluate_sensor_state(now, detail);
+    publish_diagnostics(now, st, detail);
+  }
   finished_threads_.fetch_add(1, std::memory_order_acq_rel);
 }
 

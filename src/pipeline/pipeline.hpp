@@ -116,7 +116,7 @@ class Pipeline {
   void track_loop();
   void beat(Thread t) noexcept { heartbeats_[static_cast<std::size_t>(t)].fetch_add(1, std::memory_order_relaxed); }
   bool stalled(Thread t) noexcept;
-  void publish_diagnostics(std::int64_t now_ns);
+  void publish_diagnostics(std::int64_t now_ns, SensorState state, const std::string& detail);
   SensorState evaluate_sensor_state(std::int64_t now_ns, std::string& detail) noexcept;
   struct LiveConfig {
     DaemonConfig config;
@@ -152,7 +152,6 @@ class Pipeline {
   std::atomic<std::uint64_t> frames_processed_{0};
   std::atomic<std::uint64_t> frames_too_large_{0};
   std::atomic<std::uint64_t> deadline_misses_{0};
-  std::atomic<std::uint64_t> time_resets_{0};
 
   // Live configuration hand-over (SIGHUP): rare, so a mutex; the per-frame
   // path reads only the generation counter.

@@ -262,8 +262,9 @@ TEST_CASE("a packet storm at 10 times the sensor's rate", "[faults][udp]") {
 }
 
 TEST_CASE("garbage, truncated and foreign packets are refused and counted", "[faults][udp]") {
-  // Asserted: every bad datagram is refused with a reason and counted; the
-  // good frames around them are still tracked.
+  // Asserted: every bad datagram is refused with a reason and counted, the
+  // diagnostics say "degraded" meanwhile, and the good frames around them are
+  // still tracked.
   FakeSensor sensor(0);
   auto node = start_node(23, sensor.metadata());
   FakeSensor live(node->port);
@@ -293,6 +294,9 @@ TEST_CASE("garbage, truncated and foreign packets are refused and counted", "[fa
   INFO(d["refusals"].dump());
   CHECK(d["packets_refused"].get<int>() == sent_bad);
   CHECK(d["sensor_state"] != "no_data");
+  bool degraded_seen = false;  // refusals make the sensor state "degraded" while they come
+  for (const auto& diag : obs.diagnostics()) degraded_seen = degraded_seen || diag["sensor_state"] == "degraded";
+  CHECK(degraded_seen);
   CHECK(d["frames_processed"].get<int>() >= 30);
   stop_node(*node);
 }

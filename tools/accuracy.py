@@ -31,14 +31,14 @@ TARGETS = {  # the observer issue's targets over the whole library
 # Targets the observer does not meet yet: --check reports them as MISSED but
 # does not fail on them (every other target is asserted). Each entry names
 # the figure it had when it was listed; remove it as soon as the target is met.
-OPEN = {  # figures of 2026-12-13, branch accuracy (commit "gate 4 m, 90 deg snaps for 4 s")
-    "pose_rmse_m": "0.631 m",
-    "dimension_rmse_m": "1.257 m",
-    "orientation_rmse_deg": "45.2 deg",
-    "mota": "0.432",
-    "id_switches_per_50_gt_tracks": "104.1",
-    "class_accuracy": "0.427",
-    "existence_false_mean": "0.680",
+OPEN = {  # figures of 2026-12-13 (session 2: fragment joining, cut box ends, collision-free library)
+    "pose_rmse_m": "0.496 m",
+    "dimension_rmse_m": "1.065 m",
+    "orientation_rmse_deg": "61.6 deg",
+    "mota": "0.712",
+    "id_switches_per_50_gt_tracks": "56.3",
+    "class_accuracy": "0.731",
+    "existence_false_mean": "0.580",
 }
 
 

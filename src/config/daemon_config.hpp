@@ -6,6 +6,7 @@
 
 #include "core/config_fields.hpp"
 #include "core/mounting.hpp"
+#include "core/view_limits.hpp"
 #include "detect/detection_config.hpp"
 #include "geo/georef_config.hpp"
 #include "ingest/source_config.hpp"
@@ -131,5 +132,11 @@ struct DaemonConfig {
     v.section("log", log, "logging");
   }
 };
+
+// What the sensor sees, from the mounting and the preprocessing limits.
+inline ViewLimits view_limits(const DaemonConfig& c) noexcept {
+  const PreprocessConfig& p = c.preprocess;
+  return make_view_limits(c.mounting, p.min_range, p.max_range, p.fov_deg, p.min_elevation_deg, p.max_elevation_deg);
+}
 
 }  // namespace rt

@@ -17,13 +17,16 @@ bool inside_box(const Box2& b, double margin, double x, double y) noexcept {
 }
 }  // namespace
 
-Detector::Detector(const DetectionConfig& config, std::size_t max_points, std::size_t max_detections)
-    : config_(config), max_detections_(max_detections) {
+Detector::Detector(const DetectionConfig& config, std::size_t max_points, std::size_t max_detections,
+                   double sensor_height)
+    : config_(config), max_detections_(max_detections), sensor_height_(sensor_height) {
   clusterer_.reserve(max_points);
-  cx_.reserve(max_points);
-  cy_.reserve(max_points);
+  info_.reserve(max_points);
+  parent_.reserve(max_points);
   owner_.reserve(max_points);
+  group_head_.reserve(max_points);
   next_.reserve(max_points);
+  hint_next_.reserve(max_points);
   head_.reserve(max_detections);
   members_.reserve(max_points);
   gx_.reserve(max_points);
@@ -32,89 +35,205 @@ Detector::Detector(const DetectionConfig& config, std::size_t max_points, std::s
   sy_.reserve(max_points);
 }
 
+void Detector::summarise(const PointCloud& pts) noexcept {
+  const auto& clusters = clusterer_.clusters();
+  const auto& idx = clusterer_.indices();
+  const std::size_t nc = clusters.size();
+  info_.resize(nc);
+  const auto max_pts = static_cast<std::uint32_t>(std::max(1, config_.max_cluster_points));
+  for (std::size_t c = 0; c < nc; ++c) {
+    const ClusterRange& r = clusters[c];
+    ClusterInfo& ci = info_[c];
+    double sx = 0, sy = 0;
+    ci.x0 = ci.x1 = pts.x[idx[r.begin]];
+    ci.y0 = ci.y1 = pts.y[idx[r.begin]];
+    ci.z0 = ci.z1 = pts.z[idx[r.begin]];
+    for (std::uint32_t k = r.begin; k < r.end; ++k) {
+      const std::uint32_t p = idx[k];
+      sx += pts.x[p];
+      sy += pts.y[p];
+      ci.x0 = std::min(ci.x0, pts.x[p]);
+      ci.x1 = std::max(ci.x1, pts.x[p]);
+      ci.y0 = std::min(ci.y0, pts.y[p]);
+      ci.y1 = std::max(ci.y1, pts.y[p]);
+      ci.z0 = std::min(ci.z0, pts.z[p]);
+      ci.z1 = std::max(ci.z1, pts.z[p]);
+    }
+    ci.n = r.size();
+    ci.cx = sx / r.size();
+    ci.cy = sy / r.size();
+    ci.usable = std::isfinite(ci.cx) && std::isfinite(ci.cy) && std::isfinite(ci.z0) && std::isfinite(ci.z1);
+    ci.huge = r.size() > max_pts;
+    // Range and bearing interval of the extent, from its corners (an
+    // over-estimate for a diagonal cluster, which only widens the overlap test).
+    ci.bearing = std::atan2(ci.cy, ci.cx);
+    const double cb = std::cos(ci.bearing), sb = std::sin(ci.bearing);
+    ci.r_near = 1e300;
+    ci.r_far = 0.0;
+    ci.b_lo = 1e300;
+    ci.b_hi = -1e300;
+    for (int k = 0; k < 4; ++k) {
+      const double x = (k & 1) != 0 ? ci.x1 : ci.x0, y = (k & 2) != 0 ? ci.y1 : ci.y0;
+      ci.r_far = std::max(ci.r_far, std::hypot(x, y));
+      const double b = std::atan2(-x * sb + y * cb, x * cb + y * sb);  // relative to the centroid's bearing
+      ci.b_lo = std::min(ci.b_lo, b);
+      ci.b_hi = std::max(ci.b_hi, b);
+    }
+    // Nearest point of the extent to the sensor (0 when the sensor is above it).
+    const double nx = std::clamp(0.0, static_cast<double>(ci.x0), static_cast<double>(ci.x1));
+    const double ny = std::clamp(0.0, static_cast<double>(ci.y0), static_cast<double>(ci.y1));
+    ci.r_near = std::hypot(nx, ny);
+  }
+}
+
+double Detector::join_gap_limit(const ClusterInfo& f) const noexcept {
+  double limit = config_.fragment_max_gap;
+  const double dh = sensor_height_ - static_cast<double>(f.z0);
+  if (sensor_height_ > 0.0 && dh > 0.2) {
+    // Two adjacent beams (Δθ apart) hit a horizontal surface at height z0,
+    // seen at ground range ρ, Δρ ≈ (ρ² + Δh²) / Δh · Δθ apart; allow 1.5 of that.
+    const double rho = f.r_near;
+    const double spacing = (rho * rho + dh * dh) / dh * config_.fragment_beam_spacing_deg * kDeg;
+    limit = std::min(limit, 1.5 * spacing);
+  }
+  return limit;
+}
+
+void Detector::unite(std::uint32_t a, std::uint32_t b) noexcept {
+  a = root(a);
+  b = root(b);
+  if (a != b) parent_[std::max(a, b)] = std::min(a, b);
+}
+
+void Detector::join_fragments() noexcept {
+  const std::size_t nc = info_.size();
+  parent_.resize(nc);
+  for (std::size_t c = 0; c < nc; ++c) parent_[c] = static_cast<std::uint32_t>(c);
+  for (std::size_t f = 0; f < nc && config_.fragment_min_z > 0.0; ++f) {
+    const ClusterInfo& fi = info_[f];
+    if (!fi.usable || fi.huge || fi.z0 < config_.fragment_min_z) continue;
+    const double limit = join_gap_limit(fi);
+    double best = 1e300;
+    std::int64_t best_s = -1;
+    for (std::size_t s = 0; s < nc; ++s) {
+      const ClusterInfo& si = info_[s];
+      if (s == f || !si.usable || si.r_near >= fi.r_near) continue;  // the support is nearer to the sensor
+      if (si.z1 + config_.fragment_z_tolerance < fi.z0) continue;    // and reaches up to the fragment
+      const double gap = fi.r_near - si.r_far;
+      if (gap > limit || gap >= best) continue;
+      // Bearing intervals overlap (both relative to the fragment's bearing).
+      const double off = wrap_angle(si.bearing - fi.bearing);
+      if (off + si.b_hi < fi.b_lo || off + si.b_lo > fi.b_hi) continue;
+      best = gap;
+      best_s = static_cast<std::int64_t>(s);
+    }
+    if (best_s >= 0) unite(static_cast<std::uint32_t>(f), static_cast<std::uint32_t>(best_s));
+  }
+  for (std::size_t c = 0; c < nc; ++c) parent_[c] = root(static_cast<std::uint32_t>(c));
+}
+
+std::uint32_t Detector::root(std::uint32_t c) noexcept {
+  while (parent_[c] != c) {
+    parent_[c] = parent_[parent_[c]];
+    c = parent_[c];
+  }
+  return c;
+}
+
 void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints, std::vector<Detection>& out,
                       DetectorStats& stats) noexcept {
   out.clear();
   stats = {};
   clusterer_.cluster(pts, config_.cluster_tolerance, static_cast<std::uint32_t>(std::max(1, config_.min_cluster_points)),
                      static_cast<float>(config_.cluster_z_weight));
-  const auto& clusters = clusterer_.clusters();
-  const auto& idx = clusterer_.indices();
-  const std::size_t nc = clusters.size();
+  const std::size_t nc = clusterer_.clusters().size();
   stats.clusters = static_cast<std::uint32_t>(nc);
-  cx_.resize(nc);
-  cy_.resize(nc);
+  summarise(pts);
+  for (const ClusterInfo& ci : info_) {
+    if (!ci.huge) continue;
+    ++stats.huge_clusters;
+    if (config_.drop_huge_clusters) ++stats.dropped_huge;
+  }
+  // Elevated fragments (roof scan lines of a far vehicle) join the cluster
+  // in front of them: the groups are the objects from here on.
+  join_fragments();
+  // Group summaries, kept at each group's root (the group's smallest cluster index).
   owner_.assign(nc, -1);
   next_.assign(nc, -1);
-  const std::size_t nh = std::min(hints.size(), head_.capacity());
-  head_.assign(nh, -1);
-  const auto max_pts = static_cast<std::uint32_t>(std::max(1, config_.max_cluster_points));
-  for (std::size_t c = 0; c < nc; ++c) {
-    const ClusterRange& r = clusters[c];
-    double sx = 0, sy = 0;
-    float x0 = pts.x[idx[r.begin]], x1 = x0, y0 = pts.y[idx[r.begin]], y1 = y0;
-    for (std::uint32_t k = r.begin; k < r.end; ++k) {
-      sx += pts.x[idx[k]];
-      sy += pts.y[idx[k]];
-      x0 = std::min(x0, pts.x[idx[k]]);
-      x1 = std::max(x1, pts.x[idx[k]]);
-      y0 = std::min(y0, pts.y[idx[k]]);
-      y1 = std::max(y1, pts.y[idx[k]]);
-    }
-    cx_[c] = sx / r.size();
-    cy_[c] = sy / r.size();
-    if (!std::isfinite(cx_[c]) || !std::isfinite(cy_[c])) {  // a non-finite point: no box from it
-      owner_[c] = -2;
+  group_head_.assign(nc, -1);
+  for (std::size_t c = nc; c-- > 0;) {  // descending, so every list runs in cluster order
+    const std::uint32_t r = parent_[c];
+    next_[c] = group_head_[r];
+    group_head_[r] = static_cast<std::int32_t>(c);
+  }
+  for (std::size_t r = 0; r < nc; ++r) {
+    if (parent_[r] != r) continue;
+    ClusterInfo& g = info_[r];  // the root's summary becomes the group's
+    if (next_[r] < 0) {
+      if (!g.usable || (g.huge && config_.drop_huge_clusters)) owner_[r] = -2;  // no box from it / dropped
       continue;
     }
-    // The cluster's extent: a fragment (one roof scan line of a far truck,
-    // metres from the next) whose centroid falls just outside the predicted
-    // box still touches it.
-    const Box2 extent{0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.0, static_cast<double>(x1 - x0), static_cast<double>(y1 - y0)};
-    if (r.size() > max_pts) {
-      ++stats.huge_clusters;
-      if (config_.drop_huge_clusters) {
-        owner_[c] = -2;  // dropped
-        ++stats.dropped_huge;
-        continue;
-      }
+    double sx = g.cx * g.n, sy = g.cy * g.n;
+    std::uint32_t n = g.n;
+    for (std::int32_t c = next_[r]; c >= 0; c = next_[static_cast<std::size_t>(c)]) {
+      const ClusterInfo& ci = info_[static_cast<std::size_t>(c)];
+      sx += ci.cx * ci.n;
+      sy += ci.cy * ci.n;
+      n += ci.n;
+      g.x0 = std::min(g.x0, ci.x0);
+      g.x1 = std::max(g.x1, ci.x1);
+      g.y0 = std::min(g.y0, ci.y0);
+      g.y1 = std::max(g.y1, ci.y1);
     }
-    // Merging: the predicted box containing the centroid (or touched by the
-    // cluster's extent); the nearest centre
-    // when boxes overlap, so two close tracks keep their own clusters.
+    g.cx = sx / n;
+    g.cy = sy / n;
+    g.n = n;
+  }
+  // Merging: the predicted box containing the group's centroid (or touched
+  // by its extent: a fragment whose centroid falls just outside the predicted
+  // box still touches it); the nearest centre when boxes overlap, so two
+  // close tracks keep their own clusters.
+  const std::size_t nh = std::min(hints.size(), head_.capacity());
+  head_.assign(nh, -1);
+  for (std::size_t r = 0; r < nc; ++r) {
+    if (parent_[r] != r || owner_[r] == -2) continue;
+    const ClusterInfo& g = info_[r];
+    const Box2 extent{0.5 * (g.x0 + g.x1), 0.5 * (g.y0 + g.y1), 0.0, static_cast<double>(g.x1 - g.x0),
+                      static_cast<double>(g.y1 - g.y0)};
     double best = 1e300;
     for (std::size_t h = 0; h < nh; ++h) {
       const Box2& b = hints[h].box;
-      if (!inside_box(b, config_.merge_margin, cx_[c], cy_[c]) && !boxes_overlap(b, extent, 0.0)) continue;
-      const double d2 = (b.x - cx_[c]) * (b.x - cx_[c]) + (b.y - cy_[c]) * (b.y - cy_[c]);
+      if (!inside_box(b, config_.merge_margin, g.cx, g.cy) && !boxes_overlap(b, extent, 0.0)) continue;
+      const double d2 = (b.x - g.cx) * (b.x - g.cx) + (b.y - g.cy) * (b.y - g.cy);
       if (d2 < best) {
         best = d2;
-        owner_[c] = static_cast<std::int32_t>(h);
+        owner_[r] = static_cast<std::int32_t>(h);
       }
     }
-    if (owner_[c] >= 0) {
-      const auto h = static_cast<std::size_t>(owner_[c]);
-      next_[c] = head_[h];
-      head_[h] = static_cast<std::int32_t>(c);
-    }
+  }
+  hint_next_.assign(nc, -1);
+  for (std::size_t c = nc; c-- > 0;) {
+    const std::int32_t h = owner_[parent_[c]];
+    if (h < 0) continue;
+    hint_next_[c] = head_[static_cast<std::size_t>(h)];
+    head_[static_cast<std::size_t>(h)] = static_cast<std::int32_t>(c);
   }
   // One detection per predicted box with clusters (A_a) ...
   for (std::size_t h = 0; h < nh && out.size() < max_detections_; ++h) {
     if (head_[h] < 0) continue;
     members_.clear();
-    for (std::int32_t c = head_[h]; c >= 0; c = next_[static_cast<std::size_t>(c)]) members_.push_back(static_cast<std::uint32_t>(c));
-    std::reverse(members_.begin(), members_.end());  // cluster order, for determinism of the sums
+    for (std::int32_t c = head_[h]; c >= 0; c = hint_next_[static_cast<std::size_t>(c)]) members_.push_back(static_cast<std::uint32_t>(c));
     Detection det;
     det.track = static_cast<std::int32_t>(h);
     fit(pts, &hints[h], det);
     out.push_back(det);
     ++stats.merged;
   }
-  // ... and one per remaining cluster.
-  for (std::size_t c = 0; c < nc && out.size() < max_detections_; ++c) {
-    if (owner_[c] != -1) continue;
+  // ... and one per remaining group.
+  for (std::size_t r = 0; r < nc && out.size() < max_detections_; ++r) {
+    if (parent_[r] != r || owner_[r] != -1) continue;
     members_.clear();
-    members_.push_back(static_cast<std::uint32_t>(c));
+    for (std::int32_t c = group_head_[r]; c >= 0; c = next_[static_cast<std::size_t>(c)]) members_.push_back(static_cast<std::uint32_t>(c));
     Detection det;
     fit(pts, nullptr, det);
     out.push_back(det);

@@ -41,22 +41,46 @@ struct DetectorStats {
 
 class Detector {
  public:
-  Detector(const DetectionConfig& config, std::size_t max_points, std::size_t max_detections);
+  // `sensor_height` [m] bounds the gap over which an elevated fragment joins
+  // the cluster in front of it (DetectionConfig::fragment_beam_spacing_deg); 0 = unknown.
+  Detector(const DetectionConfig& config, std::size_t max_points, std::size_t max_detections,
+           double sensor_height = 0.0);
   void reconfigure(const DetectionConfig& config) { config_ = config; }
+  void set_sensor_height(double h) noexcept { sensor_height_ = h; }
   // `out` is cleared and filled; it holds at most max_detections (capacity reserved here).
   void detect(const PointCloud& pts, const std::vector<TrackHint>& hints, std::vector<Detection>& out,
               DetectorStats& stats) noexcept;
   const EuclideanClusterer& clusterer() const noexcept { return clusterer_; }
 
  private:
+  // Per cluster: what merging and fragment joining need.
+  struct ClusterInfo {
+    double cx = 0, cy = 0;                      // centroid [m]
+    float x0 = 0, x1 = 0, y0 = 0, y1 = 0;       // ground-plane extent [m]
+    float z0 = 0, z1 = 0;                       // lowest and highest point [m]
+    double r_near = 0, r_far = 0;               // ground range interval of the extent [m]
+    double bearing = 0, b_lo = 0, b_hi = 0;     // centroid bearing, extent's bearings relative to it [rad]
+    std::uint32_t n = 0;
+    bool usable = true;                         // finite
+    bool huge = false;                          // above max_cluster_points
+  };
+
+  void summarise(const PointCloud& pts) noexcept;
+  void join_fragments() noexcept;
+  void unite(std::uint32_t a, std::uint32_t b) noexcept;
+  double join_gap_limit(const ClusterInfo& f) const noexcept;
+  std::uint32_t root(std::uint32_t c) noexcept;
   void fit(const PointCloud& pts, const TrackHint* hint, Detection& det) noexcept;
 
   DetectionConfig config_;
   EuclideanClusterer clusterer_;
   std::size_t max_detections_;
-  std::vector<double> cx_, cy_;         // cluster centroids
-  std::vector<std::int32_t> owner_;     // hint owning each cluster, -1 = none
-  std::vector<std::int32_t> head_, next_;  // per hint: linked list of its clusters
+  double sensor_height_ = 0.0;          // [m] above the ground; 0 = unknown
+  std::vector<ClusterInfo> info_;       // per cluster; at a group's root, the group's
+  std::vector<std::uint32_t> parent_;   // cluster -> its group's root (fragment joining)
+  std::vector<std::int32_t> owner_;     // per group root: hint owning it, -1 = none, -2 = no box
+  std::vector<std::int32_t> group_head_, next_;  // per group root: linked list of its clusters
+  std::vector<std::int32_t> head_, hint_next_;   // per hint: linked list of its clusters
   std::vector<std::uint32_t> members_;  // cluster ids of the detection being fitted
   std::vector<float> gx_, gy_, sx_, sy_;
 };

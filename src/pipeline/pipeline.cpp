@@ -55,7 +55,7 @@ struct Pipeline::TrackInput {
 // State that only the tracking thread touches.
 struct Pipeline::TrackState {
   TrackState(const DaemonConfig& c, std::size_t max_points)
-      : tracker(c.detection, c.tracking, max_points), georef(c.georef), config(c) {}
+      : tracker(c.detection, c.tracking, max_points, view_limits(c)), georef(c.georef), config(c) {}
   Tracker tracker;
   Georeferencer georef;
   DaemonConfig config;
@@ -386,6 +386,7 @@ void Pipeline::track_loop() {
     stalled(Thread::kTrack);
     if (auto c = pending_config(generation)) {
       ts.tracker.reconfigure(c->config.detection, c->config.tracking);
+      ts.tracker.set_view(view_limits(c->config));
       ts.config = c->config;
       ts.config_hash = c->hash;
     }

@@ -25,6 +25,13 @@ struct PreprocessConfig {
   double min_range = 0.5;         // [m] returns closer than this are dropped (the pole itself)
   double max_range = 30.0;        // [m] paper: 30 m
   double fov_deg = 120.0;         // [deg] horizontal field of view kept, centred on the sensor's x
+  // The sensor's vertical field of view, in its own frame. Points are not cut
+  // by it (the sensor has none outside); the tracker uses it, with the range
+  // and horizontal limits, to tell a box end cut by the edge of the view from
+  // the object's end. Default: the paper's E1R-class node (±45°); an OS1-128
+  // is ±22.5°.
+  double min_elevation_deg = -45.0;  // [deg]
+  double max_elevation_deg = 45.0;   // [deg]
   double ground_z = 0.2;          // [m] p_z,min: points at or below are ground
   // Ground plane: the height threshold applies above a plane z = a x + b y + c
   // fitted (least squares, two passes) to the points within this band of the
@@ -41,6 +48,8 @@ struct PreprocessConfig {
     v.field("min_range", min_range, {.unit = "m", .min = 0.0, .max = 100.0, .doc = "minimum range from the sensor", .live = true});
     v.field("max_range", max_range, {.unit = "m", .min = 0.1, .max = 500.0, .doc = "maximum range from the sensor", .live = true});
     v.field("fov_deg", fov_deg, {.unit = "deg", .min = 1.0, .max = 360.0, .doc = "horizontal field of view kept", .live = true});
+    v.field("min_elevation_deg", min_elevation_deg, {.unit = "deg", .min = -90.0, .max = 90.0, .doc = "lowest beam's elevation in the sensor frame (tells the tracker where the view ends)", .live = true});
+    v.field("max_elevation_deg", max_elevation_deg, {.unit = "deg", .min = -90.0, .max = 90.0, .doc = "highest beam's elevation in the sensor frame", .live = true});
     v.field("ground_z", ground_z, {.unit = "m", .min = -5.0, .max = 5.0, .doc = "ground removal threshold p_z,min", .live = true});
     v.field("ground_fit_band", ground_fit_band, {.unit = "m", .min = 0.0, .max = 2.0, .doc = "band around the ground estimate whose points fit the ground plane (0 = flat ground z = 0)", .live = true});
     v.field("ground_fit_max_slope", ground_fit_max_slope, {.min = 0.0, .max = 1.0, .doc = "largest ground slope accepted from the plane fit", .live = true});

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "sim/scenario.hpp"
+#include "sim/collisions.hpp"
 
 namespace rt::sim {
 namespace {
@@ -277,6 +278,13 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
       sc.actors.push_back(parse_actor(r, a[i], key, static_cast<int>(i)));
       if (!ids.insert(sc.actors.back().id).second) r.fail(key + ".id", "duplicate actor id " + std::to_string(sc.actors.back().id));
     }
+  }
+  const auto collisions = find_collisions(sc);
+  if (!collisions.empty()) {
+    std::string msg = source + ": actors must not overlap (a lidar cannot see two objects in one place): ";
+    for (std::size_t i = 0; i < collisions.size() && i < 3; ++i) msg += (i > 0 ? "; " : "") + describe(sc, collisions[i]);
+    if (collisions.size() > 3) msg += "; and " + std::to_string(collisions.size() - 3) + " more pairs";
+    throw std::runtime_error(msg);
   }
   return sc;
 }

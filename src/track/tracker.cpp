@@ -1,6 +1,7 @@
 #include "track/tracker.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "detect/box_fitting.hpp"
@@ -29,10 +30,13 @@ int quadrant_to(double angle, double ref) noexcept {
 }
 }  // namespace
 
-Tracker::Tracker(const DetectionConfig& detection, const TrackingConfig& tracking, std::size_t max_points)
+Tracker::Tracker(const DetectionConfig& detection, const TrackingConfig& tracking, std::size_t max_points,
+                 const ViewLimits& view)
     : detection_(detection),
       tracking_(tracking),
-      detector_(detection, max_points, static_cast<std::size_t>(std::max(1, tracking.max_tracks)) * 4) {
+      view_(view),
+      detector_(detection, max_points, static_cast<std::size_t>(std::max(1, tracking.max_tracks)) * 4,
+                view.known ? view.height : 0.0) {
   const auto max_tracks = static_cast<std::size_t>(std::max(1, tracking_.max_tracks));
   const std::size_t max_det = max_tracks * 4;
   tracks_.reserve(max_tracks);
@@ -53,6 +57,29 @@ void Tracker::reconfigure(const DetectionConfig& detection, const TrackingConfig
   tracking_ = tracking;
   tracking_.max_tracks = static_cast<int>(tracks_.capacity());  // capacity is fixed at construction
   detector_.reconfigure(detection);
+}
+
+void Tracker::set_view(const ViewLimits& view) noexcept {
+  view_ = view;
+  detector_.set_sensor_height(view.known ? view.height : 0.0);
+}
+
+bool Tracker::end_cut(const Box2& b, double height, int axis, int sign) const noexcept {
+  // Samples just beyond the end (0.5 m out), across it and at two heights:
+  // any of them out of view, and the object may go on there unseen.
+  if (!view_.known) return false;
+  const double c = std::cos(b.yaw), s = std::sin(b.yaw);
+  const double ux = axis == 0 ? c : -s, uy = axis == 0 ? s : c;  // the axis
+  const double half = 0.5 * (axis == 0 ? b.l : b.w), across = 0.5 * (axis == 0 ? b.w : b.l);
+  const double ex = b.x + sign * (half + 0.5) * ux, ey = b.y + sign * (half + 0.5) * uy;
+  const double top = std::max(0.5, height);
+  for (const double a : {-across, 0.0, across}) {
+    const double px = ex - a * uy, py = ey + a * ux;
+    for (const double z : {0.3, top}) {
+      if (!view_.visible(px, py, z)) return true;
+    }
+  }
+  return false;
 }
 
 void Tracker::reset() noexcept {
@@ -127,6 +154,7 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
   bool with_yaw = true;
   double r_yaw = tracking_.r_yaw_deg * kDeg;
   double yaw_meas = b.yaw;
+  std::array<bool, 2> cut{false, false};  // l and w axis: an end cut by the edge of the view
   if (d.cylinder) {
     // A cylinder carries no heading; a moving one takes it from the velocity.
     with_yaw = speed > tracking_.cylinder_heading_speed &&
@@ -140,10 +168,31 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
     yaw_meas = wrap_angle(b.yaw + k * kHalfPi);
     if (k % 2 == 1) std::swap(b.l, b.w);
     b.yaw = yaw_meas;
+    // A box whose one end is cut by the edge of the view (the range limit, the
+    // field of view) is held by its other end, the object's real one, and
+    // grown to the longest side seen (or the settled estimate) beyond it:
+    // its centre then moves with the object, not with the edge of the view.
+    const double settled = tracking_.dim_settled_std;
+    bool held = false;
+    for (int axis = 0; axis < 2; ++axis) {
+      const bool cut_pos = end_cut(b, d.height, axis, +1), cut_neg = end_cut(b, d.height, axis, -1);
+      cut[static_cast<std::size_t>(axis)] = cut_pos || cut_neg;
+      if (cut_pos == cut_neg) continue;
+      const auto& grid = t.dims[static_cast<std::size_t>(axis)];
+      const double seen = axis == 0 ? t.seen_l : t.seen_w;
+      const double side = axis == 0 ? b.l : b.w;
+      const double full = grid.stddev() < settled ? grid.mean() : seen;
+      if (full <= side) continue;
+      const double c = std::cos(b.yaw), s = std::sin(b.yaw);
+      const double ux = axis == 0 ? c : -s, uy = axis == 0 ? s : c;
+      const double g = 0.5 * (full - side) * (cut_pos ? 1.0 : -1.0);
+      b.x += g * ux;
+      b.y += g * uy;
+      held = true;
+    }
     // A partly visible box is short on its far side: once the size is
     // settled, keep the edge nearest the sensor and grow the box away from it.
-    const double settled = tracking_.dim_settled_std;
-    if (t.assoc_frames >= 3) {
+    if (!held && t.assoc_frames >= 3) {
       const double c = std::cos(b.yaw), s = std::sin(b.yaw);
       // Only a settled estimate is trusted to grow the box (a young grid is
       // still biased towards d_max by its uninformed prior).
@@ -170,6 +219,8 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
   t.meas_aspect = w > 1e-3 ? l / w : 0.0;
   t.meas_l = l;
   t.meas_w = w;
+  t.seen_l = std::max(t.seen_l, l);
+  t.seen_w = std::max(t.seen_w, w);
   t.meas_volume = l * w * d.height;
   // A side that points at the sensor is seen end-on: its far end hides
   // behind its near end, so a short measurement of it is no evidence of a
@@ -177,8 +228,9 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
   // grow but does not shrink (the project's addition to the paper's grid).
   const double los = std::atan2(b.y, b.x);
   const double radial = std::cos(tracking_.end_on_angle_deg * kDeg);
-  const bool l_end_on = std::abs(std::cos(t.x(4) - los)) > radial;
-  const bool w_end_on = std::abs(std::sin(t.x(4) - los)) > radial;
+  // A side cut by the view is a lower bound too.
+  const bool l_end_on = std::abs(std::cos(t.x(4) - los)) > radial || cut[0];
+  const bool w_end_on = std::abs(std::sin(t.x(4) - los)) > radial || cut[1];
   const double sd = tracking_.dim_meas_std;
   const double settled = tracking_.dim_settled_std;  // an unsettled grid always takes the measurement
   if (!(l_end_on && l < t.dims[0].mean() && t.dims[0].stddev() < settled)) t.dims[0].update(l, sd, dim_model(0));
@@ -215,6 +267,7 @@ void Tracker::align_heading(Track& t, TrackerStats& stats) const noexcept {
   if (k % 2 == 1) {
     t.dims[0].swap(t.dims[1]);
     std::swap(t.meas_l, t.meas_w);
+    std::swap(t.seen_l, t.seen_w);
   }
   ++stats.heading_corrections;
 }
@@ -270,8 +323,8 @@ void Tracker::birth(const Detection& d, double now) noexcept {
   s.t = now;
   s.associated = true;
   t.meas_aspect = d.box.w > 1e-3 ? d.box.l / d.box.w : 0.0;
-  t.meas_l = d.box.l;
-  t.meas_w = d.box.w;
+  t.meas_l = t.seen_l = d.box.l;
+  t.meas_w = t.seen_w = d.box.w;
   t.meas_volume = d.box.l * d.box.w * d.height;
   s.aspect = t.meas_aspect;
   s.volume = t.meas_volume;

@@ -20,6 +20,7 @@
 
 #include "core/object_list.hpp"
 #include "core/point_cloud.hpp"
+#include "core/view_limits.hpp"
 #include "detect/detection_config.hpp"
 #include "detect/detector.hpp"
 #include "track/classifier.hpp"
@@ -52,10 +53,14 @@ class Tracker {
   static constexpr std::size_t kDefaultMaxPoints = 131072;
 
   // `max_points`: the largest object cloud expected per frame (sizes the detector's scratch).
+  // `view`: what the sensor sees (core/view_limits.hpp); it bounds fragment
+  // joining (the mounting height) and tells cut box ends from real ones.
+  // Default: unknown (no end is cut, no height bound).
   Tracker(const DetectionConfig& detection, const TrackingConfig& tracking,
-          std::size_t max_points = kDefaultMaxPoints);
+          std::size_t max_points = kDefaultMaxPoints, const ViewLimits& view = {});
   // Keeps the tracks (max_tracks and the dimension grid layout apply to new tracks only).
   void reconfigure(const DetectionConfig& detection, const TrackingConfig& tracking);
+  void set_view(const ViewLimits& view) noexcept;
   // Drops every track (used when sensor time jumps).
   void reset() noexcept;
   // Processes one frame stamped `stamp_ns` [ns]; fills out.objects (base frame fields)
@@ -86,12 +91,14 @@ class Tracker {
     bool associated = false;
     double meas_aspect = 0.0;  // of the last measured box
     double meas_l = 0.0, meas_w = 0.0;  // [m] sides of the last measured box, l along the heading
+    double seen_l = 0.0, seen_w = 0.0;  // [m] the longest sides measured so far (a cut box's lower bound)
     double meas_volume = 0.0;  // [m^3]
   };
 
   void predict(Track& t, double dt, double now) const noexcept;
   void update(Track& t, const Detection& d, TrackerStats& stats) noexcept;
   void align_heading(Track& t, TrackerStats& stats) const noexcept;
+  bool end_cut(const Box2& b, double height, int axis, int sign) const noexcept;
   void refresh(Track& t, double now) noexcept;
   void birth(const Detection& d, double now) noexcept;
   bool overlaps_track(const Box2& b) const noexcept;
@@ -102,6 +109,7 @@ class Tracker {
 
   DetectionConfig detection_;
   TrackingConfig tracking_;
+  ViewLimits view_;
   Detector detector_;
   std::vector<Track> tracks_;
   std::vector<TrackHint> hints_;

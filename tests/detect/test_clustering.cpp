@@ -163,3 +163,53 @@ TEST_CASE("Non-finite points never join a cluster and never make a box", "[detec
     CHECK(std::isfinite(d.box.y));
   }
 }
+
+TEST_CASE("Elevated fragments (roof scan lines) join the cluster in front of them", "[detect][fragments]") {
+  // A far truck seen from the pole: its front face (ground to 3.5 m) at
+  // x = 22, and two roof scan lines at z = 3.5 m, 1.5 m and 3.5 m behind it.
+  // Ground-plane clustering at 0.5 m gives three clusters.
+  std::mt19937 rng(4);
+  PointCloud pc;
+  rt::test::add_box(pc, {22.05, 1.75, 0.0, 0.1, 2.5, 3.5}, rng);
+  auto roof_line = [&](double x) {
+    for (double y = 0.5; y <= 3.0; y += 0.1) pc.push_back(static_cast<float>(x), static_cast<float>(y), 3.5F);
+  };
+  roof_line(23.6);
+  roof_line(25.6);
+  // A pedestrian 1.5 m behind the truck's face reaches the ground: never a fragment.
+  rt::test::add_person(pc, 23.6, 5.0, rng);
+  // A tree crown (z 3 to 4 m) above a pedestrian (1.7 m): it does not reach down to the head.
+  rt::test::add_person(pc, 12.0, -4.0, rng);
+  for (double x = 12.8; x <= 14.3; x += 0.1) {
+    for (double y = -5.0; y <= -3.0; y += 0.1) pc.push_back(static_cast<float>(x), static_cast<float>(y), 3.0F);
+  }
+  rt::DetectionConfig cfg;
+  std::vector<rt::Detection> out;
+  rt::DetectorStats st;
+  SECTION("joined") {
+    rt::Detector det(cfg, pc.size(), 64, 5.9);
+    det.detect(pc, {}, out, st);
+    CHECK(st.clusters == 6);
+    REQUIRE(out.size() == 4);  // truck (3 clusters), pedestrian, pedestrian, crown
+    const auto truck = std::find_if(out.begin(), out.end(), [](const rt::Detection& d) { return d.num_clusters == 3; });
+    REQUIRE(truck != out.end());
+    CHECK(std::max(truck->box.l, truck->box.w) == Approx(25.6 - 22.0).margin(0.15));
+    for (const auto& d : out) {
+      if (&d != &*truck) CHECK(d.num_clusters == 1);
+    }
+  }
+  SECTION("the gap is bounded by the beam spacing at the fragment's height") {
+    // 0.1 deg between beams: at 23 m, 2.4 m below the sensor, beams hit the roof
+    // 0.39 m apart, so a 1.5 m gap is no gap between two beams.
+    cfg.fragment_beam_spacing_deg = 0.1;
+    rt::Detector det(cfg, pc.size(), 64, 5.9);
+    det.detect(pc, {}, out, st);
+    CHECK(out.size() == 6);
+  }
+  SECTION("off") {
+    cfg.fragment_min_z = 0.0;
+    rt::Detector det(cfg, pc.size(), 64, 5.9);
+    det.detect(pc, {}, out, st);
+    CHECK(out.size() == 6);
+  }
+}

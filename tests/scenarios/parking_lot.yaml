@@ -14,8 +14,8 @@ actors:
   - {id: 5, class: car, yaw_deg: 0, waypoints: [[18, -6]]}
   - {id: 6, class: car, yaw_deg: 0, waypoints: [[18, -1]]}
   - {id: 7, class: car, yaw_deg: 0, waypoints: [[18, 1.5]]}
-  - {id: 8, class: truck, size: [6.5, 2.2, 2.8], yaw_deg: 0, waypoints: [[18, 5]]}
-  - {id: 9, class: car, speed: 2.5, turn_radius: 4, accel: 0.8, waypoints: [[8, -1], [12.5, -1], [12.5, 12]]}   # leaving
+  - {id: 8, class: truck, size: [6.5, 2.2, 2.8], yaw_deg: 0, waypoints: [[18.5, 5]]}
+  - {id: 9, class: car, speed: 2.5, turn_radius: 4, accel: 0.8, waypoints: [[8, -0.9], [12.5, -0.9], [12.5, 12]]}   # leaving
   - {id: 10, class: car, start_s: 3.0, speed: 3.0, turn_radius: 4, accel: 0.8, waypoints: [[13, -16], [13, -3.5], [18, -3.5]]}  # parking
-  - {id: 11, class: pedestrian, speed: 1.2, waypoints: [[14.8, 8], [14.8, -10]]}
-  - {id: 12, class: pedestrian, start_s: 4.0, speed: 1.0, waypoints: [[10, -8], [16, -8], [16, 8]]}
+  - {id: 11, class: pedestrian, start_s: 2.0, speed: 1.2, waypoints: [[14.6, 8], [14.6, -10]]}
+  - {id: 12, class: pedestrian, speed: 1.0, waypoints: [[10, -8.5], [24, -8.5]]}

@@ -10,7 +10,7 @@ static:
   poles: [{x: 6, y: -5, radius: 0.12, height: 6}]
 actors:
   - {id: 1, class: car, speed: 10, waypoints: [[-10, -1.75], [45, -1.75]]}
-  - {id: 2, class: car, start_s: 1.0, speed: 9, waypoints: [[45, 1.75], [-10, 1.75]]}
-  - {id: 3, class: truck, start_s: 0.5, speed: 7, waypoints: [[45, 1.75], [-15, 1.75]]}
+  - {id: 2, class: car, speed: 9, waypoints: [[45, 1.75], [-10, 1.75]]}
+  - {id: 3, class: truck, start_s: 1.5, speed: 7, waypoints: [[45, 1.75], [-15, 1.75]]}
   - {id: 4, class: motorcycle, start_s: 2.5, speed: 14, waypoints: [[-10, -1.75], [50, -1.75]]}
   - {id: 5, class: car, start_s: 4.0, speed: 11, waypoints: [[-10, -1.75], [50, -1.75]]}

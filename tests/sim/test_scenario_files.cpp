@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "sim/collisions.hpp"
 #include "sim/scenario.hpp"
 #include "sim/simulator.hpp"
 
@@ -99,4 +100,51 @@ TEST_CASE("scenario README: the documented example parses", "[sim][scenario]") {
   CHECK(sc.actors[0].waypoints[1].stop_s == 3.0);
   CHECK(sc.effects.shake.peak_accel == 2.0);
   CHECK(sc.start_epoch_ns == 1700000000LL * 1000000000LL);
+}
+
+TEST_CASE("scenario YAML: actors that overlap are refused, naming both and when", "[sim][scenario][collisions]") {
+  // A car catching up with a truck in its lane: 9 m/s behind 7 m/s, 6 m apart.
+  const char* crash = R"(
+duration_s: 10
+actors:
+  - {id: 2, class: car, speed: 9, waypoints: [[45, 1.75], [-10, 1.75]]}
+  - {id: 3, class: truck, speed: 7, waypoints: [[38, 1.75], [-15, 1.75]]}
+)";
+  CHECK_THROWS_WITH(rt::sim::parse_scenario(crash, "crash.yaml"),
+                    Catch::Contains("crash.yaml") && Catch::Contains("actors 2 (car) and 3 (truck) overlap"));
+  // The gap closes at 2 m/s: 6 m - (2.3 + 5) m of half-lengths is -1.3 m, overlapping from t = 0.
+  const auto sc = [] {
+    auto s = rt::sim::parse_scenario("duration_s: 10\n", "empty.yaml");
+    rt::sim::ActorSpec car, truck;
+    car.id = 2;
+    car.cls = rt::ObjectClass::kCar;
+    car.l = 4.6, car.w = 1.85;
+    car.speed = 9;
+    car.waypoints = {{60, 1.75}, {-10, 1.75}};
+    truck.id = 3;
+    truck.cls = rt::ObjectClass::kTruck;
+    truck.l = 10.0, truck.w = 2.5;
+    truck.speed = 7;
+    truck.waypoints = {{40, 1.75}, {-15, 1.75}};
+    s.actors = {car, truck};
+    return s;
+  }();
+  // 20 m apart at 2 m/s closing, 7.3 m of half-lengths: contact after 6.35 s.
+  const auto c = rt::sim::find_collisions(sc);
+  REQUIRE(c.size() == 1);
+  CHECK(c[0].a == 2);
+  CHECK(c[0].b == 3);
+  CHECK(c[0].t_first == Approx(6.4).margin(0.06));  // first 0.05 s sample with > 0.05 m overlap
+  CHECK(c[0].depth > 1.0);
+  // The same pair in neighbouring lanes (3.5 m apart) never overlaps.
+  auto apart = sc;
+  apart.actors[1].waypoints = {{40, -1.75}, {-15, -1.75}};
+  CHECK(rt::sim::find_collisions(apart).empty());
+}
+
+TEST_CASE("the built-in scene: no two actors ever overlap (the library's files are checked on load above)", "[sim][scenario][collisions]") {
+  const auto sc = rt::sim::default_scenario();
+  const auto c = rt::sim::find_collisions(sc);
+  for (const auto& x : c) UNSCOPED_INFO(rt::sim::describe(sc, x));
+  CHECK(c.empty());
 }

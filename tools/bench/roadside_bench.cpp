@@ -155,7 +155,7 @@ std::size_t copy_frame(const rt::Frame& src, rt::Frame& dst) noexcept {
 [[gnu::noinline]] RunResult run_stages(const rt::DaemonConfig& config, const FrameStore& store, const Options& opt, rt::DdsPublisher& pub) {
   const std::size_t max_points = std::max<std::size_t>(store.max_points, 1024);
   rt::Preprocessor pre(config.mounting, config.preprocess, max_points);
-  rt::Tracker tracker(config.detection, config.tracking, max_points);
+  rt::Tracker tracker(config.detection, config.tracking, max_points, rt::view_limits(config));
   rt::Georeferencer geo(config.georef);
   rt::Frame work;
   work.points.reserve(max_points);

@@ -47,10 +47,11 @@ HesaiDecoder::Layout layout_of(HesaiModel m) noexcept {
            .ret_mode = 1060, .utc = 1062, .stamp = 1056, .year_base = 1900};
       break;
     case HesaiModel::kPandarQT128:
-      // 12 B pre-header + header, 2 x (azimuth, 128 x 4 B), then CRC, functional-safety and tail
-      // fields this decoder does not read (frames use host time).
+      // 12 B pre-header + header, 2 x (azimuth, 128 x 4 B), u32 CRC, 17 B functional safety, then
+      // the tail: 5 reserved, mode flag, 6 reserved, return mode (offset 1073), motor speed, UTC, ...
+      // Only the return mode is read (frames use host time).
       l = {.size = 1127, .body = 12, .lasers = 128, .blocks = 2, .unit = 4, .block_flag = false,
-           .ret_mode = 0, .utc = 0, .stamp = 0, .year_base = 1900};
+           .ret_mode = 1073, .utc = 0, .stamp = 0, .year_base = 1900};
       break;
     case HesaiModel::kPandarXT16: xt(16, 8); break;
     case HesaiModel::kPandarXT32: xt(32, 8); break;
@@ -162,7 +163,12 @@ HesaiDecoder::HesaiDecoder(HesaiModel model, HesaiCalibration calibration, SpinO
   }
   // Up to ~1000 blocks per revolution at 0.2 deg... bounded by 3600 blocks x lasers x 3 returns.
   max_points_ = static_cast<std::size_t>(lay_.lasers) * 3600U * 2U;
-  acc_.set_capacity(max_points_);
+  // Frames are cut per channel (spin_scan.hpp): the points that wait for the
+  // next frame span the calibration's azimuth offsets (plus a block).
+  const auto [lo, hi] = std::minmax_element(az_off_.begin(), az_off_.end());
+  spin_.set_channel_offsets(*lo, *hi);
+  const auto span = static_cast<std::size_t>(spin_.channel_offset_span()) + 100U;
+  acc_.set_capacity(max_points_, std::min(max_points_, max_points_ * span / static_cast<std::size_t>(kFull) + 2U * static_cast<std::size_t>(lay_.lasers) * 16U));
 }
 
 std::string HesaiDecoder::describe() const {
@@ -173,6 +179,13 @@ std::string HesaiDecoder::describe() const {
 void HesaiDecoder::finish_frame() noexcept {
   if (!acc_.active()) return;
   acc_.finish(spin_.completeness());
+}
+
+// The current frame ends; the one begun near the cut becomes current.
+void HesaiDecoder::promote_frame() noexcept {
+  acc_.promote(spin_.completeness());
+  spin_.promote_bins();
+  frame_t0_ns_ = next_t0_ns_;
 }
 
 void HesaiDecoder::flush() noexcept { finish_frame(); }
@@ -214,29 +227,40 @@ std::optional<RefusalReason> HesaiDecoder::feed(const std::uint8_t* d, std::size
   last_az0_ = az[0];
   last_stamp_ = stamp_word;
   spin_.packet(az[0]);
+  const std::int64_t now_ns = plausible_epoch_ns(sensor_ns) ? sensor_ns : host_ns;  // as FrameAccumulator stamps
+  // Dual return: blocks come in pairs of one firing; a channel that saw one
+  // echo repeats it in both blocks, one point, kept from the first block.
+  const bool dual = lay_.ret_mode != 0 && (d[lay_.ret_mode] == 0x39 || d[lay_.ret_mode] == 0x3B || d[lay_.ret_mode] == 0x3C);
 
   for (int b = 0; b < lay_.blocks; ++b) {
-    // Frame cut where the block azimuth crosses the cut azimuth.
-    if (spin_.cuts(az[b])) {
-      finish_frame();
-      acc_.start(next_frame_id_++, sensor_ns, host_ns);
-      spin_.clear_bins();
-      frame_t0_ns_ = acc_.time_source() == TimeSource::kSensor ? sensor_ns : host_ns;
+    const SpinScan::Step step = spin_.advance(az[b]);
+    if (step.finish_pending) promote_frame();
+    if (step.begin) {
+      acc_.begin_next(next_frame_id_++, sensor_ns, host_ns);
+      next_t0_ns_ = plausible_epoch_ns(sensor_ns) ? sensor_ns : host_ns;
     }
+    if (step.finish) promote_frame();
     const std::uint8_t* blk = d + lay_.body + static_cast<std::size_t>(b) * block_bytes + flag + 2;
-    const std::int64_t now_ns = acc_.time_source() == TimeSource::kSensor ? sensor_ns : host_ns;
-    const auto t_ns = static_cast<std::uint32_t>(std::clamp<std::int64_t>(now_ns - frame_t0_ns_, 0, 0xFFFFFFFFLL));
+    const std::uint8_t* twin = (dual && (b % 2) == 1 && az[b - 1] == az[b]) ? blk - block_bytes : nullptr;
+    const auto t_cur = static_cast<std::uint32_t>(std::clamp<std::int64_t>(now_ns - frame_t0_ns_, 0, 0xFFFFFFFFLL));
+    const auto t_next = static_cast<std::uint32_t>(std::clamp<std::int64_t>(now_ns - next_t0_ns_, 0, 0xFFFFFFFFLL));
     for (int ch = 0; ch < lay_.lasers; ++ch) {
       const std::uint8_t* u = blk + static_cast<std::size_t>(ch) * lay_.unit;
       const int a = wrap(az[b] + az_off_[static_cast<std::size_t>(ch)]);
-      spin_.mark(a);
+      const bool next = spin_.in_next(a);
+      spin_.mark(a, next);
       const std::uint16_t raw = bytes::u16(u);
       if (raw == 0) continue;
+      if (twin != nullptr && bytes::u16(twin + static_cast<std::size_t>(ch) * lay_.unit) == raw) continue;
       const float r = static_cast<float>(raw) * unit;
       if (!spin_.in_range(r) || !spin_.in_fov(a)) continue;
       const float xy = r * cos_el_[static_cast<std::size_t>(ch)];
-      acc_.add(xy * spin_.cos(a), -xy * spin_.sin(a),
-               r * sin_el_[static_cast<std::size_t>(ch)], static_cast<float>(u[2]), static_cast<std::uint16_t>(ch), t_ns);
+      const float x = xy * spin_.cos(a), y = -xy * spin_.sin(a), z = r * sin_el_[static_cast<std::size_t>(ch)];
+      if (next) {
+        acc_.add_next(x, y, z, static_cast<float>(u[2]), static_cast<std::uint16_t>(ch), t_next);
+      } else {
+        acc_.add(x, y, z, static_cast<float>(u[2]), static_cast<std::uint16_t>(ch), t_cur);
+      }
     }
   }
   acc_.touch(host_ns);

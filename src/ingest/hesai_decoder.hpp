@@ -62,6 +62,7 @@ class HesaiDecoder final : public ScanDecoder {
 
  private:
   void finish_frame() noexcept;
+  void promote_frame() noexcept;
 
   HesaiModel model_;
   HesaiCalibration cal_;
@@ -77,7 +78,8 @@ class HesaiDecoder final : public ScanDecoder {
 
   FrameAccumulator acc_;
   std::uint32_t next_frame_id_ = 0;
-  std::int64_t frame_t0_ns_ = 0;
+  std::int64_t frame_t0_ns_ = 0;  // stamps of the current and the begun frame
+  std::int64_t next_t0_ns_ = 0;
 };
 
 }  // namespace rt

@@ -5,6 +5,7 @@
 // is shared by all families and all packet sources.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -47,15 +48,21 @@ inline bool plausible_epoch_ns(std::int64_t t) noexcept {
   return t > kYear2000 && t < kYear2100;
 }
 
-// One frame under assembly and at most one finished frame waiting to be popped.
+// One frame under assembly and at most one finished frame waiting to be
+// popped. Spinning sensors cut per channel: near the cut, a frame that has
+// begun (pending) takes the points of the channels past the cut while the
+// current one still takes the others; its points wait in a small buffer
+// (`pending_points`, bounded like the frame) until promote().
 class FrameAccumulator {
  public:
   explicit FrameAccumulator(std::size_t max_points = 0) { set_capacity(max_points); }
 
-  void set_capacity(std::size_t max_points) {
+  void set_capacity(std::size_t max_points, std::size_t pending_points = 0) {
     max_points_ = max_points;
+    max_pending_ = pending_points;
     cur_.reserve(max_points);
     ready_.points.reserve(max_points);
+    next_.reserve(pending_points);
   }
 
   bool active() const noexcept { return active_; }
@@ -94,6 +101,33 @@ class FrameAccumulator {
     cur_.t_offset_ns.push_back(t_ns);
   }
 
+  // Begins the next frame while the current one (if any) still takes points.
+  void begin_next(std::uint32_t frame_id, std::int64_t sensor_ns, std::int64_t host_ns) noexcept {
+    next_.clear();
+    pending_ = true;
+    next_id_ = frame_id;
+    next_sensor_ns_ = sensor_ns;
+    next_host_ns_ = host_ns;
+  }
+  bool pending() const noexcept { return pending_; }
+  void add_next(float x, float y, float z, float intensity, std::uint16_t ring, std::uint32_t t_ns) noexcept {
+    if (next_.size() >= max_pending_) return;
+    next_.push_back(x, y, z, intensity, ring, t_ns);
+  }
+  // Finishes the current frame (if any; completeness as finish()) and makes
+  // the begun one current, its points first.
+  void promote(float completeness) noexcept {
+    if (!pending_) return;
+    finish(completeness);
+    start(next_id_, next_sensor_ns_, next_host_ns_);
+    const std::size_t n = std::min(next_.size(), max_points_);
+    for (std::size_t i = 0; i < n; ++i) {
+      add(next_.x[i], next_.y[i], next_.z[i], next_.intensity[i], next_.ring[i], next_.t_offset_ns[i]);
+    }
+    next_.clear();
+    pending_ = false;
+  }
+
   // Finishes the frame under way; completeness in [0, 1]. Replaces a finished
   // frame that nobody popped (the FrameSource pops after every packet).
   void finish(float completeness) noexcept {
@@ -125,8 +159,12 @@ class FrameAccumulator {
 
  private:
   std::size_t max_points_ = 0;
-  PointCloud cur_;
+  std::size_t max_pending_ = 0;
+  PointCloud cur_, next_;
   Frame ready_;
+  bool pending_ = false;
+  std::uint32_t next_id_ = 0;
+  std::int64_t next_sensor_ns_ = 0, next_host_ns_ = 0;
   bool has_ready_ = false;
   bool active_ = false;
   std::uint32_t frame_id_ = 0;

@@ -83,20 +83,51 @@ class SpinScan {
     prev_packet_az_ = first_azimuth;
   }
 
-  // A firing at azimuth a: true when it starts a new frame (the phase after
-  // the cut drops by more than 90 deg; a step back across the cut right after
-  // it, such as the repeated azimuth of a dual-return block, stays in the new
-  // frame without re-arming the cut).
-  bool cuts(int a) noexcept {
-    const int phase = wrap(a - cut_);
-    const bool cut = prev_phase_ < 0 || phase < prev_phase_ - 9000;
-    if (!(phase > prev_phase_ + 27000)) prev_phase_ = phase;
-    return cut;
+  // The frame cut per channel. A channel's corrected azimuth is the firing
+  // azimuth plus its offset (Hesai: the angle-correction azimuth; Velodyne:
+  // minus rot_correction); a frame holds every channel's own revolution of
+  // corrected azimuths from the cut, as a channel's points near the cut come
+  // from firings on both sides of it. With offsets in [min_off, max_off] a
+  // frame begins when the firing azimuth + max_off crosses the cut (the first
+  // channel) and the one before ends when the firing azimuth + min_off does
+  // (the last channel); in between, a point goes by its corrected azimuth.
+  void set_channel_offsets(int min_off, int max_off) noexcept {
+    // One unit of margin each way for the rounding of interpolated azimuths.
+    min_off_ = min_off < max_off ? min_off - 1 : min_off;
+    max_off_ = min_off < max_off ? max_off + 1 : max_off;
   }
-  // Completeness bins: cleared at a new frame, marked per firing.
-  void clear_bins() noexcept { bins_.fill(0); }
-  void mark(int a) noexcept {
-    if (in_fov(a)) bins_[static_cast<std::size_t>(a / 100)] = 1;
+  int channel_offset_span() const noexcept { return max_off_ - min_off_; }
+  struct Step {
+    bool finish_pending = false;  // a frame begun earlier ends now, before `begin` (a gap or restart)
+    bool begin = false;           // the next frame begins: its points go to in_next() until `finish`
+    bool finish = false;          // the current frame ends; the begun one becomes current
+  };
+  // A firing at azimuth a (before the channel offsets).
+  Step advance(int a) noexcept {
+    Step s;
+    if (lead_.cuts(wrap(a + max_off_ - cut_))) {
+      s.finish_pending = pending_;
+      s.begin = true;
+      pending_ = true;
+    }
+    if (trail_.cuts(wrap(a + min_off_ - cut_)) && pending_) {
+      s.finish = true;
+      pending_ = false;
+    }
+    return s;
+  }
+  // A point at corrected azimuth a belongs to the frame that has begun.
+  bool in_next(int a) const noexcept { return pending_ && wrap(a - cut_) < kFull / 2; }
+  // The begun frame becomes current: its completeness bins with it.
+  void promote_bins() noexcept {
+    bins_ = next_bins_;
+    next_bins_.fill(0);
+  }
+
+  // Completeness bins, marked per firing at its corrected azimuth, for the
+  // frame the firing belongs to.
+  void mark(int a, bool next = false) noexcept {
+    if (in_fov(a)) (next ? next_bins_ : bins_)[static_cast<std::size_t>(a / 100)] = 1;
   }
 
   // Share of the field of view's 1-deg bins fired in the current frame.
@@ -111,9 +142,23 @@ class SpinScan {
   int cut_ = 0, fov_min_ = 0, fov_max_ = kFull;
   float min_r_ = 0.0F, max_r_ = 1000.0F;
   std::vector<float> cos_, sin_;
-  std::array<std::uint8_t, 360> bins_{};
+  std::array<std::uint8_t, 360> bins_{}, next_bins_{};
   int fov_bins_ = 0;
-  int prev_phase_ = -1;
+  // Phase after the cut of the first and last channel to cross it: a cut
+  // where the phase drops by more than 90 deg; a step back across the cut
+  // right after it (the repeated azimuth of a dual-return block) stays after
+  // the cut without re-arming it.
+  struct PhaseTracker {
+    int prev = -1;
+    bool cuts(int phase) noexcept {
+      const bool cut = prev < 0 || phase < prev - 9000;
+      if (!(phase > prev + 27000)) prev = phase;
+      return cut;
+    }
+  };
+  PhaseTracker lead_, trail_;
+  int min_off_ = 0, max_off_ = 0;
+  bool pending_ = false;
   int prev_packet_az_ = -1, span_ = 0;
   std::uint64_t gap_open_ = 0;  // packets of the last gap not yet seen late
   int gap_from_ = 0, gap_to_ = 0;

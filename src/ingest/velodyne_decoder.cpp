@@ -160,7 +160,16 @@ VelodyneDecoder::VelodyneDecoder(VelodyneModel model, VelodyneCalibration calibr
   // Dual return doubles the points of a revolution; 10 % slack for slow rotation.
   const std::size_t per_rev = model_ == VelodyneModel::kVLS128 ? 128 * 1900 : static_cast<std::size_t>(lasers_) * 2 * 2000;
   max_points_ = per_rev * 2 + per_rev / 5;
-  acc_.set_capacity(max_points_);
+  // Frames are cut per channel (spin_scan.hpp): corrected azimuth = firing azimuth - rot_correction.
+  int lo = 0, hi = 0;
+  for (std::size_t i = 0; i < lt_.size(); ++i) {
+    const int off = -static_cast<int>(std::lround(lt_[i].rot_units));
+    lo = i == 0 ? off : std::min(lo, off);
+    hi = i == 0 ? off : std::max(hi, off);
+  }
+  spin_.set_channel_offsets(lo, hi);
+  const auto span = static_cast<std::size_t>(spin_.channel_offset_span()) + 100U;
+  acc_.set_capacity(max_points_, std::min(max_points_, max_points_ * span / static_cast<std::size_t>(kFull) + 2U * 128U * 12U));
   ros_rot_ = opt_.ros_compatible_azimuth && model_ == VelodyneModel::kVLS128;
   // Firing time of each slot after its block [us], and as a share of a firing sequence.
   const Timing tm = timing_of(model_);
@@ -185,6 +194,13 @@ std::string VelodyneDecoder::describe() const {
 void VelodyneDecoder::finish_frame() noexcept {
   if (!acc_.active()) return;
   acc_.finish(spin_.completeness());
+}
+
+// The current frame ends; the one begun near the cut becomes current.
+void VelodyneDecoder::promote_frame() noexcept {
+  acc_.promote(spin_.completeness());
+  spin_.promote_bins();
+  frame_t0_us_ = next_t0_us_;
 }
 
 void VelodyneDecoder::flush() noexcept { finish_frame(); }
@@ -272,17 +288,20 @@ std::optional<RefusalReason> VelodyneDecoder::feed(const std::uint8_t* d, std::s
       const float shift = static_cast<float>(diff) * slot_frac_[static_cast<std::size_t>(slot_index)];
       const int a = wrap(base + static_cast<int>(shift + 0.5F));
       const LaserTable& L = lt_[static_cast<std::size_t>(laser)];
-      // nebula's VLS-128 decoder folds the rotation correction into the
-      // azimuth, rounded to 0.01 deg, and filters the field of view by that.
-      const int ac = ros_rot_ ? wrap(static_cast<int>(std::lround(static_cast<float>(base) + shift - L.rot_units))) : a;
-      // Frame cut where the firing azimuth crosses the cut azimuth.
-      if (spin_.cuts(a)) {
-        finish_frame();
-        acc_.start(next_frame_id_++, 0, host_ns);
-        spin_.clear_bins();
-        frame_t0_us_ = static_cast<std::int64_t>(ts_us) + static_cast<std::int64_t>(block_us + slot);
+      // The corrected azimuth, rounded to 0.01 deg: it decides the frame of
+      // the point (cut per channel, spin_scan.hpp). nebula's VLS-128 decoder
+      // also computes the point from it and filters the field of view by it.
+      const int ac = wrap(static_cast<int>(std::lround(static_cast<float>(base) + shift - L.rot_units)));
+      const std::int64_t fire_us = static_cast<std::int64_t>(ts_us) + static_cast<std::int64_t>(block_us + slot);
+      const SpinScan::Step step = spin_.advance(a);
+      if (step.finish_pending) promote_frame();
+      if (step.begin) {
+        acc_.begin_next(next_frame_id_++, 0, host_ns);
+        next_t0_us_ = fire_us;
       }
-      spin_.mark(a);
+      if (step.finish) promote_frame();
+      const bool next = spin_.in_next(ac);
+      spin_.mark(ac, next);
       const std::uint8_t* px = blk + 4 + static_cast<std::size_t>(j) * 3;
       const std::uint16_t raw = bytes::u16(px);
       if (raw == 0) continue;
@@ -305,10 +324,14 @@ std::optional<RefusalReason> VelodyneDecoder::feed(const std::uint8_t* d, std::s
       const float x = xy * cr + L.horiz_off * sr;
       const float y = -(xy * sr - L.horiz_off * cr);
       const float z = r * L.sin_vert + L.vert_off * L.cos_vert;
-      std::int64_t t = static_cast<std::int64_t>(ts_us) + static_cast<std::int64_t>(block_us + slot) - frame_t0_us_;
+      std::int64_t t = fire_us - (next ? next_t0_us_ : frame_t0_us_);
       if (t < 0) t += 3600LL * 1000000LL;  // the hour rolled over inside the frame
-      acc_.add(x, y, z, static_cast<float>(px[2]), static_cast<std::uint16_t>(laser),
-               static_cast<std::uint32_t>(std::min<std::int64_t>(t * 1000, 0xFFFFFFFFLL)));
+      const auto t_ns = static_cast<std::uint32_t>(std::min<std::int64_t>(t * 1000, 0xFFFFFFFFLL));
+      if (next) {
+        acc_.add_next(x, y, z, static_cast<float>(px[2]), static_cast<std::uint16_t>(laser), t_ns);
+      } else {
+        acc_.add(x, y, z, static_cast<float>(px[2]), static_cast<std::uint16_t>(laser), t_ns);
+      }
     }
   }
   acc_.touch(host_ns);

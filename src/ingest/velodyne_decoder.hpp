@@ -63,6 +63,7 @@ class VelodyneDecoder final : public ScanDecoder {
 
  private:
   void finish_frame() noexcept;
+  void promote_frame() noexcept;
 
   VelodyneModel model_;
   VelodyneCalibration cal_;
@@ -86,7 +87,8 @@ class VelodyneDecoder final : public ScanDecoder {
   FrameAccumulator acc_;
   std::uint32_t next_frame_id_ = 0;
   int last_diff_ = 0;            // azimuth step between firing sequences [0.01 deg]
-  std::int64_t frame_t0_us_ = 0; // packet time of the frame's first point [us, past the hour]
+  std::int64_t frame_t0_us_ = 0; // time of the frame's first point [us, past the hour]
+  std::int64_t next_t0_us_ = 0;  // the same for the frame begun near the cut
 };
 
 }  // namespace rt

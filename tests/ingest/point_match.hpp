@@ -51,4 +51,16 @@ inline double fraction_matched(const PointCloud& a, const PointCloud& b, float r
   return static_cast<double>(hit) / static_cast<double>(a.size());
 }
 
+// The points of `p` whose azimuth about z (atan2(y, x)) is more than
+// `half_width_deg` away from `center_deg`.
+inline PointCloud outside_azimuth_band(const PointCloud& p, double center_deg, double half_width_deg) {
+  PointCloud out;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    double d = std::atan2(p.y[i], p.x[i]) * 180.0 / 3.14159265358979323846 - center_deg;
+    d = std::remainder(d, 360.0);
+    if (std::abs(d) > half_width_deg) out.push_back(p.x[i], p.y[i], p.z[i]);
+  }
+  return out;
+}
+
 }  // namespace rt::test

@@ -20,14 +20,20 @@ struct Case {
   const char* reference;  // nullptr: held back
   std::size_t ref_points;
   double min_range, max_range;
-  double min_match;  // the issue asks 0.999; below it where measured lower (see the report)
+  double min_match;
 };
-// Parameters from each folder's SOURCE.txt (nebula's decoder tests).
+// Parameters from each folder's SOURCE.txt (nebula's decoder tests). Frames
+// are cut per channel at its corrected azimuth, as nebula does (before that,
+// cutting by block azimuth, the QT64 with its +-8.7 deg channel offsets gave
+// 0.9951 / 0.9950: every miss within 9 deg of the cut). Measured, ours in
+// reference / reference in ours: Pandar40P 1.0000 / 1.0000, Pandar64 1.0000 /
+// 1.0000, PandarQT64 1.0000 / 1.0000, PandarQT128 0.9999 / 1.0000, PandarXT16
+// 1.0000 / 1.0000, PandarXT32M 1.0000 / 1.0000.
 const Case kCases[] = {
     {"hesai_pandar40p", "Pandar40P", "Pandar40P.csv", "1673400149711850138.pcd", 56762, 0.3, 200, 0.999},
-    {"hesai_pandar64", "Pandar64", "Pandar64.csv", "1673403880898440686.pcd", 93591, 0.3, 200, 0.998},
-    {"hesai_pandarqt64", "PandarQT64", "PandarQT64.csv", "1673401196087570870.pcd", 34158, 0.1, 60, 0.994},
-    {"hesai_pandarqt128", "PandarQT128", "PandarQT128.csv", "1730273789174759609.pcd", 73560, 0.3, 300, 0.997},
+    {"hesai_pandar64", "Pandar64", "Pandar64.csv", "1673403880898440686.pcd", 93591, 0.3, 200, 0.999},
+    {"hesai_pandarqt64", "PandarQT64", "PandarQT64.csv", "1673401196087570870.pcd", 34158, 0.1, 60, 0.999},
+    {"hesai_pandarqt128", "PandarQT128", "PandarQT128.csv", "1730273789174759609.pcd", 73560, 0.3, 300, 0.999},
     {"hesai_pandarxt16", "PandarXT16", "PandarXT16.csv", "1732848128093928016.pcd", 26287, 0.05, 120, 0.999},
     {"hesai_pandarxt32", "PandarXT32", "PandarXT32.csv", nullptr, 63021, 0.05, 120, 0.999},
     {"hesai_pandarxt32m", "PandarXT32M", "PandarXT32M.csv", "1660893203292679064.pcd", 13574, 0.5, 300, 0.999},
@@ -72,7 +78,7 @@ TEST_CASE("hesai nebula recordings: no refusals, reference clouds matched", "[in
     if (std::string(c.model) == "PandarQT128") CHECK(frames.front().time_source == TimeSource::kHost);
     if (c.reference == nullptr) {
       // No reference: plausible point counts for the scene: nebula's count of
-      // the held-back cloud, up to twice that as we keep both returns of dual mode.
+      // the held-back cloud, more when dual-return pairs differ (we keep both).
       bool plausible = false;
       for (const auto& fr : frames)
         plausible = plausible || (fr.completeness >= 0.999F && fr.points.size() > c.ref_points * 7 / 10 &&

@@ -117,11 +117,29 @@ TEST_CASE("velodyne nebula VLS-128: matches the reference cloud", "[ingest][velo
   PointCloud ref;
   read_pcd((dir / "1585897255376374245.pcd").string(), ref);
   REQUIRE(ref.size() == 208680);
-  const auto [a, b] = best_match(frames, ref);
-  // Measured 0.9963 / 0.9995: ours holds a few points near the frame cut
-  // that nebula moved to its next scan (it cuts by the corrected azimuth).
-  std::printf("VLS-128, ROS azimuths: ours in reference %.4f, reference in ours %.4f\n", a, b);
-  CHECK(a >= 0.996);
+  {
+    const auto [a, b] = best_match(frames, ref);
+    // Whole clouds: measured 0.9896 / 0.9927, all of the misses within 8 deg
+    // of the cut (see below).
+    std::printf("VLS-128, ROS azimuths, whole cloud: ours in reference %.4f, reference in ours %.4f\n", a, b);
+    CHECK(a >= 0.985);
+    CHECK(b >= 0.99);
+  }
+  // We cut each laser's revolution at its own corrected azimuth (spin_scan.hpp).
+  // nebula's VLS-128 decoder cuts by packet: the packet whose first and last
+  // block azimuths straddle the cut and the packet after it stay in the old
+  // scan, and then only the trailing points with a corrected azimuth in
+  // [0, 2) deg move to the next scan (its phase test compares whole degrees
+  // with pi/2). Near the cut, the reference therefore holds some lasers' points
+  // from the other revolution (the same surfaces, 2-20 cm apart from one
+  // revolution to the next). Laser azimuth offsets reach +-6.35 deg and a packet spans 0.6 deg,
+  // so the clouds are compared outside +-8 deg of the cut: measured 1.0000 / 1.0000.
+  const PointCloud ref_cmp = rt::test::outside_azimuth_band(ref, 0.0, 8.0);
+  std::vector<Frame> cmp = frames;
+  for (auto& f : cmp) f.points = rt::test::outside_azimuth_band(f.points, 0.0, 8.0);
+  const auto [a, b] = best_match(cmp, ref_cmp);
+  std::printf("VLS-128, ROS azimuths, outside +-8 deg of the cut: ours in reference %.4f, reference in ours %.4f\n", a, b);
+  CHECK(a >= 0.999);
   CHECK(b >= 0.999);
 }
 

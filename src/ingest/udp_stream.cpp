@@ -82,6 +82,17 @@ UdpPacketStream::UdpPacketStream(UdpOptions options) : opt_(std::move(options)) 
   control_.resize(b * kControlBytes);
   hdrs_.resize(b * sizeof(mmsghdr));
   iovs_.resize(b * sizeof(iovec));
+  auto* hdrs = reinterpret_cast<mmsghdr*>(hdrs_.data());
+  auto* iovs = reinterpret_cast<iovec*>(iovs_.data());
+  for (std::size_t k = 0; k < b; ++k) {
+    iovs[k].iov_base = data_.data() + k * opt_.max_datagram;
+    iovs[k].iov_len = opt_.max_datagram;
+    std::memset(&hdrs[k], 0, sizeof(mmsghdr));
+    hdrs[k].msg_hdr.msg_iov = &iovs[k];
+    hdrs[k].msg_hdr.msg_iovlen = 1;
+    hdrs[k].msg_hdr.msg_control = control_.data() + k * kControlBytes;
+    hdrs[k].msg_hdr.msg_controllen = kControlBytes;
+  }
 }
 
 UdpPacketStream::~UdpPacketStream() {
@@ -96,22 +107,20 @@ PacketStatus UdpPacketStream::next(Packet& packet, std::chrono::milliseconds tim
       const auto wait = std::min<std::int64_t>(opt_.coalesce_us, std::chrono::microseconds(timeout).count());
       if (wait > 0) std::this_thread::sleep_for(std::chrono::microseconds(wait));
     }
-    pollfd pfd{fd_, POLLIN, 0};
-    const int pr = ::poll(&pfd, 1, static_cast<int>(timeout.count()));
-    if (pr <= 0) return PacketStatus::kTimeout;
-    auto* iovs = reinterpret_cast<iovec*>(iovs_.data());
-    for (int i = 0; i < opt_.batch; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      iovs[k].iov_base = data_.data() + k * opt_.max_datagram;
-      iovs[k].iov_len = opt_.max_datagram;
-      std::memset(&hdrs[k], 0, sizeof(mmsghdr));
-      hdrs[k].msg_hdr.msg_iov = &iovs[k];
-      hdrs[k].msg_hdr.msg_iovlen = 1;
-      hdrs[k].msg_hdr.msg_control = control_.data() + k * kControlBytes;
-      hdrs[k].msg_hdr.msg_controllen = kControlBytes;
+    // The headers are set up once; the kernel rewrites only the control
+    // length (and msg_len / flags) of the entries a call filled.
+    for (int i = 0; i < used_; ++i) hdrs[static_cast<std::size_t>(i)].msg_hdr.msg_controllen = kControlBytes;
+    used_ = 0;
+    // After a coalescing wait the datagrams are usually there: try first, poll only when none is.
+    int n = ::recvmmsg(fd_, hdrs, static_cast<unsigned>(opt_.batch), MSG_DONTWAIT, nullptr);
+    if (n <= 0) {
+      pollfd pfd{fd_, POLLIN, 0};
+      const int pr = ::poll(&pfd, 1, static_cast<int>(timeout.count()));
+      if (pr <= 0) return PacketStatus::kTimeout;
+      n = ::recvmmsg(fd_, hdrs, static_cast<unsigned>(opt_.batch), MSG_DONTWAIT, nullptr);
     }
-    const int n = ::recvmmsg(fd_, hdrs, static_cast<unsigned>(opt_.batch), MSG_DONTWAIT, nullptr);
     if (n <= 0) return PacketStatus::kTimeout;
+    used_ = n;
     count_ = n;
     last_batch_full_ = n == opt_.batch;
   }

@@ -50,6 +50,7 @@ class UdpPacketStream final : public PacketStream {
   std::vector<unsigned char> hdrs_;       // mmsghdr array storage
   std::vector<unsigned char> iovs_;       // iovec array storage
   int count_ = 0, index_ = 0;
+  int used_ = 0;  // headers the last recvmmsg filled (their control length to reset)
   bool last_batch_full_ = true;
   std::uint32_t last_ovfl_ = 0;
   std::uint64_t kernel_drops_ = 0;

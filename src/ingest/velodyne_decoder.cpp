@@ -291,15 +291,19 @@ std::optional<RefusalReason> VelodyneDecoder::feed(const std::uint8_t* d, std::s
       // The corrected azimuth, rounded to 0.01 deg: it decides the frame of
       // the point (cut per channel, spin_scan.hpp). nebula's VLS-128 decoder
       // also computes the point from it and filters the field of view by it.
-      const int ac = wrap(static_cast<int>(std::lround(static_cast<float>(base) + shift - L.rot_units)));
+      // (Rounded half up like lround: the float sum is exact in double, shifted positive by a turn.)
+      const int ac = wrap(static_cast<int>(static_cast<double>(static_cast<float>(base) + shift - L.rot_units) + (kFull + 0.5)) - kFull);
       const std::int64_t fire_us = static_cast<std::int64_t>(ts_us) + static_cast<std::int64_t>(block_us + slot);
-      const SpinScan::Step step = spin_.advance(a);
-      if (step.finish_pending) promote_frame();
-      if (step.begin) {
-        acc_.begin_next(next_frame_id_++, 0, host_ns);
-        next_t0_us_ = fire_us;
+      if (a != last_fire_az_) {  // the lasers of a firing group share it; a repeat cannot cut
+        last_fire_az_ = a;
+        const SpinScan::Step step = spin_.advance(a);
+        if (step.finish_pending) promote_frame();
+        if (step.begin) {
+          acc_.begin_next(next_frame_id_++, 0, host_ns);
+          next_t0_us_ = fire_us;
+        }
+        if (step.finish) promote_frame();
       }
-      if (step.finish) promote_frame();
       const bool next = spin_.in_next(ac);
       spin_.mark(ac, next);
       const std::uint8_t* px = blk + 4 + static_cast<std::size_t>(j) * 3;

@@ -88,7 +88,8 @@ class VelodyneDecoder final : public ScanDecoder {
   std::uint32_t next_frame_id_ = 0;
   int last_diff_ = 0;            // azimuth step between firing sequences [0.01 deg]
   std::int64_t frame_t0_us_ = 0; // time of the frame's first point [us, past the hour]
-  std::int64_t next_t0_us_ = 0;  // the same for the frame begun near the cut
+  std::int64_t next_t0_us_ = 0;
+  int last_fire_az_ = -1;        // the firing azimuth last given to spin_.advance()  // the same for the frame begun near the cut
 };
 
 }  // namespace rt

@@ -126,9 +126,9 @@ TEST_CASE("velodyne nebula VLS-128: matches the reference cloud", "[ingest][velo
     CHECK(b >= 0.99);
   }
   // We cut each laser's revolution at its own corrected azimuth (spin_scan.hpp).
-  // nebula's VLS-128 decoder cuts by packet: the packet whose first and last
-  // block azimuths straddle the cut and the packet after it stay in the old
-  // scan, and then only the trailing points with a corrected azimuth in
+  // nebula's VLS-128 decoder cuts by packet: the packet whose block azimuths
+  // cross the cut (when the crossing falls between packets, the first packet
+  // after it) stays whole in the old scan, and then only the trailing points with a corrected azimuth in
   // [0, 2) deg move to the next scan (its phase test compares whole degrees
   // with pi/2). Near the cut, the reference therefore holds some lasers' points
   // from the other revolution (the same surfaces, 2-20 cm apart from one

@@ -136,7 +136,8 @@ struct DaemonConfig {
 // What the sensor sees, from the mounting and the preprocessing limits.
 inline ViewLimits view_limits(const DaemonConfig& c) noexcept {
   const PreprocessConfig& p = c.preprocess;
-  return make_view_limits(c.mounting, p.min_range, p.max_range, p.fov_deg, p.min_elevation_deg, p.max_elevation_deg);
+  return make_view_limits(c.mounting, p.min_range, p.max_range, p.fov_deg, p.min_elevation_deg, p.max_elevation_deg,
+                          p.beam_spacing_deg);
 }
 
 }  // namespace rt

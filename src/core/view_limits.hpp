@@ -20,6 +20,15 @@ struct ViewLimits {
   double min_range = 0.0, max_range = 0.0;  // [m] 3D range in the sensor frame
   double half_fov = 0.0;           // [rad] horizontal half field of view about the sensor's x axis
   double min_elevation = 0.0, max_elevation = 0.0;  // [rad] vertical field of view
+  double beam_spacing = 0.0;       // [rad] vertical angle between adjacent beams; 0 = unknown
+
+  // Ground distance between two adjacent beams' hits on a horizontal surface
+  // at height z, seen at ground range rho (0 when unknown or not below the sensor).
+  double beam_gap(double rho, double z) const noexcept {
+    const double dh = height - z;
+    if (!known || beam_spacing <= 0.0 || dh <= 0.2) return 0.0;
+    return (rho * rho + dh * dh) / dh * beam_spacing;
+  }
 
   bool visible(double x, double y, double z) const noexcept {
     if (!known) return true;
@@ -34,7 +43,8 @@ struct ViewLimits {
 };
 
 inline ViewLimits make_view_limits(const MountingConfig& m, double min_range, double max_range, double fov_deg,
-                                   double min_elevation_deg, double max_elevation_deg) noexcept {
+                                   double min_elevation_deg, double max_elevation_deg,
+                                   double beam_spacing_deg) noexcept {
   constexpr double kDeg = 3.14159265358979323846 / 180.0;
   ViewLimits v;
   v.known = true;
@@ -45,6 +55,7 @@ inline ViewLimits make_view_limits(const MountingConfig& m, double min_range, do
   v.half_fov = 0.5 * fov_deg * kDeg;
   v.min_elevation = min_elevation_deg * kDeg;
   v.max_elevation = max_elevation_deg * kDeg;
+  v.beam_spacing = beam_spacing_deg * kDeg;
   return v;
 }
 

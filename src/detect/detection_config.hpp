@@ -41,13 +41,12 @@ struct DetectionConfig {
   // reaching up to within fragment_z_tolerance of its bottom) across a ground
   // gap of at most 1.5 times the spacing of two adjacent beams on a horizontal
   // surface at its height (from the mounting height and
-  // fragment_beam_spacing_deg), and never more than fragment_max_gap.
+  // preprocess.beam_spacing_deg), and never more than fragment_max_gap.
   // A pedestrian (points down to the ground) never joins; a tree crown above
   // a pedestrian does not reach down to the head. 0 switches joining off.
   double fragment_min_z = 1.0;            // [m]
   double fragment_z_tolerance = 0.3;      // [m]
   double fragment_max_gap = 5.0;          // [m]
-  double fragment_beam_spacing_deg = 0.71;  // [deg] vertical angle between adjacent beams (e1r: 90/127; OS1-128: 0.35)
   // L-shape fitting (Zhang et al. 2017, closeness criterion).
   double lshape_step_deg = 1.0;     // [deg] angular step of the search
   int lshape_coarse_factor = 4;     // coarse-to-fine: first pass at 4 steps, then the step around the best (1 = exhaustive)
@@ -69,7 +68,6 @@ struct DetectionConfig {
     v.field("fragment_min_z", fragment_min_z, {.unit = "m", .min = 0.0, .max = 10.0, .doc = "a cluster whose lowest point is this high is an elevated fragment (roof line) and joins the cluster in front of it; 0 = off", .live = true});
     v.field("fragment_z_tolerance", fragment_z_tolerance, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "the cluster in front must reach up to the fragment's bottom less this", .live = true});
     v.field("fragment_max_gap", fragment_max_gap, {.unit = "m", .min = 0.0, .max = 20.0, .doc = "largest ground gap a fragment joins across", .live = true});
-    v.field("fragment_beam_spacing_deg", fragment_beam_spacing_deg, {.unit = "deg", .min = 0.01, .max = 10.0, .doc = "vertical angle between adjacent beams of the sensor (bounds the joining gap)", .live = true});
     v.field("lshape_step_deg", lshape_step_deg, {.unit = "deg", .min = 0.1, .max = 10.0, .doc = "angular step of the L-shape search", .live = true});
     v.field("lshape_coarse_factor", lshape_coarse_factor, {.min = 1, .max = 30, .doc = "coarse-to-fine factor of the L-shape search (1 = exhaustive)", .live = true});
     v.field("delta_theta_deg", delta_theta_deg, {.unit = "deg", .min = 0.0, .max = 44.0, .doc = "L-shape search half-window around the track's heading", .live = true});

@@ -18,8 +18,8 @@ bool inside_box(const Box2& b, double margin, double x, double y) noexcept {
 }  // namespace
 
 Detector::Detector(const DetectionConfig& config, std::size_t max_points, std::size_t max_detections,
-                   double sensor_height)
-    : config_(config), max_detections_(max_detections), sensor_height_(sensor_height) {
+                   const ViewLimits& view)
+    : config_(config), max_detections_(max_detections), view_(view) {
   clusterer_.reserve(max_points);
   info_.reserve(max_points);
   parent_.reserve(max_points);
@@ -69,12 +69,10 @@ void Detector::summarise(const PointCloud& pts) noexcept {
     ci.bearing = std::atan2(ci.cy, ci.cx);
     const double cb = std::cos(ci.bearing), sb = std::sin(ci.bearing);
     ci.r_near = 1e300;
-    ci.r_far = 0.0;
     ci.b_lo = 1e300;
     ci.b_hi = -1e300;
     for (int k = 0; k < 4; ++k) {
       const double x = (k & 1) != 0 ? ci.x1 : ci.x0, y = (k & 2) != 0 ? ci.y1 : ci.y0;
-      ci.r_far = std::max(ci.r_far, std::hypot(x, y));
       const double b = std::atan2(-x * sb + y * cb, x * cb + y * sb);  // relative to the centroid's bearing
       ci.b_lo = std::min(ci.b_lo, b);
       ci.b_hi = std::max(ci.b_hi, b);
@@ -87,16 +85,10 @@ void Detector::summarise(const PointCloud& pts) noexcept {
 }
 
 double Detector::join_gap_limit(const ClusterInfo& f) const noexcept {
-  double limit = config_.fragment_max_gap;
-  const double dh = sensor_height_ - static_cast<double>(f.z0);
-  if (sensor_height_ > 0.0 && dh > 0.2) {
-    // Two adjacent beams (Δθ apart) hit a horizontal surface at height z0,
-    // seen at ground range ρ, Δρ ≈ (ρ² + Δh²) / Δh · Δθ apart; allow 1.5 of that.
-    const double rho = f.r_near;
-    const double spacing = (rho * rho + dh * dh) / dh * config_.fragment_beam_spacing_deg * kDeg;
-    limit = std::min(limit, 1.5 * spacing);
-  }
-  return limit;
+  // Two adjacent beams (Δθ apart) hit a horizontal surface at height z0,
+  // seen at ground range ρ, Δρ ≈ (ρ² + Δh²) / Δh · Δθ apart; allow 1.5 of that.
+  const double spacing = view_.beam_gap(f.r_near, static_cast<double>(f.z0));
+  return spacing > 0.0 ? std::min(config_.fragment_max_gap, 1.5 * spacing) : config_.fragment_max_gap;
 }
 
 void Detector::unite(std::uint32_t a, std::uint32_t b) noexcept {
@@ -119,7 +111,10 @@ void Detector::join_fragments() noexcept {
       const ClusterInfo& si = info_[s];
       if (s == f || !si.usable || si.r_near >= fi.r_near) continue;  // the support is nearer to the sensor
       if (si.z1 + config_.fragment_z_tolerance < fi.z0) continue;    // and reaches up to the fragment
-      const double gap = fi.r_near - si.r_far;
+      // The ground gap between the two extents (0 when they overlap).
+      const double gx = std::max({0.0, static_cast<double>(si.x0 - fi.x1), static_cast<double>(fi.x0 - si.x1)});
+      const double gy = std::max({0.0, static_cast<double>(si.y0 - fi.y1), static_cast<double>(fi.y0 - si.y1)});
+      const double gap = std::hypot(gx, gy);
       if (gap > limit || gap >= best) continue;
       // Bearing intervals overlap (both relative to the fragment's bearing).
       const double off = wrap_angle(si.bearing - fi.bearing);
@@ -189,10 +184,11 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
     g.cy = sy / n;
     g.n = n;
   }
-  // Merging: the predicted box containing the group's centroid (or touched
-  // by its extent: a fragment whose centroid falls just outside the predicted
-  // box still touches it); the nearest centre when boxes overlap, so two
-  // close tracks keep their own clusters.
+  // Merging (paper): the predicted box (grown by merge_margin) containing the
+  // group's centroid; the nearest centre when boxes overlap, so two close
+  // tracks keep their own clusters. A cluster merely touching the box is
+  // taken only when it is a fragment: a whole neighbour (parked cars 0.65 m
+  // apart) would grow one box over the whole row.
   const std::size_t nh = std::min(hints.size(), head_.capacity());
   head_.assign(nh, -1);
   for (std::size_t r = 0; r < nc; ++r) {
@@ -203,7 +199,11 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
     double best = 1e300;
     for (std::size_t h = 0; h < nh; ++h) {
       const Box2& b = hints[h].box;
-      if (!inside_box(b, config_.merge_margin, g.cx, g.cy) && !boxes_overlap(b, extent, 0.0)) continue;
+      // A fragment (a part far smaller than the track's object: a side's
+      // column or a roof line of a vehicle partly outside its predicted box)
+      // also merges when it touches the box.
+      const bool fragment = g.n * 4 <= hints[h].num_points;
+      if (!inside_box(b, config_.merge_margin, g.cx, g.cy) && !(fragment && boxes_overlap(b, extent, 0.0))) continue;
       const double d2 = (b.x - g.cx) * (b.x - g.cx) + (b.y - g.cy) * (b.y - g.cy);
       if (d2 < best) {
         best = d2;

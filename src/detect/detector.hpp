@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/point_cloud.hpp"
+#include "core/view_limits.hpp"
 #include "detect/box_fitting.hpp"
 #include "detect/detection_config.hpp"
 #include "detect/euclidean_clusterer.hpp"
@@ -18,6 +19,7 @@ namespace rt {
 struct TrackHint {
   Box2 box;               // predicted centre, heading, estimated l and w
   bool cylinder = false;  // the track is classed pedestrian: fit a cylinder
+  std::uint32_t num_points = 0;  // points of the track's last detection (tells a fragment from an object)
 };
 
 struct Detection {
@@ -41,12 +43,12 @@ struct DetectorStats {
 
 class Detector {
  public:
-  // `sensor_height` [m] bounds the gap over which an elevated fragment joins
-  // the cluster in front of it (DetectionConfig::fragment_beam_spacing_deg); 0 = unknown.
+  // `view` (mounting height, beam spacing) bounds the gap over which an
+  // elevated fragment joins the cluster in front of it; default: unknown.
   Detector(const DetectionConfig& config, std::size_t max_points, std::size_t max_detections,
-           double sensor_height = 0.0);
+           const ViewLimits& view = {});
   void reconfigure(const DetectionConfig& config) { config_ = config; }
-  void set_sensor_height(double h) noexcept { sensor_height_ = h; }
+  void set_view(const ViewLimits& view) noexcept { view_ = view; }
   // `out` is cleared and filled; it holds at most max_detections (capacity reserved here).
   void detect(const PointCloud& pts, const std::vector<TrackHint>& hints, std::vector<Detection>& out,
               DetectorStats& stats) noexcept;
@@ -58,7 +60,7 @@ class Detector {
     double cx = 0, cy = 0;                      // centroid [m]
     float x0 = 0, x1 = 0, y0 = 0, y1 = 0;       // ground-plane extent [m]
     float z0 = 0, z1 = 0;                       // lowest and highest point [m]
-    double r_near = 0, r_far = 0;               // ground range interval of the extent [m]
+    double r_near = 0;                          // ground range of the extent's nearest point [m]
     double bearing = 0, b_lo = 0, b_hi = 0;     // centroid bearing, extent's bearings relative to it [rad]
     std::uint32_t n = 0;
     bool usable = true;                         // finite
@@ -75,7 +77,7 @@ class Detector {
   DetectionConfig config_;
   EuclideanClusterer clusterer_;
   std::size_t max_detections_;
-  double sensor_height_ = 0.0;          // [m] above the ground; 0 = unknown
+  ViewLimits view_;
   std::vector<ClusterInfo> info_;       // per cluster; at a group's root, the group's
   std::vector<std::uint32_t> parent_;   // cluster -> its group's root (fragment joining)
   std::vector<std::int32_t> owner_;     // per group root: hint owning it, -1 = none, -2 = no box

@@ -32,6 +32,11 @@ struct PreprocessConfig {
   // is ±22.5°.
   double min_elevation_deg = -45.0;  // [deg]
   double max_elevation_deg = 45.0;   // [deg]
+  // Vertical angle between adjacent beams (e1r: 90/127 = 0.71; OS1-128: 0.35).
+  // How far apart the beams land on a surface tells the detector which gaps
+  // are no gaps (fragment joining) and the tracker which box ends are too
+  // sparsely sampled to be trusted.
+  double beam_spacing_deg = 0.71;    // [deg]
   double ground_z = 0.2;          // [m] p_z,min: points at or below are ground
   // Ground plane: the height threshold applies above a plane z = a x + b y + c
   // fitted (least squares, two passes) to the points within this band of the
@@ -50,6 +55,7 @@ struct PreprocessConfig {
     v.field("fov_deg", fov_deg, {.unit = "deg", .min = 1.0, .max = 360.0, .doc = "horizontal field of view kept", .live = true});
     v.field("min_elevation_deg", min_elevation_deg, {.unit = "deg", .min = -90.0, .max = 90.0, .doc = "lowest beam's elevation in the sensor frame (tells the tracker where the view ends)", .live = true});
     v.field("max_elevation_deg", max_elevation_deg, {.unit = "deg", .min = -90.0, .max = 90.0, .doc = "highest beam's elevation in the sensor frame", .live = true});
+    v.field("beam_spacing_deg", beam_spacing_deg, {.unit = "deg", .min = 0.01, .max = 10.0, .doc = "vertical angle between adjacent beams of the sensor", .live = true});
     v.field("ground_z", ground_z, {.unit = "m", .min = -5.0, .max = 5.0, .doc = "ground removal threshold p_z,min", .live = true});
     v.field("ground_fit_band", ground_fit_band, {.unit = "m", .min = 0.0, .max = 2.0, .doc = "band around the ground estimate whose points fit the ground plane (0 = flat ground z = 0)", .live = true});
     v.field("ground_fit_max_slope", ground_fit_max_slope, {.min = 0.0, .max = 1.0, .doc = "largest ground slope accepted from the plane fit", .live = true});

@@ -35,8 +35,7 @@ Tracker::Tracker(const DetectionConfig& detection, const TrackingConfig& trackin
     : detection_(detection),
       tracking_(tracking),
       view_(view),
-      detector_(detection, max_points, static_cast<std::size_t>(std::max(1, tracking.max_tracks)) * 4,
-                view.known ? view.height : 0.0) {
+      detector_(detection, max_points, static_cast<std::size_t>(std::max(1, tracking.max_tracks)) * 4, view) {
   const auto max_tracks = static_cast<std::size_t>(std::max(1, tracking_.max_tracks));
   const std::size_t max_det = max_tracks * 4;
   tracks_.reserve(max_tracks);
@@ -61,7 +60,7 @@ void Tracker::reconfigure(const DetectionConfig& detection, const TrackingConfig
 
 void Tracker::set_view(const ViewLimits& view) noexcept {
   view_ = view;
-  detector_.set_sensor_height(view.known ? view.height : 0.0);
+  detector_.set_view(view);
 }
 
 bool Tracker::end_cut(const Box2& b, double height, int axis, int sign) const noexcept {
@@ -73,6 +72,13 @@ bool Tracker::end_cut(const Box2& b, double height, int axis, int sign) const no
   const double half = 0.5 * (axis == 0 ? b.l : b.w), across = 0.5 * (axis == 0 ? b.w : b.l);
   const double ex = b.x + sign * (half + 0.5) * ux, ey = b.y + sign * (half + 0.5) * uy;
   const double top = std::max(0.5, height);
+  // The far end of a sparsely sampled top: the next beam lands metres beyond it.
+  const double ox = b.x - sign * half * ux, oy = b.y - sign * half * uy;  // the other end
+  const double r_end = std::hypot(ex, ey);
+  if (tracking_.end_sampling_gap > 0.0 && r_end > std::hypot(ox, oy) &&
+      view_.beam_gap(r_end, height) > tracking_.end_sampling_gap) {
+    return true;
+  }
   for (const double a : {-across, 0.0, across}) {
     const double px = ex - a * uy, py = ey + a * ux;
     for (const double z : {0.3, top}) {
@@ -155,6 +161,7 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
   double r_yaw = tracking_.r_yaw_deg * kDeg;
   double yaw_meas = b.yaw;
   std::array<bool, 2> cut{false, false};  // l and w axis: an end cut by the edge of the view
+  double grow_x = 0.0, grow_y = 0.0;       // [m] growth of a cut box into its cut side
   if (d.cylinder) {
     // A cylinder carries no heading; a moving one takes it from the velocity.
     with_yaw = speed > tracking_.cylinder_heading_speed &&
@@ -169,9 +176,13 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
     if (k % 2 == 1) std::swap(b.l, b.w);
     b.yaw = yaw_meas;
     // A box whose one end is cut by the edge of the view (the range limit, the
-    // field of view) is held by its other end, the object's real one, and
-    // grown to the longest side seen (or the settled estimate) beyond it:
-    // its centre then moves with the object, not with the edge of the view.
+    // field of view, a top sampled too sparsely to show where it ends) is
+    // measured by its other end, the object's real one: the centre fed to
+    // the filter is that end plus half the side known so far (the settled
+    // estimate or the longest side seen), so the filter sees the real end
+    // move, not the edge of the view. Where the box has grown beyond the
+    // known side, the state is moved into the cut side by half the growth
+    // after the update: the box grows there instead of the centre lagging.
     const double settled = tracking_.dim_settled_std;
     bool held = false;
     for (int axis = 0; axis < 2; ++axis) {
@@ -181,13 +192,18 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
       const auto& grid = t.dims[static_cast<std::size_t>(axis)];
       const double seen = axis == 0 ? t.seen_l : t.seen_w;
       const double side = axis == 0 ? b.l : b.w;
-      const double full = grid.stddev() < settled ? grid.mean() : seen;
-      if (full <= side) continue;
+      const double known = std::max(seen, grid.stddev() < settled ? grid.mean() : 0.0);
+      if (known <= 0.0) continue;
       const double c = std::cos(b.yaw), s = std::sin(b.yaw);
       const double ux = axis == 0 ? c : -s, uy = axis == 0 ? s : c;
-      const double g = 0.5 * (full - side) * (cut_pos ? 1.0 : -1.0);
+      const double dir = cut_pos ? 1.0 : -1.0;
+      const double g = 0.5 * (known - side) * dir;  // observed end + known/2
       b.x += g * ux;
       b.y += g * uy;
+      if (side > known) {
+        grow_x += 0.5 * (side - known) * dir * ux;
+        grow_y += 0.5 * (side - known) * dir * uy;
+      }
       held = true;
     }
     // A partly visible box is short on its far side: once the size is
@@ -213,6 +229,8 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
     }
   }
   kf_update(t.x, t.P, Eigen::Vector3d(b.x, b.y, yaw_meas), with_yaw, tracking_.r_pos, r_yaw);
+  t.x(0) += grow_x;
+  t.x(1) += grow_y;
   // Dimensions (measured sides, not the grown box).
   double l = d.box.l, w = d.box.w;
   if (!d.cylinder && quadrant_to(d.box.yaw, t.x(4)) % 2 == 1) std::swap(l, w);
@@ -240,16 +258,20 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
   t.num_points = d.num_points;
   t.associated = true;
   ++t.assoc_frames;
-  align_heading(t, stats);
+  align_heading(t, d.cylinder, stats);
 }
 
-void Tracker::align_heading(Track& t, TrackerStats& stats) const noexcept {
+void Tracker::align_heading(Track& t, bool cylinder, TrackerStats& stats) const noexcept {
   // The heading is born modulo 180° (and a box seen from one side can be
   // born 90° off). Once the velocity is trusted, the heading is snapped to
-  // the velocity's quadrant: it never points against the motion.
+  // the velocity's quadrant: it never points against the motion. A cylinder
+  // (a pedestrian) has no heading of its own: it follows the velocity from
+  // cylinder_heading_speed on (a walker at 1.2 m/s would otherwise turn
+  // round only as fast as the yaw-rate noise lets it).
   const double speed = std::hypot(t.x(2), t.x(3));
-  if (speed < tracking_.heading_align_speed ||
-      t.assoc_frames < static_cast<std::uint32_t>(tracking_.heading_align_frames)) {
+  if (t.assoc_frames < static_cast<std::uint32_t>(tracking_.heading_align_frames)) return;
+  if (speed < (cylinder ? tracking_.cylinder_heading_speed : tracking_.heading_align_speed)) {
+    if (!cylinder) align_static_box(t, stats);
     return;
   }
   const int k = quadrant_to(t.x(4), std::atan2(t.x(3), t.x(2)));
@@ -261,7 +283,7 @@ void Tracker::align_heading(Track& t, TrackerStats& stats) const noexcept {
     const double ratio = t.dims[0].mean() / std::max(1e-3, t.dims[1].mean());
     const bool young = t.assoc_frames < static_cast<std::uint32_t>(tracking_.heading_align_frames + tracking_.heading_young_frames);
     const bool square = ratio > 1.0 / tracking_.heading_square_ratio && ratio < tracking_.heading_square_ratio;
-    if (!young && !square) return;
+    if (!young && !square && !cylinder) return;
   }
   t.x(4) = wrap_angle(t.x(4) + k * kHalfPi);
   if (k % 2 == 1) {
@@ -269,6 +291,20 @@ void Tracker::align_heading(Track& t, TrackerStats& stats) const noexcept {
     std::swap(t.meas_l, t.meas_w);
     std::swap(t.seen_l, t.seen_w);
   }
+  ++stats.heading_corrections;
+}
+
+void Tracker::align_static_box(Track& t, TrackerStats& stats) const noexcept {
+  // Without motion only the box tells the heading: l is the longer side.
+  // A settled width clearly above the settled length is a box held 90° off
+  // (born from its short end face): turn it and swap the sides.
+  const double settled = tracking_.dim_settled_std;
+  if (t.dims[0].stddev() >= settled || t.dims[1].stddev() >= settled) return;
+  if (t.dims[1].mean() < tracking_.heading_square_ratio * t.dims[0].mean()) return;
+  t.x(4) = wrap_angle(t.x(4) + kHalfPi);
+  t.dims[0].swap(t.dims[1]);
+  std::swap(t.meas_l, t.meas_w);
+  std::swap(t.seen_l, t.seen_w);
   ++stats.heading_corrections;
 }
 
@@ -431,6 +467,7 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
     h.box = {t.x(0), t.x(1), t.x(4), t.dims[0].mean(), t.dims[1].mean()};
     const auto ped = static_cast<std::size_t>(ObjectClass::kPedestrian);
     h.cylinder = argmax_class(t.cls_smoothed) == ObjectClass::kPedestrian && t.cls_smoothed[ped] > 0.5;
+    h.num_points = t.num_points;
     hints_.push_back(h);
   }
 

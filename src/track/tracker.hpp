@@ -97,7 +97,8 @@ class Tracker {
 
   void predict(Track& t, double dt, double now) const noexcept;
   void update(Track& t, const Detection& d, TrackerStats& stats) noexcept;
-  void align_heading(Track& t, TrackerStats& stats) const noexcept;
+  void align_heading(Track& t, bool cylinder, TrackerStats& stats) const noexcept;
+  void align_static_box(Track& t, TrackerStats& stats) const noexcept;
   bool end_cut(const Box2& b, double height, int axis, int sign) const noexcept;
   void refresh(Track& t, double now) noexcept;
   void birth(const Detection& d, double now) noexcept;

@@ -79,6 +79,11 @@ struct TrackingConfig {
   int heading_young_frames = 40;
   double heading_square_ratio = 1.3; // l/w below this is near-square: a 90° snap stays allowed
   double end_on_angle_deg = 30.0;    // [deg] a box side within this of the line of sight is seen end-on and does not shrink
+  // [m] a box's far end whose top is sampled sparser than this (two beams'
+  // hits on a surface at the box's height, preprocess.beam_spacing_deg) is
+  // no evidence of where the object ends: it counts as cut by the view, and
+  // the box is held by its near end (a truck roof at 27 m: ~4 m between beams).
+  double end_sampling_gap = 1.0;
   double cylinder_heading_speed = 0.8;  // [m/s] cylinders measure the heading from the velocity above this speed
 
   // --- Dimension estimation (paper, section "Dimension Estimation", after Aeberhard).
@@ -165,6 +170,7 @@ struct TrackingConfig {
     v.field("heading_young_frames", heading_young_frames, {.unit = "frames", .min = 0, .max = 1000, .doc = "frames during which a 90 deg heading snap is allowed", .live = true});
     v.field("heading_square_ratio", heading_square_ratio, {.min = 1.0, .max = 5.0, .doc = "l/w below which a box is near-square (90 deg snap allowed)", .live = true});
     v.field("end_on_angle_deg", end_on_angle_deg, {.unit = "deg", .min = 0.0, .max = 89.0, .doc = "angle to the line of sight within which a side is seen end-on", .live = true});
+    v.field("end_sampling_gap", end_sampling_gap, {.unit = "m", .min = 0.0, .max = 20.0, .doc = "a far box end sampled sparser than this counts as cut by the view (0 = never)", .live = true});
     v.field("cylinder_heading_speed", cylinder_heading_speed, {.unit = "m/s", .min = 0.0, .max = 50.0, .doc = "speed above which cylinder fits take the heading from the velocity", .live = true});
     v.field("dim_cell", dim_cell, {.unit = "m", .min = 0.01, .max = 1.0, .doc = "cell size of the dimension grids", .live = false});
     v.field("dim_max", dim_max, {.unit = "m", .doc = "largest l w h of the dimension grids", .live = false});

@@ -186,8 +186,10 @@ TEST_CASE("Elevated fragments (roof scan lines) join the cluster in front of the
   rt::DetectionConfig cfg;
   std::vector<rt::Detection> out;
   rt::DetectorStats st;
+  const rt::MountingConfig pole;  // the paper's node: 5.9 m up
+  auto view = [&](double beam_spacing_deg) { return rt::make_view_limits(pole, 0.5, 30.0, 120.0, -45.0, 45.0, beam_spacing_deg); };
   SECTION("joined") {
-    rt::Detector det(cfg, pc.size(), 64, 5.9);
+    rt::Detector det(cfg, pc.size(), 64, view(0.71));
     det.detect(pc, {}, out, st);
     CHECK(st.clusters == 6);
     REQUIRE(out.size() == 4);  // truck (3 clusters), pedestrian, pedestrian, crown
@@ -201,14 +203,13 @@ TEST_CASE("Elevated fragments (roof scan lines) join the cluster in front of the
   SECTION("the gap is bounded by the beam spacing at the fragment's height") {
     // 0.1 deg between beams: at 23 m, 2.4 m below the sensor, beams hit the roof
     // 0.39 m apart, so a 1.5 m gap is no gap between two beams.
-    cfg.fragment_beam_spacing_deg = 0.1;
-    rt::Detector det(cfg, pc.size(), 64, 5.9);
+    rt::Detector det(cfg, pc.size(), 64, view(0.1));
     det.detect(pc, {}, out, st);
     CHECK(out.size() == 6);
   }
   SECTION("off") {
     cfg.fragment_min_z = 0.0;
-    rt::Detector det(cfg, pc.size(), 64, 5.9);
+    rt::Detector det(cfg, pc.size(), 64, view(0.71));
     det.detect(pc, {}, out, st);
     CHECK(out.size() == 6);
   }

@@ -1,6 +1,6 @@
 # A dense scene: 54 actors at once -- a queue of cars in each lane of the main
 # road, queues waiting on the side street and the vehicles that just crossed,
-# three walking lanes on each sidewalk and the bike lanes -- to load the
+# three walking lanes 1.2 m apart on each sidewalk and the bike lanes -- to load the
 # tracker and check culling. Physically consistent: no two actors ever
 # overlap (roadside-sim refuses a scene where they do); one speed per lane.
 name: dense_scene
@@ -36,24 +36,24 @@ actors:
   - {id: 26, class: car, speed: 5.5, waypoints: [[13.25, -12.5], [13.25, -57.5]]}
   - {id: 27, class: motorcycle, speed: 5.5, waypoints: [[13.25, -19.5], [13.25, -64.5]]}
   - {id: 28, class: car, speed: 5.5, waypoints: [[13.25, -26.5], [13.25, -71.5]]}
-  - {id: 29, class: pedestrian, speed: 1.3, waypoints: [[2, 6.2], [22, 6.2]]}
-  - {id: 30, class: pedestrian, speed: 1.3, waypoints: [[8, 6.2], [28, 6.2]]}
-  - {id: 31, class: pedestrian, speed: 1.3, waypoints: [[14, 6.2], [34, 6.2]]}
-  - {id: 32, class: pedestrian, speed: 1.1, waypoints: [[24, 7.0], [4, 7.0]]}
-  - {id: 33, class: pedestrian, speed: 1.1, waypoints: [[18, 7.0], [-2, 7.0]]}
-  - {id: 34, class: pedestrian, speed: 1.1, waypoints: [[12, 7.0], [-8, 7.0]]}
-  - {id: 35, class: pedestrian, speed: 1.1, waypoints: [[6, 7.0], [-14, 7.0]]}
-  - {id: 36, class: pedestrian, speed: 1.5, waypoints: [[0, 7.8], [20, 7.8]]}
-  - {id: 37, class: pedestrian, speed: 1.5, waypoints: [[9, 7.8], [29, 7.8]]}
-  - {id: 38, class: pedestrian, speed: 1.5, waypoints: [[18, 7.8], [38, 7.8]]}
-  - {id: 39, class: pedestrian, speed: 1.2, waypoints: [[26, -6.2], [6, -6.2]]}
-  - {id: 40, class: pedestrian, speed: 1.2, waypoints: [[20, -6.2], [0, -6.2]]}
-  - {id: 41, class: pedestrian, speed: 1.2, waypoints: [[14, -6.2], [-6, -6.2]]}
-  - {id: 42, class: pedestrian, speed: 1.4, waypoints: [[1, -7.0], [21, -7.0]]}
-  - {id: 43, class: pedestrian, speed: 1.4, waypoints: [[7, -7.0], [27, -7.0]]}
-  - {id: 44, class: pedestrian, speed: 1.4, waypoints: [[13, -7.0], [33, -7.0]]}
-  - {id: 45, class: pedestrian, speed: 1.4, waypoints: [[19, -7.0], [39, -7.0]]}
-  - {id: 46, class: pedestrian, speed: 1.0, waypoints: [[22, -7.8], [2, -7.8]]}
+  - {id: 29, class: pedestrian, speed: 1.3, waypoints: [[2, 5.6], [22, 5.6]]}
+  - {id: 30, class: pedestrian, speed: 1.3, waypoints: [[8, 5.6], [28, 5.6]]}
+  - {id: 31, class: pedestrian, speed: 1.3, waypoints: [[14, 5.6], [34, 5.6]]}
+  - {id: 32, class: pedestrian, speed: 1.1, waypoints: [[24, 6.8], [4, 6.8]]}
+  - {id: 33, class: pedestrian, speed: 1.1, waypoints: [[18, 6.8], [-2, 6.8]]}
+  - {id: 34, class: pedestrian, speed: 1.1, waypoints: [[12, 6.8], [-8, 6.8]]}
+  - {id: 35, class: pedestrian, speed: 1.1, waypoints: [[6, 6.8], [-14, 6.8]]}
+  - {id: 36, class: pedestrian, speed: 1.5, waypoints: [[0, 8.0], [20, 8.0]]}
+  - {id: 37, class: pedestrian, speed: 1.5, waypoints: [[9, 8.0], [29, 8.0]]}
+  - {id: 38, class: pedestrian, speed: 1.5, waypoints: [[18, 8.0], [38, 8.0]]}
+  - {id: 39, class: pedestrian, speed: 1.2, waypoints: [[26, -5.6], [6, -5.6]]}
+  - {id: 40, class: pedestrian, speed: 1.2, waypoints: [[20, -5.6], [0, -5.6]]}
+  - {id: 41, class: pedestrian, speed: 1.2, waypoints: [[14, -5.6], [-6, -5.6]]}
+  - {id: 42, class: pedestrian, speed: 1.4, waypoints: [[1, -6.8], [21, -6.8]]}
+  - {id: 43, class: pedestrian, speed: 1.4, waypoints: [[7, -6.8], [27, -6.8]]}
+  - {id: 44, class: pedestrian, speed: 1.4, waypoints: [[13, -6.8], [33, -6.8]]}
+  - {id: 45, class: pedestrian, speed: 1.4, waypoints: [[19, -6.8], [39, -6.8]]}
+  - {id: 46, class: pedestrian, speed: 1.0, waypoints: [[22, -8.0], [2, -8.0]]}
   - {id: 47, class: cyclist, speed: 4.3, waypoints: [[-5, -4.0], [45, -4.0]]}
   - {id: 48, class: cyclist, speed: 4.3, waypoints: [[5, -4.0], [55, -4.0]]}
   - {id: 49, class: cyclist, speed: 4.3, waypoints: [[15, -4.0], [65, -4.0]]}

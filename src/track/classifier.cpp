@@ -28,8 +28,8 @@ ClassVector classify_dimension(const TrackingConfig& cfg, int dim, double d, dou
   ClassVector p{};
   for (int j = 0; j < kOther; ++j) {
     const ClassPrior& c = cfg.class_priors[static_cast<std::size_t>(j)];
-    const double mu = dim == 0 ? c.length_mean : c.width_mean;
-    const double sd = dim == 0 ? c.length_std : c.width_std;
+    const double mu = dim == 0 ? c.length_mean : (dim == 1 ? c.width_mean : c.height_mean);
+    const double sd = dim == 0 ? c.length_std : (dim == 1 ? c.width_std : c.height_std);
     p[static_cast<std::size_t>(j)] = normal_pdf(d, mu, sd * sd + d_std * d_std);
   }
   // Other: uniform density over [0, d_max] of that dimension.
@@ -40,11 +40,15 @@ ClassVector classify_dimension(const TrackingConfig& cfg, int dim, double d, dou
 }
 
 ClassVector classify(const TrackingConfig& cfg, double l, double l_std, double w, double w_std,
-                     double speed) noexcept {
+                     double speed, double h, double h_std) noexcept {
   const ClassVector pl = classify_dimension(cfg, 0, l, l_std);
   const ClassVector pw = classify_dimension(cfg, 1, w, w_std);
   ClassVector c{};
   for (std::size_t j = 0; j < c.size(); ++j) c[j] = pl[j] * pw[j];
+  if (h >= 0.0) {
+    const ClassVector ph = classify_dimension(cfg, 2, h, h_std);
+    for (std::size_t j = 0; j < c.size(); ++j) c[j] *= ph[j];
+  }
   if (speed >= 0.0) {
     for (int j = 0; j < kOther; ++j) {
       const double vmax = cfg.class_priors[static_cast<std::size_t>(j)].max_speed;

@@ -16,12 +16,13 @@ namespace rt {
 
 using ClassVector = std::array<double, kNumClasses>;
 
-// The posterior over classes for one dimension (0 = length, 1 = width), uniform class priors.
+// The posterior over classes for one dimension (0 = length, 1 = width, 2 = height), uniform class priors.
 ClassVector classify_dimension(const TrackingConfig& cfg, int dim, double d, double d_std) noexcept;
 
-// The instantaneous class vector from the estimated l and w (and speed [m/s], < 0 to ignore it).
+// The instantaneous class vector from the estimated l and w (and speed [m/s],
+// and height h [m]; < 0 to ignore either).
 ClassVector classify(const TrackingConfig& cfg, double l, double l_std, double w, double w_std,
-                     double speed) noexcept;
+                     double speed, double h = -1.0, double h_std = 0.0) noexcept;
 
 // Temporal smoothing of the class vector: c_s <- β c_s + (1 - β) c.
 void smooth_classes(ClassVector& smoothed, const ClassVector& instant, double beta) noexcept;

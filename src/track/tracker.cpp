@@ -323,7 +323,7 @@ void Tracker::refresh(Track& t, double now) noexcept {
   t.existence = existence(tracking_, t.age_frames, t.history).p;
   const bool speed_known = t.assoc_frames >= static_cast<std::uint32_t>(tracking_.heading_align_frames);
   t.cls = classify(tracking_, l, t.dims[0].stddev(), w, t.dims[1].stddev(),
-                   speed_known ? std::hypot(t.x(2), t.x(3)) : -1.0);
+                   speed_known ? std::hypot(t.x(2), t.x(3)) : -1.0, t.dims[2].mean(), t.dims[2].stddev());
   smooth_classes(t.cls_smoothed, t.cls, tracking_.class_smoothing);
 }
 

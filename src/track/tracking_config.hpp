@@ -18,12 +18,16 @@ struct ClassPrior {
   double width_mean = 0.6;   // [m]
   double width_std = 0.2;    // [m]
   double max_speed = 100.0;  // [m/s] speeds well above this make the class unlikely (project's addition)
+  double height_mean = 1.5;  // [m] (project's addition: a pole sees every top)
+  double height_std = 0.3;   // [m]
 
   template <class V> void visit(V& v) {
     v.field("length_mean", length_mean, {.unit = "m", .min = 0.0, .max = 50.0, .doc = "mean length of the class"});
     v.field("length_std", length_std, {.unit = "m", .min = 0.01, .max = 20.0, .doc = "standard deviation of the length"});
     v.field("width_mean", width_mean, {.unit = "m", .min = 0.0, .max = 10.0, .doc = "mean width of the class"});
     v.field("width_std", width_std, {.unit = "m", .min = 0.01, .max = 5.0, .doc = "standard deviation of the width"});
+    v.field("height_mean", height_mean, {.unit = "m", .min = 0.0, .max = 10.0, .doc = "mean height of the class"});
+    v.field("height_std", height_std, {.unit = "m", .min = 0.01, .max = 5.0, .doc = "standard deviation of the height"});
     v.field("max_speed", max_speed, {.unit = "m/s", .min = 0.0, .max = 200.0, .doc = "speed above which the class fades out (soft, 0.5 m/s logistic)"});
   }
 };
@@ -116,13 +120,18 @@ struct TrackingConfig {
   // the figure "length_classification"; widths are the project's choice:
   // pedestrian 0.6 (shoulder breadth ~0.5 m plus arms), bicycle handlebars
   // 0.6-0.7 m, motorcycle 0.8 m, car 1.85 m (mean of current passenger cars),
-  // truck 2.5 m (2.55-2.6 m legal limit in the EU/Canada).
+  // truck 2.5 m (2.55-2.6 m legal limit in the EU/Canada). Heights, also
+  // the project's choice: a pole sees the top of everything, and height is
+  // what tells a truck seen in part (8 m of it) from a car: adults 1.7 m
+  // (1.5-1.9), a rider on a bicycle 1.7 m, on a motorcycle 1.4 m, passenger
+  // cars 1.5 m (1.4 m saloons to 1.9 m vans), trucks and buses 3.3 m (2.6 m
+  // box vans to the 4 m limit).
   std::array<ClassPrior, 5> class_priors{{
-      {1.0, 0.2, 0.6, 0.2, 4.0},     // pedestrian (running 4 m/s)
-      {1.8, 0.3, 0.65, 0.2, 15.0},   // cyclist
-      {2.2, 0.5, 0.8, 0.25, 60.0},   // motorcycle
-      {4.8, 0.74, 1.85, 0.25, 60.0},  // car
-      {12.0, 2.0, 2.5, 0.3, 40.0},   // truck
+      {1.0, 0.2, 0.6, 0.2, 4.0, 1.7, 0.2},      // pedestrian (running 4 m/s)
+      {1.8, 0.3, 0.65, 0.2, 15.0, 1.7, 0.25},   // cyclist
+      {2.2, 0.5, 0.8, 0.25, 60.0, 1.4, 0.25},   // motorcycle
+      {4.8, 0.74, 1.85, 0.25, 60.0, 1.5, 0.25},  // car
+      {12.0, 2.0, 2.5, 0.3, 40.0, 3.3, 0.5},    // truck
   }};
   // "Other": a flat likelihood (a uniform density over 0..d_max) in each
   // dimension, so it wins only when the box fits no class, e.g. 7 m long.

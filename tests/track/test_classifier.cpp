@@ -76,3 +76,21 @@ TEST_CASE("The smoothed class keeps a cyclist through a short face-on view", "[t
   }
   CHECK(flips == 0);
 }
+
+TEST_CASE("Classification: height tells a truck seen in part from a car", "[track][classifier]") {
+  const rt::TrackingConfig cfg;
+  const auto truck = static_cast<std::size_t>(ObjectClass::kTruck);
+  // 6 m of a 12 m truck (the rest cut by the range limit), 2.5 m wide: by
+  // length and width alone a car (p 0.49, truck 0.12); its 3.5 m top makes
+  // it a truck (0.51; "other", the flat density, 0.49, no car left).
+  const auto flat = rt::classify(cfg, 6.0, 0.2, 2.5, 0.1, -1.0);
+  const auto tall = rt::classify(cfg, 6.0, 0.2, 2.5, 0.1, -1.0, 3.5, 0.1);
+  CHECK(rt::argmax_class(flat) == ObjectClass::kCar);
+  CHECK(rt::argmax_class(tall) == ObjectClass::kTruck);
+  CHECK(tall[truck] > flat[truck] + 0.3);
+  // A 5 m, 1.5 m high box is a car whether or not the height is used.
+  CHECK(rt::argmax_class(rt::classify(cfg, 5.0, 0.2, 1.9, 0.1, -1.0)) == ObjectClass::kCar);
+  CHECK(rt::argmax_class(rt::classify(cfg, 5.0, 0.2, 1.9, 0.1, -1.0, 1.5, 0.1)) == ObjectClass::kCar);
+  // A 4.6 x 1.9 m box 3.4 m high is no car.
+  CHECK(rt::argmax_class(rt::classify(cfg, 4.6, 0.2, 1.9, 0.1, -1.0, 3.4, 0.1)) != ObjectClass::kCar);
+}

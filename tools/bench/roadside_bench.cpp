@@ -125,6 +125,7 @@ struct RunResult {
   std::array<double, kStages> stage_allocs{};
   double process_allocs_per_frame = 0;  // every thread (Cyclone's included)
   double points_in = 0, points_object = 0, clusters = 0, detections = 0, tracks = 0;
+  std::uint64_t digest = 0;  // of every frame's outputs (warm-up included), with --digest
 };
 
 struct Options {
@@ -136,7 +137,45 @@ struct Options {
   int pcl_frames = 30;
   int domain = 79;
   bool subscriber = false;
+  bool digest = false;
 };
+
+// FNV-1a over bytes: a digest of the stages' outputs, to show that a faster
+// build computes the same points, clusters and tracks (--digest).
+struct Digest {
+  std::uint64_t h = 1469598103934665603ULL;
+  void bytes(const void* p, std::size_t n) noexcept {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (std::size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ULL;
+  }
+  template <class T> void vec(const std::vector<T>& v) noexcept { bytes(v.data(), v.size() * sizeof(T)); }
+  template <class T> void val(const T& v) noexcept { bytes(&v, sizeof(T)); }
+};
+
+void digest_outputs(Digest& d, const rt::PointCloud& base, const rt::ObjectList& list) noexcept {
+  d.val(base.size());
+  d.vec(base.x);
+  d.vec(base.y);
+  d.vec(base.z);
+  d.vec(base.intensity);
+  d.vec(base.ring);
+  d.vec(base.t_offset_ns);
+  d.val(list.objects.size());
+  for (const rt::TrackedObject& o : list.objects) {
+    d.val(o.id);
+    d.val(o.state);
+    d.val(o.covariance);
+    d.val(o.z);
+    d.val(o.dims);
+    d.val(o.dims_std);
+    d.val(o.existence);
+    d.val(o.class_probs);
+    d.val(o.class_smoothed);
+    d.val(o.object_class);
+    d.val(o.num_points);
+    d.val(o.age_frames);
+  }
+}
 
 std::size_t copy_frame(const rt::Frame& src, rt::Frame& dst) noexcept {
   // assign() into reserved columns: no allocation once dst is warm.
@@ -177,6 +216,7 @@ std::size_t copy_frame(const rt::Frame& src, rt::Frame& dst) noexcept {
   std::array<std::uint64_t, kStages> st_allocs{};
   double sum_in = 0, sum_obj = 0, sum_cl = 0, sum_det = 0, sum_tr = 0;
   std::chrono::steady_clock::time_point loop_start;
+  Digest dig;
   for (int j = 0; j < total; ++j) {
     const bool measured = j >= opt.warmup;
     if (j == opt.warmup) loop_start = std::chrono::steady_clock::now();
@@ -205,6 +245,7 @@ std::size_t copy_frame(const rt::Frame& src, rt::Frame& dst) noexcept {
     const std::int64_t done_ns = realtime_now_ns();
     const auto c4 = std::chrono::steady_clock::now();
     const std::uint64_t a4 = rt::bench::thread_allocations();
+    if (opt.digest) digest_outputs(dig, base, list);
     if (!measured) continue;
     stage_ms[0].push_back(ms_between(c0, c1));
     stage_ms[1].push_back(ms_between(c1, c2));
@@ -238,6 +279,7 @@ std::size_t copy_frame(const rt::Frame& src, rt::Frame& dst) noexcept {
   r.clusters = sum_cl / n;
   r.detections = sum_det / n;
   r.tracks = sum_tr / n;
+  r.digest = dig.h;
   return r;
 }
 
@@ -462,6 +504,16 @@ Json run_scenario(const ScenarioDef& def, const rt::DaemonConfig& config, const 
   std::vector<Summary> e;
   for (const RunResult& r : runs) e.push_back(r.e2e);
   j["end_to_end_ms"] = to_json(median_of(e));
+  // Each run's own figures, beside the medians above.
+  Json per_run = Json::array();
+  for (const RunResult& r : runs) {
+    Json pr;
+    pr["end_to_end_ms"] = {{"p50", r.e2e.p50}, {"p99", r.e2e.p99}};
+    for (std::size_t s = 0; s < kStages; ++s) pr["stages_ms"][kStageNames[s]] = {{"p50", r.stage[s].p50}, {"p99", r.stage[s].p99}};
+    pr["fps"] = r.fps;
+    per_run.push_back(pr);
+  }
+  j["runs"] = per_run;
   j["fps"] = med([](const RunResult& r) { return r.fps; });
   j["allocs_per_frame"] = med([](const RunResult& r) { return r.allocs_per_frame; });
   j["allocs_per_frame_all_threads"] = med([](const RunResult& r) { return r.process_allocs_per_frame; });
@@ -472,6 +524,16 @@ Json run_scenario(const ScenarioDef& def, const rt::DaemonConfig& config, const 
   j["packets_decoded"] = store.packets;
   j["packets_refused"] = store.packets_refused;
   if (opt.pcl_frames > 0) j["pcl"] = comparison_json(cmp);
+  if (opt.digest) {
+    // Every run replays the same frames from a fresh state: one digest for all, or a sign of nondeterminism.
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(runs.front().digest));
+    j["output_digest"] = hex;
+    bool same = true;
+    for (const RunResult& r : runs) same = same && r.digest == runs.front().digest;
+    j["output_digest_repeatable"] = same;
+    std::fprintf(stderr, "%s output digest %s%s\n", def.name.c_str(), hex, same ? "" : " (differs between runs!)");
+  }
   return j;
 }
 
@@ -496,6 +558,21 @@ void print_table(const std::vector<Json>& rows, bool with_pcl) {
       const Json& a = p["agreement"];
       std::printf(" | %5.2f/%6.2f %5.1fx %5.1f%%", p["ours_ms"]["total"].get<double>(), p["pcl_ms"]["total"].get<double>(),
                   p["ratio"].get<double>(), pct(a["matched"].get<std::uint64_t>(), a["pcl_clusters"].get<std::uint64_t>()));
+    }
+    std::printf("\n");
+  }
+}
+
+// Per stage p50 / p99, each the median over the runs.
+void print_stage_percentiles(const std::vector<Json>& rows, int repeats) {
+  std::printf("\nper stage p50 / p99 [ms], median over %d run%s:\n%-4s | %-15s | %-15s | %-15s | %-15s | %-15s\n", repeats,
+              repeats == 1 ? "" : "s", "name", "end to end", "preprocess", "track", "georef", "publish");
+  for (const Json& j : rows) {
+    std::printf("%-4s | %6.3f / %6.3f", j["name"].get<std::string>().c_str(), j["end_to_end_ms"]["p50"].get<double>(),
+                j["end_to_end_ms"]["p99"].get<double>());
+    for (const char* st : kStageNames) {
+      const Json& s = j["stages_ms"][st];
+      std::printf(" | %6.3f / %6.3f", s["p50"].get<double>(), s["p99"].get<double>());
     }
     std::printf("\n");
   }
@@ -559,6 +636,7 @@ int main(int argc, char** argv) {
   app.add_option("--domain", opt.domain, "DDS domain id of the publisher");
   app.add_option("--config", config_path, "daemon config file (default: the built-in defaults)");
   app.add_flag("--subscriber", opt.subscriber, "match a DDS reader in this process (the write then delivers locally)");
+  app.add_flag("--digest", opt.digest, "digest of every frame's outputs (points, tracks), to compare builds");
   app.add_flag("--scaling", scaling, "run the scaling sweeps (points 26k..300k, objects 10..200) instead of S0..S6");
   app.add_option("--json", json_path, "write the figures as JSON to this file");
   CLI11_PARSE(app, argc, argv);
@@ -622,6 +700,7 @@ int main(int argc, char** argv) {
     print_scaling("Cost against objects (one E1R-class sensor):", objs);
   } else {
     print_table(rows, opt.pcl_frames > 0);
+    print_stage_percentiles(rows, opt.repeat);
   }
   if (opt.pcl_frames > 0) print_agreement(rows);
 

@@ -6,6 +6,8 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <vector>
+
 #include "core/mounting.hpp"
 #include "core/point_cloud.hpp"
 #include "preprocess/preprocess_config.hpp"
@@ -53,7 +55,21 @@ class Preprocessor {
   std::size_t max_points_ = 0;
   std::array<double, 3> ground_{0.0, 0.0, 0.0};  // a, b [1], c [m]
 
+  // A crop box with float bounds whose float comparisons equal the double
+  // comparisons of PreprocessConfig's box (the smallest float >= min, the
+  // largest float <= max), so the per-point test stays in float lanes.
+  struct FloatBox {
+    float min[3];
+    float max[3];
+  };
+  std::vector<FloatBox> boxes_;
+  // The ground fit's points (every other input point within range), in the
+  // base frame, transformed once per frame for both fitting passes.
+  std::vector<double> gx_, gy_, gz_;
+
+  void prepare_boxes();
   void fit_ground(const PointCloud& in, std::size_t n) noexcept;
+  template <int kFov> void filter_points(const PointCloud& in, std::size_t n, PreprocessStats& stats) noexcept;
 };
 
 }  // namespace rt

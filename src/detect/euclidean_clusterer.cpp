@@ -26,7 +26,8 @@ void EuclideanClusterer::reserve(std::size_t max_points) {
   count_.reserve(max_points + 1);
   order_.reserve(max_points);
   clusters_.reserve(max_points);
-  whole_.reserve(max_points);
+  cell_box_.reserve(max_points);
+  coarse_key_.reserve(max_points);
 }
 
 std::uint32_t EuclideanClusterer::find(std::uint32_t i) noexcept {
@@ -46,6 +47,25 @@ std::int32_t EuclideanClusterer::lookup(std::uint64_t key) const noexcept {
   return -1;
 }
 
+namespace {
+
+constexpr float kEdge = 1.0e5F;  // [cells] a non-finite or absurd coordinate is clamped to the edge of the grid
+// Cells whose indices are within +-kSafe: the cell and distance arithmetic of
+// their points is exact to far better than the 1 % margin of the cell edge,
+// so two points of one such cell always pass the distance test.
+constexpr std::int32_t kSafe = 4095;
+
+std::int32_t cell_index(float v, float inv) noexcept {
+  const float c = v * inv;
+  return static_cast<std::int32_t>(floor_to_int(c > -kEdge && c < kEdge ? c : kEdge));
+}
+
+bool safe_cell(std::int32_t ix, std::int32_t iy, std::int32_t iz) noexcept {
+  return ix > -kSafe && ix < kSafe && iy > -kSafe && iy < kSafe && iz > -kSafe && iz < kSafe;
+}
+
+}  // namespace
+
 void EuclideanClusterer::cluster(const PointCloud& pts, double tolerance, std::uint32_t min_points, float z_weight) noexcept {
   clusters_.clear();
   order_.clear();
@@ -54,7 +74,9 @@ void EuclideanClusterer::cluster(const PointCloud& pts, double tolerance, std::u
   cell_ix_.clear();
   cell_iy_.clear();
   cell_iz_.clear();
+  cell_box_.clear();
   point_cell_.clear();
+  coarse_key_.clear();
   dropped_ = 0;
   if (table_.empty()) return;
   std::size_t n = pts.size();
@@ -62,24 +84,28 @@ void EuclideanClusterer::cluster(const PointCloud& pts, double tolerance, std::u
     dropped_ = n - cap_;
     n = cap_;
   }
-  const double inv = 1.0 / tolerance;
+  const float* px = pts.x.data();
+  const float* py = pts.y.data();
+  const float* pz = pts.z.data();
+  const bool bev = z_weight == 0.0F;
+  // With a z weight other than 0 and 1 the two ways of weighting a height
+  // difference, (z_j - z_i) w and z_j w - z_i w, can differ in the last bit:
+  // pairs within one cell of edge `tolerance` are tested the second way, the
+  // others the first (the definition the grid of that edge had).
+  const bool general_w = !(z_weight == 0.0F || z_weight == 1.0F);
+  const auto inv_coarse = static_cast<float>(1.0 / tolerance);
+  const double edge = 0.99 * tolerance / std::sqrt(bev ? 2.0 : 3.0);
+  const auto inv_f = static_cast<float>(1.0 / edge);
   // The table in use this call: the smallest power of two >= 2n within the
   // reserved one (a small table stays in cache; only touched slots are cleared).
   mask_ = 15;
   while (mask_ + 1 < 2 * n && mask_ + 1 < table_.size()) mask_ = 2 * mask_ + 1;
-  // 1. Hash every point into its cell.
+  // 1. Hash every point into its cell; the cells' bounding boxes.
   for (std::size_t i = 0; i < n; ++i) {
-    // A non-finite or absurd coordinate gets a cell at the edge of the grid
-    // (no overflow in the cast); the distance test below never links it.
-    const auto inv_f = static_cast<float>(inv);
-    auto cell_of = [inv_f](float v) noexcept {
-      constexpr float kEdge = 1.0e5F;  // [cells]
-      const float c = v * inv_f;
-      return static_cast<std::int32_t>(floor_to_int(c > -kEdge && c < kEdge ? c : kEdge));
-    };
-    const auto ix = cell_of(pts.x[i]);
-    const auto iy = cell_of(pts.y[i]);
-    const auto iz = cell_of(pts.z[i] * z_weight);
+    const float x = px[i], y = py[i], zw = pz[i] * z_weight;
+    const auto ix = cell_index(x, inv_f);
+    const auto iy = cell_index(y, inv_f);
+    const auto iz = cell_index(zw, inv_f);
     const std::uint64_t key = pack_cell(ix, iy, iz) + 1U;
     std::size_t s = hash_cell(key) & mask_;
     while (table_[s].key != 0 && table_[s].key != key) s = (s + 1) & mask_;
@@ -90,11 +116,23 @@ void EuclideanClusterer::cluster(const PointCloud& pts, double tolerance, std::u
       cell_ix_.push_back(ix);
       cell_iy_.push_back(iy);
       cell_iz_.push_back(iz);
+      cell_box_.push_back({x, x, y, y, zw, zw});
+    } else {
+      CellBox& b = cell_box_[static_cast<std::size_t>(table_[s].cell)];
+      b.x0 = std::min(b.x0, x);
+      b.x1 = std::max(b.x1, x);
+      b.y0 = std::min(b.y0, y);
+      b.y1 = std::max(b.y1, y);
+      b.z0 = std::min(b.z0, zw);
+      b.z1 = std::max(b.z1, zw);
     }
     point_cell_.push_back(static_cast<std::uint32_t>(table_[s].cell));
+    if (general_w) {
+      coarse_key_.push_back(pack_cell(cell_index(x, inv_coarse), cell_index(y, inv_coarse), cell_index(zw, inv_coarse)));
+    }
   }
   const std::size_t ncells = cell_key_.size();
-  // 2. Counting sort of the points by cell.
+  // 2. Counting sort of the points by cell (ascending point index within a cell).
   cell_start_.assign(ncells + 1, 0);
   for (std::size_t i = 0; i < n; ++i) ++cell_start_[point_cell_[i] + 1];
   for (std::size_t c = 0; c < ncells; ++c) cell_start_[c + 1] += cell_start_[c];
@@ -104,62 +142,88 @@ void EuclideanClusterer::cluster(const PointCloud& pts, double tolerance, std::u
     const std::uint32_t c = point_cell_[i];
     cell_pts_[cell_start_[c] + count_[c]++] = static_cast<std::uint32_t>(i);
   }
-  // 3. Union-find over candidate pairs. First inside each cell; then each
-  //    unordered pair of neighbouring cells once, through the 13 offsets of
-  //    the forward half of the 26-neighbourhood. When both cells came out of
-  //    the first pass as one component each (the rule for a voxelised
-  //    surface: 0.1 m voxels in a cell of the tolerance), the pair needs one
-  //    link at most: it is skipped when they already share a root and left
-  //    at the first link otherwise. That keeps the cost near linear.
-  parent_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) parent_[i] = static_cast<std::uint32_t>(i);
+  // 3. Union-find. The distance test of a pair (NaN never passes).
   const float tol2 = static_cast<float>(tolerance * tolerance);
-  auto link = [&](std::uint32_t i, std::uint32_t j) noexcept {
-    const float ddx = pts.x[j] - pts.x[i], ddy = pts.y[j] - pts.y[i], ddz = (pts.z[j] - pts.z[i]) * z_weight;
-    if (!(ddx * ddx + ddy * ddy + ddz * ddz <= tol2)) return false;  // NaN never links
+  auto close = [&](std::uint32_t i, std::uint32_t j) noexcept {
+    const float ddx = px[j] - px[i], ddy = py[j] - py[i];
+    const float ddz = general_w && coarse_key_[i] == coarse_key_[j] ? pz[j] * z_weight - pz[i] * z_weight
+                                                                     : (pz[j] - pz[i]) * z_weight;
+    return ddx * ddx + ddy * ddy + ddz * ddz <= tol2;
+  };
+  auto unite = [&](std::uint32_t i, std::uint32_t j) noexcept {
     const std::uint32_t ri = find(i), rj = find(j);
     if (ri != rj) parent_[std::max(ri, rj)] = std::min(ri, rj);  // root = smallest index
-    return true;
   };
-  whole_.assign(ncells, 0);
+  // A safe cell is one component: its points hang off its first (smallest) point.
+  // Points of other cells are linked by the test, every pair.
+  parent_.resize(n);
   for (std::size_t c = 0; c < ncells; ++c) {
-    for (std::uint32_t a = cell_start_[c]; a < cell_start_[c + 1]; ++a) {
-      const std::uint32_t i = cell_pts_[a];
-      const float xi = pts.x[i], yi = pts.y[i], zi = pts.z[i] * z_weight;
-      std::uint32_t ri = find(i);
-      for (std::uint32_t b = a + 1; b < cell_start_[c + 1]; ++b) {
-        const std::uint32_t j = cell_pts_[b];
-        const float ddx = pts.x[j] - xi, ddy = pts.y[j] - yi, ddz = pts.z[j] * z_weight - zi;
-        if (!(ddx * ddx + ddy * ddy + ddz * ddz <= tol2)) continue;
-        const std::uint32_t rj = find(j);
-        if (rj == ri) continue;
-        const std::uint32_t r = std::min(ri, rj);
-        parent_[std::max(ri, rj)] = r;
-        ri = r;
+    const std::uint32_t b0 = cell_start_[c], b1 = cell_start_[c + 1];
+    const std::uint32_t first = cell_pts_[b0];
+    if (safe_cell(cell_ix_[c], cell_iy_[c], cell_iz_[c])) {
+      for (std::uint32_t a = b0; a < b1; ++a) parent_[cell_pts_[a]] = first;
+      continue;
+    }
+    for (std::uint32_t a = b0; a < b1; ++a) parent_[cell_pts_[a]] = cell_pts_[a];
+    for (std::uint32_t a = b0; a < b1; ++a) {
+      for (std::uint32_t b = a + 1; b < b1; ++b) {
+        if (close(cell_pts_[a], cell_pts_[b])) unite(cell_pts_[a], cell_pts_[b]);
       }
     }
-    const std::uint32_t r0 = find(cell_pts_[cell_start_[c]]);
-    bool one = true;
-    for (std::uint32_t a = cell_start_[c] + 1; a < cell_start_[c + 1] && one; ++a) one = find(cell_pts_[a]) == r0;
-    whole_[c] = one ? 1 : 0;
   }
-  static constexpr int kForward[13][3] = {{1, -1, -1}, {1, -1, 0}, {1, -1, 1}, {1, 0, -1}, {1, 0, 0},
-                                          {1, 0, 1},   {1, 1, -1}, {1, 1, 0},  {1, 1, 1},  {0, 1, -1},
-                                          {0, 1, 0},   {0, 1, 1},  {0, 0, 1}};
+  // Each unordered pair of neighbouring cells once: the forward half of the
+  // offsets within +-2 cells (2 edges > the tolerance), in the plane for BEV.
+  int offsets[62][3];
+  int noff = 0;
+  for (int dx = -2; dx <= 2; ++dx) {
+    for (int dy = -2; dy <= 2; ++dy) {
+      for (int dz = bev ? 0 : -2; dz <= (bev ? 0 : 2); ++dz) {
+        const bool forward = dx > 0 || (dx == 0 && (dy > 0 || (dy == 0 && dz > 0)));
+        if (!forward) continue;
+        offsets[noff][0] = dx;
+        offsets[noff][1] = dy;
+        offsets[noff][2] = dz;
+        ++noff;
+      }
+    }
+  }
   for (std::size_t c = 0; c < ncells; ++c) {
-    for (const auto& o : kForward) {
-      const std::int32_t nc = lookup(pack_cell(cell_ix_[c] + o[0], cell_iy_[c] + o[1], cell_iz_[c] + o[2]) + 1U);
+    const bool safe_c = safe_cell(cell_ix_[c], cell_iy_[c], cell_iz_[c]);
+    const CellBox& bc = cell_box_[c];
+    for (int o = 0; o < noff; ++o) {
+      const std::int32_t jx = cell_ix_[c] + offsets[o][0], jy = cell_iy_[c] + offsets[o][1], jz = cell_iz_[c] + offsets[o][2];
+      const std::int32_t nc = lookup(pack_cell(jx, jy, jz) + 1U);
       if (nc < 0) continue;
       const auto ncu = static_cast<std::size_t>(nc);
-      const bool both_whole = whole_[c] != 0 && whole_[ncu] != 0;
-      if (both_whole && find(cell_pts_[cell_start_[c]]) == find(cell_pts_[cell_start_[ncu]])) continue;
-      bool linked = false;
-      for (std::uint32_t a = cell_start_[c]; a < cell_start_[c + 1] && !(both_whole && linked); ++a) {
-        for (std::uint32_t b = cell_start_[ncu]; b < cell_start_[ncu + 1]; ++b) {
-          if (link(cell_pts_[a], cell_pts_[b]) && both_whole) {
-            linked = true;
-            break;
+      const std::uint32_t a0 = cell_start_[c], a1 = cell_start_[c + 1];
+      const std::uint32_t b0 = cell_start_[ncu], b1 = cell_start_[ncu + 1];
+      if (safe_c && safe_cell(jx, jy, jz)) {
+        // Bounding boxes too far apart: no pair passes. Exact: float
+        // subtraction, products and sums are monotone, so the gap computed
+        // like a pair's distance bounds every pair's from below (the z gap
+        // only when the weighting is the same for every pair).
+        const CellBox& bn = cell_box_[ncu];
+        const float gx = std::max(0.0F, std::max(bn.x0 - bc.x1, bc.x0 - bn.x1));
+        const float gy = std::max(0.0F, std::max(bn.y0 - bc.y1, bc.y0 - bn.y1));
+        const float gz = general_w ? 0.0F : std::max(0.0F, std::max(bn.z0 - bc.z1, bc.z0 - bn.z1));
+        if (!(gx * gx + gy * gy + gz * gz <= tol2)) continue;
+        // Two components: the first pair within the tolerance joins them.
+        if (find(cell_pts_[a0]) == find(cell_pts_[b0])) continue;
+        bool linked = false;
+        for (std::uint32_t a = a0; a < a1 && !linked; ++a) {
+          for (std::uint32_t b = b0; b < b1; ++b) {
+            if (close(cell_pts_[a], cell_pts_[b])) {
+              unite(cell_pts_[a], cell_pts_[b]);
+              linked = true;
+              break;
+            }
           }
+        }
+        continue;
+      }
+      for (std::uint32_t a = a0; a < a1; ++a) {
+        for (std::uint32_t b = b0; b < b1; ++b) {
+          if (close(cell_pts_[a], cell_pts_[b])) unite(cell_pts_[a], cell_pts_[b]);
         }
       }
     }

@@ -1,10 +1,14 @@
-// Euclidean clustering over a hashed 3D grid (paper, section "Object
+// Euclidean clustering over a hashed grid (paper, section "Object
 // Detection"; the semantics of pcl::EuclideanClusterExtraction: two points are
 // connected when their distance is <= the tolerance, a cluster is a connected
-// component). Cells have the tolerance as edge, so every neighbour of a point
-// is in its own or one of the 26 adjacent cells; components are built with a
-// union-find over those candidate pairs. Cost is linear in the points for a
-// bounded density (the voxel grid bounds it); scratch is reserved once.
+// component). Cells are small enough that any two points of one cell are
+// within the tolerance (edge 0.99 tol / sqrt(2) in the ground plane, / sqrt(3)
+// in 3D), so a cell is one component without a distance test; neighbouring
+// cells (offsets up to 2 cells) are joined by the first pair of points within
+// the tolerance, and skipped when their bounding boxes are too far apart or
+// they already share a component. Components are built with a union-find.
+// Cost is linear in the points for a bounded density (the voxel grid bounds
+// it); scratch is reserved once.
 #pragma once
 
 #include <cstddef>
@@ -44,15 +48,19 @@ class EuclideanClusterer {
     std::uint64_t key;     // packed cell + 1, 0 = empty
     std::int32_t cell;     // cell index
   };
+  struct CellBox {
+    float x0, x1, y0, y1, z0, z1;  // bounds of the cell's points (z weighted)
+  };
   std::vector<Slot> table_;              // key and value side by side: one cache miss per probe
   std::vector<std::uint32_t> used_;      // touched slots
   std::vector<std::uint64_t> cell_key_;  // per cell: its key
   std::vector<std::int32_t> cell_ix_, cell_iy_, cell_iz_;
+  std::vector<CellBox> cell_box_;
   std::vector<std::uint32_t> cell_start_;
   std::vector<std::uint32_t> cell_pts_;
   std::vector<std::uint32_t> point_cell_;
+  std::vector<std::uint64_t> coarse_key_;  // per point: its cell of edge `tolerance` (z weights other than 0 and 1)
   std::vector<std::uint32_t> parent_;
-  std::vector<std::uint8_t> whole_;  // per cell: one component after the in-cell pass
   std::vector<std::int32_t> label_;
   std::vector<std::uint32_t> count_;
   std::vector<std::uint32_t> order_;

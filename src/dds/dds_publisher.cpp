@@ -58,6 +58,24 @@ DdsPublisher::DdsPublisher(const DdsConfig& config, const std::string& node_id, 
   if (config.publish_points) {
     points_writer_ = make_writer(&roadside_PointCloudDebug_desc, config.points_topic, points_qos());
   }
+  // The node's one instance per topic (key: sensor_id) stays registered for
+  // the writer's lifetime. Otherwise a write that no reader keeps (none
+  // matched, or none that needs the writer's history) drops the instance's
+  // last reference: Cyclone frees it (ddsi_tkmap_instance_unref -> gcreq_new)
+  // and the next write makes it again (ddsi_tkmap_find: a key serdata and the
+  // instance): three heap allocations per write. Registering sends nothing.
+  // A failure here only costs those allocations.
+  roadside_ObjectList objects_key{};
+  copy_string(objects_key.sensor_id, node_id_);
+  (void)dds_register_instance(objects_writer_, &objects_instance_, &objects_key);
+  roadside_Diagnostics diagnostics_key{};
+  copy_string(diagnostics_key.sensor_id, node_id_);
+  (void)dds_register_instance(diagnostics_writer_, &diagnostics_instance_, &diagnostics_key);
+  if (points_writer_ > 0) {
+    roadside_PointCloudDebug points_key{};
+    copy_string(points_key.sensor_id, node_id_);
+    (void)dds_register_instance(points_writer_, &points_instance_, &points_key);
+  }
 }
 
 DdsPublisher::~DdsPublisher() {

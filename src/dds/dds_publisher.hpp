@@ -40,6 +40,9 @@ class DdsPublisher {
   dds_entity_t objects_writer_ = 0;
   dds_entity_t diagnostics_writer_ = 0;
   dds_entity_t points_writer_ = 0;
+  dds_instance_handle_t objects_instance_ = 0;  // registered once (see the constructor)
+  dds_instance_handle_t diagnostics_instance_ = 0;
+  dds_instance_handle_t points_instance_ = 0;
   std::string node_id_;
   std::vector<roadside_TrackedObject> objects_buf_;
   std::vector<float> points_buf_;

@@ -203,7 +203,13 @@ void Preprocessor::filter_points(const PointCloud& in, std::size_t n, Preprocess
     after_ground += static_cast<std::uint32_t>(ng);
     after_static += static_cast<std::uint32_t>(m);
     // Step 4: voxel grid (centroid per voxel, leaf 0.1 m by default).
+    constexpr std::size_t kAhead = 8;  // table slots requested this many points ahead
+    for (std::size_t k = 0; k < m && k < kAhead; ++k) voxel_.prefetch(bx[sel[k]], by[sel[k]], hz[sel[k]]);
     for (std::size_t k = 0; k < m; ++k) {
+      if (k + kAhead < m) {
+        const std::size_t ja = sel[k + kAhead];
+        voxel_.prefetch(bx[ja], by[ja], hz[ja]);
+      }
       const std::size_t j = sel[k];
       const std::size_t i = i0 + j;
       voxel_.add(bx[j], by[j], hz[j], has_i ? in.intensity[i] : 0.0F, has_r ? in.ring[i] : std::uint16_t{0},

@@ -14,6 +14,9 @@ void VoxelGrid::reserve(std::size_t max_points) {
   used_.reserve(max_points);
   acc_.clear();
   acc_.reserve(max_points);
+  keys_.clear();
+  keys_.reserve(max_points);
+  last_voxels_ = 0;
 }
 
 void VoxelGrid::begin(double leaf, std::size_t n_hint) noexcept {
@@ -21,11 +24,28 @@ void VoxelGrid::begin(double leaf, std::size_t n_hint) noexcept {
   acc_.clear();
   used_.clear();
   inv_leaf_ = 1.0 / leaf;
-  // The table in use this call: the smallest power of two >= 2n within the
-  // reserved one (a small table stays in cache; only touched slots are cleared).
-  mask_ = 15;
-  while (mask_ + 1 < 2 * n_hint && mask_ + 1 < table_.size()) mask_ = 2 * mask_ + 1;
+  keys_.clear();
+  // The largest table this call may use: the smallest power of two >= 2n
+  // within the reserved one (at most half full for any n points).
+  max_mask_ = 15;
+  while (max_mask_ + 1 < 2 * n_hint && max_mask_ + 1 < table_.size()) max_mask_ = 2 * max_mask_ + 1;
+  // The table it starts on: a quarter full with the previous call's voxels.
+  mask_ = 1023;
+  while (mask_ + 1 < 4 * last_voxels_ && mask_ < max_mask_) mask_ = 2 * mask_ + 1;
+  if (mask_ > max_mask_) mask_ = max_mask_;
   last_key_ = 0;
+}
+
+void VoxelGrid::grow() noexcept {
+  for (const std::uint32_t s : used_) table_[s].key = 0;
+  used_.clear();
+  mask_ = 2 * mask_ + 1;
+  for (std::size_t a = 0; a < keys_.size(); ++a) {
+    std::size_t s = hash_cell(keys_[a]) & mask_;
+    while (table_[s].key != 0) s = (s + 1) & mask_;
+    table_[s] = {keys_[a], static_cast<std::uint32_t>(a)};
+    used_.push_back(static_cast<std::uint32_t>(s));
+  }
 }
 
 void VoxelGrid::add(float x, float y, float z, float intensity, std::uint16_t ring, std::uint32_t t_ns) noexcept {
@@ -38,13 +58,19 @@ void VoxelGrid::add(float x, float y, float z, float intensity, std::uint16_t ri
     std::size_t s = hash_cell(key) & mask_;
     while (table_[s].key != 0 && table_[s].key != key) s = (s + 1) & mask_;
     if (table_[s].key == 0) {
-      if (acc_.size() >= acc_.capacity() || 2 * acc_.size() > mask_) {  // full: refuse, never allocate
+      if (acc_.size() >= acc_.capacity() || 2 * acc_.size() > max_mask_) {  // full: refuse, never allocate
         ++dropped_;
         return;
+      }
+      if (2 * acc_.size() > mask_) {  // half full: double the part in use (within max_mask_)
+        grow();
+        s = hash_cell(key) & mask_;
+        while (table_[s].key != 0) s = (s + 1) & mask_;
       }
       table_[s] = {key, static_cast<std::uint32_t>(acc_.size())};
       used_.push_back(static_cast<std::uint32_t>(s));
       acc_.push_back({0.0, 0.0, 0.0, 0.0, 0, 0, ring});
+      keys_.push_back(key);
     }
     slot_acc = table_[s].acc;
     last_key_ = key;
@@ -72,6 +98,7 @@ void VoxelGrid::finish(PointCloud& out) noexcept {
   for (const std::uint32_t s : used_) table_[s].key = 0;
   used_.clear();
   last_key_ = 0;
+  last_voxels_ = acc_.size();
 }
 
 void VoxelGrid::filter(const PointCloud& in, const std::vector<std::uint32_t>& idx, double leaf,

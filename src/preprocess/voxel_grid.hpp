@@ -4,8 +4,12 @@
 // An open-addressing hash table keyed by the packed voxel index replaces
 // PCL's sort; its capacity is reserved once (reserve()), and only the slots
 // touched by a frame are cleared afterwards, so a warm filter does not
-// allocate. Output order is the order in which voxels were first hit, which
-// makes the result deterministic for a given input.
+// allocate. A call starts on a part of the table sized for the previous
+// call's voxels (a few hundred kB that stay in cache, not tens of MB sized
+// for every input point) and doubles it by rehashing when half full, up to
+// the part sized for its input. Output order is the order in which voxels
+// were first hit, which makes the result deterministic for a given input and
+// independent of the table size.
 #pragma once
 
 #include <cstddef>
@@ -32,6 +36,9 @@ class VoxelGrid {
   void begin(double leaf, std::size_t n_hint) noexcept;
   void add(float x, float y, float z, float intensity, std::uint16_t ring, std::uint32_t t_ns) noexcept;
   void finish(PointCloud& out) noexcept;
+  // A hint that the point (x, y, z) will be add()ed soon: starts loading its
+  // table slot (a cache miss per point on large frames otherwise).
+  void prefetch(float x, float y, float z) const noexcept;
   std::size_t dropped() const noexcept { return dropped_; }
 
  private:
@@ -48,11 +55,16 @@ class VoxelGrid {
   std::vector<Slot> table_;           // key and value side by side: one cache miss per probe
   std::vector<std::uint32_t> used_;   // slots touched in this call
   std::vector<Acc> acc_;
-  std::size_t mask_ = 0;
+  std::vector<std::uint64_t> keys_;  // per voxel (acc_ index): its key, for rehashing
+  std::size_t mask_ = 0;      // of the part of the table in use
+  std::size_t max_mask_ = 0;  // of the part this call may grow to (sized for its input)
+  std::size_t last_voxels_ = 0;  // voxels of the previous call
   std::size_t dropped_ = 0;
   double inv_leaf_ = 10.0;
   std::uint64_t last_key_ = 0;  // consecutive points often share a voxel
   std::uint32_t last_acc_ = 0;
+
+  void grow() noexcept;
 };
 
 // Packs a 3D integer cell index (each coordinate within +-2^20) into 63 bits.
@@ -79,6 +91,13 @@ inline std::uint64_t hash_cell(std::uint64_t k) noexcept {
   k *= 0x94d049bb133111ebULL;
   k ^= k >> 31;
   return k;
+}
+
+inline void VoxelGrid::prefetch(float x, float y, float z) const noexcept {
+  if (table_.empty()) return;
+  const auto inv = static_cast<float>(inv_leaf_);
+  const std::uint64_t key = pack_cell(floor_to_int(x * inv), floor_to_int(y * inv), floor_to_int(z * inv)) + 1U;
+  __builtin_prefetch(&table_[hash_cell(key) & mask_]);
 }
 
 }  // namespace rt

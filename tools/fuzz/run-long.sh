@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The long fuzz: every target for SECONDS each (default 600) on one core, over
 # a corpus kept in BUILD_DIR/fuzz-long (grown across runs). Prints executions,
-# time and crashes per target; crash inputs stay in BUILD_DIR/fuzz-long/crashes.
+# time, coverage (libFuzzer's cov: edges and ft: features at the end) and
+# crashes per target; crash inputs stay in BUILD_DIR/fuzz-long/crashes.
 # usage: tools/fuzz/run-long.sh [SECONDS] [BUILD_DIR]
 set -uo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
@@ -10,7 +11,7 @@ build=${2:-$here/../../build/fuzz}
 base=$build/fuzz-long
 python3 "$here/make-seeds.py" "$base/seeds" >/dev/null
 mkdir -p "$base/crashes"
-printf '%-15s %12s %8s %8s\n' target executions seconds crashes
+printf '%-15s %12s %8s %8s %8s %8s\n' target executions seconds edges features crashes
 for t in fuzz_ouster fuzz_velodyne fuzz_hesai fuzz_pcap fuzz_metadata fuzz_config; do
   mkdir -p "$base/corpus/$t"
   cp -n "$base/seeds/$t/"* "$base/corpus/$t/" 2>/dev/null || true
@@ -21,5 +22,7 @@ for t in fuzz_ouster fuzz_velodyne fuzz_hesai fuzz_pcap fuzz_metadata fuzz_confi
   end=$(date +%s)
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
   crashes=$(ls "$base/crashes" 2>/dev/null | grep -c "^$t-" || true)
-  printf '%-15s %12s %8s %8s\n' "$t" "${execs:-0}" "$((end - start))" "$crashes"
+  cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
+  ft=$(grep -o 'ft: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
+  printf '%-15s %12s %8s %8s %8s %8s\n' "$t" "${execs:-0}" "$((end - start))" "${cov:-0}" "${ft:-0}" "$crashes"
 done

@@ -2,7 +2,17 @@
 // and the CPU share of one core for live UDP receive at a real sensor's rate
 // (a sender process replays a capture on loopback at its original pacing).
 //
-//   bench-ingest [DATA_DIR] [--udp-seconds N]
+//   bench-ingest [DATA_DIR] [--udp-seconds N] [--runs N] [--coalesce-us N]
+//                [--only SUBSTRING] [--no-decode] [--no-live] [--decode-passes N]
+//
+// The live CPU share is the receiving thread's own (user + system time of
+// this thread; the sender is another process), per case the median of --runs
+// runs (default 3), with the datagrams sent and received. On loopback the
+// kernel's receive path (IP/UDP, queueing on the socket) runs in the sender's
+// send call; with a real NIC it runs in the interrupt / softirq context of
+// whichever CPU takes the interrupt, not in this thread either.
+// --decode-passes N: exactly N passes over the capture (the first one
+// included) instead of ~0.5 s, for instruction counts under callgrind.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <signal.h>
@@ -10,8 +20,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <sys/resource.h>
+#include <time.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <memory>
@@ -87,7 +103,7 @@ OusterPatch ouster_patch(const SourceConfig& c) {
   return o;
 }
 
-void bench_decode(const Case& c) {
+void bench_decode(const Case& c, int fixed_passes) {
   auto packets = load_packets(c.cfg);
   const OusterPatch patch = ouster_patch(c.cfg);
   auto dec = make_decoder(c.cfg);
@@ -95,15 +111,17 @@ void bench_decode(const Case& c) {
   f.points.reserve(dec->max_points_per_frame());
   std::size_t points = 0, frames = 0;
   // Warm up once (first frames reserve their buffers), then time enough passes for ~0.5 s.
-  for (const auto& p : packets) {
-    (void)dec->feed(p.data(), p.size(), 0);
-    while (dec->pop_frame(f)) {}
+  if (fixed_passes <= 0) {
+    for (const auto& p : packets) {
+      (void)dec->feed(p.data(), p.size(), 0);
+      while (dec->pop_frame(f)) {}
+    }
   }
   const auto t0 = steady_ns();
   int passes = 0;
-  while (steady_ns() - t0 < 500000000LL || passes < 3) {
+  while (fixed_passes > 0 ? passes < fixed_passes : (steady_ns() - t0 < 500000000LL || passes < 3)) {
     for (auto& p : packets) {
-      if (patch.active) bump_ouster_frame_id(p.data(), p.size(), patch.legacy, patch.cpp, 1);
+      if (patch.active && passes > 0) bump_ouster_frame_id(p.data(), p.size(), patch.legacy, patch.cpp, 1);
       (void)dec->feed(p.data(), p.size(), 0);
       while (dec->pop_frame(f)) {
         points += f.points.size();
@@ -118,93 +136,200 @@ void bench_decode(const Case& c) {
               static_cast<double>(points) / ns * 1e3);
 }
 
-// Sender process: replays the capture's payloads to 127.0.0.1:port at the original pacing, in a loop.
-[[noreturn]] void sender(const SourceConfig& cfg, int src_port, int dst_port, double seconds) {
-  const std::size_t per_pass = load_packets(cfg).size();
+// The capture's payloads with their record times [ns], for the sender.
+struct Recorded {
+  std::vector<std::vector<std::uint8_t>> payload;
+  std::vector<std::int64_t> t_ns;
+};
+Recorded load_recorded(const SourceConfig& c) {
+  PcapPacketStream s(PcapReplayOptions{.path = c.pcap, .port = c.port, .speed = 0});
+  Recorded r;
+  Packet p;
+  while (s.next(p, std::chrono::milliseconds(0)) == PacketStatus::kPacket) {
+    r.payload.emplace_back(p.data, p.data + p.size);
+    r.t_ns.push_back(p.host_time_ns);
+  }
+  return r;
+}
+
+// Sender process: replays the capture's payloads to 127.0.0.1:port at the
+// original pacing (absolute sleeps on the record times), in a loop, for
+// `seconds`. Writes one byte to `pipe_fd` when it starts sending and the
+// number of datagrams sent (u64) when it is done.
+[[noreturn]] void sender(const SourceConfig& cfg, int dst_port, double seconds, int pipe_fd) {
+  Recorded rec = load_recorded(cfg);
   const OusterPatch patch = ouster_patch(cfg);
-  PcapPacketStream s(PcapReplayOptions{.path = cfg.pcap, .port = src_port, .speed = 1.0, .loop = true});
-  std::vector<std::uint8_t> buf;
+  const std::size_t n = rec.payload.size();
+  const std::int64_t span = n > 1 ? (rec.t_ns.back() - rec.t_ns.front()) * static_cast<std::int64_t>(n) / static_cast<std::int64_t>(n - 1) : 100000000;
   const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
   sockaddr_in to{};
   to.sin_family = AF_INET;
   to.sin_port = htons(static_cast<std::uint16_t>(dst_port));
   to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  Packet p;
   std::uint64_t sent = 0;
-  const auto end = steady_ns() + static_cast<std::int64_t>(seconds * 1e9);
-  while (steady_ns() < end) {
-    if (s.next(p, std::chrono::milliseconds(50)) != PacketStatus::kPacket) continue;
-    buf.assign(p.data, p.data + p.size);
-    if (patch.active) bump_ouster_frame_id(buf.data(), buf.size(), patch.legacy, patch.cpp, static_cast<int>(sent / per_pass));
-    if (::sendto(fd, buf.data(), buf.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to) == static_cast<ssize_t>(p.size)) ++sent;
+  const char go = 'S';
+  if (::write(pipe_fd, &go, 1) != 1) _exit(1);
+  const std::int64_t t0 = steady_ns() + 1000000;
+  const auto end = t0 + static_cast<std::int64_t>(seconds * 1e9);
+  for (std::size_t i = 0, pass = 0;; ++i) {
+    if (i == n) {
+      i = 0;
+      ++pass;
+    }
+    const std::int64_t due = t0 + static_cast<std::int64_t>(pass) * span + (rec.t_ns[i] - rec.t_ns.front());
+    if (due >= end) break;
+    timespec ts{static_cast<time_t>(due / 1000000000LL), static_cast<long>(due % 1000000000LL)};
+    while (::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {}
+    auto& buf = rec.payload[i];
+    if (patch.active && i == 0 && pass > 0) {
+      for (auto& q : rec.payload) bump_ouster_frame_id(q.data(), q.size(), patch.legacy, patch.cpp, 1);
+    }
+    if (::sendto(fd, buf.data(), buf.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to) == static_cast<ssize_t>(buf.size())) ++sent;
   }
-  std::printf("    sender: %llu packets in %.1f s (%.0f packets/s)\n", static_cast<unsigned long long>(sent), seconds,
-              static_cast<double>(sent) / seconds);
-  std::fflush(stdout);
+  if (::write(pipe_fd, &sent, sizeof sent) != sizeof sent) _exit(1);
   _exit(0);
 }
 
-void bench_udp(const Case& c, int src_port, double seconds) {
-  UdpOptions uo;
+struct ThreadUsage {
+  double user_s = 0, sys_s = 0;
+  long vol_switches = 0, invol_switches = 0;
+};
+// This thread only (the sender is another process): user + system time and context switches.
+ThreadUsage thread_usage() {
+  rusage ru{};
+  ::getrusage(RUSAGE_THREAD, &ru);
+  ThreadUsage u;
+  u.user_s = static_cast<double>(ru.ru_utime.tv_sec) + static_cast<double>(ru.ru_utime.tv_usec) * 1e-6;
+  u.sys_s = static_cast<double>(ru.ru_stime.tv_sec) + static_cast<double>(ru.ru_stime.tv_usec) * 1e-6;
+  u.vol_switches = ru.ru_nvcsw;
+  u.invol_switches = ru.ru_nivcsw;
+  return u;
+}
+
+struct LiveRun {
+  std::uint64_t sent = 0, received = 0, kernel_drops = 0, lost = 0, refused = 0;
+  std::size_t frames = 0, incomplete = 0, points = 0;
+  double cpu_ns = 0, user_s = 0, sys_s = 0, wall_s = 0;
+  long wakeups = 0, preempted = 0;
+  double share() const { return 100.0 * cpu_ns * 1e-9 / wall_s; }
+};
+
+double load1() {
+  double l = 0;
+  if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(f, "%lf", &l) != 1) l = 0;
+    std::fclose(f);
+  }
+  return l;
+}
+
+// One live run: the sender process replays the capture at its original rate;
+// this thread receives (and, with decode, decodes and assembles frames). The
+// CPU is this thread's own (CLOCK_THREAD_CPUTIME_ID, user + system), from
+// the sender's first datagram until the last one sent was received (or 300 ms
+// after the sender finished, when some were lost).
+LiveRun live_run(const Case& c, double seconds, bool decode, const UdpOptions& base) {
+  UdpOptions uo = base;
   uo.bind_address = "127.0.0.1";
   uo.port = 0;
   auto stream = std::make_unique<UdpPacketStream>(uo);
   const int port = stream->port();
-  auto* raw = stream.get();
-  DecodingSourceOptions so;
-  so.stream_drops = [raw] { return raw->kernel_drops(); };
-  DecodingFrameSource src(std::move(stream), make_decoder(c.cfg), so);
-  std::printf("  %s: %s\n", c.name, src.describe().c_str());
+  UdpPacketStream* raw = stream.get();
+  std::unique_ptr<DecodingFrameSource> src;
+  if (decode) {
+    DecodingSourceOptions so;
+    so.stream_drops = [raw] { return raw->kernel_drops(); };
+    src = std::make_unique<DecodingFrameSource>(std::move(stream), make_decoder(c.cfg), so);
+  }
+  int pfd[2];
+  if (::pipe(pfd) != 0) std::exit(1);
   std::fflush(stdout);
   const pid_t pid = ::fork();
-  if (pid == 0) sender(c.cfg, src_port, port, seconds);
+  if (pid == 0) {
+    ::close(pfd[0]);
+    sender(c.cfg, port, seconds, pfd[1]);
+  }
+  ::close(pfd[1]);
+  char go = 0;
+  if (::read(pfd[0], &go, 1) != 1) std::exit(1);
+  LiveRun r;
   Frame f;
+  f.points.reserve(src ? src->max_points_per_frame() : 0);
+  Packet p;
+  const ThreadUsage u0 = thread_usage();
   const auto w0 = steady_ns();
   const auto c0 = thread_cpu_ns();
-  const auto end = w0 + static_cast<std::int64_t>((seconds + 0.3) * 1e9);
-  std::size_t frames = 0;
-  while (steady_ns() < end) {
-    if (src.next(f, std::chrono::milliseconds(100)) == SourceStatus::kFrame) ++frames;
+  const auto sender_end = w0 + static_cast<std::int64_t>((seconds + 0.05) * 1e9);
+  bool sender_done = false;
+  std::int64_t give_up = 0;
+  for (;;) {
+    if (decode) {
+      if (src->next(f, std::chrono::milliseconds(20)) == SourceStatus::kFrame) {
+        ++r.frames;
+        r.points += f.points.size();
+      }
+      r.received = src->counters().packets_received.load();
+    } else if (raw->next(p, std::chrono::milliseconds(20)) == PacketStatus::kPacket) {
+      ++r.received;
+    }
+    if (!sender_done && steady_ns() >= sender_end) {
+      if (::read(pfd[0], &r.sent, sizeof r.sent) != sizeof r.sent) std::exit(1);  // blocks until the sender is done
+      sender_done = true;
+      give_up = steady_ns() + 300000000LL;
+    }
+    if (sender_done && (r.received >= r.sent || steady_ns() >= give_up)) break;
   }
-  const double cpu = static_cast<double>(thread_cpu_ns() - c0), wall = static_cast<double>(steady_ns() - w0);
+  r.cpu_ns = static_cast<double>(thread_cpu_ns() - c0);
+  r.wall_s = static_cast<double>(steady_ns() - w0) * 1e-9;
+  const ThreadUsage u1 = thread_usage();
+  r.user_s = u1.user_s - u0.user_s;
+  r.sys_s = u1.sys_s - u0.sys_s;
+  r.wakeups = u1.vol_switches - u0.vol_switches;
+  r.preempted = u1.invol_switches - u0.invol_switches;
   int status = 0;
   ::waitpid(pid, &status, 0);
-  const auto& k = src.counters();
-  std::printf("    receiver: %llu packets, %zu frames (%llu incomplete), dropped %llu (kernel %llu), refused %llu\n",
-              static_cast<unsigned long long>(k.packets_received.load()), frames,
-              static_cast<unsigned long long>(k.frames_incomplete.load()),
-              static_cast<unsigned long long>(k.packets_dropped.load()), static_cast<unsigned long long>(raw->kernel_drops()),
-              static_cast<unsigned long long>(k.refused_total()));
-  std::printf("    CPU of the receive + decode + assembly thread: %.2f %% of one core (%.3f s CPU in %.2f s)\n",
-              100.0 * cpu / wall, cpu * 1e-9, wall * 1e-9);
+  ::close(pfd[0]);
+  r.kernel_drops = raw->kernel_drops();
+  if (src) {
+    const auto& k = src->counters();
+    r.incomplete = k.frames_incomplete.load();
+    r.lost = k.packets_dropped.load();
+    r.refused = k.refused_total();
+  }
+  return r;
 }
 
-// Receive only (no decode): the socket path's own CPU share.
-void bench_receive_only(const Case& c, int src_port, double seconds) {
-  UdpOptions uo;
-  uo.bind_address = "127.0.0.1";
-  uo.port = 0;
-  UdpPacketStream s(uo);
-  std::fflush(stdout);
-  const pid_t pid = ::fork();
-  if (pid == 0) sender(c.cfg, src_port, s.port(), seconds);
-  Packet p;
-  std::uint64_t n = 0, bytes = 0;
-  const auto w0 = steady_ns();
-  const auto c0 = thread_cpu_ns();
-  const auto end = w0 + static_cast<std::int64_t>((seconds + 0.3) * 1e9);
-  while (steady_ns() < end) {
-    if (s.next(p, std::chrono::milliseconds(100)) == PacketStatus::kPacket) {
-      ++n;
-      bytes += p.size;
-    }
+// Each case `runs` times, the median run by CPU share reported (the machine is shared: single runs are noisy).
+void bench_live(const Case& c, double seconds, int runs, bool decode, const UdpOptions& uo) {
+  std::vector<LiveRun> rs;
+  std::string shares;
+  for (int i = 0; i < runs; ++i) {
+    rs.push_back(live_run(c, seconds, decode, uo));
+    char b[32];
+    std::snprintf(b, sizeof b, "%s%.2f", i ? " " : "", rs.back().share());
+    shares += b;
   }
-  const double cpu = static_cast<double>(thread_cpu_ns() - c0), wall = static_cast<double>(steady_ns() - w0);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  std::printf("    receive only: %llu packets (%.1f MB/s), kernel drops %llu, CPU %.2f %% of one core\n",
-              static_cast<unsigned long long>(n), static_cast<double>(bytes) / wall * 1e3,
-              static_cast<unsigned long long>(s.kernel_drops()), 100.0 * cpu / wall);
+  std::vector<LiveRun> sorted = rs;
+  std::sort(sorted.begin(), sorted.end(), [](const LiveRun& a, const LiveRun& b) { return a.share() < b.share(); });
+  const LiveRun& m = sorted[sorted.size() / 2];
+  std::uint64_t missing = 0;
+  for (const auto& r : rs) missing += r.sent - std::min(r.sent, r.received);
+  const double pps = static_cast<double>(m.received) / m.wall_s;
+  std::printf("  %-34s %-7s %5.2f %% median of [%s] (load %.2f)\n", c.name, decode ? "decode" : "receive", m.share(),
+              shares.c_str(), load1());
+  std::printf("      median run: %llu/%llu datagrams (%.0f/s), not received in all runs %llu, kernel drops %llu",
+              static_cast<unsigned long long>(m.received), static_cast<unsigned long long>(m.sent), pps,
+              static_cast<unsigned long long>(missing), static_cast<unsigned long long>(m.kernel_drops));
+  if (decode) {
+    std::printf(", decoder lost %llu, refused %llu, %zu frames (%zu incomplete), %.2f Mpoints/s",
+                static_cast<unsigned long long>(m.lost), static_cast<unsigned long long>(m.refused), m.frames,
+                m.incomplete, static_cast<double>(m.points) / m.wall_s * 1e-6);
+  }
+  std::printf("\n      user %.3f s + sys %.3f s in %.2f s, %ld wake-ups (%.0f/s, %.1f datagrams each), %ld preempted; %.2f us CPU per datagram\n",
+              m.user_s, m.sys_s, m.wall_s, m.wakeups, static_cast<double>(m.wakeups) / m.wall_s,
+              m.wakeups > 0 ? static_cast<double>(m.received) / static_cast<double>(m.wakeups) : 0.0, m.preempted,
+              m.received > 0 ? m.cpu_ns * 1e-3 / static_cast<double>(m.received) : 0.0);
+  std::fflush(stdout);
 }
 
 }  // namespace
@@ -212,8 +337,19 @@ void bench_receive_only(const Case& c, int src_port, double seconds) {
 int main(int argc, char** argv) {
   fs::path data = fs::path(RT_SOURCE_DIR) / ".." / "shared" / "data";
   double udp_seconds = 10.0;
+  int runs = 3, decode_passes = 0;
+  bool do_decode = true, do_live = true;
+  std::string only;
+  UdpOptions uo;
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--udp-seconds") == 0 && i + 1 < argc) udp_seconds = std::atof(argv[++i]);
+    const std::string a = argv[i];
+    if (a == "--udp-seconds" && i + 1 < argc) udp_seconds = std::atof(argv[++i]);
+    else if (a == "--runs" && i + 1 < argc) runs = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--coalesce-us" && i + 1 < argc) uo.coalesce_us = std::atoi(argv[++i]);
+    else if (a == "--only" && i + 1 < argc) only = argv[++i];
+    else if (a == "--decode-passes" && i + 1 < argc) decode_passes = std::atoi(argv[++i]);
+    else if (a == "--no-decode") do_decode = false;
+    else if (a == "--no-live") do_live = false;
     else data = argv[i];
   }
   if (!fs::exists(data)) {
@@ -229,23 +365,31 @@ int main(int argc, char** argv) {
       {"Velodyne VLP-16 dual", pcap_cfg(SensorFamily::kVelodyne, n / "velodyne_vlp16/DERIVED_velodyne_vlp16_from_bag.pcap", n / "velodyne_vlp16/VLP16.yaml", 2368)},
       {"Hesai Pandar64 dual", pcap_cfg(SensorFamily::kHesai, n / "hesai_pandar64/DERIVED_hesai_pandar64_from_bag.pcap", n / "hesai_pandar64/Pandar64.csv", 2368)},
       {"Hesai PandarXT32 dual", pcap_cfg(SensorFamily::kHesai, n / "hesai_pandarxt32/DERIVED_hesai_pandarxt32_from_bag.pcap", n / "hesai_pandarxt32/PandarXT32.csv", 2368)},
+      {"Hesai Pandar40P", pcap_cfg(SensorFamily::kHesai, n / "hesai_pandar40p/DERIVED_hesai_pandar40p_from_bag.pcap", n / "hesai_pandar40p/Pandar40P.csv", 2368)},
   };
   cases[3].cfg.velodyne_model = "VLS128";
   cases[4].cfg.velodyne_model = "VLP16";
   cases[5].cfg.hesai_model = "Pandar64";
   cases[6].cfg.hesai_model = "PandarXT32";
-  std::printf("decode + frame assembly (packets in memory, one thread):\n");
-  for (const auto& c : cases) {
-    if (fs::exists(c.cfg.pcap)) bench_decode(c);
+  cases[7].cfg.hesai_model = "Pandar40P";
+  auto wanted = [&](const Case& c) { return fs::exists(c.cfg.pcap) && (only.empty() || std::strstr(c.name, only.c_str()) != nullptr); };
+  if (do_decode) {
+    std::printf("decode + frame assembly (packets in memory, one thread):\n");
+    for (const auto& c : cases) {
+      if (wanted(c)) bench_decode(c, decode_passes);
+    }
   }
-  std::printf("live UDP on loopback at the capture's original rate, %.0f s each:\n", udp_seconds);
-  if (fs::exists(cases[0].cfg.pcap)) {
-    bench_udp(cases[0], 7502, udp_seconds);
-    bench_receive_only(cases[0], 7502, udp_seconds);
+  if (!do_live) return 0;
+  std::printf("live UDP on loopback at the capture's original rate, %.0f s per run, median of %d runs, coalesce %d us:\n",
+              udp_seconds, runs, uo.coalesce_us);
+  // The two high-rate sensors (1.3 and 1.9 Mpoints/s) with and without decode, then lower-rate ones.
+  for (int i : {0, 3}) {
+    if (!wanted(cases[static_cast<std::size_t>(i)])) continue;
+    bench_live(cases[static_cast<std::size_t>(i)], udp_seconds, runs, true, uo);
+    bench_live(cases[static_cast<std::size_t>(i)], udp_seconds, runs, false, uo);
   }
-  if (fs::exists(cases[3].cfg.pcap)) {
-    bench_udp(cases[3], 2368, udp_seconds);
-    bench_receive_only(cases[3], 2368, udp_seconds);
+  for (int i : {2, 4, 7}) {
+    if (wanted(cases[static_cast<std::size_t>(i)])) bench_live(cases[static_cast<std::size_t>(i)], udp_seconds, runs, true, uo);
   }
   return 0;
 }

@@ -50,6 +50,23 @@ OusterDecoder::OusterDecoder(OusterMetadata metadata, OusterDecodeOptions option
     for (int c = 0; c < 3; ++c) r_[r * 3 + c] = static_cast<float>(T[static_cast<std::size_t>(r * 4 + c)]);
     t_[r] = static_cast<float>(T[static_cast<std::size_t>(r * 4 + 3)]);
   }
+  // Per beam: the direction in the sensor frame by the angle-sum identities,
+  // folded with lidar -> sensor and mm -> m (the xyz() formula, rearranged).
+  dir_.assign(9 * h, 0.0F);
+  for (std::size_t i = 0; i < h; ++i) {
+    const double ta = -2.0 * kPi * md_.beam_azimuth_deg[i] / 360.0;
+    const double phi = 2.0 * kPi * md_.beam_altitude_deg[i] / 360.0;
+    const double a = std::cos(phi) * std::cos(ta), b = std::cos(phi) * std::sin(ta), s = std::sin(phi);
+    for (std::size_t r = 0; r < 3; ++r) {
+      const double r0 = T[r * 4 + 0], r1 = T[r * 4 + 1], r2 = T[r * 4 + 2];
+      dir_[(3 * r + 0) * h + i] = static_cast<float>(1e-3 * (r0 * a + r1 * b));
+      dir_[(3 * r + 1) * h + i] = static_cast<float>(1e-3 * (r1 * a - r0 * b));
+      dir_[(3 * r + 2) * h + i] = static_cast<float>(1e-3 * (r2 * s));
+    }
+  }
+  dx_.assign(h, 0.0F);
+  dy_.assign(h, 0.0F);
+  dz_.assign(h, 0.0F);
   seen_.assign(static_cast<std::size_t>(w_), 0);
   acc_.set_capacity(max_points_);
 }
@@ -77,10 +94,60 @@ void OusterDecoder::xyz(int beam, int mid, double range_mm, float& x, float& y, 
   z = 1e-3F * (r_[6] * xl + r_[7] * yl + r_[8] * zl + t_[2]);
 }
 
-void OusterDecoder::emit(int beam, int mid, std::uint32_t range_mm, float intensity, std::uint32_t t_ns) noexcept {
-  float x, y, z;
-  xyz(beam, mid, static_cast<double>(range_mm), x, y, z);
-  acc_.add(x, y, z, intensity, static_cast<std::uint16_t>(beam), t_ns);
+template <int Returns, class Pixel>
+void OusterDecoder::column(const std::uint8_t* px, int mid, std::uint32_t t_ns, Pixel pixel) noexcept {
+  const auto m = static_cast<std::size_t>(mid);
+  const auto h = static_cast<std::size_t>(h_);
+  const float ce = cos_enc_[m], se = sin_enc_[m];
+  const float* k = dir_.data();
+  float* dx = dx_.data();
+  float* dy = dy_.data();
+  float* dz = dz_.data();
+  // This column's direction per beam (a loop the compiler vectorises).
+  for (std::size_t i = 0; i < h; ++i) {
+    dx[i] = ce * k[i] + se * k[h + i] + k[2 * h + i];
+    dy[i] = ce * k[3 * h + i] + se * k[4 * h + i] + k[5 * h + i];
+    dz[i] = ce * k[6 * h + i] + se * k[7 * h + i] + k[8 * h + i];
+  }
+  // The beam origin's offset (bx along the encoder angle, bz up), in the sensor frame [m].
+  const float lx = bx_ * ce, ly = bx_ * se, lz = bz_;
+  const float ox = 1e-3F * (r_[0] * lx + r_[1] * ly + r_[2] * lz + t_[0]);
+  const float oy = 1e-3F * (r_[3] * lx + r_[4] * ly + r_[5] * lz + t_[1]);
+  const float oz = 1e-3F * (r_[6] * lx + r_[7] * ly + r_[8] * lz + t_[2]);
+  const float n0 = n_;
+  const std::size_t stride = px_bytes_;
+  FrameAccumulator::Writer w;
+  if (!acc_.writer(h * Returns, w)) {
+    // Near the frame's bound: checked appends.
+    for (std::size_t i = 0; i < h; ++i, px += stride) {
+      for (int ret = 0; ret < Returns; ++ret) {
+        std::uint32_t r;
+        float inten;
+        pixel(px, ret, r, inten);
+        const float d = static_cast<float>(r) - n0;
+        if (r != 0) acc_.add(d * dx[i] + ox, d * dy[i] + oy, d * dz[i] + oz, inten, static_cast<std::uint16_t>(i), t_ns);
+      }
+    }
+    return;
+  }
+  // Every pixel is written at the next index; only one with a range advances it (no branch per point).
+  for (std::size_t i = 0; i < h; ++i, px += stride) {
+    for (int ret = 0; ret < Returns; ++ret) {
+      std::uint32_t r;
+      float inten;
+      pixel(px, ret, r, inten);
+      const float d = static_cast<float>(r) - n0;
+      const std::size_t j = w.n;
+      w.x[j] = d * dx[i] + ox;
+      w.y[j] = d * dy[i] + oy;
+      w.z[j] = d * dz[i] + oz;
+      w.intensity[j] = inten;
+      w.ring[j] = static_cast<std::uint16_t>(i);
+      w.t_ns[j] = t_ns;
+      w.n += r != 0 ? 1U : 0U;
+    }
+  }
+  acc_.commit(w);
 }
 
 void OusterDecoder::finish_frame() noexcept {
@@ -157,38 +224,39 @@ std::optional<RefusalReason> OusterDecoder::feed(const std::uint8_t* data, std::
     const std::uint64_t dt = static_cast<std::uint64_t>(ts) - static_cast<std::uint64_t>(first_ts_);
     const auto t_ns = dt > 0xFFFFFFFFULL ? (dt >> 63 ? 0U : 0xFFFFFFFFU) : static_cast<std::uint32_t>(dt);
     const std::uint8_t* px = col + (legacy ? 16 : 12);
-    for (int i = 0; i < h_; ++i, px += px_bytes_) {
-      switch (md_.profile) {
-        case OusterProfile::kLegacy: {
-          // u32 range (20 bits, mm), u16 reflectivity, u16 signal, u16 near-ir, u16 unused
-          const std::uint32_t r = bytes::u32(px) & 0xFFFFFU;
-          if (r != 0) emit(i, mid, r, static_cast<float>(bytes::u16(px + 4)), t_ns);
-          break;
-        }
-        case OusterProfile::kRng19Rfl8Sig16Nir16: {
-          // u32 range (19 bits, mm), u8 reflectivity, u8 -, u16 signal, u16 near-ir, u16 -
-          const std::uint32_t r = bytes::u32(px) & 0x7FFFFU;
-          if (r != 0) emit(i, mid, r, static_cast<float>(px[4]), t_ns);
-          break;
-        }
-        case OusterProfile::kRng19Rfl8Sig16Nir16Dual: {
-          // return 1: range 19 bits in bytes 0-2, reflectivity byte 3; return 2: bytes 4-6, byte 7;
-          // then u16 signal 1, u16 signal 2, u16 near-ir, u16 -
-          const std::uint32_t r1 = bytes::u32(px) & 0x7FFFFU;
-          if (r1 != 0) emit(i, mid, r1, static_cast<float>(px[3]), t_ns);
-          if (opt_.second_return) {
-            const std::uint32_t r2 = bytes::u32(px + 4) & 0x7FFFFU;
-            if (r2 != 0) emit(i, mid, r2, static_cast<float>(px[7]), t_ns);
-          }
-          break;
-        }
-        case OusterProfile::kRng15Rfl8Nir8: {
-          // u16 range (15 bits, 8 mm units), u8 reflectivity, u8 near-ir
-          const std::uint32_t r = (bytes::u16(px) & 0x7FFFU) * 8U;
-          if (r != 0) emit(i, mid, r, static_cast<float>(px[2]), t_ns);
-          break;
-        }
+    switch (md_.profile) {
+      case OusterProfile::kLegacy:
+        // u32 range (20 bits, mm), u16 reflectivity, u16 signal, u16 near-ir, u16 unused
+        column<1>(px, mid, t_ns, [](const std::uint8_t* q, int, std::uint32_t& r, float& v) {
+          r = bytes::u32(q) & 0xFFFFFU;
+          v = static_cast<float>(bytes::u16(q + 4));
+        });
+        break;
+      case OusterProfile::kRng19Rfl8Sig16Nir16:
+        // u32 range (19 bits, mm), u8 reflectivity, u8 -, u16 signal, u16 near-ir, u16 -
+        column<1>(px, mid, t_ns, [](const std::uint8_t* q, int, std::uint32_t& r, float& v) {
+          r = bytes::u32(q) & 0x7FFFFU;
+          v = static_cast<float>(q[4]);
+        });
+        break;
+      case OusterProfile::kRng19Rfl8Sig16Nir16Dual: {
+        // return 1: range 19 bits in bytes 0-2, reflectivity byte 3; return 2: bytes 4-6, byte 7;
+        // then u16 signal 1, u16 signal 2, u16 near-ir, u16 -
+        auto ret = [](const std::uint8_t* q, int k, std::uint32_t& r, float& v) {
+          r = bytes::u32(q + 4 * k) & 0x7FFFFU;
+          v = static_cast<float>(q[4 * k + 3]);
+        };
+        if (opt_.second_return) column<2>(px, mid, t_ns, ret);
+        else column<1>(px, mid, t_ns, ret);
+        break;
       }
+      case OusterProfile::kRng15Rfl8Nir8:
+        // u16 range (15 bits, 8 mm units), u8 reflectivity, u8 near-ir
+        column<1>(px, mid, t_ns, [](const std::uint8_t* q, int, std::uint32_t& r, float& v) {
+          r = (bytes::u16(q) & 0x7FFFU) * 8U;
+          v = static_cast<float>(q[2]);
+        });
+        break;
     }
   }
   if (!fresh) ++ignored_;

@@ -43,7 +43,9 @@ class OusterDecoder final : public ScanDecoder {
 
  private:
   void finish_frame() noexcept;
-  void emit(int beam, int mid, std::uint32_t range_mm, float intensity, std::uint32_t t_ns) noexcept;
+  // The points of one column (pixels at px, returns per pixel), by the per-beam tables below.
+  template <int Returns, class Pixel>
+  void column(const std::uint8_t* px, int mid, std::uint32_t t_ns, Pixel pixel) noexcept;
 
   OusterMetadata md_;
   OusterDecodeOptions opt_;
@@ -55,6 +57,11 @@ class OusterDecoder final : public ScanDecoder {
   std::vector<float> cos_az_, sin_az_, cos_alt_, sin_alt_;
   float bx_ = 0.0F, bz_ = 0.0F, n_ = 0.0F;  // beam origin [mm]
   float r_[9]{}, t_[3]{};                   // lidar -> sensor, translation [mm]
+  // Per beam, the sensor-frame direction [m per mm of d = range - |beam origin|] as
+  // D = cos(theta_e) * dc + sin(theta_e) * ds + d0 (lidar -> sensor and 1e-3 folded in).
+  // Nine coefficient rows of h beams each: xc xs x0 yc ys y0 zc zs z0.
+  std::vector<float> dir_;
+  std::vector<float> dx_, dy_, dz_;  // one column's directions per beam (scratch)
 
   FrameAccumulator acc_;
   std::vector<std::uint8_t> seen_;  // measurement ids received in the current frame

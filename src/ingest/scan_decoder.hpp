@@ -67,13 +67,18 @@ class FrameAccumulator {
 
   bool active() const noexcept { return active_; }
   std::uint32_t frame_id() const noexcept { return frame_id_; }
-  std::size_t size() const noexcept { return cur_.size(); }
+  std::size_t size() const noexcept { return n_; }
 
   // Starts a new frame (the previous one must have been finished).
-  // Reserving here allocates only while the consumer's buffers are cold.
+  // Reserving here allocates only while the consumer's buffers are cold. The
+  // buffer keeps its size: points are written by index over the old ones and
+  // the columns grow (value-initialised) only past it, in chunks; finish()
+  // cuts them to the points written.
   void start(std::uint32_t frame_id, std::int64_t sensor_ns, std::int64_t host_ns) noexcept {
-    cur_.clear();
     if (cur_.capacity() < max_points_) cur_.reserve(max_points_);
+    if (cur_.size() > max_points_) cur_.truncate(max_points_);
+    n_ = 0;
+    bind();
     active_ = true;
     frame_id_ = frame_id;
     if (plausible_epoch_ns(sensor_ns)) {
@@ -90,16 +95,33 @@ class FrameAccumulator {
   TimeSource time_source() const noexcept { return time_source_; }
 
   // Appends a point unless the frame is full (a malformed stream cannot make
-  // the buffers grow beyond the preallocated bound).
+  // the buffers grow beyond the preallocated bound): six index writes.
   void add(float x, float y, float z, float intensity, std::uint16_t ring, std::uint32_t t_ns) noexcept {
-    if (cur_.size() >= max_points_) return;
-    cur_.x.push_back(x);
-    cur_.y.push_back(y);
-    cur_.z.push_back(z);
-    cur_.intensity.push_back(intensity);
-    cur_.ring.push_back(ring);
-    cur_.t_offset_ns.push_back(t_ns);
+    if (n_ >= room_ && !grow()) return;
+    const std::size_t i = n_++;
+    px_[i] = x;
+    py_[i] = y;
+    pz_[i] = z;
+    pi_[i] = intensity;
+    pr_[i] = ring;
+    pt_[i] = t_ns;
   }
+
+  // For hot loops: the columns as raw pointers, written by index from n;
+  // commit() takes the points written. writer() guarantees room for k points
+  // from size() and fails (use add()) when the frame's bound leaves less.
+  struct Writer {
+    float *x, *y, *z, *intensity;
+    std::uint16_t* ring;
+    std::uint32_t* t_ns;
+    std::size_t n;
+  };
+  bool writer(std::size_t k, Writer& w) noexcept {
+    if (n_ + k > room_ && !grow_to(n_ + k)) return false;
+    w = Writer{px_, py_, pz_, pi_, pr_, pt_, n_};
+    return true;
+  }
+  void commit(const Writer& w) noexcept { n_ = w.n; }
 
   // Begins the next frame while the current one (if any) still takes points.
   void begin_next(std::uint32_t frame_id, std::int64_t sensor_ns, std::int64_t host_ns) noexcept {
@@ -133,8 +155,10 @@ class FrameAccumulator {
   void finish(float completeness) noexcept {
     if (!active_) return;
     using std::swap;
+    cur_.truncate(n_);
     swap(ready_.points, cur_);
-    cur_.clear();
+    n_ = 0;
+    bind();
     ready_.sensor_frame_id = frame_id_;
     ready_.stamp_ns = stamp_ns_;
     ready_.time_source = time_source_;
@@ -158,7 +182,37 @@ class FrameAccumulator {
   }
 
  private:
+  static constexpr std::size_t kGrowPoints = 8192;
+  // The column pointers and writable room of cur_ (its size).
+  void bind() noexcept {
+    room_ = cur_.size();
+    px_ = cur_.x.data();
+    py_ = cur_.y.data();
+    pz_ = cur_.z.data();
+    pi_ = cur_.intensity.data();
+    pr_ = cur_.ring.data();
+    pt_ = cur_.t_offset_ns.data();
+  }
+  // More room, within the reserved capacity (no allocation); false when full.
+  bool grow() noexcept { return grow_to(room_ + 1); }
+  bool grow_to(std::size_t need) noexcept {
+    if (need > max_points_) return false;
+    const std::size_t n = std::min(max_points_, std::max(need, room_ + kGrowPoints));
+    cur_.x.resize(n);
+    cur_.y.resize(n);
+    cur_.z.resize(n);
+    cur_.intensity.resize(n);
+    cur_.ring.resize(n);
+    cur_.t_offset_ns.resize(n);
+    bind();
+    return true;
+  }
+
   std::size_t max_points_ = 0;
+  std::size_t n_ = 0, room_ = 0;
+  float *px_ = nullptr, *py_ = nullptr, *pz_ = nullptr, *pi_ = nullptr;
+  std::uint16_t* pr_ = nullptr;
+  std::uint32_t* pt_ = nullptr;
   std::size_t max_pending_ = 0;
   PointCloud cur_, next_;
   Frame ready_;

@@ -34,6 +34,13 @@
 #include <string>
 #include <vector>
 
+#if __has_include(<valgrind/callgrind.h>)
+#include <valgrind/callgrind.h>
+#else
+#define CALLGRIND_ZERO_STATS
+#define CALLGRIND_DUMP_STATS
+#endif
+
 #include "ingest/clock.hpp"
 #include "ingest/decoder_factory.hpp"
 #include "ingest/decoding_frame_source.hpp"
@@ -110,18 +117,21 @@ void bench_decode(const Case& c, int fixed_passes) {
   Frame f;
   f.points.reserve(dec->max_points_per_frame());
   std::size_t points = 0, frames = 0;
-  // Warm up once (first frames reserve their buffers), then time enough passes for ~0.5 s.
-  if (fixed_passes <= 0) {
-    for (const auto& p : packets) {
+  // Warm up (the first frames size their buffers), then time enough passes
+  // for ~0.5 s, or exactly --decode-passes (counted alone under callgrind).
+  for (int w = 0; w < (fixed_passes > 0 ? 3 : 1); ++w) {
+    for (auto& p : packets) {
+      if (patch.active && w > 0) bump_ouster_frame_id(p.data(), p.size(), patch.legacy, patch.cpp, 1);
       (void)dec->feed(p.data(), p.size(), 0);
       while (dec->pop_frame(f)) {}
     }
   }
+  if (fixed_passes > 0) CALLGRIND_ZERO_STATS;
   const auto t0 = steady_ns();
   int passes = 0;
   while (fixed_passes > 0 ? passes < fixed_passes : (steady_ns() - t0 < 500000000LL || passes < 3)) {
     for (auto& p : packets) {
-      if (patch.active && passes > 0) bump_ouster_frame_id(p.data(), p.size(), patch.legacy, patch.cpp, 1);
+      if (patch.active) bump_ouster_frame_id(p.data(), p.size(), patch.legacy, patch.cpp, 1);
       (void)dec->feed(p.data(), p.size(), 0);
       while (dec->pop_frame(f)) {
         points += f.points.size();
@@ -131,6 +141,7 @@ void bench_decode(const Case& c, int fixed_passes) {
     ++passes;
   }
   const double ns = static_cast<double>(steady_ns() - t0);
+  if (fixed_passes > 0) CALLGRIND_DUMP_STATS;
   std::printf("  %-34s %8.2f ns/point  (%zu frames, %.0f points/frame, %.1f Mpoints/s)\n", c.name,
               ns / static_cast<double>(points), frames, static_cast<double>(points) / static_cast<double>(frames),
               static_cast<double>(points) / ns * 1e3);

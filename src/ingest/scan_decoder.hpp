@@ -60,9 +60,20 @@ class FrameAccumulator {
   void set_capacity(std::size_t max_points, std::size_t pending_points = 0) {
     max_points_ = max_points;
     max_pending_ = pending_points;
+    // Both buffers are sized (and their pages touched) here, once, so frame
+    // assembly neither zero-fills nor page-faults while packets arrive.
     cur_.reserve(max_points);
-    ready_.points.reserve(max_points);
+    cur_.truncate(0);
+    cur_.x.resize(max_points);
+    cur_.y.resize(max_points);
+    cur_.z.resize(max_points);
+    cur_.intensity.resize(max_points);
+    cur_.ring.resize(max_points);
+    cur_.t_offset_ns.resize(max_points);
+    ready_.points = cur_;
     next_.reserve(pending_points);
+    n_ = 0;
+    bind();
   }
 
   bool active() const noexcept { return active_; }

@@ -24,7 +24,7 @@ struct SourceConfig {
   std::string multicast_group;     // IPv4 multicast group to join (udp); empty = unicast / broadcast
   int receive_buffer_bytes = 8 * 1024 * 1024;  // [bytes] socket receive buffer request (udp); 0 = system default
   int receive_batch = 32;          // [datagrams] per recvmmsg call (udp)
-  int receive_coalesce_us = 2000;  // [us] wait after a partial batch so the next recvmmsg takes many (udp); 0 = none
+  int receive_coalesce_us = 5000;  // [us] wait after a partial batch so the next recvmmsg takes many (udp); 0 = none
   std::string pcd_folder;          // folder of .pcd files (type pcd)
   double pcd_rate_hz = 10.0;       // [Hz] PCD frames per second; 0 = as fast as possible
   IncompleteFrames incomplete_frames = IncompleteFrames::kPublish;  // publish marked, or drop; counted either way

@@ -22,7 +22,8 @@ struct UdpOptions {
   // After a batch that did not fill, wait this long before the next receive so
   // datagrams accumulate and one recvmmsg takes many [us]; 0 = receive at once.
   // Adds at most this latency (frames take 50-100 ms); the socket buffer holds the backlog.
-  int coalesce_us = 2000;
+  // 5 ms: ~200 wake-ups/s, each costing ~30 us of CPU on a KVM guest with page-table isolation.
+  int coalesce_us = 5000;
 };
 
 class UdpPacketStream final : public PacketStream {

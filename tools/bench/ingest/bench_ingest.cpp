@@ -203,7 +203,7 @@ Recorded load_recorded(const SourceConfig& c) {
 
 struct ThreadUsage {
   double user_s = 0, sys_s = 0;
-  long vol_switches = 0, invol_switches = 0;
+  long vol_switches = 0, invol_switches = 0, minor_faults = 0;
 };
 // This thread only (the sender is another process): user + system time and context switches.
 ThreadUsage thread_usage() {
@@ -214,6 +214,7 @@ ThreadUsage thread_usage() {
   u.sys_s = static_cast<double>(ru.ru_stime.tv_sec) + static_cast<double>(ru.ru_stime.tv_usec) * 1e-6;
   u.vol_switches = ru.ru_nvcsw;
   u.invol_switches = ru.ru_nivcsw;
+  u.minor_faults = ru.ru_minflt;
   return u;
 }
 
@@ -221,7 +222,7 @@ struct LiveRun {
   std::uint64_t sent = 0, received = 0, kernel_drops = 0, lost = 0, refused = 0;
   std::size_t frames = 0, incomplete = 0, points = 0;
   double cpu_ns = 0, user_s = 0, sys_s = 0, wall_s = 0;
-  long wakeups = 0, preempted = 0;
+  long wakeups = 0, preempted = 0, faults = 0;
   double share() const { return 100.0 * cpu_ns * 1e-9 / wall_s; }
 };
 
@@ -240,6 +241,22 @@ double load1() {
 // the sender's first datagram until the last one sent was received (or 300 ms
 // after the sender finished, when some were lost).
 LiveRun live_run(const Case& c, double seconds, bool decode, const UdpOptions& base) {
+  // The sender is forked before the receiver allocates anything: a fork after
+  // it would share the receiver's buffers copy-on-write, and every first write
+  // to them would page-fault inside the measurement.
+  int pfd[2], port_pipe[2];
+  if (::pipe(pfd) != 0 || ::pipe(port_pipe) != 0) std::exit(1);
+  std::fflush(stdout);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::close(pfd[0]);
+    ::close(port_pipe[1]);
+    int dst = 0;
+    if (::read(port_pipe[0], &dst, sizeof dst) != sizeof dst) _exit(1);
+    sender(c.cfg, dst, seconds, pfd[1]);
+  }
+  ::close(pfd[1]);
+  ::close(port_pipe[0]);
   UdpOptions uo = base;
   uo.bind_address = "127.0.0.1";
   uo.port = 0;
@@ -252,20 +269,17 @@ LiveRun live_run(const Case& c, double seconds, bool decode, const UdpOptions& b
     so.stream_drops = [raw] { return raw->kernel_drops(); };
     src = std::make_unique<DecodingFrameSource>(std::move(stream), make_decoder(c.cfg), so);
   }
-  int pfd[2];
-  if (::pipe(pfd) != 0) std::exit(1);
-  std::fflush(stdout);
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    ::close(pfd[0]);
-    sender(c.cfg, port, seconds, pfd[1]);
-  }
-  ::close(pfd[1]);
+  if (::write(port_pipe[1], &port, sizeof port) != sizeof port) std::exit(1);
+  ::close(port_pipe[1]);
   char go = 0;
   if (::read(pfd[0], &go, 1) != 1) std::exit(1);
   LiveRun r;
   Frame f;
-  f.points.reserve(src ? src->max_points_per_frame() : 0);
+  // The consumer's frame as a long-running one's is: its buffers sized and touched (no first-touch page faults).
+  if (src) {
+    f.points.reserve(src->max_points_per_frame());
+    for (std::size_t i = 0; i < src->max_points_per_frame(); ++i) f.points.push_back(0, 0, 0);
+  }
   Packet p;
   const ThreadUsage u0 = thread_usage();
   const auto w0 = steady_ns();
@@ -297,6 +311,7 @@ LiveRun live_run(const Case& c, double seconds, bool decode, const UdpOptions& b
   r.sys_s = u1.sys_s - u0.sys_s;
   r.wakeups = u1.vol_switches - u0.vol_switches;
   r.preempted = u1.invol_switches - u0.invol_switches;
+  r.faults = u1.minor_faults - u0.minor_faults;
   int status = 0;
   ::waitpid(pid, &status, 0);
   ::close(pfd[0]);
@@ -336,9 +351,9 @@ void bench_live(const Case& c, double seconds, int runs, bool decode, const UdpO
                 static_cast<unsigned long long>(m.lost), static_cast<unsigned long long>(m.refused), m.frames,
                 m.incomplete, static_cast<double>(m.points) / m.wall_s * 1e-6);
   }
-  std::printf("\n      user %.3f s + sys %.3f s in %.2f s, %ld wake-ups (%.0f/s, %.1f datagrams each), %ld preempted; %.2f us CPU per datagram\n",
+  std::printf("\n      user %.3f s + sys %.3f s in %.2f s, %ld wake-ups (%.0f/s, %.1f datagrams each), %ld preempted, %ld page faults; %.2f us CPU per datagram\n",
               m.user_s, m.sys_s, m.wall_s, m.wakeups, static_cast<double>(m.wakeups) / m.wall_s,
-              m.wakeups > 0 ? static_cast<double>(m.received) / static_cast<double>(m.wakeups) : 0.0, m.preempted,
+              m.wakeups > 0 ? static_cast<double>(m.received) / static_cast<double>(m.wakeups) : 0.0, m.preempted, m.faults,
               m.received > 0 ? m.cpu_ns * 1e-3 / static_cast<double>(m.received) : 0.0);
   std::fflush(stdout);
 }

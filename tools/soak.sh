@@ -11,6 +11,10 @@
 # warm-up and no frame was lost; 1 otherwise. Deadline misses are reported;
 # with RT_SOAK_STRICT=1 (the documented one-hour run on a quiet machine) any
 # miss fails too. The CI version does not assert timing: CI machines are shared.
+# RT_SOAK_RTPRIO=N runs the pipeline threads SCHED_FIFO at priority N
+# (pipeline.realtime_priority), as a node that shares its CPU with other work
+# would be configured; the one-hour run on the shared development machine
+# used RT_SOAK_RTPRIO=10.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-3600}
@@ -27,7 +31,8 @@ domain=$(( 150 + $$ % 50 ))
 work=$(mktemp -d)
 trap 'kill $dpid $epid 2>/dev/null || true; rm -rf "$work"' EXIT
 
-args=(--set "dds.domain_id=$domain" --set pipeline.shedding=none --set dds.diagnostics_period_s=1)
+args=(--set "dds.domain_id=$domain" --set pipeline.shedding=none --set dds.diagnostics_period_s=1
+      --set "pipeline.realtime_priority=${RT_SOAK_RTPRIO:-0}")
 [ -n "$scenario" ] && args+=(--set "source.scenario=$scenario")
 "$daemon" "${args[@]}" 2> "$work/daemon.log" &
 dpid=$!

@@ -33,6 +33,13 @@ struct PipelineConfig {
   int ring_slots = 4;           // preallocated frame buffers per ring (power of two)
   int max_points = 0;           // points per frame the buffers are sized for; 0 = the source's maximum
   double no_data_timeout_s = 1.0;  // [s] no packet for this long: sensor state "no data"
+  // Real-time scheduling of the three pipeline threads (SCHED_FIFO at this
+  // priority, 1-99; 0 = the normal scheduler). On a node that also runs other
+  // work (updates, log shipping) it keeps that work from delaying a frame
+  // past its deadline. Needs CAP_SYS_NICE or RLIMIT_RTPRIO (systemd:
+  // LimitRTPRIO=, or CPUSchedulingPolicy=fifo in the unit instead); when it
+  // is refused the daemon says so and runs on the normal scheduler.
+  int realtime_priority = 0;
   bool fault_switches = false;  // test only: SIGUSR1 toggles a stall of the tracking stage
 
   template <class V> void visit(V& v) {
@@ -41,6 +48,7 @@ struct PipelineConfig {
     v.field("ring_slots", ring_slots, {.min = 2, .max = 64, .doc = "frame buffers per ring (rounded up to a power of two)"});
     v.field("max_points", max_points, {.min = 0, .max = 5000000, .doc = "largest frame the buffers hold (0 = the source's maximum: beams x columns x returns); extra points are dropped and counted"});
     v.field("no_data_timeout_s", no_data_timeout_s, {.unit = "s", .min = 0.05, .max = 3600.0, .doc = "silence after which the sensor state is 'no data'", .live = true});
+    v.field("realtime_priority", realtime_priority, {.min = 0, .max = 99, .doc = "SCHED_FIFO priority of the pipeline threads (0 = normal scheduling)"});
     v.field("fault_switches", fault_switches, {.doc = "TEST ONLY: SIGUSR1 toggles a stall of the tracking stage (its heartbeat stops)"});
   }
 };

@@ -1,10 +1,12 @@
 #include "pipeline/pipeline.hpp"
 
 #include <pthread.h>
+#include <sched.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <ctime>
 
 #include "geo/georeferencer.hpp"
@@ -39,6 +41,20 @@ std::int64_t deadline_reference(const Frame& f) noexcept {
 }
 
 void name_thread(const char* name) noexcept { pthread_setname_np(pthread_self(), name); }
+
+// SCHED_FIFO for the calling pipeline thread (PipelineConfig::realtime_priority).
+void set_realtime(const char* name, int priority) noexcept {
+  if (priority <= 0) return;
+  sched_param p{};
+  p.sched_priority = priority;
+  const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p);
+  if (rc != 0) {
+    spdlog::warn("{}: real-time priority {} refused ({}); running on the normal scheduler", name, priority,
+                 std::strerror(rc));
+  } else {
+    spdlog::info("{}: SCHED_FIFO priority {}", name, priority);
+  }
+}
 
 }  // namespace
 
@@ -184,6 +200,7 @@ Pipeline::Status Pipeline::status() const noexcept {
 
 void Pipeline::ingest_loop() {
   name_thread("rt-ingest");
+  set_realtime("rt-ingest", config_.pipeline.realtime_priority);
   std::uint64_t seq = 0;
   Frame* frame = nullptr;
   Frame spare;  // read into when no buffer is free (the frame is shed)
@@ -223,6 +240,7 @@ void Pipeline::ingest_loop() {
 
 void Pipeline::preprocess_loop() {
   name_thread("rt-preprocess");
+  set_realtime("rt-preprocess", config_.pipeline.realtime_priority);
   Preprocessor pre(config_.mounting, config_.preprocess, max_points_);
   std::uint64_t generation = 0;
   TrackInput* out = nullptr;
@@ -372,6 +390,7 @@ void Pipeline::publish_diagnostics(std::int64_t now_ns, SensorState state, const
 
 void Pipeline::track_loop() {
   name_thread("rt-track");
+  set_realtime("rt-track", config_.pipeline.realtime_priority);
   TrackState& ts = *track_;
   std::uint64_t generation = 0;
   std::string detail;

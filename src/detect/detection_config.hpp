@@ -47,6 +47,11 @@ struct DetectionConfig {
   double fragment_min_z = 1.0;            // [m]
   double fragment_z_tolerance = 0.3;      // [m]
   double fragment_max_gap = 5.0;          // [m]
+  // A cluster whose ground footprint is at most radial_line_width across the
+  // line of sight and at least radial_line_length (and 3 times its width)
+  // along it is a radial line (Detection::radial_line). 0 = off.
+  double radial_line_width = 0.25;   // [m]
+  double radial_line_length = 0.5;   // [m]
   // L-shape fitting (Zhang et al. 2017, closeness criterion).
   double lshape_step_deg = 1.0;     // [deg] angular step of the search
   int lshape_coarse_factor = 4;     // coarse-to-fine: first pass at 4 steps, then the step around the best (1 = exhaustive)
@@ -68,6 +73,8 @@ struct DetectionConfig {
     v.field("fragment_min_z", fragment_min_z, {.unit = "m", .min = 0.0, .max = 10.0, .doc = "a cluster whose lowest point is this high is an elevated fragment (roof line) and joins the cluster in front of it; 0 = off", .live = true});
     v.field("fragment_z_tolerance", fragment_z_tolerance, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "the cluster in front must reach up to the fragment's bottom less this", .live = true});
     v.field("fragment_max_gap", fragment_max_gap, {.unit = "m", .min = 0.0, .max = 20.0, .doc = "largest ground gap a fragment joins across", .live = true});
+    v.field("radial_line_width", radial_line_width, {.unit = "m", .min = 0.0, .max = 2.0, .doc = "a footprint at most this wide across the line of sight (and long along it) is a radial line: no detection on its own (0 = off)", .live = true});
+    v.field("radial_line_length", radial_line_length, {.unit = "m", .min = 0.0, .max = 20.0, .doc = "shortest radial line", .live = true});
     v.field("lshape_step_deg", lshape_step_deg, {.unit = "deg", .min = 0.1, .max = 10.0, .doc = "angular step of the L-shape search", .live = true});
     v.field("lshape_coarse_factor", lshape_coarse_factor, {.min = 1, .max = 30, .doc = "coarse-to-fine factor of the L-shape search (1 = exhaustive)", .live = true});
     v.field("delta_theta_deg", delta_theta_deg, {.unit = "deg", .min = 0.0, .max = 44.0, .doc = "L-shape search half-window around the track's heading", .live = true});

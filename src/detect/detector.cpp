@@ -271,6 +271,21 @@ void Detector::fit(const PointCloud& pts, const TrackHint* hint, Detection& det)
   }
   det.num_points = n;
   det.num_clusters = static_cast<std::uint32_t>(members_.size());
+  if (hint == nullptr && config_.radial_line_width > 0.0) {
+    // Footprint along and across the line of sight through the centroid.
+    const double r = std::hypot(cx, cy);
+    const double ux = r > 1e-6 ? cx / r : 1.0, uy = r > 1e-6 ? cy / r : 0.0;
+    double a0 = 1e300, a1 = -1e300, c0 = 1e300, c1 = -1e300;
+    for (std::size_t k = 0; k < gx_.size(); ++k) {
+      const double a = gx_[k] * ux + gy_[k] * uy, c = -gx_[k] * uy + gy_[k] * ux;
+      a0 = std::min(a0, a);
+      a1 = std::max(a1, a);
+      c0 = std::min(c0, c);
+      c1 = std::max(c1, c);
+    }
+    const double along = a1 - a0, across = c1 - c0;
+    det.radial_line = across <= config_.radial_line_width && along >= config_.radial_line_length && along >= 3.0 * across;
+  }
   det.height = zmax;
   det.t_offset_s = st / n * 1e-9;
   det.huge = n > static_cast<std::uint32_t>(std::max(1, config_.max_cluster_points));

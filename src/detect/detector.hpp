@@ -27,6 +27,11 @@ struct Detection {
   double height = 0.0;        // [m] highest point above the ground (boxes stand on z = 0)
   bool cylinder = false;      // cylinder model: the yaw carries no information
   bool huge = false;          // above max_cluster_points (fitted on a subsample)
+  // A thin line along the line of sight: one column of a vehicle's side seen
+  // at a grazing angle (the rings hit it metres apart, so it is a cluster of
+  // its own, and it stays put while the vehicle moves along). No object has
+  // that footprint: it may join a track's box but is no detection alone.
+  bool radial_line = false;
   std::int32_t track = -1;    // index into the hints when merged into a predicted box (A_a), else -1
   std::uint32_t num_points = 0;
   std::uint32_t num_clusters = 0;  // clusters merged into this detection

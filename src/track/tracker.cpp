@@ -496,7 +496,7 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
     if (track_det_[i] < 0) rows_.push_back(i);
   }
   for (std::size_t j = 0; j < nd; ++j) {
-    if (det_track_[j] < 0) cols_.push_back(j);
+    if (det_track_[j] < 0 && !detections_[j].radial_line) cols_.push_back(j);  // a radial line alone is no object
   }
   if (!rows_.empty() && !cols_.empty()) {
     cost_.resize(rows_.size() * cols_.size());
@@ -553,6 +553,10 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
   for (std::size_t j = 0; j < nd; ++j) {
     if (det_track_[j] >= 0) continue;
     const Detection& d = detections_[j];
+    if (d.radial_line) {
+      ++stats.births_suppressed;
+      continue;
+    }
     if (map_zone(tracking_.areas, d.box.x, d.box.y) == MapZone::kOccluded || tracks_.size() >= tracks_.capacity()) {
       ++stats.births_refused;
       continue;

@@ -214,3 +214,36 @@ TEST_CASE("Elevated fragments (roof scan lines) join the cluster in front of the
     CHECK(out.size() == 6);
   }
 }
+
+TEST_CASE("A radial line (one column down a side seen at a grazing angle) is marked; a rear face or a person is not", "[detect][fragments]") {
+  std::mt19937 rng(8);
+  PointCloud pc;
+  // One column of the near side of a truck in the next lane (y = 0.5 m):
+  // eleven rings hit it 0.1 m apart in x as they climb from 0.4 to 3.4 m.
+  for (int k = 0; k <= 10; ++k) pc.push_back(24.5F + 0.1F * static_cast<float>(k), 0.5F, 0.4F + 0.3F * static_cast<float>(k));
+  // A car's rear face across the line of sight, at x = 15.
+  rt::test::add_box(pc, {15.0, -3.0, 0.0, 0.1, 1.8, 1.4}, rng);
+  // A pedestrian.
+  rt::test::add_person(pc, 10.0, 4.0, rng);
+  rt::DetectionConfig cfg;
+  cfg.min_cluster_points = 3;
+  rt::Detector det(cfg, pc.size(), 16);
+  std::vector<rt::Detection> out;
+  rt::DetectorStats st;
+  det.detect(pc, {}, out, st);
+  REQUIRE(out.size() == 3);
+  int radial = 0;
+  for (const auto& d : out) {
+    if (d.radial_line) {
+      ++radial;
+      CHECK(d.box.x == Approx(25.0).margin(0.1));
+    }
+  }
+  CHECK(radial == 1);
+  SECTION("off") {
+    cfg.radial_line_width = 0.0;
+    det.reconfigure(cfg);
+    det.detect(pc, {}, out, st);
+    for (const auto& d : out) CHECK_FALSE(d.radial_line);
+  }
+}

@@ -31,6 +31,13 @@ struct DetectionConfig {
   // grown by this margin on every side (a margin, because the prediction is
   // one frame old and boxes under-estimate size).
   double merge_margin = 0.3;        // [m]
+  // A fragment (a group with at most a quarter of the track's points: a roof
+  // line or a side's column beyond the predicted box) merges when it comes
+  // within this of either end of the track's reach (the predicted box, at
+  // least as long as its last measurement): a vehicle coming into view grows
+  // along its length faster than its size estimate, and its far end would
+  // be born as a track of its own. Across the track nothing is added.
+  double fragment_merge_margin = 1.0;  // [m]
   // Fragment joining (the project's addition; the paper has none). Seen from
   // a pole, a far vehicle's roof is hit by beams metres apart on the ground
   // (a truck roof at 25 m, e1r: ~3 m), so ground-plane clustering gives one
@@ -69,6 +76,7 @@ struct DetectionConfig {
     v.field("max_cluster_points", max_cluster_points, {.min = 1, .max = 1e7, .doc = "clusters above this size are huge: kept whole (box fit on a subsample) unless drop_huge_clusters", .live = true});
     v.field("drop_huge_clusters", drop_huge_clusters, {.doc = "drop clusters above max_cluster_points instead of keeping them", .live = true});
     v.field("fit_max_points", fit_max_points, {.min = 10, .max = 1e6, .doc = "points fed to the L-shape search at most (strided subsample)", .live = true});
+    v.field("fragment_merge_margin", fragment_merge_margin, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "a fragment merges when within this of either end of a track's reach (its box, at least its last measured length)", .live = true});
     v.field("merge_margin", merge_margin, {.unit = "m", .min = 0.0, .max = 3.0, .doc = "margin around a predicted box inside which clusters are merged", .live = true});
     v.field("fragment_min_z", fragment_min_z, {.unit = "m", .min = 0.0, .max = 10.0, .doc = "a cluster whose lowest point is this high is an elevated fragment (roof line) and joins the cluster in front of it; 0 = off", .live = true});
     v.field("fragment_z_tolerance", fragment_z_tolerance, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "the cluster in front must reach up to the fragment's bottom less this", .live = true});

@@ -199,11 +199,21 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
     double best = 1e300;
     for (std::size_t h = 0; h < nh; ++h) {
       const Box2& b = hints[h].box;
-      // A fragment (a part far smaller than the track's object: a side's
-      // column or a roof line of a vehicle partly outside its predicted box)
-      // also merges when it touches the box.
+      // A fragment (a group with a quarter of the track's points or fewer: a
+      // roof line or a side's column of a vehicle partly outside its
+      // predicted box) also merges when it touches the track's reach: the
+      // box at least as long as its last measurement and fragment_merge_margin
+      // longer at each end. A vehicle coming into view grows along its length
+      // faster than its size estimate; across it nothing grows, so a cyclist
+      // in the next lane stays apart.
       const bool fragment = g.n * 4 <= hints[h].num_points;
-      if (!inside_box(b, config_.merge_margin, g.cx, g.cy) && !(fragment && boxes_overlap(b, extent, 0.0))) continue;
+      bool touches = false;
+      if (fragment) {
+        Box2 reach = hints[h].reach.l > 0.0 ? hints[h].reach : b;
+        reach.l += 2.0 * config_.fragment_merge_margin;
+        touches = boxes_overlap(reach, extent, 0.0);
+      }
+      if (!inside_box(b, config_.merge_margin, g.cx, g.cy) && !touches) continue;
       const double d2 = (b.x - g.cx) * (b.x - g.cx) + (b.y - g.cy) * (b.y - g.cy);
       if (d2 < best) {
         best = d2;

@@ -468,6 +468,11 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
     const auto ped = static_cast<std::size_t>(ObjectClass::kPedestrian);
     h.cylinder = argmax_class(t.cls_smoothed) == ObjectClass::kPedestrian && t.cls_smoothed[ped] > 0.5;
     h.num_points = t.num_points;
+    // The last measured box is the least the object covers: a box coming
+    // into view grows faster than its grid (fragments are merged against it).
+    h.reach = h.box;
+    h.reach.l = std::max(h.box.l, t.meas_l);
+    h.reach.w = std::max(h.box.w, t.meas_w);
     hints_.push_back(h);
   }
 

@@ -247,3 +247,37 @@ TEST_CASE("A radial line (one column down a side seen at a grazing angle) is mar
     for (const auto& d : out) CHECK_FALSE(d.radial_line);
   }
 }
+
+TEST_CASE("A fragment beyond the end of a track's reach merges along the track, not across it", "[detect][merge]") {
+  std::mt19937 rng(12);
+  PointCloud pc;
+  // A truck's body, 10.6 m of it seen, heading +x; its track's grid still
+  // says 7.6 m, its last measurement 10.6 m.
+  rt::test::add_box(pc, {5.5, 1.75, 0.0, 10.6, 2.5, 3.8}, rng);
+  // The far end of its roof, a line 0.6 m beyond the body (30 points).
+  for (int k = 0; k < 30; ++k) pc.push_back(11.4F, 0.55F + 0.08F * static_cast<float>(k), 3.8F);
+  // A cyclist in the next lane, 1 m beside the body.
+  rt::test::add_person(pc, 6.0, 4.3, rng, 0.6, 1.75);
+  rt::DetectionConfig cfg;
+  cfg.fragment_min_z = 0.0;  // joining would take the roof line too: test the merge alone
+  rt::Detector det(cfg, pc.size(), 16);
+  std::vector<rt::TrackHint> hints(1);
+  hints[0].box = {5.3, 1.75, 0.0, 7.6, 2.5};      // the reach ends at 10.6 m,
+  hints[0].reach = {5.3, 1.75, 0.0, 10.6, 2.5};   // 11.6 m with the margin
+  hints[0].num_points = 2000;
+  std::vector<rt::Detection> out;
+  rt::DetectorStats st;
+  det.detect(pc, hints, out, st);
+  REQUIRE(out.size() == 2);
+  const auto& truck = out[0].track == 0 ? out[0] : out[1];
+  CHECK(truck.track == 0);
+  CHECK(truck.num_clusters == 2);           // body and roof line
+  CHECK(truck.box.l == Approx(11.4 - 0.2).margin(0.15));
+  CHECK((out[0].track == 0 ? out[1] : out[0]).track == -1);  // the cyclist stays apart
+  SECTION("without the margin the roof line is a detection of its own") {
+    cfg.fragment_merge_margin = 0.0;
+    det.reconfigure(cfg);
+    det.detect(pc, hints, out, st);
+    CHECK(out.size() == 3);
+  }
+}

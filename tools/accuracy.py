@@ -31,14 +31,14 @@ TARGETS = {  # the observer issue's targets over the whole library
 # Targets the observer does not meet yet: --check reports them as MISSED but
 # does not fail on them (every other target is asserted). Each entry names
 # the figure it had when it was listed; remove it as soon as the target is met.
-OPEN = {  # figures of 2026-12-13 (session 2: fragment joining, cut box ends, collision-free library)
-    "pose_rmse_m": "0.400 m",
-    "dimension_rmse_m": "0.674 m",
-    "orientation_rmse_deg": "53.6 deg",
-    "mota": "0.775",
+OPEN = {  # figures of 2026-12-13 (session 2: fragments, cut ends, reach merging, collision-free library)
+    "pose_rmse_m": "0.380 m",
+    "dimension_rmse_m": "0.683 m",
+    "orientation_rmse_deg": "61.8 deg",
+    "mota": "0.817",
     "id_switches_per_50_gt_tracks": "32.2",
-    "class_accuracy": "0.683",
-    "existence_false_mean": "0.594",
+    "class_accuracy": "0.775",
+    "existence_false_mean": "0.558",
 }
 
 

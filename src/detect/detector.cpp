@@ -207,12 +207,17 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
       // faster than its size estimate; across it nothing grows, so a cyclist
       // in the next lane stays apart.
       const bool fragment = g.n * 4 <= hints[h].num_points;
-      bool touches = false;
-      if (fragment) {
-        Box2 reach = hints[h].reach.l > 0.0 ? hints[h].reach : b;
-        reach.l += 2.0 * config_.fragment_merge_margin;
-        touches = boxes_overlap(reach, extent, 0.0);
-      }
+      Box2 reach = hints[h].reach.l > 0.0 ? hints[h].reach : b;
+      if (fragment) reach.l += 2.0 * config_.fragment_merge_margin;
+      // A whole group overlapping the reach itself, in line with a moving
+      // track (its centroid within the track's width), belongs to the track
+      // too: the front face of a truck whose grid still lags its measured
+      // length. Not for a standing track, whose heading the box alone may
+      // have wrong, nor for a neighbour beside it (parked cars 0.65 m apart),
+      // nor for anything larger than the track (a car a pedestrian walks to).
+      const double lateral = std::abs(-(g.cx - b.x) * std::sin(b.yaw) + (g.cy - b.y) * std::cos(b.yaw));
+      const bool in_line = hints[h].moving && g.n <= hints[h].num_points && lateral <= 0.5 * b.w;
+      const bool touches = (fragment || in_line) && boxes_overlap(reach, extent, 0.0);
       if (!inside_box(b, config_.merge_margin, g.cx, g.cy) && !touches) continue;
       const double d2 = (b.x - g.cx) * (b.x - g.cx) + (b.y - g.cy) * (b.y - g.cy);
       if (d2 < best) {

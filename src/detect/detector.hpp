@@ -21,6 +21,7 @@ struct TrackHint {
   bool cylinder = false;  // the track is classed pedestrian: fit a cylinder
   std::uint32_t num_points = 0;  // points of the track's last detection (tells a fragment from an object)
   Box2 reach;             // the box at least as large as the last measured one (fragments merge against it)
+  bool moving = false;    // the track's velocity is trusted and above tracking.heading_align_speed
 };
 
 struct Detection {

@@ -281,3 +281,40 @@ TEST_CASE("A fragment beyond the end of a track's reach merges along the track, 
     CHECK(out.size() == 3);
   }
 }
+
+TEST_CASE("A whole group in line with a moving track's reach merges; beside it, or for a standing track, it does not", "[detect][merge]") {
+  std::mt19937 rng(13);
+  PointCloud pc;
+  // A truck coming toward the sensor: its front face (x = 23.8) left its
+  // lagging predicted box (centre 26, 2.4 m long) but touches its reach
+  // (the last measurement, 4.6 m long).
+  rt::test::add_box(pc, {23.85, 1.75, 0.0, 0.3, 2.5, 3.6}, rng);
+  // A parked car beside the track's lane, overlapping the reach's length.
+  rt::test::add_box(pc, {26.0, 4.6, 0.0, 4.5, 1.8, 1.5}, rng);
+  rt::DetectionConfig cfg;
+  rt::Detector det(cfg, pc.size(), 16);
+  std::vector<rt::TrackHint> hints(1);
+  hints[0].box = {26.0, 1.75, 0.0, 2.4, 2.5};
+  hints[0].reach = {26.0, 1.75, 0.0, 4.6, 2.5};
+  std::uint32_t face = 0;
+  for (std::size_t i = 0; i < pc.size(); ++i) face += pc.x[i] < 24.5F ? 1U : 0U;
+  hints[0].num_points = 2 * face;  // the face is half the truck seen so far: no fragment
+  hints[0].moving = true;
+  std::vector<rt::Detection> out;
+  rt::DetectorStats st;
+  det.detect(pc, hints, out, st);
+  REQUIRE(out.size() == 2);
+  int merged = 0;
+  for (const auto& d : out) {
+    if (d.track == 0) {
+      ++merged;
+      CHECK(d.box.x == Approx(23.85).margin(0.2));  // the front face
+    }
+  }
+  CHECK(merged == 1);
+  SECTION("a standing track takes nothing beyond its box") {
+    hints[0].moving = false;
+    det.detect(pc, hints, out, st);
+    for (const auto& d : out) CHECK(d.track == -1);
+  }
+}

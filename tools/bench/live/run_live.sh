@@ -7,6 +7,10 @@
 # JSON-lines recording the end-to-end latency of every published list
 # (sensor time of the frame -> DDS write returned, as the daemon measures it;
 # it includes the ~33 ms sweep of the 120 deg window) and the share inside 100 ms.
+# RT_LIVE_RTPRIO=N runs the daemon's pipeline threads SCHED_FIFO at priority
+# N (pipeline.realtime_priority) and the sender under chrt -f N: the sender
+# stands for the sensor, another device, whose pacing the daemon host's load
+# must not disturb.
 set -euo pipefail
 duration=${1:-120}
 scenario=${2:-S2}
@@ -19,14 +23,20 @@ meta=/tmp/roadside-bench-s2-metadata.json
 rm -f "$jsonl"
 # The metadata first (the daemon reads it at start): a zero-length run writes it.
 "$sender" --scenario "$scenario" --metadata-out "$meta" --port 17502 --duration 0 2>/dev/null
-"$daemon" -c "$root/tools/bench/live/s2_udp.yaml" >/tmp/roadside-bench-live.log 2>&1 &
+rt=()
+sender_prefix=()
+if [ -n "${RT_LIVE_RTPRIO:-}" ]; then
+  rt=(--set "pipeline.realtime_priority=$RT_LIVE_RTPRIO")
+  sender_prefix=(chrt -f "$RT_LIVE_RTPRIO")
+fi
+"$daemon" -c "$root/tools/bench/live/s2_udp.yaml" "${rt[@]}" >/tmp/roadside-bench-live.log 2>&1 &
 dpid=$!
 trap 'kill $dpid 2>/dev/null || true' EXIT
 sleep 3
 hz=$(getconf CLK_TCK)
 cpu() { awk '{print $14 + $15}' "/proc/$dpid/stat"; }
 c0=$(cpu); t0=$(date +%s.%N)
-"$sender" --scenario "$scenario" --port 17502 --duration "$duration"
+"${sender_prefix[@]}" "$sender" --scenario "$scenario" --port 17502 --duration "$duration"
 c1=$(cpu); t1=$(date +%s.%N)
 hwm=$(awk '/VmHWM/{print $2}' "/proc/$dpid/status")
 rss=$(awk '/VmRSS/{print $2}' "/proc/$dpid/status")

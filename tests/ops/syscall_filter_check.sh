@@ -154,8 +154,12 @@ fi
 # interfaces below wired ones. Under ProcSubset=pid it is absent, as on any
 # host without wireless extensions, and Cyclone then ranks all as wired: name
 # the interface in the Cyclone config on a node with Wi-Fi (README).
+# Also known and harmless: glibc's malloc reads /proc/sys/vm/overcommit_memory
+# the first time it shrinks a thread's heap (check_may_shrink_heap); when the
+# file is hidden it takes the mode as not strict (2) and decommits with
+# MADV_DONTNEED, as it does on most hosts anyway.
 if grep -E '"/proc/[^"]*"' "$tmp/trace" | grep -vE '"/proc/(self|thread-self|[0-9]+)(/|")' \
-     | grep -v '"/proc/net/wireless"' | grep -v 'ENOENT' > "$tmp/proc"; then
+     | grep -v '"/proc/net/wireless"' | grep -v '"/proc/sys/vm/overcommit_memory"' | grep -v 'ENOENT' > "$tmp/proc"; then
   echo "FAIL: /proc files outside /proc/<pid> (hidden by ProcSubset=pid):"; head -5 "$tmp/proc"; status=1
 fi
 exit $status

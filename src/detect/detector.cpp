@@ -68,7 +68,6 @@ void Detector::summarise(const PointCloud& pts) noexcept {
     // over-estimate for a diagonal cluster, which only widens the overlap test).
     ci.bearing = std::atan2(ci.cy, ci.cx);
     const double cb = std::cos(ci.bearing), sb = std::sin(ci.bearing);
-    ci.r_near = 1e300;
     ci.b_lo = 1e300;
     ci.b_hi = -1e300;
     for (int k = 0; k < 4; ++k) {
@@ -197,8 +196,16 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
     const Box2 extent{0.5 * (g.x0 + g.x1), 0.5 * (g.y0 + g.y1), 0.0, static_cast<double>(g.x1 - g.x0),
                       static_cast<double>(g.y1 - g.y0)};
     double best = 1e300;
+    const double g_radius = 0.5 * std::hypot(extent.l, extent.w);
     for (std::size_t h = 0; h < nh; ++h) {
       const Box2& b = hints[h].box;
+      // Far from this track: none of the tests below can hold (they reach at
+      // most the larger of box and reach, plus the margins, plus the group).
+      const Box2& rb = hints[h].reach.l > 0.0 ? hints[h].reach : b;
+      const double track_radius = 0.5 * std::hypot(std::max(b.l, rb.l), std::max(b.w, rb.w)) +
+                                  config_.fragment_merge_margin + config_.merge_margin;
+      const double dcx = b.x - g.cx, dcy = b.y - g.cy;
+      if (dcx * dcx + dcy * dcy > (track_radius + g_radius) * (track_radius + g_radius)) continue;
       // A fragment (a group with a quarter of the track's points or fewer: a
       // roof line or a side's column of a vehicle partly outside its
       // predicted box) also merges when it touches the track's reach: the
@@ -207,7 +214,7 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
       // faster than its size estimate; across it nothing grows, so a cyclist
       // in the next lane stays apart.
       const bool fragment = g.n * 4 <= hints[h].num_points;
-      Box2 reach = hints[h].reach.l > 0.0 ? hints[h].reach : b;
+      Box2 reach = rb;
       if (fragment) reach.l += 2.0 * config_.fragment_merge_margin;
       // A whole group overlapping the reach itself, in line with a moving
       // track (its centroid within the track's width), belongs to the track
@@ -219,7 +226,7 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
       const bool in_line = hints[h].moving && g.n <= hints[h].num_points && lateral <= 0.5 * b.w;
       const bool touches = (fragment || in_line) && boxes_overlap(reach, extent, 0.0);
       if (!inside_box(b, config_.merge_margin, g.cx, g.cy) && !touches) continue;
-      const double d2 = (b.x - g.cx) * (b.x - g.cx) + (b.y - g.cy) * (b.y - g.cy);
+      const double d2 = dcx * dcx + dcy * dcy;
       if (d2 < best) {
         best = d2;
         owner_[r] = static_cast<std::int32_t>(h);

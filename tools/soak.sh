@@ -14,7 +14,7 @@
 # RT_SOAK_RTPRIO=N runs the pipeline threads SCHED_FIFO at priority N
 # (pipeline.realtime_priority), as a node that shares its CPU with other work
 # would be configured; the one-hour run on the shared development machine
-# used RT_SOAK_RTPRIO=10.
+# used RT_SOAK_RTPRIO=10. RT_SOAK_LOG=FILE keeps the daemon's log.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-3600}
@@ -48,6 +48,10 @@ kill -TERM $dpid
 wait $dpid; rc=$?
 sleep 1
 kill $epid 2>/dev/null || true
+
+# Each late frame's warning names the stage its time went to.
+grep -h "over the .* deadline" "$work/daemon.log" | sed 's/^/soak: /' || true
+[ -n "${RT_SOAK_LOG:-}" ] && cp "$work/daemon.log" "$RT_SOAK_LOG"
 
 python3 - "$work/echo.jsonl" "$rss_start" "$rss_end" "$limit_mb" "$rc" "$seconds" "${RT_SOAK_STRICT:-0}" <<'PY'
 import json, sys

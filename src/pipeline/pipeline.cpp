@@ -470,8 +470,14 @@ void Pipeline::track_loop() {
       ++ts.misses_since_log;
       const auto period_ns = static_cast<std::int64_t>(ts.config.log.rate_limit_s * 1e9);
       if (t.publish_end_ns - ts.last_deadline_log_ns >= period_ns) {
-        spdlog::warn("frame {} took {:.1f} ms, over the {:.0f} ms deadline ({} misses since the last report)",
-                     in->seq, e2e, ts.config.pipeline.deadline_ms, ts.misses_since_log);
+        // Where the time went, so that a rare late frame can be traced to its stage.
+        spdlog::warn(
+            "frame {} took {:.1f} ms, over the {:.0f} ms deadline ({} misses since the last report): "
+            "to last packet {:.1f}, queued {:.1f}, preprocess {:.1f}, handover {:.1f}, track {:.1f}, publish {:.1f} ms",
+            in->seq, e2e, ts.config.pipeline.deadline_ms, ts.misses_since_log, ms_between(t.reference_ns, t.last_packet_ns),
+            ms_between(t.last_packet_ns, t.preprocess_start_ns), ms_between(t.preprocess_start_ns, t.preprocess_end_ns),
+            ms_between(t.preprocess_end_ns, t.track_start_ns), ms_between(t.track_start_ns, t.track_end_ns),
+            ms_between(t.track_end_ns, t.publish_end_ns));
         ts.last_deadline_log_ns = t.publish_end_ns;
         ts.misses_since_log = 0;
       }

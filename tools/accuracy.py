@@ -11,6 +11,8 @@ MOTA over all ground-truth object-frames).
   tools/accuracy.py                          # every scenario in tests/scenarios
   tools/accuracy.py --check                  # exit 1 if a target of the observer issue is missed
   tools/accuracy.py --json out.json tests/scenarios/straight_road.yaml
+  tools/accuracy.py --check --strict tests/scenarios/pedestrian_group_split.yaml
+                                             # every target asserted, OPEN ignored
 """
 import argparse, json, math, os, subprocess, sys, tempfile
 
@@ -31,12 +33,12 @@ TARGETS = {  # the observer issue's targets over the whole library
 # Targets the observer does not meet yet: --check reports them as MISSED but
 # does not fail on them (every other target is asserted). Each entry names
 # the figure it had when it was listed; remove it as soon as the target is met.
-OPEN = {  # figures of 2026-12-13 (session 2: fragments, cut ends, reach merging, collision-free library)
-    "pose_rmse_m": "0.380 m",
-    "dimension_rmse_m": "0.683 m",
+OPEN = {  # figures of 2026-12-14 (session 3: pedestrian tracks share a group)
+    "pose_rmse_m": "0.376 m",
+    "dimension_rmse_m": "0.680 m",
     "orientation_rmse_deg": "61.8 deg",
-    "mota": "0.817",
-    "id_switches_per_50_gt_tracks": "32.2",
+    "mota": "0.820",
+    "id_switches_per_50_gt_tracks": "31.6",
     "class_accuracy": "0.775",
     "existence_false_mean": "0.558",
 }
@@ -145,9 +147,12 @@ def main():
     ap.add_argument("--json", default=None, help="write the per-scenario and pooled figures here")
     ap.add_argument("--min-hits", type=int, default=10, help="ground truth with fewer lidar returns is not scored")
     ap.add_argument("--check", action="store_true", help="exit 1 if a pooled figure misses its target")
+    ap.add_argument("--strict", action="store_true",
+                    help="with --check: assert every target, including those listed in OPEN")
     ap.add_argument("--set", action="append", metavar="KEY=VALUE",
                     help="override a daemon config key, e.g. tracking.publish_min_existence=0.4 (repeatable)")
     a = ap.parse_args()
+    open_targets = {} if a.strict else OPEN
     scenarios = a.scenarios or sorted(
         os.path.join(root, "tests/scenarios", f) for f in os.listdir(os.path.join(root, "tests/scenarios"))
         if f.endswith(".yaml"))
@@ -170,13 +175,15 @@ def main():
     for k, (op, target) in TARGETS.items():
         v = total[k]
         ok = {"<=": v <= target, ">=": v >= target, "<": v < target, ">": v > target}[op]
-        failed += [] if ok or k in OPEN else [k]
-        status = "ok" if ok else ("MISSED (open, not asserted: " + OPEN[k] + ")" if k in OPEN else "MISSED")
+        vacuous = k == "existence_false_mean" and math.isnan(v)  # no false track at all
+        ok = ok or vacuous
+        failed += [] if ok or k in open_targets else [k]
+        status = ("ok (no false track)" if vacuous else "ok") if ok else ("MISSED (open, not asserted: " + OPEN[k] + ")" if k in open_targets else "MISSED")
         print(f"  {k:32s} {v:10.3f}   target {op} {target}   {status}")
     if a.json:
         json.dump({"scenarios": dict(results), "pooled": total}, open(a.json, "w"), indent=1)
     print(f"outputs in {out}")
-    open_missed = [k for k in OPEN if k in total and k not in failed]
+    open_missed = [k for k in open_targets if k in total and k not in failed]
     if a.check and open_missed:
         print("accuracy: NOT asserted (open, see OPEN in tools/accuracy.py): " + ", ".join(open_missed))
     if a.check and failed:

@@ -38,6 +38,15 @@ struct DetectionConfig {
   // along its length faster than its size estimate, and its far end would
   // be born as a track of its own. Across the track nothing is added.
   double fragment_merge_margin = 1.0;  // [m]
+  // Sharing (the project's addition): a group containing the predicted
+  // centres of two or more pedestrian tracks at least this far apart is
+  // shared out among them, each point to the nearest centre (people walking
+  // side by side cluster together). 0 = off: the nearest track takes it all.
+  double split_min_separation = 0.4;  // [m]
+  // Two claimants moving alike (speed and velocity difference against this)
+  // one behind the other along their motion are one body (a cyclist tracked
+  // twice): no sharing, the group goes to one track as usual.
+  double split_same_motion = 0.5;     // [m/s]
   // Fragment joining (the project's addition; the paper has none). Seen from
   // a pole, a far vehicle's roof is hit by beams metres apart on the ground
   // (a truck roof at 25 m, e1r: ~3 m), so ground-plane clustering gives one
@@ -78,6 +87,8 @@ struct DetectionConfig {
     v.field("fit_max_points", fit_max_points, {.min = 10, .max = 1e6, .doc = "points fed to the L-shape search at most (strided subsample)", .live = true});
     v.field("fragment_merge_margin", fragment_merge_margin, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "a fragment merges when within this of either end of a track's reach (its box, at least its last measured length)", .live = true});
     v.field("merge_margin", merge_margin, {.unit = "m", .min = 0.0, .max = 3.0, .doc = "margin around a predicted box inside which clusters are merged", .live = true});
+    v.field("split_min_separation", split_min_separation, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "a group holding the predicted centres of several pedestrian tracks this far apart is shared out among them, point by point (0 = off)", .live = true});
+    v.field("split_same_motion", split_same_motion, {.unit = "m/s", .min = 0.0, .max = 10.0, .doc = "claimants moving alike within this, one behind the other, are one body and do not share", .live = true});
     v.field("fragment_min_z", fragment_min_z, {.unit = "m", .min = 0.0, .max = 10.0, .doc = "a cluster whose lowest point is this high is an elevated fragment (roof line) and joins the cluster in front of it; 0 = off", .live = true});
     v.field("fragment_z_tolerance", fragment_z_tolerance, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "the cluster in front must reach up to the fragment's bottom less this", .live = true});
     v.field("fragment_max_gap", fragment_max_gap, {.unit = "m", .min = 0.0, .max = 20.0, .doc = "largest ground gap a fragment joins across", .live = true});

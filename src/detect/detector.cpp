@@ -28,7 +28,10 @@ Detector::Detector(const DetectionConfig& config, std::size_t max_points, std::s
   next_.reserve(max_points);
   hint_next_.reserve(max_points);
   head_.reserve(max_detections);
-  members_.reserve(max_points);
+  points_.reserve(max_points);
+  claim_.reserve(max_detections);
+  claims_.reserve(max_points);
+  rivals_.reserve(max_detections);
   gx_.reserve(max_points);
   gy_.reserve(max_points);
   sx_.reserve(max_points);
@@ -190,8 +193,9 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
   // apart) would grow one box over the whole row.
   const std::size_t nh = std::min(hints.size(), head_.capacity());
   head_.assign(nh, -1);
+  claim_shared_groups(hints);
   for (std::size_t r = 0; r < nc; ++r) {
-    if (parent_[r] != r || owner_[r] == -2) continue;
+    if (parent_[r] != r || owner_[r] < -1) continue;  // no box, or shared out by claims
     const ClusterInfo& g = info_[r];
     const Box2 extent{0.5 * (g.x0 + g.x1), 0.5 * (g.y0 + g.y1), 0.0, static_cast<double>(g.x1 - g.x0),
                       static_cast<double>(g.y1 - g.y0)};
@@ -240,59 +244,159 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
     hint_next_[c] = head_[static_cast<std::size_t>(h)];
     head_[static_cast<std::size_t>(h)] = static_cast<std::int32_t>(c);
   }
-  // One detection per predicted box with clusters (A_a) ...
+  // One detection per predicted box with clusters (A_a), its share of a
+  // shared group included ...
   for (std::size_t h = 0; h < nh && out.size() < max_detections_; ++h) {
-    if (head_[h] < 0) continue;
-    members_.clear();
-    for (std::int32_t c = head_[h]; c >= 0; c = hint_next_[static_cast<std::size_t>(c)]) members_.push_back(static_cast<std::uint32_t>(c));
+    if (head_[h] < 0 && claim_[h] < 0) continue;
+    points_.clear();
+    std::uint32_t members = 0;
+    for (std::int32_t c = head_[h]; c >= 0; c = hint_next_[static_cast<std::size_t>(c)], ++members) {
+      add_cluster_points(static_cast<std::uint32_t>(c));
+    }
+    if (claim_[h] >= 0) {
+      add_claimed_share(pts, hints, h);
+      ++members;
+      ++stats.shared;
+    }
+    if (points_.empty()) continue;
     Detection det;
     det.track = static_cast<std::int32_t>(h);
-    fit(pts, &hints[h], det);
+    fit(pts, &hints[h], members, det);
     out.push_back(det);
     ++stats.merged;
   }
   // ... and one per remaining group.
   for (std::size_t r = 0; r < nc && out.size() < max_detections_; ++r) {
     if (parent_[r] != r || owner_[r] != -1) continue;
-    members_.clear();
-    for (std::int32_t c = group_head_[r]; c >= 0; c = next_[static_cast<std::size_t>(c)]) members_.push_back(static_cast<std::uint32_t>(c));
+    points_.clear();
+    std::uint32_t members = 0;
+    for (std::int32_t c = group_head_[r]; c >= 0; c = next_[static_cast<std::size_t>(c)], ++members) {
+      add_cluster_points(static_cast<std::uint32_t>(c));
+    }
     Detection det;
-    fit(pts, nullptr, det);
+    fit(pts, nullptr, members, det);
     out.push_back(det);
   }
   stats.detections = static_cast<std::uint32_t>(out.size());
 }
 
-void Detector::fit(const PointCloud& pts, const TrackHint* hint, Detection& det) noexcept {
+void Detector::add_cluster_points(std::uint32_t c) noexcept {
+  const ClusterRange& r = clusterer_.clusters()[c];
+  const auto& idx = clusterer_.indices();
+  for (std::uint32_t k = r.begin; k < r.end; ++k) points_.push_back(idx[k]);
+}
+
+// Two tracks moving alike (velocities within split_same_motion) and lying
+// one behind the other along that motion are the two ends of one body (a
+// cyclist tracked twice), not two people side by side.
+bool Detector::one_body(const TrackHint& a, const TrackHint& b) const noexcept {
+  const double dvx = a.vx - b.vx, dvy = a.vy - b.vy;
+  const double vx = 0.5 * (a.vx + b.vx), vy = 0.5 * (a.vy + b.vy);
+  const double speed = std::hypot(vx, vy);
+  if (speed < config_.split_same_motion || std::hypot(dvx, dvy) >= config_.split_same_motion) return false;
+  const double dx = a.box.x - b.box.x, dy = a.box.y - b.box.y;
+  const double along = std::abs(dx * vx + dy * vy) / speed, across = std::abs(-dx * vy + dy * vx) / speed;
+  return along > across;
+}
+
+void Detector::claim_shared_groups(const std::vector<TrackHint>& hints) noexcept {
+  // Two or more pedestrian tracks whose predicted centres fall inside one
+  // group's extent: people walking side by side, clustered together. The
+  // group is shared out point by point, each point to the nearest predicted
+  // centre, so each track keeps its own measurement instead of one track
+  // taking the pair and the other coasting away (the project's addition; the
+  // paper only merges). Centres closer than split_min_separation are one
+  // person (a duplicate track), not two: the one with more points claims.
+  const std::size_t nc = info_.size(), nh = head_.size();
+  claim_.assign(nh, -1);
+  claims_.assign(nc, 0);
+  if (config_.split_min_separation <= 0.0) return;
+  for (std::size_t h = 0; h < nh; ++h) {
+    const TrackHint& th = hints[h];
+    if (!th.cylinder || th.num_points == 0) continue;
+    for (std::size_t r = 0; r < nc; ++r) {
+      if (parent_[r] != r || owner_[r] == -2) continue;
+      const ClusterInfo& g = info_[r];
+      const float m = static_cast<float>(config_.merge_margin);
+      if (th.box.x < g.x0 - m || th.box.x > g.x1 + m || th.box.y < g.y0 - m || th.box.y > g.y1 + m) continue;
+      claim_[h] = static_cast<std::int32_t>(r);
+      break;
+    }
+  }
+  const double sep2 = config_.split_min_separation * config_.split_min_separation;
+  for (std::size_t h = 0; h < nh; ++h) {
+    if (claim_[h] < 0) continue;
+    for (std::size_t o = 0; o < h; ++o) {  // a duplicate of an earlier claimant: the stronger one stays
+      if (claim_[o] != claim_[h]) continue;
+      const double dx = hints[h].box.x - hints[o].box.x, dy = hints[h].box.y - hints[o].box.y;
+      if (dx * dx + dy * dy >= sep2 && !one_body(hints[h], hints[o])) continue;
+      if (hints[h].num_points > hints[o].num_points) {
+        claim_[o] = -1;
+      } else {
+        claim_[h] = -1;
+        break;
+      }
+    }
+  }
+  for (std::size_t h = 0; h < nh; ++h) {
+    if (claim_[h] >= 0) ++claims_[static_cast<std::size_t>(claim_[h])];
+  }
+  for (std::size_t h = 0; h < nh; ++h) {
+    if (claim_[h] >= 0 && claims_[static_cast<std::size_t>(claim_[h])] < 2) claim_[h] = -1;
+  }
+  for (std::size_t r = 0; r < nc; ++r) {
+    if (claims_[r] >= 2) owner_[r] = -3;
+  }
+}
+
+void Detector::add_claimed_share(const PointCloud& pts, const std::vector<TrackHint>& hints, std::size_t h) noexcept {
+  const auto r = static_cast<std::uint32_t>(claim_[h]);
+  rivals_.clear();
+  for (std::size_t o = 0; o < claim_.size(); ++o) {
+    if (o != h && claim_[o] == claim_[h]) rivals_.push_back(static_cast<std::uint32_t>(o));
+  }
   const auto& clusters = clusterer_.clusters();
   const auto& idx = clusterer_.indices();
+  const double hx = hints[h].box.x, hy = hints[h].box.y;
+  for (std::int32_t c = group_head_[r]; c >= 0; c = next_[static_cast<std::size_t>(c)]) {
+    const ClusterRange& cr = clusters[static_cast<std::size_t>(c)];
+    for (std::uint32_t k = cr.begin; k < cr.end; ++k) {
+      const std::uint32_t p = idx[k];
+      const double d = (pts.x[p] - hx) * (pts.x[p] - hx) + (pts.y[p] - hy) * (pts.y[p] - hy);
+      bool mine = true;
+      for (const std::uint32_t o : rivals_) {
+        const double ox = pts.x[p] - hints[o].box.x, oy = pts.y[p] - hints[o].box.y;
+        if (ox * ox + oy * oy < d) {
+          mine = false;
+          break;
+        }
+      }
+      if (mine) points_.push_back(p);
+    }
+  }
+}
+
+void Detector::fit(const PointCloud& pts, const TrackHint* hint, std::uint32_t num_clusters, Detection& det) noexcept {
   // Gather the points relative to their centroid (float precision near the box).
   double sx = 0, sy = 0, st = 0;
   float zmax = 0.0F;
-  std::uint32_t n = 0;
-  for (const std::uint32_t c : members_) {
-    for (std::uint32_t k = clusters[c].begin; k < clusters[c].end; ++k) {
-      const std::uint32_t p = idx[k];
-      sx += pts.x[p];
-      sy += pts.y[p];
-      st += pts.t_offset_ns.size() > p ? pts.t_offset_ns[p] : 0U;
-      zmax = std::max(zmax, pts.z[p]);
-      ++n;
-    }
+  for (const std::uint32_t p : points_) {
+    sx += pts.x[p];
+    sy += pts.y[p];
+    st += pts.t_offset_ns.size() > p ? pts.t_offset_ns[p] : 0U;
+    zmax = std::max(zmax, pts.z[p]);
   }
+  const auto n = static_cast<std::uint32_t>(points_.size());
   if (n == 0) return;
   const double cx = sx / n, cy = sy / n;
   gx_.clear();
   gy_.clear();
-  for (const std::uint32_t c : members_) {
-    for (std::uint32_t k = clusters[c].begin; k < clusters[c].end; ++k) {
-      const std::uint32_t p = idx[k];
-      gx_.push_back(static_cast<float>(pts.x[p] - cx));
-      gy_.push_back(static_cast<float>(pts.y[p] - cy));
-    }
+  for (const std::uint32_t p : points_) {
+    gx_.push_back(static_cast<float>(pts.x[p] - cx));
+    gy_.push_back(static_cast<float>(pts.y[p] - cy));
   }
   det.num_points = n;
-  det.num_clusters = static_cast<std::uint32_t>(members_.size());
+  det.num_clusters = num_clusters;
   if (hint == nullptr && config_.radial_line_width > 0.0) {
     // Footprint along and across the line of sight through the centroid.
     const double r = std::hypot(cx, cy);

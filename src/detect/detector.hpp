@@ -22,6 +22,7 @@ struct TrackHint {
   std::uint32_t num_points = 0;  // points of the track's last detection (tells a fragment from an object)
   Box2 reach;             // the box at least as large as the last measured one (fragments merge against it)
   bool moving = false;    // the track's velocity is trusted and above tracking.heading_align_speed
+  double vx = 0.0, vy = 0.0;  // [m/s] the track's velocity estimate
 };
 
 struct Detection {
@@ -45,6 +46,7 @@ struct DetectorStats {
   std::uint32_t huge_clusters = 0;
   std::uint32_t dropped_huge = 0;
   std::uint32_t merged = 0;     // detections made by merging into a predicted box
+  std::uint32_t shared = 0;     // detections with a share of a group claimed by several pedestrian tracks
   std::uint32_t detections = 0;
 };
 
@@ -79,7 +81,12 @@ class Detector {
   void unite(std::uint32_t a, std::uint32_t b) noexcept;
   double join_gap_limit(const ClusterInfo& f) const noexcept;
   std::uint32_t root(std::uint32_t c) noexcept;
-  void fit(const PointCloud& pts, const TrackHint* hint, Detection& det) noexcept;
+  bool one_body(const TrackHint& a, const TrackHint& b) const noexcept;
+  void claim_shared_groups(const std::vector<TrackHint>& hints) noexcept;
+  void add_cluster_points(std::uint32_t c) noexcept;
+  void add_claimed_share(const PointCloud& pts, const std::vector<TrackHint>& hints, std::size_t h) noexcept;
+  // Fits a box to points_ (num_clusters: how many clusters they came from).
+  void fit(const PointCloud& pts, const TrackHint* hint, std::uint32_t num_clusters, Detection& det) noexcept;
 
   DetectionConfig config_;
   EuclideanClusterer clusterer_;
@@ -87,10 +94,13 @@ class Detector {
   ViewLimits view_;
   std::vector<ClusterInfo> info_;       // per cluster; at a group's root, the group's
   std::vector<std::uint32_t> parent_;   // cluster -> its group's root (fragment joining)
-  std::vector<std::int32_t> owner_;     // per group root: hint owning it, -1 = none, -2 = no box
+  std::vector<std::int32_t> owner_;     // per group root: hint owning it, -1 = none, -2 = no box, -3 = shared by claims
   std::vector<std::int32_t> group_head_, next_;  // per group root: linked list of its clusters
   std::vector<std::int32_t> head_, hint_next_;   // per hint: linked list of its clusters
-  std::vector<std::uint32_t> members_;  // cluster ids of the detection being fitted
+  std::vector<std::uint32_t> points_;   // point ids of the detection being fitted
+  std::vector<std::int32_t> claim_;     // per hint: the group it shares out with other claimants, -1 = none
+  std::vector<std::uint32_t> claims_;   // per group root: how many hints claim it
+  std::vector<std::uint32_t> rivals_;   // the other claimants of the group being shared
   std::vector<float> gx_, gy_, sx_, sy_;
 };
 

@@ -475,6 +475,8 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
     h.reach.w = std::max(h.box.w, t.meas_w);
     h.moving = t.assoc_frames >= static_cast<std::uint32_t>(tracking_.heading_align_frames) &&
                std::hypot(t.x(2), t.x(3)) > tracking_.heading_align_speed;
+    h.vx = t.x(2);
+    h.vy = t.x(3);
     hints_.push_back(h);
   }
 

@@ -9,4 +9,12 @@
 if(TARGET roadside-sim AND TARGET roadside-tracker AND TARGET roadside-eval)
   add_test(NAME accuracy.library COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/accuracy.py --check --build ${PROJECT_BINARY_DIR})
   set_tests_properties(accuracy.library PROPERTIES LABELS accuracy TIMEOUT 400)
+  # The scenario issue's end-to-end test: one short scenario (five people
+  # walking together who split at a corner, and a car), simulator -> daemon
+  # -> evaluator, with EVERY target of the observer issue asserted (--strict:
+  # nothing excused by OPEN). It is the library scenario the tracker meets all
+  # targets on; the library as a whole does not yet (see OPEN).
+  add_test(NAME accuracy.short_strict COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/accuracy.py --check --strict
+           --build ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/tests/scenarios/pedestrian_group_split.yaml)
+  set_tests_properties(accuracy.short_strict PROPERTIES LABELS accuracy TIMEOUT 200)
 endif()

@@ -318,3 +318,49 @@ TEST_CASE("A whole group in line with a moving track's reach merges; beside it, 
     for (const auto& d : out) CHECK(d.track == -1);
   }
 }
+
+TEST_CASE("Two people clustered together are shared out between their tracks; one body tracked twice is not", "[detect][share]") {
+  std::mt19937 rng(21);
+  PointCloud pc;
+  // Side by side, walking along +x, 0.7 m apart centre to centre: one cluster
+  // at the 0.5 m tolerance.
+  rt::test::add_person(pc, 10.0, -6.0, rng);
+  rt::test::add_person(pc, 10.0, -6.7, rng);
+  rt::DetectionConfig cfg;
+  rt::Detector det(cfg, pc.size(), 16);
+  std::vector<rt::Detection> out;
+  rt::DetectorStats st;
+  det.detect(pc, {}, out, st);
+  REQUIRE(out.size() == 1);  // one cluster without tracks
+  std::vector<rt::TrackHint> hints(2);
+  for (int k = 0; k < 2; ++k) {
+    hints[k].box = {10.05, k == 0 ? -5.95 : -6.75, 0.0, 0.5, 0.5};
+    hints[k].cylinder = true;
+    hints[k].num_points = 40;
+    hints[k].vx = 1.3;
+  }
+  det.detect(pc, hints, out, st);
+  REQUIRE(out.size() == 2);
+  CHECK(st.shared == 2);
+  for (const auto& d : out) {
+    REQUIRE(d.track >= 0);
+    CHECK(d.box.y == Approx(d.track == 0 ? -6.0 : -6.7).margin(0.1));
+  }
+  SECTION("off: the nearest track takes the pair") {
+    cfg.split_min_separation = 0.0;
+    det.reconfigure(cfg);
+    det.detect(pc, hints, out, st);
+    REQUIRE(out.size() == 1);
+    CHECK(st.shared == 0);
+  }
+  SECTION("two tracks moving alike one behind the other are one body: no sharing, the usual merging") {
+    hints[0].box = {9.7, -6.35, 0.0, 0.5, 0.5};
+    hints[1].box = {10.4, -6.35, 0.0, 0.5, 0.5};
+    hints[0].vx = hints[1].vx = -4.5;  // a cyclist riding along x, tracked twice
+    hints[1].num_points = 60;
+    det.detect(pc, hints, out, st);
+    REQUIRE(out.size() == 1);
+    CHECK(st.shared == 0);
+    CHECK(out[0].track >= 0);  // the nearest predicted centre takes the whole group
+  }
+}

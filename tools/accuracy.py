@@ -33,14 +33,14 @@ TARGETS = {  # the observer issue's targets over the whole library
 # Targets the observer does not meet yet: --check reports them as MISSED but
 # does not fail on them (every other target is asserted). Each entry names
 # the figure it had when it was listed; remove it as soon as the target is met.
-OPEN = {  # figures of 2026-12-14 (session 3: pedestrian tracks share a group)
-    "pose_rmse_m": "0.376 m",
-    "dimension_rmse_m": "0.680 m",
-    "orientation_rmse_deg": "61.8 deg",
-    "mota": "0.820",
-    "id_switches_per_50_gt_tracks": "31.6",
-    "class_accuracy": "0.775",
-    "existence_false_mean": "0.558",
+OPEN = {  # figures of 2026-12-14 (session 3: shared groups, in-line parts, hidden lengths)
+    "pose_rmse_m": "0.377 m",
+    "dimension_rmse_m": "0.679 m",
+    "orientation_rmse_deg": "55.8 deg",
+    "mota": "0.829",
+    "id_switches_per_50_gt_tracks": "21.8",
+    "class_accuracy": "0.861",
+    "existence_false_mean": "0.529",
 }
 
 

@@ -20,6 +20,7 @@ struct Frame {
   TimeSource time_source = TimeSource::kSensor;
   float completeness = 1.0F;         // fraction of expected packets/columns that arrived
   std::int64_t last_packet_host_ns = 0;  // host CLOCK_REALTIME when the last packet arrived [ns]
+  std::int64_t ready_host_ns = 0;        // host CLOCK_REALTIME when the pipeline took the assembled frame [ns]
   PointCloud points;                 // in the sensor frame
 };
 

@@ -219,7 +219,6 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
       // in the next lane stays apart.
       const bool fragment = g.n * 4 <= hints[h].num_points;
       Box2 reach = rb;
-      if (fragment) reach.l += 2.0 * config_.fragment_merge_margin;
       // A whole group overlapping the reach itself, in line with a moving
       // track (its centroid within the track's width), belongs to the track
       // too: the front face of a truck whose grid still lags its measured
@@ -228,6 +227,11 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
       // nor for anything larger than the track (a car a pedestrian walks to).
       const double lateral = std::abs(-(g.cx - b.x) * std::sin(b.yaw) + (g.cy - b.y) * std::cos(b.yaw));
       const bool in_line = hints[h].moving && g.n <= hints[h].num_points && lateral <= 0.5 * b.w;
+      // Reach grown along the heading: a fragment by fragment_merge_margin,
+      // a group in line by in_line_merge_margin (the rear wheel of a bicycle
+      // riding away behind its rider, the rear of a truck whose side is cut
+      // into pieces).
+      reach.l += 2.0 * (fragment ? config_.fragment_merge_margin : (in_line ? config_.in_line_merge_margin : 0.0));
       const bool touches = (fragment || in_line) && boxes_overlap(reach, extent, 0.0);
       if (!inside_box(b, config_.merge_margin, g.cx, g.cy) && !touches) continue;
       const double d2 = dcx * dcx + dcy * dcy;

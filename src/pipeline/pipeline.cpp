@@ -226,6 +226,7 @@ void Pipeline::ingest_loop() {
       frames_shed_.fetch_add(1, std::memory_order_relaxed);  // the consumer holds every buffer
       continue;
     }
+    frame->ready_host_ns = realtime_ns();
     a_full_.push(frame);  // cannot fail: the ring holds every buffer
     frame = nullptr;
     a_wakeup_.notify();
@@ -256,6 +257,7 @@ void Pipeline::preprocess_loop() {
       a_wakeup_.wait(epoch, kIdleWait);
       continue;
     }
+    const std::int64_t popped = realtime_ns();
     if (shedding_ == Shedding::kFreshest) {
       for (Frame* newer = nullptr; a_full_.pop(newer);) {  // freshest wins
         a_free_.push(frame);
@@ -287,6 +289,8 @@ void Pipeline::preprocess_loop() {
     out->timing.sensor_stamp_ns = frame->stamp_ns;
     out->timing.last_packet_ns = frame->last_packet_host_ns;
     out->timing.reference_ns = deadline_reference(*frame);
+    out->timing.ready_ns = frame->ready_host_ns;
+    out->timing.popped_ns = popped;
     out->timing.preprocess_start_ns = start;
     pre.process(frame->points, out->points, out->stats);
     out->timing.preprocess_end_ns = realtime_ns();
@@ -473,9 +477,11 @@ void Pipeline::track_loop() {
         // Where the time went, so that a rare late frame can be traced to its stage.
         spdlog::warn(
             "frame {} took {:.1f} ms, over the {:.0f} ms deadline ({} misses since the last report): "
-            "to last packet {:.1f}, queued {:.1f}, preprocess {:.1f}, handover {:.1f}, track {:.1f}, publish {:.1f} ms",
+            "to last packet {:.1f}, assembly {:.1f}, queued {:.1f}, buffer wait {:.1f}, preprocess {:.1f}, handover {:.1f}, "
+            "track {:.1f}, publish {:.1f} ms",
             in->seq, e2e, ts.config.pipeline.deadline_ms, ts.misses_since_log, ms_between(t.reference_ns, t.last_packet_ns),
-            ms_between(t.last_packet_ns, t.preprocess_start_ns), ms_between(t.preprocess_start_ns, t.preprocess_end_ns),
+            ms_between(t.last_packet_ns, t.ready_ns), ms_between(t.ready_ns, t.popped_ns),
+            ms_between(t.popped_ns, t.preprocess_start_ns), ms_between(t.preprocess_start_ns, t.preprocess_end_ns),
             ms_between(t.preprocess_end_ns, t.track_start_ns), ms_between(t.track_start_ns, t.track_end_ns),
             ms_between(t.track_end_ns, t.publish_end_ns));
         ts.last_deadline_log_ns = t.publish_end_ns;

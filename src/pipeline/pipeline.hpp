@@ -46,6 +46,8 @@ struct FrameTiming {
   std::int64_t sensor_stamp_ns = 0;  // the frame's own time (sensor or host clock)
   std::int64_t last_packet_ns = 0;   // arrival of the frame's last packet
   std::int64_t reference_ns = 0;     // what the deadline counts from (see deadline_reference)
+  std::int64_t ready_ns = 0;         // the ingest stage queued the assembled frame
+  std::int64_t popped_ns = 0;        // the preprocess stage took it from the queue
   std::int64_t preprocess_start_ns = 0;
   std::int64_t preprocess_end_ns = 0;
   std::int64_t track_start_ns = 0;

@@ -1,5 +1,6 @@
 #include "track/classifier.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace rt {
@@ -24,24 +25,26 @@ void normalise(ClassVector& c) noexcept {
 }
 }  // namespace
 
-ClassVector classify_dimension(const TrackingConfig& cfg, int dim, double d, double d_std) noexcept {
+ClassVector classify_dimension(const TrackingConfig& cfg, int dim, double d, double d_std, bool lower_bound) noexcept {
   ClassVector p{};
   for (int j = 0; j < kOther; ++j) {
     const ClassPrior& c = cfg.class_priors[static_cast<std::size_t>(j)];
     const double mu = dim == 0 ? c.length_mean : (dim == 1 ? c.width_mean : c.height_mean);
     const double sd = dim == 0 ? c.length_std : (dim == 1 ? c.width_std : c.height_std);
-    p[static_cast<std::size_t>(j)] = normal_pdf(d, mu, sd * sd + d_std * d_std);
+    const double var = sd * sd + d_std * d_std;
+    p[static_cast<std::size_t>(j)] =
+        lower_bound ? 0.5 * std::erfc((d - mu) / std::sqrt(2.0 * var)) : normal_pdf(d, mu, var);
   }
-  // Other: uniform density over [0, d_max] of that dimension.
-  const double d_max = cfg.dim_max[static_cast<std::size_t>(dim)];
-  p[kOther] = cfg.other_density_scale / (d_max > 0.0 ? d_max : 1.0);
+  // Other: uniform over [0, d_max] of that dimension (its density, or P(D >= d)).
+  const double d_max = cfg.dim_max[static_cast<std::size_t>(dim)] > 0.0 ? cfg.dim_max[static_cast<std::size_t>(dim)] : 1.0;
+  p[kOther] = lower_bound ? std::clamp(1.0 - d / d_max, 0.0, 1.0) : cfg.other_density_scale / d_max;
   normalise(p);  // Bayes with uniform class priors: divide by the marginal
   return p;
 }
 
 ClassVector classify(const TrackingConfig& cfg, double l, double l_std, double w, double w_std,
-                     double speed, double h, double h_std) noexcept {
-  const ClassVector pl = classify_dimension(cfg, 0, l, l_std);
+                     double speed, double h, double h_std, bool length_hidden) noexcept {
+  const ClassVector pl = classify_dimension(cfg, 0, l, l_std, length_hidden);
   const ClassVector pw = classify_dimension(cfg, 1, w, w_std);
   ClassVector c{};
   for (std::size_t j = 0; j < c.size(); ++j) c[j] = pl[j] * pw[j];
@@ -53,6 +56,8 @@ ClassVector classify(const TrackingConfig& cfg, double l, double l_std, double w
     for (int j = 0; j < kOther; ++j) {
       const double vmax = cfg.class_priors[static_cast<std::size_t>(j)].max_speed;
       c[static_cast<std::size_t>(j)] *= 1.0 / (1.0 + std::exp((speed - vmax) / 0.5));  // 0.5 m/s soft edge
+      const double vmin = cfg.class_priors[static_cast<std::size_t>(j)].min_speed;
+      if (length_hidden && vmin > 0.0) c[static_cast<std::size_t>(j)] *= 1.0 / (1.0 + std::exp((vmin - speed) / 0.5));
     }
   }
   normalise(c);

@@ -322,8 +322,16 @@ void Tracker::refresh(Track& t, double now) noexcept {
   t.history.push(s);
   t.existence = existence(tracking_, t.age_frames, t.history).p;
   const bool speed_known = t.assoc_frames >= static_cast<std::uint32_t>(tracking_.heading_align_frames);
-  t.cls = classify(tracking_, l, t.dims[0].stddev(), w, t.dims[1].stddev(),
-                   speed_known ? std::hypot(t.x(2), t.x(3)) : -1.0, t.dims[2].mean(), t.dims[2].stddev());
+  const double speed = std::hypot(t.x(2), t.x(3));
+  // Moving along the line of sight: only the front or the back is seen.
+  bool length_hidden = false;
+  if (speed_known && speed >= tracking_.hidden_length_speed && tracking_.hidden_length_angle_deg > 0.0) {
+    const double range = std::hypot(t.x(0), t.x(1));
+    const double c = range > 1e-6 ? std::abs(t.x(0) * t.x(2) + t.x(1) * t.x(3)) / (range * speed) : 0.0;
+    length_hidden = c >= std::cos(tracking_.hidden_length_angle_deg * kDeg);
+  }
+  t.cls = classify(tracking_, l, t.dims[0].stddev(), w, t.dims[1].stddev(), speed_known ? speed : -1.0,
+                   t.dims[2].mean(), t.dims[2].stddev(), length_hidden);
   smooth_classes(t.cls_smoothed, t.cls, tracking_.class_smoothing);
 }
 
@@ -390,15 +398,38 @@ void Tracker::mark_duplicates() noexcept {
     const double dx = a.x(0) - b.x, dy = a.x(1) - b.y;
     return std::abs(dx * c + dy * s) <= 0.5 * b.l && std::abs(-dx * s + dy * c) <= 0.5 * b.w;
   };
+  // Moving alike, right behind the other along the motion, in line.
+  const auto one_body = [this](const Track& a, const Track& b) noexcept {
+    if (tracking_.duplicate_in_line_gap <= 0.0) return false;
+    // People walk in line closer than that: two pedestrians are two bodies.
+    if (argmax_class(a.cls_smoothed) == ObjectClass::kPedestrian &&
+        argmax_class(b.cls_smoothed) == ObjectClass::kPedestrian) return false;
+    const auto settled = static_cast<std::uint32_t>(tracking_.heading_align_frames);
+    if (a.assoc_frames < settled || b.assoc_frames < settled) return false;
+    const double vx = b.x(2), vy = b.x(3), speed = std::hypot(vx, vy);
+    if (speed < tracking_.hidden_length_speed ||
+        std::hypot(a.x(2) - vx, a.x(3) - vy) >= tracking_.duplicate_same_motion) return false;
+    const double ux = vx / speed, uy = vy / speed;
+    const double dx = a.x(0) - b.x(0), dy = a.x(1) - b.x(1);
+    const double along = std::abs(dx * ux + dy * uy), lateral = std::abs(-dx * uy + dy * ux);
+    const Box2 ba = box_of(a), bb = box_of(b);
+    if (lateral > 0.5 * std::max(ba.w, bb.w)) return false;
+    return along - 0.5 * (ba.l + bb.l) <= tracking_.duplicate_in_line_gap;
+  };
   const std::size_t nt = tracks_.size();
   duplicate_.assign(nt, 0);
   for (std::size_t i = 0; i < nt; ++i) {
     const Track& a = tracks_[i];
     for (std::size_t j = 0; j < nt && duplicate_[i] == 0; ++j) {
       const Track& b = tracks_[j];
-      if (j == i || duplicate_[j] != 0 || !centre_inside(a, b)) continue;
-      const bool older = b.assoc_frames > a.assoc_frames || (b.assoc_frames == a.assoc_frames && b.id < a.id);
-      if (!centre_inside(b, a) || older) duplicate_[i] = 1;
+      if (j == i || duplicate_[j] != 0) continue;
+      if (centre_inside(a, b)) {
+        const bool older = b.assoc_frames > a.assoc_frames || (b.assoc_frames == a.assoc_frames && b.id < a.id);
+        if (!centre_inside(b, a) || older) duplicate_[i] = 1;
+      } else if (one_body(a, b)) {
+        const bool larger = b.num_points > a.num_points || (b.num_points == a.num_points && b.id < a.id);
+        if (larger) duplicate_[i] = 1;
+      }
     }
   }
 }

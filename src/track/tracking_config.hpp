@@ -18,6 +18,9 @@ struct ClassPrior {
   double width_mean = 0.6;   // [m]
   double width_std = 0.2;    // [m]
   double max_speed = 100.0;  // [m/s] speeds well above this make the class unlikely (project's addition)
+  // [m/s] while the length is hidden (moving along the line of sight), speeds
+  // well below this make the class unlikely (project's addition; 0 = none)
+  double min_speed = 0.0;
   double height_mean = 1.5;  // [m] (project's addition: a pole sees every top)
   double height_std = 0.3;   // [m]
 
@@ -29,6 +32,7 @@ struct ClassPrior {
     v.field("height_mean", height_mean, {.unit = "m", .min = 0.0, .max = 10.0, .doc = "mean height of the class"});
     v.field("height_std", height_std, {.unit = "m", .min = 0.01, .max = 5.0, .doc = "standard deviation of the height"});
     v.field("max_speed", max_speed, {.unit = "m/s", .min = 0.0, .max = 200.0, .doc = "speed above which the class fades out (soft, 0.5 m/s logistic)"});
+    v.field("min_speed", min_speed, {.unit = "m/s", .min = 0.0, .max = 200.0, .doc = "while the length is hidden (moving along the line of sight): speed below which the class fades out (soft, 0.5 m/s logistic; 0 = none)"});
   }
 };
 
@@ -127,16 +131,24 @@ struct TrackingConfig {
   // cars 1.5 m (1.4 m saloons to 1.9 m vans), trucks and buses 3.3 m (2.6 m
   // box vans to the 4 m limit).
   std::array<ClassPrior, 5> class_priors{{
-      {1.0, 0.2, 0.6, 0.2, 4.0, 1.7, 0.2},      // pedestrian (running 4 m/s)
-      {1.8, 0.3, 0.65, 0.2, 15.0, 1.7, 0.25},   // cyclist
-      {2.2, 0.5, 0.8, 0.25, 60.0, 1.4, 0.25},   // motorcycle
-      {4.8, 0.74, 1.85, 0.25, 60.0, 1.5, 0.25},  // car
-      {12.0, 2.0, 2.5, 0.3, 40.0, 3.3, 0.5},    // truck
+      {1.0, 0.2, 0.6, 0.2, 4.0, 0.0, 1.7, 0.2},      // pedestrian (running 4 m/s)
+      {1.8, 0.3, 0.65, 0.2, 15.0, 2.0, 1.7, 0.25},   // cyclist
+      {2.2, 0.5, 0.8, 0.25, 60.0, 2.0, 1.4, 0.25},   // motorcycle
+      {4.8, 0.74, 1.85, 0.25, 60.0, 0.0, 1.5, 0.25},  // car
+      {12.0, 2.0, 2.5, 0.3, 40.0, 0.0, 3.3, 0.5},    // truck
   }};
   // "Other": a flat likelihood (a uniform density over 0..d_max) in each
   // dimension, so it wins only when the box fits no class, e.g. 7 m long.
   double other_density_scale = 1.0;  // multiplies the uniform 1/d_max density of "other"
   double class_smoothing = 0.9;      // β of the smoothed class: c_s = β c_s + (1 - β) c (≈1 s memory at 10 Hz)
+  // A track moving at least hidden_length_speed within hidden_length_angle_deg
+  // of the line of sight shows the sensor only its front or back: its
+  // length is a lower bound (a cyclist riding toward the pole looks 0.5 m
+  // long, like a pedestrian). Then the length enters the classification as
+  // P(L >= l) instead of the density at l, and the class's min_speed applies
+  // (the project's rule; the paper's node misclassified exactly that cyclist).
+  double hidden_length_speed = 1.0;      // [m/s]
+  double hidden_length_angle_deg = 30.0; // [deg]
 
   // --- Object management.
   double t_delete_visible = 1.0;   // [s] paper: 1 s
@@ -149,6 +161,14 @@ struct TrackingConfig {
   // it starts no track (the project's addition; the paper births every
   // unassociated box).
   double birth_overlap_margin = 0.0;  // [m]
+  // Two moving tracks with velocities within duplicate_same_motion of each
+  // other, one right behind the other (in line, their boxes at most
+  // duplicate_in_line_gap apart along the motion), are the two ends of one
+  // body (a bicycle's rear wheel tracked apart from its rider): the track
+  // with fewer points is deleted as a duplicate (the project's addition).
+  // Not when both are classed pedestrian: people walk in line closer.
+  double duplicate_in_line_gap = 0.5;  // [m]; 0 = off
+  double duplicate_same_motion = 0.5;  // [m/s]
   // Publication: only tracks whose existence probability is at least this are
   // written to the object list (what a traffic centre wants: confirmed
   // objects). Hidden tracks are kept, predicted and updated internally; they
@@ -202,11 +222,15 @@ struct TrackingConfig {
     v.section("car", class_priors[3], "car size prior");
     v.section("truck", class_priors[4], "truck size prior");
     v.field("other_density_scale", other_density_scale, {.min = 0.0, .max = 100.0, .doc = "scale of the flat likelihood of the class other", .live = true});
+    v.field("hidden_length_speed", hidden_length_speed, {.unit = "m/s", .min = 0.0, .max = 100.0, .doc = "a track this fast moving along the line of sight has its length hidden (classified on P(L >= l) and the classes' min_speed)", .live = true});
+    v.field("hidden_length_angle_deg", hidden_length_angle_deg, {.unit = "deg", .min = 0.0, .max = 90.0, .doc = "half-angle around the line of sight within which the length is hidden (0 = never)", .live = true});
     v.field("class_smoothing", class_smoothing, {.min = 0.0, .max = 0.999, .doc = "memory of the smoothed class", .live = true});
     v.field("t_delete_visible", t_delete_visible, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "deletion time in visible areas", .live = true});
     v.field("t_delete_occluded", t_delete_occluded, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "deletion time in occluded areas", .live = true});
     v.field("t_delete_outside", t_delete_outside, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "deletion time outside the map", .live = true});
     v.list("areas", areas, "static map of visible and occluded polygons");
+    v.field("duplicate_in_line_gap", duplicate_in_line_gap, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "two tracks moving alike one right behind the other within this gap are one body: the smaller is deleted (0 = off)", .live = true});
+    v.field("duplicate_same_motion", duplicate_same_motion, {.unit = "m/s", .min = 0.0, .max = 10.0, .doc = "velocity difference below which two in-line tracks move alike", .live = true});
     v.field("birth_overlap_margin", birth_overlap_margin, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "an unassociated box overlapping a track box grown by this margin starts no track", .live = true});
     v.field("publish_min_existence", publish_min_existence, {.min = 0.0, .max = 1.0, .doc = "tracks with a lower existence probability are kept internally but not published", .live = true});
     v.field("max_tracks", max_tracks, {.min = 1, .max = 4096, .doc = "track capacity", .live = false});

@@ -364,3 +364,41 @@ TEST_CASE("Two people clustered together are shared out between their tracks; on
     CHECK(out[0].track >= 0);  // the nearest predicted centre takes the whole group
   }
 }
+
+TEST_CASE("A group in line with a moving track merges within in_line_merge_margin of its reach", "[detect][merge]") {
+  std::mt19937 rng(17);
+  PointCloud pc;
+  // A bicycle riding away along +x: the rider (in the track's box) and, 0.7 m
+  // behind the box's end, its rear wheel as a cluster of its own.
+  rt::test::add_box(pc, {10.0, 0.0, 0.0, 0.8, 0.6, 1.7}, rng);
+  const std::size_t rider = pc.size();
+  rt::test::add_box(pc, {11.35, 0.0, 0.0, 0.5, 0.1, 0.7}, rng);
+  REQUIRE(pc.size() - rider >= 5);
+  rt::DetectionConfig cfg;
+  rt::Detector det(cfg, pc.size(), 16);
+  std::vector<rt::TrackHint> hints(1);
+  hints[0].box = {10.0, 0.0, 0.0, 0.8, 0.6};
+  hints[0].reach = hints[0].box;
+  // The wheel is more than a quarter of the track's last detection: no
+  // fragment (fragment_merge_margin does not apply), a part in line.
+  hints[0].num_points = static_cast<std::uint32_t>(3 * (pc.size() - rider));
+  hints[0].moving = true;
+  hints[0].vx = 4.0;
+  std::vector<rt::Detection> out;
+  rt::DetectorStats st;
+  det.detect(pc, hints, out, st);
+  REQUIRE(out.size() == 1);
+  CHECK(out[0].track == 0);
+  CHECK(out[0].num_points == pc.size());
+  SECTION("without the margin the wheel stays apart") {
+    cfg.in_line_merge_margin = 0.0;
+    det.reconfigure(cfg);
+    det.detect(pc, hints, out, st);
+    CHECK(out.size() == 2);
+  }
+  SECTION("beside the track (not in line) it stays apart") {
+    hints[0].box.y = hints[0].reach.y = 0.9;
+    det.detect(pc, hints, out, st);
+    CHECK(out.size() == 2);
+  }
+}

@@ -94,3 +94,22 @@ TEST_CASE("Classification: height tells a truck seen in part from a car", "[trac
   // A 4.6 x 1.9 m box 3.4 m high is no car.
   CHECK(rt::argmax_class(rt::classify(cfg, 4.6, 0.2, 1.9, 0.1, -1.0, 3.4, 0.1)) != ObjectClass::kCar);
 }
+
+TEST_CASE("A hidden length (riding along the line of sight) is a lower bound: speed tells a cyclist from a walker", "[track][class]") {
+  const rt::TrackingConfig cfg;
+  // Face-on, only the front is seen: 0.5 m long, 0.5 m wide, 1.75 m high.
+  const double l = 0.5, w = 0.5, h = 1.75, sd = 0.08;
+  // Seen as the true length, any speed: the front of a cyclist looks like a person.
+  CHECK(rt::argmax_class(rt::classify(cfg, l, sd, w, sd, 4.5, h, sd)) == ObjectClass::kPedestrian);
+  // Hidden: P(L >= 0.5) leaves the length open, the speed decides.
+  const auto riding = rt::classify(cfg, l, sd, w, sd, 4.5, h, sd, true);
+  CHECK(rt::argmax_class(riding) == ObjectClass::kCyclist);
+  const auto walking = rt::classify(cfg, l, sd, w, sd, 1.3, h, sd, true);
+  CHECK(rt::argmax_class(walking) == ObjectClass::kPedestrian);
+  CHECK(p(walking, ObjectClass::kPedestrian) > 0.6);
+  // A lower bound never rules a class out from below: P(L >= l) of a truck is ~1.
+  const auto lb = rt::classify_dimension(cfg, 0, 0.5, sd, true);
+  CHECK(p(lb, ObjectClass::kTruck) == Approx(p(lb, ObjectClass::kCar)).epsilon(0.01));
+  // A car seen face-on, 2 m of it (hood and roof from the pole): still a car.
+  CHECK(rt::argmax_class(rt::classify(cfg, 2.0, sd, 1.8, sd, 8.0, 1.5, sd, true)) == ObjectClass::kCar);
+}

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cstring>
 
+#include <spdlog/spdlog.h>
+
 #include "dds/dds_domain.hpp"
+#include "dds/serdata_pool.hpp"
 #include "roadside.h"
 
 namespace rt {
@@ -46,14 +49,17 @@ roadside_LatencyStats to_dds(const LatencySummary& l) noexcept { return {l.last_
 DdsPublisher::DdsPublisher(const DdsConfig& config, const std::string& node_id, std::size_t max_objects)
     : node_id_(node_id), objects_buf_(max_objects) {
   participant_ = create_participant(config.domain_id, config.security);
-  const auto make_writer = [&](const dds_topic_descriptor_t* desc, const std::string& name, dds_qos_t* qos) {
+  dds_entity_t objects_topic = 0;
+  const auto make_writer = [&](const dds_topic_descriptor_t* desc, const std::string& name, dds_qos_t* qos,
+                               dds_entity_t* topic_out = nullptr) {
     const dds_entity_t topic =
         dds_check(dds_create_topic(participant_, desc, name.c_str(), qos, nullptr), "creating topic " + name);
     const dds_entity_t w = dds_check(dds_create_writer(participant_, topic, qos, nullptr), "creating writer " + name);
     dds_delete_qos(qos);
+    if (topic_out != nullptr) *topic_out = topic;
     return w;
   };
-  objects_writer_ = make_writer(&roadside_ObjectList_desc, config.objects_topic, objects_qos());
+  objects_writer_ = make_writer(&roadside_ObjectList_desc, config.objects_topic, objects_qos(), &objects_topic);
   diagnostics_writer_ = make_writer(&roadside_Diagnostics_desc, config.diagnostics_topic, diagnostics_qos());
   if (config.publish_points) {
     points_writer_ = make_writer(&roadside_PointCloudDebug_desc, config.points_topic, points_qos());
@@ -76,11 +82,34 @@ DdsPublisher::DdsPublisher(const DdsConfig& config, const std::string& node_id, 
     copy_string(points_key.sensor_id, node_id_);
     (void)dds_register_instance(points_writer_, &points_instance_, &points_key);
   }
+  // What is left of dds_write's allocations (a serdata, its CDR buffer
+  // growing in 4 KB steps, the string key's own buffer: 3 + size/4 KB per
+  // write, 2 for an empty list) goes with a pool of serdatas sized for the
+  // longest list.
+  objects_prototype_ = std::make_unique<roadside_ObjectList>();
+  copy_string(objects_prototype_->sensor_id, node_id_);
+  objects_prototype_->objects._buffer = objects_buf_.data();
+  objects_prototype_->objects._length = static_cast<std::uint32_t>(objects_buf_.size());
+  objects_prototype_->objects._maximum = static_cast<std::uint32_t>(objects_buf_.size());
+  objects_prototype_->objects._release = false;
+  objects_pool_ = std::make_unique<SerdataPool>(participant_, objects_topic, objects_writer_,
+                                                roadside_ObjectList_desc.m_typename, objects_prototype_.get(),
+                                                kObjectsPoolInitial, kObjectsPoolMax);
+  if (!objects_pool_->active()) {
+    spdlog::warn("dds: object lists are written with plain dds_write (heap allocations per write): {}",
+                 objects_pool_->inactive_reason());
+  }
 }
 
 DdsPublisher::~DdsPublisher() {
+  objects_pool_.reset();  // before the writer goes (it lets go of the serdatas it holds)
   if (participant_ > 0) dds_delete(participant_);
 }
+
+std::uint64_t DdsPublisher::objects_fallback_writes() const noexcept { return objects_pool_->fallback_writes(); }
+std::uint64_t DdsPublisher::objects_pooled_writes() const noexcept { return objects_pool_->pooled_writes(); }
+std::size_t DdsPublisher::objects_pool_slots() const noexcept { return objects_pool_->slots(); }
+std::string DdsPublisher::objects_pool_off_reason() const { return objects_pool_->inactive_reason(); }
 
 bool DdsPublisher::publish_objects(const ObjectList& list, std::int64_t publish_ns, double latency_ms) noexcept {
   roadside_ObjectList msg{};
@@ -96,7 +125,7 @@ bool DdsPublisher::publish_objects(const ObjectList& list, std::int64_t publish_
   msg.objects._length = static_cast<std::uint32_t>(n);
   msg.objects._maximum = static_cast<std::uint32_t>(objects_buf_.size());
   msg.objects._release = false;
-  const bool ok = dds_write(objects_writer_, &msg) >= 0;
+  const bool ok = objects_pool_->write(&msg) >= 0;
   if (!ok) ++write_errors_;
   return ok;
 }

@@ -5,6 +5,7 @@
 #include <dds/dds.h>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -14,8 +15,11 @@
 #include "core/point_cloud.hpp"
 
 struct roadside_TrackedObject;
+struct roadside_ObjectList;
 
 namespace rt {
+
+class SerdataPool;
 
 class DdsPublisher {
  public:
@@ -35,6 +39,18 @@ class DdsPublisher {
   std::uint64_t objects_truncated() const noexcept { return objects_truncated_; }
   std::uint64_t write_errors() const noexcept { return write_errors_; }
 
+  // Object lists are written from a pool of reused serdatas (serdata_pool.hpp):
+  // no heap allocation per write once warm. Writes that took plain dds_write
+  // instead (the pool is off, or Cyclone still held all of its serdatas):
+  std::uint64_t objects_fallback_writes() const noexcept;
+  std::uint64_t objects_pooled_writes() const noexcept;
+  std::size_t objects_pool_slots() const noexcept;
+  // Empty while the pool is on; otherwise why it is off.
+  std::string objects_pool_off_reason() const;
+  // Serdatas made at start and at most (each holds a serialised list of max_objects).
+  static constexpr std::size_t kObjectsPoolInitial = 2;
+  static constexpr std::size_t kObjectsPoolMax = 8;
+
  private:
   dds_entity_t participant_ = 0;
   dds_entity_t objects_writer_ = 0;
@@ -45,6 +61,9 @@ class DdsPublisher {
   dds_instance_handle_t points_instance_ = 0;
   std::string node_id_;
   std::vector<roadside_TrackedObject> objects_buf_;
+  // The longest list (max_objects, in objects_buf_) with the node's key: the pool sizes its serdatas by it.
+  std::unique_ptr<roadside_ObjectList> objects_prototype_;
+  std::unique_ptr<SerdataPool> objects_pool_;
   std::vector<float> points_buf_;
   std::uint64_t objects_truncated_ = 0;
   std::uint64_t write_errors_ = 0;

@@ -1,0 +1,5 @@
+# In-process DDS tests (a real Cyclone domain on loopback). The allocation
+# hook of the benchmarks interposes malloc in this executable only.
+rt_test(test_dds_publish SOURCES test_publish_no_alloc.cpp ${PROJECT_SOURCE_DIR}/tools/bench/alloc_counter.cpp
+        LIBS rt_dds rt_config LABELS unit)
+target_include_directories(test_dds_publish PRIVATE ${PROJECT_SOURCE_DIR}/tools/bench)

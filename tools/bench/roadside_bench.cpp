@@ -4,7 +4,7 @@
 // Ouster packets and decoded by the daemon's decoder and frame assembly once
 // (bench_scenarios.cpp), then replayed from memory on one thread through
 //   Preprocessor::process -> Tracker::step (detect + track) ->
-//   Georeferencer::apply -> DdsPublisher::publish_objects (a real dds_write),
+//   Georeferencer::apply -> DdsPublisher::publish_objects (a real Cyclone write),
 // timing each stage and end to end from the frame's last packet (stamped with
 // CLOCK_REALTIME when the frame is handed in) to the DDS write returning.
 // Heap allocations are counted by the hook of alloc_counter.cpp, on this
@@ -124,6 +124,7 @@ struct RunResult {
   double allocs_per_frame = 0;
   std::array<double, kStages> stage_allocs{};
   double process_allocs_per_frame = 0;  // every thread (Cyclone's included)
+  std::uint64_t dds_fallback_writes = 0;  // measured writes that took plain dds_write (serdata pool off or all held)
   double points_in = 0, points_object = 0, clusters = 0, detections = 0, tracks = 0;
   std::uint64_t digest = 0;  // of every frame's outputs (warm-up included), with --digest
 };
@@ -217,9 +218,13 @@ std::size_t copy_frame(const rt::Frame& src, rt::Frame& dst) noexcept {
   double sum_in = 0, sum_obj = 0, sum_cl = 0, sum_det = 0, sum_tr = 0;
   std::chrono::steady_clock::time_point loop_start;
   Digest dig;
+  std::uint64_t fallbacks_at_start = 0;
   for (int j = 0; j < total; ++j) {
     const bool measured = j >= opt.warmup;
-    if (j == opt.warmup) loop_start = std::chrono::steady_clock::now();
+    if (j == opt.warmup) {
+      loop_start = std::chrono::steady_clock::now();
+      fallbacks_at_start = pub.objects_fallback_writes();
+    }
     const rt::Frame& src = store.frames[static_cast<std::size_t>(j) % k];
     copy_frame(src, work);
     // Replayed loops keep sensor time going forward (the tracker sees a continuous stream).
@@ -274,6 +279,7 @@ std::size_t copy_frame(const rt::Frame& src, rt::Frame& dst) noexcept {
   r.fps = n / wall_s;
   r.allocs_per_frame = static_cast<double>(allocs) / n;
   r.process_allocs_per_frame = static_cast<double>(proc_allocs) / n;
+  r.dds_fallback_writes = pub.objects_fallback_writes() - fallbacks_at_start;
   r.points_in = sum_in / n;
   r.points_object = sum_obj / n;
   r.clusters = sum_cl / n;
@@ -517,6 +523,13 @@ Json run_scenario(const ScenarioDef& def, const rt::DaemonConfig& config, const 
   j["fps"] = med([](const RunResult& r) { return r.fps; });
   j["allocs_per_frame"] = med([](const RunResult& r) { return r.allocs_per_frame; });
   j["allocs_per_frame_all_threads"] = med([](const RunResult& r) { return r.process_allocs_per_frame; });
+  // The object lists' serdata pool (DdsPublisher): writes of the measured
+  // frames, summed over the runs, that took plain dds_write instead.
+  std::uint64_t fallbacks = 0;
+  for (const RunResult& r : runs) fallbacks += r.dds_fallback_writes;
+  j["dds_pool"] = {{"active", pub.objects_pool_off_reason().empty()},
+                   {"slots", pub.objects_pool_slots()},
+                   {"fallback_writes", fallbacks}};
   j["rss_before_mb"] = rss_before_mb;
   j["rss_peak_mb"] = rss_peak_mb;
   j["frame_store_mb"] = static_cast<double>(store.bytes) / (1024.0 * 1024.0);
@@ -538,20 +551,27 @@ Json run_scenario(const ScenarioDef& def, const rt::DaemonConfig& config, const 
 }
 
 void print_table(const std::vector<Json>& rows, bool with_pcl) {
-  std::printf("\n%-4s %7s %6s %4s %5s | %-33s | %-33s | %7s %8s %9s %6s",
+  std::printf("\n%-4s %7s %6s %4s %5s | %-33s | %-33s | %7s %-19s %9s %6s",
               "name", "points", "voxel", "obj", "trk", "end to end p50/p95/p99/p99.9/max ms",
-              "stage p50 ms pre/track/geo/publish", "fps", "allocs/f", "RSS MB", "store");
+              "stage p50 ms pre/track/geo/publish", "fps", "allocs/f stg/dds/all", "RSS MB", "store");
   if (with_pcl) std::printf(" | %-27s", "ours/PCL ms, ratio, agree");
   std::printf("\n");
   for (const Json& j : rows) {
     const Json& e = j["end_to_end_ms"];
     const Json& s = j["stages_ms"];
-    std::printf("%-4s %7.0f %6.0f %4.0f %5.1f | %5.2f %5.2f %5.2f %6.2f %7.2f | %6.3f %7.3f %7.4f %7.3f | %7.0f %8.2f %9.1f %6.1f",
+    // Allocations per frame: the stages (preprocess, track, georef), the DDS
+    // write (publish stage), and every thread of the process (Cyclone's too).
+    const double stage_allocs = s["preprocess"]["allocs_per_frame"].get<double>() +
+                                s["track"]["allocs_per_frame"].get<double>() + s["georef"]["allocs_per_frame"].get<double>();
+    char allocs[32];
+    std::snprintf(allocs, sizeof allocs, "%.2f/%.2f/%.2f", stage_allocs, s["publish"]["allocs_per_frame"].get<double>(),
+                  j["allocs_per_frame_all_threads"].get<double>());
+    std::printf("%-4s %7.0f %6.0f %4.0f %5.1f | %5.2f %5.2f %5.2f %6.2f %7.2f | %6.3f %7.3f %7.4f %7.3f | %7.0f %-19s %9.1f %6.1f",
                 j["name"].get<std::string>().c_str(), j["points_in"].get<double>(), j["points_object"].get<double>(),
                 j["clusters"].get<double>(), j["tracks"].get<double>(), e["p50"].get<double>(), e["p95"].get<double>(),
                 e["p99"].get<double>(), e["p99_9"].get<double>(), e["max"].get<double>(),
                 s["preprocess"]["p50"].get<double>(), s["track"]["p50"].get<double>(), s["georef"]["p50"].get<double>(),
-                s["publish"]["p50"].get<double>(), j["fps"].get<double>(), j["allocs_per_frame"].get<double>(),
+                s["publish"]["p50"].get<double>(), j["fps"].get<double>(), allocs,
                 j["rss_peak_mb"].get<double>(), j["frame_store_mb"].get<double>());
     if (with_pcl && j.contains("pcl")) {
       const Json& p = j["pcl"];
@@ -690,9 +710,12 @@ int main(int argc, char** argv) {
   if (drain.joinable()) drain.join();
 
   std::printf("roadside-bench: %d frames per scenario after %d warm-up frames, median of %d runs; one thread runs every stage "
-              "in turn; RelWithDebInfo (-O2) build; %u hardware threads shared with other work; DDS %s\n",
+              "in turn; RelWithDebInfo (-O2) build; %u hardware threads shared with other work; DDS %s; object lists %s\n",
               opt.frames, opt.warmup, opt.repeat, std::thread::hardware_concurrency(),
-              opt.subscriber ? "with a reader matched in process" : "without a matched reader");
+              opt.subscriber ? "with a reader matched in process" : "without a matched reader",
+              pub.objects_pool_off_reason().empty()
+                  ? "from the serdata pool (dds_writecdr)"
+                  : ("by plain dds_write: " + pub.objects_pool_off_reason()).c_str());
   if (scaling) {
     std::vector<Json> pts, objs;
     for (const Json& j : rows) (j["name"].get<std::string>()[0] == 'P' ? pts : objs).push_back(j);

@@ -4,8 +4,9 @@
 // Only the generic parts of struct ddsi_serdata / ddsi_sertype are read here;
 // the default serdata (struct ddsi_serdata_default) is handled only through
 // the library's own functions: its layout in the installed header depends on
-// DDS_NDEBUG (a debug field), which the Debian library was built without, so
-// offsets computed here could differ from the library's.
+// DDS_NDEBUG (a debug field the Debian library was built without; the
+// CycloneDDS CMake target defines it for its users, a build without it
+// would compute other offsets than the library's).
 #include <dds/ddsc/dds_loan_api.h>
 #include <dds/ddsi/ddsi_cdrstream.h>
 #include <dds/ddsi/ddsi_serdata.h>

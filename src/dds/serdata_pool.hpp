@@ -47,7 +47,8 @@ class SerdataPool {
   SerdataPool& operator=(const SerdataPool&) = delete;
 
   // Writes one sample with the prototype's key. The return code is that of
-  // dds_writecdr (or dds_write on the fallback path).
+  // dds_writecdr (or dds_write on the fallback path). One writing thread:
+  // the pool itself is not locked (Cyclone's side is, by the references).
   dds_return_t write(const void* sample) noexcept;
 
   bool active() const noexcept { return type_ != nullptr; }

@@ -50,6 +50,16 @@ dds_entity_t create_participant(int domain_id, const DdsSecurityConfig& security
   return dds_check(dds_create_participant(id, nullptr, nullptr), "creating DDS participant");
 }
 
+void delete_participant(dds_entity_t participant) noexcept {
+  if (participant <= 0) return;
+  const dds_entity_t domain = dds_get_parent(participant);
+  dds_delete(participant);
+  // An implicit domain has gone with its last participant (the handle is
+  // then invalid and get_children fails); an explicit one stays until deleted.
+  dds_entity_t child = 0;
+  if (domain > 0 && dds_get_children(domain, &child, 1) == 0) dds_delete(domain);
+}
+
 namespace {
 dds_qos_t* base_qos(dds_reliability_kind_t reliability, dds_durability_kind_t durability) {
   dds_qos_t* q = dds_create_qos();

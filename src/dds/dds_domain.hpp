@@ -18,6 +18,13 @@ std::string security_xml(const DdsSecurityConfig& security);
 // Throws std::runtime_error with Cyclone's message on failure.
 dds_entity_t create_participant(int domain_id, const DdsSecurityConfig& security);
 
+// Deletes a participant made by create_participant, and its domain if no
+// other participant is left in it. The explicit domain that security needs
+// outlives its participants otherwise: its threads (the receive thread
+// decrypting packets) still run when the process exits, and OpenSSL's exit
+// handlers pull the crypto state from under them (a segfault at exit).
+void delete_participant(dds_entity_t participant) noexcept;
+
 // QoS of the topics, shared by the publisher and the subscribers (README: "DDS interface").
 dds_qos_t* objects_qos();      // reliable, keep last 1, volatile
 dds_qos_t* diagnostics_qos();  // reliable, keep last 1, transient local

@@ -103,7 +103,7 @@ DdsPublisher::DdsPublisher(const DdsConfig& config, const std::string& node_id, 
 
 DdsPublisher::~DdsPublisher() {
   objects_pool_.reset();  // before the writer goes (it lets go of the serdatas it holds)
-  if (participant_ > 0) dds_delete(participant_);
+  delete_participant(participant_);
 }
 
 std::uint64_t DdsPublisher::objects_fallback_writes() const noexcept { return objects_pool_->fallback_writes(); }

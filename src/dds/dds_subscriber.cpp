@@ -23,7 +23,7 @@ std::set<std::string> discover_publications(const DdsConfig& config, std::chrono
     if (n > 0) dds_return_loan(reader, samples, n);
     dds_sleepfor(DDS_MSECS(50));
   }
-  dds_delete(pp);
+  delete_participant(pp);
   return topics;
 }
 
@@ -74,9 +74,7 @@ DdsSubscriber::DdsSubscriber(const DdsConfig& config, bool best_effort, bool wit
   if (with_points) points_reader_ = make_reader(&roadside_PointCloudDebug_desc, config.points_topic, points_qos());
 }
 
-DdsSubscriber::~DdsSubscriber() {
-  if (participant_ > 0) dds_delete(participant_);
-}
+DdsSubscriber::~DdsSubscriber() { delete_participant(participant_); }
 
 template <class T, class H> void DdsSubscriber::take_all(dds_entity_t reader, const H& handler) {
   constexpr int kBatch = 16;

@@ -1,5 +1,7 @@
 #include "ingest/decoding_frame_source.hpp"
 
+#include <chrono>
+
 #include "ingest/clock.hpp"
 
 namespace rt {
@@ -35,7 +37,11 @@ SourceStatus DecodingFrameSource::next(Frame& frame, std::chrono::milliseconds t
   Packet p;
   for (;;) {
     const auto now = std::chrono::steady_clock::now();
-    const auto left = deadline > now ? std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now)
+    // The time left rounded up to whole milliseconds: rounded down, the last
+    // fraction of a millisecond before the deadline became a zero timeout, and
+    // the stream was polled without waiting until the deadline passed (tens
+    // of thousands of recvmmsg + poll calls a second on a live socket).
+    const auto left = deadline > now ? std::chrono::ceil<std::chrono::milliseconds>(deadline - now)
                                      : std::chrono::milliseconds(0);
     const PacketStatus st = stream_->next(p, left);
     if (st == PacketStatus::kEnd) {

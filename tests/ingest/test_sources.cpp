@@ -8,8 +8,10 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "ingest/capture_export.hpp"
+#include "ingest/decoding_frame_source.hpp"
 #include "ingest/frame_source_factory.hpp"
 #include "ingest/pcap_stream.hpp"
 #include "ingest/pcd_io.hpp"
@@ -151,6 +153,44 @@ TEST_CASE("udp: loopback receive with kernel stamps and batching", "[ingest][udp
   CHECK(s.kernel_drops() == 0);
   uo.bind_address = "not-an-ip";
   CHECK_THROWS_WITH(UdpPacketStream(uo), Catch::Contains("not-an-ip"));
+}
+
+namespace {
+// A live stream with nothing to receive: waits like UdpPacketStream's coalescing
+// sleep (at most 1.5 ms, at most the timeout), counting its calls.
+class IdleStream final : public PacketStream {
+ public:
+  int calls = 0;
+  PacketStatus next(Packet&, std::chrono::milliseconds timeout) override {
+    ++calls;
+    std::this_thread::sleep_for(std::min<std::chrono::microseconds>(timeout, 1500us));
+    return PacketStatus::kTimeout;
+  }
+};
+class NoFrames final : public ScanDecoder {
+ public:
+  std::optional<RefusalReason> feed(const std::uint8_t*, std::size_t, std::int64_t) noexcept override { return std::nullopt; }
+  bool pop_frame(Frame&) noexcept override { return false; }
+  void flush() noexcept override {}
+  std::uint64_t packets_lost() const noexcept override { return 0; }
+  std::uint64_t packets_ignored() const noexcept override { return 0; }
+  std::size_t max_points_per_frame() const noexcept override { return 0; }
+  std::string describe() const override { return "none"; }
+};
+}  // namespace
+
+TEST_CASE("decoding source: waits out its timeout, no polling loop before the deadline", "[ingest][udp]") {
+  auto stream = std::make_unique<IdleStream>();
+  IdleStream* idle = stream.get();
+  DecodingFrameSource src(std::move(stream), std::make_unique<NoFrames>(), DecodingSourceOptions{});
+  Frame f;
+  for (int i = 0; i < 5; ++i) {
+    idle->calls = 0;
+    CHECK(src.next(f, 5ms) == SourceStatus::kTimeout);
+    // 5 ms in waits of 1.5 ms: 4 or 5 calls. The remaining fraction of a
+    // millisecond once became a zero timeout, polled until the deadline.
+    CHECK(idle->calls <= 6);
+  }
 }
 
 TEST_CASE("pcd: binary round trip, ascii read, folder source", "[ingest][pcd]") {

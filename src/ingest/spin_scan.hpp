@@ -34,28 +34,49 @@ class SpinScan {
     return ((a % kFull) + kFull) % kFull;
   }
 
+  // The same for a in [-36000, 72000) (a firing azimuth plus a channel offset
+  // or an interpolation step), without branches.
+  static int wrap_near(int a) noexcept {
+    a += a < 0 ? kFull : 0;
+    a -= a >= kFull ? kFull : 0;
+    return a;
+  }
+
   explicit SpinScan(const SpinOptions& o) {
     cut_ = wrap(static_cast<int>(std::lround(o.cut_azimuth_deg * 100.0)));
     fov_min_ = wrap(static_cast<int>(std::lround(o.fov_min_deg * 100.0)));
     fov_max_ = o.fov_max_deg >= 360.0 ? kFull : wrap(static_cast<int>(std::lround(o.fov_max_deg * 100.0)));
     min_r_ = static_cast<float>(o.min_range_m);
     max_r_ = static_cast<float>(o.max_range_m);
+    // The field of view as one unsigned range test: [min, max], or outside
+    // the gap (max, min) when it wraps.
+    if (fov_min_ <= fov_max_) {
+      fov_lo_ = fov_min_;
+      fov_len_ = static_cast<unsigned>(fov_max_ - fov_min_ + 1);
+      fov_out_ = false;
+    } else {
+      fov_lo_ = fov_max_ + 1;
+      fov_len_ = static_cast<unsigned>(fov_min_ - fov_max_ - 1);
+      fov_out_ = true;
+    }
     for (int b = 0; b < 360; ++b) fov_bins_ += in_fov(b * 100 + 50) ? 1 : 0;
-    cos_.resize(kFull);
-    sin_.resize(kFull);
+    trig_.resize(kFull);
     for (int i = 0; i < kFull; ++i) {
       const double a = i * 3.14159265358979323846 / 18000.0;
-      cos_[static_cast<std::size_t>(i)] = static_cast<float>(std::cos(a));
-      sin_[static_cast<std::size_t>(i)] = static_cast<float>(std::sin(a));
+      trig_[static_cast<std::size_t>(i)] = {static_cast<float>(std::cos(a)), static_cast<float>(std::sin(a))};
     }
   }
 
-  bool in_fov(int a) const noexcept {
-    return fov_min_ <= fov_max_ ? (a >= fov_min_ && a <= fov_max_) : (a >= fov_min_ || a <= fov_max_);
-  }
+  // a in [0, 36000) lies in [fov_min, fov_max] (wrapping when min > max).
+  bool in_fov(int a) const noexcept { return (static_cast<unsigned>(a - fov_lo_) < fov_len_) != fov_out_; }
   bool in_range(float r) const noexcept { return r >= min_r_ && r <= max_r_; }
-  float cos(int a) const noexcept { return cos_[static_cast<std::size_t>(a)]; }
-  float sin(int a) const noexcept { return sin_[static_cast<std::size_t>(a)]; }
+  // cos and sin of azimuth a side by side: one cache line per lookup.
+  struct CosSin {
+    float c, s;
+  };
+  const CosSin& trig(int a) const noexcept { return trig_[static_cast<std::size_t>(a)]; }
+  float cos(int a) const noexcept { return trig_[static_cast<std::size_t>(a)].c; }
+  float sin(int a) const noexcept { return trig_[static_cast<std::size_t>(a)].s; }
 
   // The first azimuth of a packet: counts packets lost in a gap of the
   // azimuth advance (gaps of 90 deg or more are a field-of-view gap or a
@@ -116,18 +137,53 @@ class SpinScan {
     }
     return s;
   }
+  // The firings of one block, azimuths a0 <= ... <= a1 (unwrapped, less than
+  // 90 deg apart): when none of them can cut, the trackers are left as
+  // advance() on each would leave them and true; otherwise nothing changes
+  // (false: advance() each firing).
+  bool advance_quiet(int a0, int a1) noexcept {
+    const int l0 = wrap(a0 + max_off_ - cut_), l1 = wrap(a1 + max_off_ - cut_);
+    const int t0 = wrap(a0 + min_off_ - cut_), t1 = wrap(a1 + min_off_ - cut_);
+    if (!lead_.quiet(l0, l1) || !trail_.quiet(t0, t1)) return false;
+    lead_.prev = l1;
+    trail_.prev = t1;
+    return true;
+  }
   // A point at corrected azimuth a belongs to the frame that has begun.
   bool in_next(int a) const noexcept { return pending_ && wrap(a - cut_) < kFull / 2; }
+  // A frame has begun (near the cut): points go by in_next(). Otherwise every
+  // point belongs to the current frame.
+  bool pending() const noexcept { return pending_; }
   // The begun frame becomes current: its completeness bins with it.
   void promote_bins() noexcept {
     bins_ = next_bins_;
     next_bins_.fill(0);
   }
 
+  // What a hot loop needs of the current frame, by value: the gates, the
+  // trig table and the current frame's completeness bins as raw pointers.
+  // Held in locals they stay in registers, while every byte written to the
+  // bins through a member could alias any other member and reload it.
+  struct Hot {
+    const CosSin* trig;
+    std::uint8_t* bins;
+    int fov_lo;
+    unsigned fov_len;
+    bool fov_out;
+    float min_r, max_r;
+    bool in_fov(int a) const noexcept { return (static_cast<unsigned>(a - fov_lo) < fov_len) != fov_out; }
+    bool in_range(float r) const noexcept { return (r >= min_r) & (r <= max_r); }
+    void mark(int a) const noexcept {
+      if (in_fov(a)) bins[static_cast<unsigned>(a) / 100U] = 1;
+    }
+  };
+  // Valid until the next promote_bins().
+  Hot hot() noexcept { return Hot{trig_.data(), bins_.data(), fov_lo_, fov_len_, fov_out_, min_r_, max_r_}; }
+
   // Completeness bins, marked per firing at its corrected azimuth, for the
   // frame the firing belongs to.
   void mark(int a, bool next = false) noexcept {
-    if (in_fov(a)) (next ? next_bins_ : bins_)[static_cast<std::size_t>(a / 100)] = 1;
+    if (in_fov(a)) (next ? next_bins_ : bins_)[static_cast<unsigned>(a) / 100U] = 1;
   }
 
   // Share of the field of view's 1-deg bins fired in the current frame.
@@ -140,8 +196,11 @@ class SpinScan {
 
  private:
   int cut_ = 0, fov_min_ = 0, fov_max_ = kFull;
+  int fov_lo_ = 0;
+  unsigned fov_len_ = kFull + 1;
+  bool fov_out_ = false;
   float min_r_ = 0.0F, max_r_ = 1000.0F;
-  std::vector<float> cos_, sin_;
+  std::vector<CosSin> trig_;
   std::array<std::uint8_t, 360> bins_{}, next_bins_{};
   int fov_bins_ = 0;
   // Phase after the cut of the first and last channel to cross it: a cut
@@ -154,6 +213,11 @@ class SpinScan {
       const bool cut = prev < 0 || phase < prev - 9000;
       if (!(phase > prev + 27000)) prev = phase;
       return cut;
+    }
+    // cuts() on phases rising from p0 to p1 (no wrap between) would not cut
+    // and would end with prev = p1.
+    bool quiet(int p0, int p1) const noexcept {
+      return prev >= 0 && p1 >= p0 && p0 >= prev - 9000 && p0 <= prev + 27000 && p1 - p0 <= 9000;
     }
   };
   PhaseTracker lead_, trail_;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <stdexcept>
 
 #include "ingest/bytes.hpp"
@@ -152,10 +153,13 @@ VelodyneDecoder::VelodyneDecoder(VelodyneModel model, VelodyneCalibration calibr
   // shipped VLS128.yaml says 0.007, which no firmware uses, so the model decides.
   resolution_ = (model_ == VelodyneModel::kVLS128 || model_ == VelodyneModel::kVLP32C) ? 0.004F : 0.002F;
   for (const auto& l : cal_.lasers) {
-    lt_.push_back({static_cast<float>(std::cos(l.rot_correction)), static_cast<float>(std::sin(l.rot_correction)),
-                   static_cast<float>(std::cos(l.vert_correction)), static_cast<float>(std::sin(l.vert_correction)),
-                   static_cast<float>(l.dist_correction), static_cast<float>(l.vert_offset),
-                   static_cast<float>(l.horiz_offset), static_cast<float>(l.rot_correction * 18000.0 / kPi)});
+    LaserTable t{static_cast<float>(std::cos(l.rot_correction)), static_cast<float>(std::sin(l.rot_correction)),
+                 static_cast<float>(std::cos(l.vert_correction)), static_cast<float>(std::sin(l.vert_correction)),
+                 static_cast<float>(l.dist_correction), static_cast<float>(l.vert_offset),
+                 static_cast<float>(l.horiz_offset), static_cast<float>(l.rot_correction * 18000.0 / kPi), 0.0F, 0.0F};
+    t.vert_sin = t.vert_off * t.sin_vert;
+    t.vert_cos = t.vert_off * t.cos_vert;
+    lt_.push_back(t);
   }
   // Dual return doubles the points of a revolution; 10 % slack for slow rotation.
   const std::size_t per_rev = model_ == VelodyneModel::kVLS128 ? 128 * 1900 : static_cast<std::size_t>(lasers_) * 2 * 2000;
@@ -184,6 +188,29 @@ VelodyneDecoder::VelodyneDecoder(VelodyneModel model, VelodyneCalibration calibr
     slot_us_[static_cast<std::size_t>(k)] = static_cast<float>(slot);
     slot_frac_[static_cast<std::size_t>(k)] = static_cast<float>(slot / tm.sequence_us);
   }
+  // Firing time of each slot after the packet stamp, by the block's firing sequence [us, truncated].
+  for (std::size_t q = 0; q < static_cast<std::size_t>(kBlocks); ++q) {
+    for (std::size_t k = 0; k < 128; ++k) {
+      fire_off_[q * 128 + k] = static_cast<std::int32_t>(static_cast<double>(q) * sequence_us_ + static_cast<double>(slot_us_[k]));
+    }
+  }
+  fire_off_max_ = *std::max_element(fire_off_.begin(), fire_off_.end());
+  // The laser tables by slot index, for loops over a block's slots: VLP-16
+  // blocks hold two 16-laser sequences, the others one laser per slot (bank * 32 + j).
+  for (std::size_t k = 0; k < 128; ++k) {
+    const std::size_t laser = k % lt_.size();
+    const LaserTable& L = lt_[laser];
+    st_.ring[k] = static_cast<std::uint16_t>(laser);
+    st_.rot_units[k] = L.rot_units;
+    st_.dist_corr[k] = L.dist_corr;
+    st_.cos_rot[k] = L.cos_rot;
+    st_.sin_rot[k] = L.sin_rot;
+    st_.cos_vert[k] = L.cos_vert;
+    st_.sin_vert[k] = L.sin_vert;
+    st_.vert_sin[k] = L.vert_sin;
+    st_.vert_cos[k] = L.vert_cos;
+    st_.horiz_off[k] = L.horiz_off;
+  }
 }
 
 std::string VelodyneDecoder::describe() const {
@@ -204,6 +231,149 @@ void VelodyneDecoder::promote_frame() noexcept {
 }
 
 void VelodyneDecoder::flush() noexcept { finish_frame(); }
+
+// Point time after the frame's first point [ns]; the hour may roll over inside the frame.
+std::uint32_t VelodyneDecoder::offset_ns(std::int64_t fire, std::int64_t t0) noexcept {
+  std::int64_t t = fire - t0;
+  if (t < 0) t += 3600LL * 1000000LL;
+  return static_cast<std::uint32_t>(std::min<std::int64_t>(t * 1000, 0xFFFFFFFFLL));
+}
+
+// Everything of a block's 32 slots that does not depend on the frame they go
+// to: plain loops over arrays, which the compiler vectorises (no branch, no
+// table lookup in the arithmetic ones).
+template <bool RosRot>
+void VelodyneDecoder::decode_block(const std::uint8_t* data, const std::uint8_t* twin, int slot0, int base, int diff,
+                                   Slots& o) noexcept {
+  constexpr int kSlots = 32;
+  const float basef = static_cast<float>(base), difff = static_cast<float>(diff);
+  const float res = resolution_;
+  const SpinScan::Hot h = spin_.hot();
+  const auto s0 = static_cast<std::size_t>(slot0);
+  const float* frac = slot_frac_.data() + s0;
+  const float* rot_units = st_.rot_units.data() + s0;
+  const float* dist_corr = st_.dist_corr.data() + s0;
+  const float* cos_rot = st_.cos_rot.data() + s0;
+  const float* sin_rot = st_.sin_rot.data() + s0;
+  const float* cos_vert = st_.cos_vert.data() + s0;
+  const float* sin_vert = st_.sin_vert.data() + s0;
+  const float* vert_sin = st_.vert_sin.data() + s0;
+  const float* vert_cos = st_.vert_cos.data() + s0;
+  const float* horiz_off = st_.horiz_off.data() + s0;
+  // Without a twin block the repeat test compares a slot with itself and is masked off.
+  const int has_twin = twin != nullptr ? 1 : 0;
+  const std::uint8_t* tw = twin != nullptr ? twin : data;
+  std::int32_t raw[kSlots], again[kSlots];
+  for (int j = 0; j < kSlots; ++j) {
+    const std::uint8_t* px = data + static_cast<std::size_t>(j) * 3;
+    raw[j] = bytes::u16(px);
+    again[j] = bytes::u16(tw + static_cast<std::size_t>(j) * 3);
+    o.intensity[j] = static_cast<float>(px[2]);
+  }
+  // The firing azimuth of each slot, interpolated by its firing time (the
+  // lasers of a firing group share it; base + shift lies in [0, 36500)), and
+  // the corrected azimuth, rounded to 0.01 deg: it decides the frame of the
+  // point (cut per channel, spin_scan.hpp); nebula's VLS-128 decoder also
+  // computes the point from it and filters the field of view by it. (Rounded
+  // half up like lround: the float sum is exact in double, shifted positive by
+  // a turn; it lies in [-18000, 54500).)
+  for (int j = 0; j < kSlots; ++j) {
+    const float shift = difff * frac[j];
+    o.fire_az[j] = SpinScan::wrap_near(base + static_cast<int>(shift + 0.5F));
+    o.ac[j] = SpinScan::wrap_near(static_cast<int>(static_cast<double>(basef + shift - rot_units[j]) + (kFull + 0.5)) - kFull);
+  }
+  // cos/sin of the angle the point is computed at, and the field of view there.
+  float c[kSlots], sn[kSlots];
+  std::int32_t fov[kSlots];
+  for (int j = 0; j < kSlots; ++j) {
+    const int a = RosRot ? o.ac[j] : o.fire_az[j];
+    const SpinScan::CosSin t = h.trig[a];
+    c[j] = t.c;
+    sn[j] = t.s;
+    fov[j] = h.in_fov(a) ? 1 : 0;
+  }
+  const float min_r = h.min_r, max_r = h.max_r;
+  // Results into locals first: stores through `o` could alias the tables.
+  std::int32_t keep[kSlots];
+  float x[kSlots], y[kSlots], z[kSlots];
+  for (int j = 0; j < kSlots; ++j) {
+    const float r = static_cast<float>(raw[j]) * res + dist_corr[j];
+    const int repeat = has_twin & (again[j] == raw[j] ? 1 : 0);
+    keep[j] = (raw[j] != 0 ? 1 : 0) & (1 - repeat) & (r >= min_r ? 1 : 0) & (r <= max_r ? 1 : 0) & fov[j];
+    float cr, sr;
+    if constexpr (RosRot) {
+      cr = c[j];
+      sr = sn[j];
+    } else {
+      // cos/sin(a - rot) by the angle-difference identities on the tables.
+      cr = c[j] * cos_rot[j] + sn[j] * sin_rot[j];
+      sr = sn[j] * cos_rot[j] - c[j] * sin_rot[j];
+    }
+    const float xy = r * cos_vert[j] - vert_sin[j];
+    x[j] = xy * cr + horiz_off[j] * sr;
+    y[j] = -(xy * sr - horiz_off[j] * cr);
+    z[j] = r * sin_vert[j] + vert_cos[j];
+  }
+  std::memcpy(o.keep, keep, sizeof keep);
+  std::memcpy(o.x, x, sizeof x);
+  std::memcpy(o.y, y, sizeof y);
+  std::memcpy(o.z, z, sizeof z);
+}
+
+// Slots [j0, j1) of a block, all in the current frame: completeness marks,
+// then every slot written at the next index of the writer's columns, only a
+// kept return advancing it (no branch per slot).
+void VelodyneDecoder::write_run(const Slots& o, int slot0, std::int64_t fire0_us, const std::int32_t* fire_off, int j0,
+                                int j1, FrameAccumulator::Writer& w) noexcept {
+  const SpinScan::Hot h = spin_.hot();
+  for (int j = j0; j < j1; ++j) h.mark(o.ac[j]);
+  const auto s0 = static_cast<std::size_t>(slot0);
+  const std::uint16_t* ring = st_.ring.data() + s0;
+  const std::int32_t* off = fire_off + s0;
+  float *wx = w.x, *wy = w.y, *wz = w.z, *wi = w.intensity;
+  std::uint16_t* wr = w.ring;
+  std::uint32_t* wt = w.t_ns;
+  std::size_t n = w.n;
+  // Point times: (stamp - frame start + slot offset) [us] * 1000, in 32 bits
+  // when the block lies after the frame's start and within 4.29 s of it.
+  const std::int64_t tb = fire0_us - frame_t0_us_;
+  const bool plain = tb >= 0 && (tb + fire_off_max_) * 1000 <= 0xFFFFFFFFLL;
+  const auto tb_ns = static_cast<std::uint32_t>(plain ? tb * 1000 : 0);
+  for (int j = j0; j < j1; ++j) {
+    wx[n] = o.x[j];
+    wy[n] = o.y[j];
+    wz[n] = o.z[j];
+    wi[n] = o.intensity[j];
+    wr[n] = ring[j];
+    wt[n] = tb_ns + static_cast<std::uint32_t>(off[j]) * 1000U;
+    n += static_cast<std::size_t>(o.keep[j]);
+  }
+  if (!plain) {
+    for (int j = j0, i = 0; j < j1; ++j) {
+      if (o.keep[j] != 0) wt[w.n + static_cast<std::size_t>(i++)] = offset_ns(fire0_us + off[j], frame_t0_us_);
+    }
+  }
+  w.n = n;
+}
+
+// The same near the cut (a frame has begun: each point goes by its corrected
+// azimuth) or near the frame's bound: checked appends.
+void VelodyneDecoder::write_checked(const Slots& o, int slot0, std::int64_t fire0_us, const std::int32_t* fire_off,
+                                    int j0, int j1) noexcept {
+  for (int j = j0; j < j1; ++j) {
+    const auto s = static_cast<std::size_t>(slot0 + j);
+    const int ac = o.ac[j];
+    const bool next = spin_.in_next(ac);
+    spin_.mark(ac, next);
+    if (o.keep[j] == 0) continue;
+    const std::uint32_t t_ns = offset_ns(fire0_us + fire_off[s], next ? next_t0_us_ : frame_t0_us_);
+    if (next) {
+      acc_.add_next(o.x[j], o.y[j], o.z[j], o.intensity[j], st_.ring[s], t_ns);
+    } else {
+      acc_.add(o.x[j], o.y[j], o.z[j], o.intensity[j], st_.ring[s], t_ns);
+    }
+  }
+}
 
 std::optional<RefusalReason> VelodyneDecoder::feed(const std::uint8_t* d, std::size_t size, std::int64_t host_ns) noexcept {
   if (d == nullptr || size < kPacketBytes) return RefusalReason::kTooShort;
@@ -236,7 +406,6 @@ std::optional<RefusalReason> VelodyneDecoder::feed(const std::uint8_t* d, std::s
   }
   last_az0_ = az[0];
   last_ts_us_ = ts_us;
-  const double sequence_us = sequence_us_;
 
   spin_.packet(az[0]);
 
@@ -250,6 +419,7 @@ std::optional<RefusalReason> VelodyneDecoder::feed(const std::uint8_t* d, std::s
   // last pair gets none.
   const bool dual = d[1204] == 0x39;
   int ros_last = 0;
+  int seq = 0;  // firing sequences before block b (blocks with another azimuth than the one before)
   for (int b = 0; b < kBlocks; ++b) {
     int base = az[b];
     int diff = 0;
@@ -273,69 +443,68 @@ std::optional<RefusalReason> VelodyneDecoder::feed(const std::uint8_t* d, std::s
         last_diff_ = diff;
       }
     }
-    int seq = 0;
-    for (int k = 1; k <= b; ++k)
-      if (az[k] != az[k - 1]) ++seq;
-    const double block_us = seq * sequence_us;
-    const std::uint8_t* blk = d + static_cast<std::size_t>(b) * kBlockBytes;
+    if (b > 0 && az[b] != az[b - 1]) ++seq;
+    const std::uint8_t* blk = d + static_cast<std::size_t>(b) * kBlockBytes + 4;
     // Dual return: the blocks of a pair repeat each other when the sensor saw
     // one echo only; the repeat is one point, kept from the first block.
     const std::uint8_t* twin = (dual && (b % 2) == 1 && az[b - 1] == az[b]) ? blk - kBlockBytes : nullptr;
-    for (int j = 0; j < 32; ++j) {
-      const int slot_index = model_ == VelodyneModel::kVLP16 ? j : bank[b] * 32 + j;
-      const int laser = model_ == VelodyneModel::kVLP16 ? (j % 16) : slot_index;
-      const float slot = slot_us_[static_cast<std::size_t>(slot_index)];
-      const float shift = static_cast<float>(diff) * slot_frac_[static_cast<std::size_t>(slot_index)];
-      const int a = wrap(base + static_cast<int>(shift + 0.5F));
-      const LaserTable& L = lt_[static_cast<std::size_t>(laser)];
-      // The corrected azimuth, rounded to 0.01 deg: it decides the frame of
-      // the point (cut per channel, spin_scan.hpp). nebula's VLS-128 decoder
-      // also computes the point from it and filters the field of view by it.
-      // (Rounded half up like lround: the float sum is exact in double, shifted positive by a turn.)
-      const int ac = wrap(static_cast<int>(static_cast<double>(static_cast<float>(base) + shift - L.rot_units) + (kFull + 0.5)) - kFull);
-      const std::int64_t fire_us = static_cast<std::int64_t>(ts_us) + static_cast<std::int64_t>(block_us + slot);
-      if (a != last_fire_az_) {  // the lasers of a firing group share it; a repeat cannot cut
+    const int slot0 = model_ == VelodyneModel::kVLP16 ? 0 : bank[b] * 32;
+    const std::int32_t* fire_off = fire_off_.data() + static_cast<std::size_t>(seq) * 128U;
+    Slots o;
+    if (ros_rot_) {
+      decode_block<true>(blk, twin, slot0, base, diff, o);
+    } else {
+      decode_block<false>(blk, twin, slot0, base, diff, o);
+    }
+    FrameAccumulator::Writer w{};
+    // Away from the cut (no frame begun, no firing of the block can cut: its
+    // azimuths rise by at most 5 deg) the whole block goes to the current frame.
+    if (!spin_.pending() && spin_.advance_quiet(o.fire_az[0], o.fire_az[0] + wrap(o.fire_az[31] - o.fire_az[0]))) {
+      last_fire_az_ = o.fire_az[31];
+      if (acc_.writer(32, w)) {
+        write_run(o, slot0, ts_us, fire_off, 0, 32, w);
+        acc_.commit(w);
+      } else {
+        write_checked(o, slot0, ts_us, fire_off, 0, 32);
+      }
+      continue;
+    }
+    // Otherwise the frame cut is decided once per firing azimuth (a run of
+    // slots). Slots that go to the current frame are written together, after
+    // the cut decisions of the runs they span (which change no frame).
+    bool open = false;
+    int from = 0;  // with `open`: the first slot not written yet
+    for (int j = 0; j < 32;) {
+      const int a = o.fire_az[j];
+      int end = j + 1;
+      while (end < 32 && o.fire_az[end] == a) ++end;
+      if (a != last_fire_az_) {  // a repeat cannot cut
         last_fire_az_ = a;
         const SpinScan::Step step = spin_.advance(a);
-        if (step.finish_pending) promote_frame();
-        if (step.begin) {
-          acc_.begin_next(next_frame_id_++, 0, host_ns);
-          next_t0_us_ = fire_us;
+        if (step.finish_pending || step.begin || step.finish) {
+          if (open) {
+            write_run(o, slot0, ts_us, fire_off, from, j, w);
+            acc_.commit(w);
+            open = false;
+          }
+          if (step.finish_pending) promote_frame();
+          if (step.begin) {
+            acc_.begin_next(next_frame_id_++, 0, host_ns);
+            next_t0_us_ = static_cast<std::int64_t>(ts_us) + fire_off[slot0 + j];
+          }
+          if (step.finish) promote_frame();
         }
-        if (step.finish) promote_frame();
       }
-      const bool next = spin_.in_next(ac);
-      spin_.mark(ac, next);
-      const std::uint8_t* px = blk + 4 + static_cast<std::size_t>(j) * 3;
-      const std::uint16_t raw = bytes::u16(px);
-      if (raw == 0) continue;
-      if (twin != nullptr && bytes::u16(twin + 4 + static_cast<std::size_t>(j) * 3) == raw) continue;
-      const float r = static_cast<float>(raw) * resolution_ + L.dist_corr;
-      if (!spin_.in_range(r)) continue;
-      float cr, sr;
-      if (ros_rot_) {
-        if (!spin_.in_fov(ac)) continue;
-        cr = spin_.cos(ac);
-        sr = spin_.sin(ac);
-      } else {
-        if (!spin_.in_fov(a)) continue;
-        // cos/sin(a - rot) by the angle-difference identities on the tables.
-        const float ca = spin_.cos(a), sa = spin_.sin(a);
-        cr = ca * L.cos_rot + sa * L.sin_rot;
-        sr = sa * L.cos_rot - ca * L.sin_rot;
+      if (!open && !spin_.pending()) {
+        open = acc_.writer(static_cast<std::size_t>(32 - j), w);
+        from = j;
       }
-      const float xy = r * L.cos_vert - L.vert_off * L.sin_vert;
-      const float x = xy * cr + L.horiz_off * sr;
-      const float y = -(xy * sr - L.horiz_off * cr);
-      const float z = r * L.sin_vert + L.vert_off * L.cos_vert;
-      std::int64_t t = fire_us - (next ? next_t0_us_ : frame_t0_us_);
-      if (t < 0) t += 3600LL * 1000000LL;  // the hour rolled over inside the frame
-      const auto t_ns = static_cast<std::uint32_t>(std::min<std::int64_t>(t * 1000, 0xFFFFFFFFLL));
-      if (next) {
-        acc_.add_next(x, y, z, static_cast<float>(px[2]), static_cast<std::uint16_t>(laser), t_ns);
-      } else {
-        acc_.add(x, y, z, static_cast<float>(px[2]), static_cast<std::uint16_t>(laser), t_ns);
-      }
+      if (!open) write_checked(o, slot0, ts_us, fire_off, j, end);
+      j = end;
+    }
+    if (open) {
+      write_run(o, slot0, ts_us, fire_off, from, 32, w);
+      acc_.commit(w);
     }
   }
   acc_.touch(host_ns);

@@ -73,9 +73,30 @@ class VelodyneDecoder final : public ScanDecoder {
   std::size_t max_points_ = 0;
   struct LaserTable {
     float cos_rot, sin_rot, cos_vert, sin_vert, dist_corr, vert_off, horiz_off;
-    float rot_units;  // rot_correction [0.01 deg]
+    float rot_units;           // rot_correction [0.01 deg]
+    float vert_sin, vert_cos;  // vert_off * sin_vert, vert_off * cos_vert
   };
+  // A block's 32 slots decoded, before they are assigned to a frame.
+  struct Slots {
+    int fire_az[32];    // firing azimuth [0.01 deg]
+    int ac[32];         // corrected azimuth [0.01 deg]: frame and completeness bin
+    std::int32_t keep[32];  // 1: a return inside the range and field-of-view gates
+    float x[32], y[32], z[32], intensity[32];
+  };
+  template <bool RosRot>
+  void decode_block(const std::uint8_t* data, const std::uint8_t* twin, int slot0, int base, int diff, Slots& o) noexcept;
+  void write_run(const Slots& o, int slot0, std::int64_t fire0_us, const std::int32_t* fire_off, int j0, int j1,
+                 FrameAccumulator::Writer& w) noexcept;
+  void write_checked(const Slots& o, int slot0, std::int64_t fire0_us, const std::int32_t* fire_off, int j0, int j1) noexcept;
+  static std::uint32_t offset_ns(std::int64_t fire, std::int64_t t0) noexcept;
+
   std::vector<LaserTable> lt_;
+  // The laser tables by slot index (bank * 32 + j; VLP-16: j, laser j % 16).
+  struct SlotTable {
+    std::array<float, 128> rot_units, dist_corr, cos_rot, sin_rot, cos_vert, sin_vert, vert_sin, vert_cos, horiz_off;
+    std::array<std::uint16_t, 128> ring;
+  };
+  SlotTable st_{};
   SpinScan spin_;
   bool ros_rot_ = false;  // fold rot_correction into the rounded azimuth (nebula VLS-128)
   int last_az0_ = -1;              // first azimuth and stamp of the previous packet (duplicate check)
@@ -83,6 +104,8 @@ class VelodyneDecoder final : public ScanDecoder {
   std::uint64_t ignored_ = 0;
   std::array<float, 128> slot_us_{}, slot_frac_{};  // per (bank, slot): firing time [us], share of a sequence
   double sequence_us_ = 55.296;                     // [us]
+  std::array<std::int32_t, 12 * 128> fire_off_{};   // per (firing sequence of the block, slot): firing time after the stamp [us]
+  std::int32_t fire_off_max_ = 0;
 
   FrameAccumulator acc_;
   std::uint32_t next_frame_id_ = 0;

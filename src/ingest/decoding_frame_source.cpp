@@ -14,6 +14,14 @@ std::string DecodingFrameSource::describe() const {
   return opt_.description.empty() ? decoder_->describe() : opt_.description + ": " + decoder_->describe();
 }
 
+std::int64_t DecodingFrameSource::frame_due_steady_ns() const noexcept {
+  const std::int64_t due = decoder_->frame_due_ns();
+  const std::int64_t last = counters_.last_packet_host_ns.load(std::memory_order_relaxed);
+  if (due <= 0 || last <= 0) return 0;
+  // The packet's stamp is CLOCK_REALTIME: carried over to the monotonic clock.
+  return last + due - realtime_ns() + steady_ns();
+}
+
 bool DecodingFrameSource::take(Frame& frame) noexcept {
   while (decoder_->pop_frame(frame)) {
     if (opt_.replay) frame.last_packet_host_ns = counters_.last_packet_host_ns.load(std::memory_order_relaxed);

@@ -41,6 +41,10 @@ class DecodingFrameSource final : public FrameSource {
   std::size_t max_points_per_frame() const noexcept override { return decoder_->max_points_per_frame(); }
 
   std::uint64_t packets_ignored() const noexcept { return decoder_->packets_ignored(); }
+  // CLOCK_MONOTONIC time [ns] before which the frame under assembly cannot be
+  // complete (ScanDecoder::frame_due_ns from the last packet's receive
+  // stamp); 0 when unknown. For a live stream's hold (UdpPacketStream::set_hold).
+  std::int64_t frame_due_steady_ns() const noexcept;
 
  private:
   // A finished frame from the decoder, after the incomplete-frame policy. True = deliver.

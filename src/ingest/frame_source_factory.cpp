@@ -26,6 +26,17 @@ DecodingSourceOptions source_options(const SourceConfig& c, std::string descript
 
 }  // namespace
 
+std::unique_ptr<DecodingFrameSource> make_udp_frame_source(std::unique_ptr<UdpPacketStream> stream,
+                                                           std::unique_ptr<ScanDecoder> decoder,
+                                                           DecodingSourceOptions options, bool hold) {
+  UdpPacketStream* raw = stream.get();
+  options.stream_drops = [raw] { return raw->kernel_drops(); };
+  auto src = std::make_unique<DecodingFrameSource>(std::move(stream), std::move(decoder), std::move(options));
+  // The source owns the stream, so the callback never outlives it.
+  if (hold) raw->set_hold([s = src.get()] { return s->frame_due_steady_ns(); });
+  return src;
+}
+
 std::unique_ptr<FrameSource> make_frame_source(const SourceConfig& config) {
   switch (config.type) {
     case SourceType::kPcd:
@@ -48,11 +59,9 @@ std::unique_ptr<FrameSource> make_frame_source(const SourceConfig& config) {
       uo.receive_buffer_bytes = config.receive_buffer_bytes;
       uo.batch = config.receive_batch;
       uo.coalesce_us = config.receive_coalesce_us;
-      auto stream = std::make_unique<UdpPacketStream>(uo);
-      auto* raw = stream.get();
-      auto opts = source_options(config, "udp " + config.bind_address + ":" + std::to_string(config.port), false);
-      opts.stream_drops = [raw] { return raw->kernel_drops(); };
-      return std::make_unique<DecodingFrameSource>(std::move(stream), std::move(decoder), std::move(opts));
+      return make_udp_frame_source(std::make_unique<UdpPacketStream>(uo), std::move(decoder),
+                                   source_options(config, "udp " + config.bind_address + ":" + std::to_string(config.port), false),
+                                   config.receive_hold);
     }
     case SourceType::kSimulated: {
 #ifdef RT_HAVE_SIM

@@ -234,12 +234,18 @@ std::optional<RefusalReason> HesaiDecoder::feed(const std::uint8_t* d, std::size
 
   for (int b = 0; b < lay_.blocks; ++b) {
     const SpinScan::Step step = spin_.advance(az[b]);
-    if (step.finish_pending) promote_frame();
+    if (step.finish_pending) {
+      promote_frame();
+      spin_.frame_cut_short();
+    }
     if (step.begin) {
       acc_.begin_next(next_frame_id_++, sensor_ns, host_ns);
       next_t0_ns_ = plausible_epoch_ns(sensor_ns) ? sensor_ns : host_ns;
     }
-    if (step.finish) promote_frame();
+    if (step.finish) {
+      promote_frame();
+      spin_.frame_end(host_ns);
+    }
     const std::uint8_t* blk = d + lay_.body + static_cast<std::size_t>(b) * block_bytes + flag + 2;
     const std::uint8_t* twin = (dual && (b % 2) == 1 && az[b - 1] == az[b]) ? blk - block_bytes : nullptr;
     const auto t_cur = static_cast<std::uint32_t>(std::clamp<std::int64_t>(now_ns - frame_t0_ns_, 0, 0xFFFFFFFFLL));

@@ -34,6 +34,9 @@ class OusterDecoder final : public ScanDecoder {
   std::uint64_t packets_ignored() const noexcept override { return ignored_; }
   std::size_t max_points_per_frame() const noexcept override { return max_points_; }
   std::string describe() const override;
+  // The window's columns still to come after the last one received, at the
+  // metadata's column rate (90 % of it: a lower bound).
+  std::int64_t frame_due_ns() const noexcept override;
 
   const OusterMetadata& metadata() const noexcept { return md_; }
 
@@ -70,6 +73,8 @@ class OusterDecoder final : public ScanDecoder {
   bool have_finished_ = false;
   std::uint16_t finished_id_ = 0;   // frame id of the last finished frame
   std::uint64_t lost_ = 0, ignored_ = 0;
+  int last_mid_ = -1;                 // measurement id of the last column taken
+  std::int64_t column_ns_ = 0;        // nominal time between columns [ns]
 };
 
 }  // namespace rt

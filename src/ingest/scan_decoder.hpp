@@ -37,6 +37,11 @@ class ScanDecoder {
   virtual std::uint64_t packets_ignored() const noexcept = 0;
   virtual std::size_t max_points_per_frame() const noexcept = 0;
   virtual std::string describe() const = 0;
+  // A lower bound of the time from the packet last fed until the frame under
+  // assembly (when none is, the next one) can be complete [ns], from the part
+  // of the revolution still to come at the sensor's pace; 0 when unknown. A
+  // live source need not receive before then (UdpPacketStream::set_hold).
+  virtual std::int64_t frame_due_ns() const noexcept { return 0; }
 };
 
 // Sensor clocks that are not synchronised (Ouster's internal oscillator,

@@ -25,6 +25,7 @@ struct SourceConfig {
   int receive_buffer_bytes = 8 * 1024 * 1024;  // [bytes] socket receive buffer request (udp); 0 = system default
   int receive_batch = 32;          // [datagrams] per recvmmsg call (udp)
   int receive_coalesce_us = 5000;  // [us] wait after a partial batch so the next recvmmsg takes many (udp); 0 = none
+  bool receive_hold = true;        // (udp) wait longer while the frame cannot be complete yet (UdpPacketStream::set_hold)
   std::string pcd_folder;          // folder of .pcd files (type pcd)
   double pcd_rate_hz = 10.0;       // [Hz] PCD frames per second; 0 = as fast as possible
   IncompleteFrames incomplete_frames = IncompleteFrames::kPublish;  // publish marked, or drop; counted either way
@@ -53,6 +54,7 @@ struct SourceConfig {
     v.field("receive_buffer_bytes", receive_buffer_bytes, {.unit = "bytes", .min = 0.0, .max = 1073741824.0, .doc = "socket receive buffer (udp); 0 = system default"});
     v.field("receive_batch", receive_batch, {.min = 1.0, .max = 1024.0, .doc = "datagrams per recvmmsg call (udp)"});
     v.field("receive_coalesce_us", receive_coalesce_us, {.unit = "us", .min = 0.0, .max = 20000.0, .doc = "wait after a partial batch so one recvmmsg takes many datagrams (udp); adds at most this latency; 0 = none"});
+    v.field("receive_hold", receive_hold, {.doc = "udp: in the middle of a frame, wait until its last packets can be due (from the revolution still to come) instead of receive_coalesce_us, so a frame costs a few wake-ups; the frame's last packet is still received within receive_coalesce_us (a frame cut short by a sensor restart can wait up to the hold); bounded by half the socket buffer at the measured rate; the packet counters then advance about once a frame; off with receive_coalesce_us 0"});
     v.field("pcd_folder", pcd_folder, {.doc = "folder of .pcd files played as frames in name order (type pcd)"});
     v.field("pcd_rate_hz", pcd_rate_hz, {.unit = "Hz", .min = 0.0, .max = 1000.0, .doc = "PCD frames per second; 0 = as fast as possible"});
     v.choice("incomplete_frames", incomplete_frames, {{"publish", IncompleteFrames::kPublish}, {"drop", IncompleteFrames::kDrop}}, {.doc = "frames with missing packets: publish with completeness marked, or drop (counted either way)"});

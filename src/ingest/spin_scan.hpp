@@ -5,6 +5,7 @@
 // in the packets' unit, 0.01 deg, in [0, 36000).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -186,6 +187,29 @@ class SpinScan {
     if (in_fov(a)) (next ? next_bins_ : bins_)[static_cast<unsigned>(a) / 100U] = 1;
   }
 
+  // The revolution period from the host times of successive regular frame
+  // ends (the last channel's cut), for frame_due_ns(); a frame cut short (a
+  // gap, a restart) or an implausible interval forgets it.
+  void frame_end(std::int64_t host_ns) noexcept {
+    const std::int64_t dt = last_end_ns_ > 0 ? host_ns - last_end_ns_ : 0;
+    last_end_ns_ = host_ns;
+    if (dt >= kMinPeriodNs && dt <= kMaxPeriodNs) {
+      period_ns_ = last_dt_ns_ > 0 ? std::min(dt, last_dt_ns_) : 0;  // the shorter of the last two
+      last_dt_ns_ = dt;
+    } else {
+      period_ns_ = last_dt_ns_ = 0;
+    }
+  }
+  void frame_cut_short() noexcept { last_end_ns_ = period_ns_ = last_dt_ns_ = 0; }
+  // A lower bound of the time from the last firing until the current frame
+  // ends (its last channel crosses the cut) [ns]: 90 % of the revolution
+  // still to go at the shorter of the last two periods; 0 while unknown.
+  std::int64_t frame_due_ns() const noexcept {
+    if (period_ns_ <= 0 || trail_.prev < 0) return 0;
+    const std::int64_t to_go = kFull - trail_.prev;  // (0, 36000]
+    return period_ns_ / 10 * 9 / kFull * to_go;
+  }
+
   // Share of the field of view's 1-deg bins fired in the current frame.
   float completeness() const noexcept {
     int marked = 0;
@@ -227,6 +251,9 @@ class SpinScan {
   std::uint64_t gap_open_ = 0;  // packets of the last gap not yet seen late
   int gap_from_ = 0, gap_to_ = 0;
   std::uint64_t lost_ = 0;
+  // Revolution period (frame_end()): 20-300 ms covers 200-3000 rpm.
+  static constexpr std::int64_t kMinPeriodNs = 20000000, kMaxPeriodNs = 300000000;
+  std::int64_t last_end_ns_ = 0, last_dt_ns_ = 0, period_ns_ = 0;
 };
 
 }  // namespace rt

@@ -95,6 +95,39 @@ UdpPacketStream::UdpPacketStream(UdpOptions options) : opt_(std::move(options)) 
   }
 }
 
+// Buffer use per datagram, for the hold's bound: the kernel charges a
+// datagram's allocation (sk_buff, data rounded up, fragments) against the
+// receive buffer, not its payload; twice the payload plus 1 KiB covers
+// loopback and common NIC drivers.
+void UdpPacketStream::measure_rate(int datagrams, std::uint64_t bytes) noexcept {
+  rate_datagrams_ += static_cast<std::uint64_t>(datagrams);
+  rate_bytes_ += bytes;
+  const std::int64_t now = steady_ns();
+  if (rate_since_ns_ == 0) {
+    rate_since_ns_ = now;
+    rate_datagrams_ = rate_bytes_ = 0;
+    return;
+  }
+  const std::int64_t dt = now - rate_since_ns_;
+  if (dt < 200000000LL) return;  // 0.2 s: two frames of a 10 Hz sensor
+  const double charge_per_s = (2.0 * static_cast<double>(rate_bytes_) + 1024.0 * static_cast<double>(rate_datagrams_)) * 1e9 /
+                              static_cast<double>(dt);
+  max_hold_us_ = charge_per_s > 0 ? static_cast<std::int64_t>(0.5 * rcvbuf_ / charge_per_s * 1e6) : 0;
+  rate_since_ns_ = now;
+  rate_datagrams_ = rate_bytes_ = 0;
+}
+
+// The wait before the next receive after a partial batch [us].
+std::int64_t UdpPacketStream::wait_us(std::chrono::milliseconds timeout) const noexcept {
+  std::int64_t wait = opt_.coalesce_us;
+  if (frame_due_ && max_hold_us_ > wait) {
+    if (const std::int64_t due = frame_due_(); due > 0) {
+      wait = std::max(wait, std::min((due - steady_ns()) / 1000, max_hold_us_));
+    }
+  }
+  return std::min<std::int64_t>(wait, std::chrono::microseconds(timeout).count());
+}
+
 UdpPacketStream::~UdpPacketStream() {
   if (fd_ >= 0) ::close(fd_);
 }
@@ -104,7 +137,7 @@ PacketStatus UdpPacketStream::next(Packet& packet, std::chrono::milliseconds tim
   if (index_ >= count_) {
     index_ = count_ = 0;
     if (!last_batch_full_ && opt_.coalesce_us > 0) {
-      const auto wait = std::min<std::int64_t>(opt_.coalesce_us, std::chrono::microseconds(timeout).count());
+      const std::int64_t wait = wait_us(timeout);
       if (wait > 0) std::this_thread::sleep_for(std::chrono::microseconds(wait));
     }
     // The headers are set up once; the kernel rewrites only the control
@@ -123,6 +156,11 @@ PacketStatus UdpPacketStream::next(Packet& packet, std::chrono::milliseconds tim
     used_ = n;
     count_ = n;
     last_batch_full_ = n == opt_.batch;
+    if (frame_due_) {
+      std::uint64_t bytes = 0;
+      for (int i = 0; i < n; ++i) bytes += hdrs[static_cast<std::size_t>(i)].msg_len;
+      measure_rate(n, bytes);
+    }
   }
   const auto k = static_cast<std::size_t>(index_++);
   msghdr& mh = hdrs[k].msg_hdr;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,16 @@ class UdpPacketStream final : public PacketStream {
   int effective_receive_buffer() const noexcept { return rcvbuf_; }
   int port() const noexcept { return bound_port_; }  // the bound port (useful with port 0)
 
+  // Before a coalescing wait: a CLOCK_MONOTONIC time [ns] before which no
+  // frame can be complete (0 = unknown; DecodingFrameSource::frame_due_steady_ns).
+  // The wait then lasts until that time instead of coalesce_us: packets in the
+  // middle of a frame wait in the socket buffer, the frame's last one is still
+  // received within coalesce_us. The hold is bounded to half of what the
+  // socket buffer holds at the measured data rate.
+  void set_hold(std::function<std::int64_t()> frame_due) { frame_due_ = std::move(frame_due); }
+  // The longest hold the socket buffer allows now [us]; 0 until a rate is measured.
+  std::int64_t max_hold_us() const noexcept { return max_hold_us_; }
+
  private:
   UdpOptions opt_;
   int fd_ = -1;
@@ -55,6 +66,13 @@ class UdpPacketStream final : public PacketStream {
   bool last_batch_full_ = true;
   std::uint32_t last_ovfl_ = 0;
   std::uint64_t kernel_drops_ = 0;
+  // The hold: the frame-due callback, and the data rate over the last 0.2 s or more.
+  std::function<std::int64_t()> frame_due_;
+  std::uint64_t rate_datagrams_ = 0, rate_bytes_ = 0;
+  std::int64_t rate_since_ns_ = 0;
+  std::int64_t max_hold_us_ = 0;
+  void measure_rate(int datagrams, std::uint64_t bytes) noexcept;
+  std::int64_t wait_us(std::chrono::milliseconds timeout) const noexcept;
 };
 
 }  // namespace rt

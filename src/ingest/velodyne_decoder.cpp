@@ -487,12 +487,18 @@ std::optional<RefusalReason> VelodyneDecoder::feed(const std::uint8_t* d, std::s
             acc_.commit(w);
             open = false;
           }
-          if (step.finish_pending) promote_frame();
+          if (step.finish_pending) {
+            promote_frame();
+            spin_.frame_cut_short();
+          }
           if (step.begin) {
             acc_.begin_next(next_frame_id_++, 0, host_ns);
             next_t0_us_ = static_cast<std::int64_t>(ts_us) + fire_off[slot0 + j];
           }
-          if (step.finish) promote_frame();
+          if (step.finish) {
+            promote_frame();
+            spin_.frame_end(host_ns);
+          }
         }
       }
       if (!open && !spin_.pending()) {

@@ -2,6 +2,7 @@
 // loop), live UDP on loopback, PCD read/write and the PCD folder source.
 #include <arpa/inet.h>
 #include <netinet/in.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -13,9 +14,11 @@
 #include "ingest/capture_export.hpp"
 #include "ingest/decoding_frame_source.hpp"
 #include "ingest/frame_source_factory.hpp"
+#include "ingest/ouster_decoder.hpp"
 #include "ingest/pcap_stream.hpp"
 #include "ingest/pcd_io.hpp"
 #include "ingest/udp_stream.hpp"
+#include "ouster_packets.hpp"
 #include "test_support.hpp"
 
 using namespace rt;
@@ -190,6 +193,71 @@ TEST_CASE("decoding source: waits out its timeout, no polling loop before the de
     // 5 ms in waits of 1.5 ms: 4 or 5 calls. The remaining fraction of a
     // millisecond once became a zero timeout, polled until the deadline.
     CHECK(idle->calls <= 6);
+  }
+}
+
+TEST_CASE("udp hold: a few wake-ups a frame, the frame still delivered within the coalescing wait", "[ingest][udp]") {
+  // A small Ouster sensor at 10 Hz on loopback: 32 packets a frame, one every 3.125 ms.
+  constexpr int kBeams = 4, kCols = 512, kCpp = 16, kPkts = kCols / kCpp, kFrames = 14;
+  const auto md = parse_ouster_metadata(rt::test::small_ouster_metadata(kBeams, kCols, kCpp));
+  for (const bool hold : {true, false}) {
+    INFO("hold " << hold);
+    UdpOptions uo;
+    uo.bind_address = "127.0.0.1";
+    uo.port = 0;
+    uo.receive_buffer_bytes = 1 << 20;
+    auto stream = std::make_unique<UdpPacketStream>(uo);
+    const int port = stream->port();
+    auto src = make_udp_frame_source(std::move(stream), std::make_unique<OusterDecoder>(md), DecodingSourceOptions{}, hold);
+    std::thread sender([port] {
+      const int tx = ::socket(AF_INET, SOCK_DGRAM, 0);
+      sockaddr_in to{};
+      to.sin_family = AF_INET;
+      to.sin_port = htons(static_cast<std::uint16_t>(port));
+      to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+      auto next = std::chrono::steady_clock::now();
+      for (int f = 0; f < kFrames; ++f) {
+        for (int k = 0; k < kPkts; ++k) {
+          const auto p = rt::test::rng19_packet(kBeams, kCpp, static_cast<std::uint16_t>(f), k * kCpp, 10000);
+          std::this_thread::sleep_until(next += std::chrono::microseconds(3125));
+          ::sendto(tx, p.data(), p.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
+        }
+      }
+      ::close(tx);
+    });
+    Frame f;
+    int frames = 0;
+    std::int64_t worst_ms = 0;
+    long switches = 0;
+    for (int tries = 0; frames < kFrames - 1 && tries < 100; ++tries) {
+      rusage r0{};
+      ::getrusage(RUSAGE_THREAD, &r0);
+      if (src->next(f, 100ms) != SourceStatus::kFrame) continue;
+      rusage r1{};
+      ::getrusage(RUSAGE_THREAD, &r1);
+      timespec now{};
+      clock_gettime(CLOCK_REALTIME, &now);
+      ++frames;
+      CHECK(f.completeness == 1.0F);
+      // From the frame's last datagram (kernel stamp) to its delivery, past the
+      // first frames (the hold starts once the data rate is measured).
+      if (frames > 4) {
+        worst_ms = std::max<std::int64_t>(worst_ms, (now.tv_sec * 1000000000LL + now.tv_nsec - f.last_packet_host_ns) / 1000000);
+        switches += r1.ru_nvcsw - r0.ru_nvcsw;
+      }
+    }
+    sender.join();
+    CHECK(frames == kFrames - 1);
+    // The coalescing wait is 5 ms; slack for a loaded machine.
+    CHECK(worst_ms < 30);
+    const double per_frame = static_cast<double>(switches) / (frames - 4);
+    std::printf("udp hold %d: %.1f wake-ups a frame, worst delivery %lld ms after the last datagram\n", hold ? 1 : 0,
+                per_frame, static_cast<long long>(worst_ms));
+    if (hold) {
+      CHECK(per_frame < 8.0);  // ~3 (without the hold ~20: a 100 ms frame in 5 ms waits)
+    } else {
+      CHECK(per_frame > 12.0);
+    }
   }
 }
 

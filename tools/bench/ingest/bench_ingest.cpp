@@ -4,6 +4,7 @@
 //
 //   bench-ingest [DATA_DIR] [--udp-seconds N] [--runs N] [--coalesce-us N]
 //                [--only SUBSTRING] [--no-decode] [--no-live] [--decode-passes N]
+//                [--no-hold] [--timeout-ms N]
 //
 // The live CPU share is the receiving thread's own (user + system time of
 // this thread; the sender is another process), per case the median of --runs
@@ -13,6 +14,9 @@
 // whichever CPU takes the interrupt, not in this thread either.
 // --decode-passes N: exactly N passes over the capture (the first one
 // included) instead of ~0.5 s, for instruction counts under callgrind.
+// The receiving loop calls FrameSource::next with the daemon's ingest timeout
+// (--timeout-ms, default 100) on a source built as the daemon builds it
+// (make_udp_frame_source), with the hold (source.receive_hold) unless --no-hold.
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <signal.h>
@@ -44,6 +48,7 @@
 #include "ingest/clock.hpp"
 #include "ingest/decoder_factory.hpp"
 #include "ingest/decoding_frame_source.hpp"
+#include "ingest/frame_source_factory.hpp"
 #include "ingest/ouster_metadata.hpp"
 #include "ingest/pcap_stream.hpp"
 #include "ingest/udp_stream.hpp"
@@ -240,7 +245,13 @@ double load1() {
 // CPU is this thread's own (CLOCK_THREAD_CPUTIME_ID, user + system), from
 // the sender's first datagram until the last one sent was received (or 300 ms
 // after the sender finished, when some were lost).
-LiveRun live_run(const Case& c, double seconds, bool decode, const UdpOptions& base) {
+struct LiveOptions {
+  UdpOptions udp;
+  bool hold = true;
+  int timeout_ms = 100;  // pipeline.cpp's ingest loop
+};
+
+LiveRun live_run(const Case& c, double seconds, bool decode, const LiveOptions& lo) {
   // The sender is forked before the receiver allocates anything: a fork after
   // it would share the receiver's buffers copy-on-write, and every first write
   // to them would page-fault inside the measurement.
@@ -257,18 +268,15 @@ LiveRun live_run(const Case& c, double seconds, bool decode, const UdpOptions& b
   }
   ::close(pfd[1]);
   ::close(port_pipe[0]);
-  UdpOptions uo = base;
+  UdpOptions uo = lo.udp;
   uo.bind_address = "127.0.0.1";
   uo.port = 0;
   auto stream = std::make_unique<UdpPacketStream>(uo);
   const int port = stream->port();
   UdpPacketStream* raw = stream.get();
   std::unique_ptr<DecodingFrameSource> src;
-  if (decode) {
-    DecodingSourceOptions so;
-    so.stream_drops = [raw] { return raw->kernel_drops(); };
-    src = std::make_unique<DecodingFrameSource>(std::move(stream), make_decoder(c.cfg), so);
-  }
+  if (decode) src = make_udp_frame_source(std::move(stream), make_decoder(c.cfg), DecodingSourceOptions{}, lo.hold);
+  const std::chrono::milliseconds timeout(lo.timeout_ms);
   if (::write(port_pipe[1], &port, sizeof port) != sizeof port) std::exit(1);
   ::close(port_pipe[1]);
   char go = 0;
@@ -289,12 +297,12 @@ LiveRun live_run(const Case& c, double seconds, bool decode, const UdpOptions& b
   std::int64_t give_up = 0;
   for (;;) {
     if (decode) {
-      if (src->next(f, std::chrono::milliseconds(20)) == SourceStatus::kFrame) {
+      if (src->next(f, timeout) == SourceStatus::kFrame) {
         ++r.frames;
         r.points += f.points.size();
       }
       r.received = src->counters().packets_received.load();
-    } else if (raw->next(p, std::chrono::milliseconds(20)) == PacketStatus::kPacket) {
+    } else if (raw->next(p, timeout) == PacketStatus::kPacket) {
       ++r.received;
     }
     if (!sender_done && steady_ns() >= sender_end) {
@@ -326,7 +334,7 @@ LiveRun live_run(const Case& c, double seconds, bool decode, const UdpOptions& b
 }
 
 // Each case `runs` times, the median run by CPU share reported (the machine is shared: single runs are noisy).
-void bench_live(const Case& c, double seconds, int runs, bool decode, const UdpOptions& uo) {
+void bench_live(const Case& c, double seconds, int runs, bool decode, const LiveOptions& uo) {
   std::vector<LiveRun> rs;
   std::string shares;
   for (int i = 0; i < runs; ++i) {
@@ -366,12 +374,14 @@ int main(int argc, char** argv) {
   int runs = 3, decode_passes = 0;
   bool do_decode = true, do_live = true;
   std::string only;
-  UdpOptions uo;
+  LiveOptions uo;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--udp-seconds" && i + 1 < argc) udp_seconds = std::atof(argv[++i]);
     else if (a == "--runs" && i + 1 < argc) runs = std::max(1, std::atoi(argv[++i]));
-    else if (a == "--coalesce-us" && i + 1 < argc) uo.coalesce_us = std::atoi(argv[++i]);
+    else if (a == "--coalesce-us" && i + 1 < argc) uo.udp.coalesce_us = std::atoi(argv[++i]);
+    else if (a == "--timeout-ms" && i + 1 < argc) uo.timeout_ms = std::max(1, std::atoi(argv[++i]));
+    else if (a == "--no-hold") uo.hold = false;
     else if (a == "--only" && i + 1 < argc) only = argv[++i];
     else if (a == "--decode-passes" && i + 1 < argc) decode_passes = std::atoi(argv[++i]);
     else if (a == "--no-decode") do_decode = false;
@@ -406,8 +416,8 @@ int main(int argc, char** argv) {
     }
   }
   if (!do_live) return 0;
-  std::printf("live UDP on loopback at the capture's original rate, %.0f s per run, median of %d runs, coalesce %d us:\n",
-              udp_seconds, runs, uo.coalesce_us);
+  std::printf("live UDP on loopback at the capture's original rate, %.0f s per run, median of %d runs, coalesce %d us, hold %s, timeout %d ms:\n",
+              udp_seconds, runs, uo.udp.coalesce_us, uo.hold ? "on" : "off", uo.timeout_ms);
   // The two high-rate sensors (1.3 and 1.9 Mpoints/s) with and without decode, then lower-rate ones.
   for (int i : {0, 3}) {
     if (!wanted(cases[static_cast<std::size_t>(i)])) continue;

@@ -43,6 +43,16 @@ class SpinScan {
     return a;
   }
 
+  // floor(v + 0.5) (lround's rounding of halves upward) for |v| < 2^22, in
+  // float arithmetic only, so that loops over arrays vectorise: adding and
+  // subtracting 1.5 * 2^23 rounds to the nearest integer (ties to even); a
+  // tie that went down (v - r is exactly 0.5) goes up.
+  static int round_half_up(float v) noexcept {
+    constexpr float kMagic = 12582912.0F;
+    const float r = (v + kMagic) - kMagic;
+    return static_cast<int>(r) + (v - r == 0.5F ? 1 : 0);
+  }
+
   explicit SpinScan(const SpinOptions& o) {
     cut_ = wrap(static_cast<int>(std::lround(o.cut_azimuth_deg * 100.0)));
     fov_min_ = wrap(static_cast<int>(std::lround(o.fov_min_deg * 100.0)));
@@ -177,9 +187,19 @@ class SpinScan {
     void mark(int a) const noexcept {
       if (in_fov(a)) bins[static_cast<unsigned>(a) / 100U] = 1;
     }
+    // The bin mark() marks for a: outside the field of view kNoBin, which counts for nothing.
+    // (a / 100 as (a + 0.5) * 0.01 in float, exact for a in [0, 36000): vectorises.)
+    int bin(int a) const noexcept {
+      const int b = static_cast<int>((static_cast<float>(a) + 0.5F) * 0.01F);
+      return in_fov(a) ? b : kNoBin;
+    }
   };
   // Valid until the next promote_bins().
   Hot hot() noexcept { return Hot{trig_.data(), bins_.data(), fov_lo_, fov_len_, fov_out_, min_r_, max_r_}; }
+
+  static constexpr int kNoBin = 360;
+  // mark() by a bin from Hot::bin().
+  void mark_bin(int bin, bool next) noexcept { (next ? next_bins_ : bins_)[static_cast<std::size_t>(bin)] = 1; }
 
   // Completeness bins, marked per firing at its corrected azimuth, for the
   // frame the firing belongs to.
@@ -188,19 +208,17 @@ class SpinScan {
   }
 
   // The revolution period from the host times of successive regular frame
-  // ends (the last channel's cut), for frame_due_ns(); a frame cut short (a
-  // gap, a restart) or an implausible interval forgets it.
+  // ends (the last channel's cut), for frame_due_ns(): the shorter of the
+  // last two plausible intervals. The interval across a frame cut short (a
+  // gap, a restart) is not one.
   void frame_end(std::int64_t host_ns) noexcept {
     const std::int64_t dt = last_end_ns_ > 0 ? host_ns - last_end_ns_ : 0;
     last_end_ns_ = host_ns;
-    if (dt >= kMinPeriodNs && dt <= kMaxPeriodNs) {
-      period_ns_ = last_dt_ns_ > 0 ? std::min(dt, last_dt_ns_) : 0;  // the shorter of the last two
-      last_dt_ns_ = dt;
-    } else {
-      period_ns_ = last_dt_ns_ = 0;
-    }
+    if (dt < kMinPeriodNs || dt > kMaxPeriodNs) return;
+    period_ns_ = last_dt_ns_ > 0 ? std::min(dt, last_dt_ns_) : 0;
+    last_dt_ns_ = dt;
   }
-  void frame_cut_short() noexcept { last_end_ns_ = period_ns_ = last_dt_ns_ = 0; }
+  void frame_cut_short() noexcept { last_end_ns_ = 0; }
   // A lower bound of the time from the last firing until the current frame
   // ends (its last channel crosses the cut) [ns]: 90 % of the revolution
   // still to go at the shorter of the last two periods; 0 while unknown.
@@ -213,7 +231,7 @@ class SpinScan {
   // Share of the field of view's 1-deg bins fired in the current frame.
   float completeness() const noexcept {
     int marked = 0;
-    for (auto b : bins_) marked += b;
+    for (int b = 0; b < 360; ++b) marked += bins_[static_cast<std::size_t>(b)];
     return fov_bins_ > 0 ? static_cast<float>(marked) / static_cast<float>(fov_bins_) : 1.0F;
   }
   std::uint64_t lost() const noexcept { return lost_; }
@@ -225,7 +243,8 @@ class SpinScan {
   bool fov_out_ = false;
   float min_r_ = 0.0F, max_r_ = 1000.0F;
   std::vector<CosSin> trig_;
-  std::array<std::uint8_t, 360> bins_{}, next_bins_{};
+  // 360 1-deg bins and one (kNoBin) for azimuths outside the field of view.
+  std::array<std::uint8_t, 361> bins_{}, next_bins_{};
   int fov_bins_ = 0;
   // Phase after the cut of the first and last channel to cross it: a cut
   // where the phase drops by more than 90 deg; a step back across the cut

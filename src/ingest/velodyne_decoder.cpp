@@ -260,27 +260,31 @@ void VelodyneDecoder::decode_block(const std::uint8_t* data, const std::uint8_t*
   const float* vert_sin = st_.vert_sin.data() + s0;
   const float* vert_cos = st_.vert_cos.data() + s0;
   const float* horiz_off = st_.horiz_off.data() + s0;
-  // Without a twin block the repeat test compares a slot with itself and is masked off.
-  const int has_twin = twin != nullptr ? 1 : 0;
-  const std::uint8_t* tw = twin != nullptr ? twin : data;
-  std::int32_t raw[kSlots], again[kSlots];
+  // Each slot: u16 distance, u8 reflectivity (one 32-bit load; the block's
+  // last slot reads the next block's first byte or the packet's stamp).
+  std::int32_t raw[kSlots], again[kSlots], refl[kSlots];
   for (int j = 0; j < kSlots; ++j) {
-    const std::uint8_t* px = data + static_cast<std::size_t>(j) * 3;
-    raw[j] = bytes::u16(px);
-    again[j] = bytes::u16(tw + static_cast<std::size_t>(j) * 3);
-    o.intensity[j] = static_cast<float>(px[2]);
+    std::uint32_t v;
+    std::memcpy(&v, data + static_cast<std::size_t>(j) * 3, 4);
+    raw[j] = static_cast<std::int32_t>(v & 0xFFFFU);
+    refl[j] = static_cast<std::int32_t>((v >> 16) & 0xFFU);
+  }
+  if (twin != nullptr) {
+    for (int j = 0; j < kSlots; ++j) again[j] = bytes::u16(twin + static_cast<std::size_t>(j) * 3);
+  } else {
+    for (int j = 0; j < kSlots; ++j) again[j] = -1;  // never a distance
   }
   // The firing azimuth of each slot, interpolated by its firing time (the
   // lasers of a firing group share it; base + shift lies in [0, 36500)), and
-  // the corrected azimuth, rounded to 0.01 deg: it decides the frame of the
-  // point (cut per channel, spin_scan.hpp); nebula's VLS-128 decoder also
-  // computes the point from it and filters the field of view by it. (Rounded
-  // half up like lround: the float sum is exact in double, shifted positive by
-  // a turn; it lies in [-18000, 54500).)
+  // the corrected azimuth, rounded half up to 0.01 deg (as lround: the sum
+  // lies in [-18000, 54500)): it decides the frame of the point (cut per
+  // channel, spin_scan.hpp); nebula's VLS-128 decoder also computes the point
+  // from it and filters the field of view by it.
   for (int j = 0; j < kSlots; ++j) {
     const float shift = difff * frac[j];
     o.fire_az[j] = SpinScan::wrap_near(base + static_cast<int>(shift + 0.5F));
-    o.ac[j] = SpinScan::wrap_near(static_cast<int>(static_cast<double>(basef + shift - rot_units[j]) + (kFull + 0.5)) - kFull);
+    o.ac[j] = SpinScan::wrap_near(SpinScan::round_half_up(basef + shift - rot_units[j]));
+    o.bin[j] = h.bin(o.ac[j]);
   }
   // cos/sin of the angle the point is computed at, and the field of view there.
   float c[kSlots], sn[kSlots];
@@ -295,11 +299,11 @@ void VelodyneDecoder::decode_block(const std::uint8_t* data, const std::uint8_t*
   const float min_r = h.min_r, max_r = h.max_r;
   // Results into locals first: stores through `o` could alias the tables.
   std::int32_t keep[kSlots];
-  float x[kSlots], y[kSlots], z[kSlots];
+  float x[kSlots], y[kSlots], z[kSlots], intensity[kSlots];
   for (int j = 0; j < kSlots; ++j) {
+    intensity[j] = static_cast<float>(refl[j]);
     const float r = static_cast<float>(raw[j]) * res + dist_corr[j];
-    const int repeat = has_twin & (again[j] == raw[j] ? 1 : 0);
-    keep[j] = (raw[j] != 0 ? 1 : 0) & (1 - repeat) & (r >= min_r ? 1 : 0) & (r <= max_r ? 1 : 0) & fov[j];
+    keep[j] = (raw[j] != 0 ? 1 : 0) & (again[j] != raw[j] ? 1 : 0) & (r >= min_r ? 1 : 0) & (r <= max_r ? 1 : 0) & fov[j];
     float cr, sr;
     if constexpr (RosRot) {
       cr = c[j];
@@ -318,15 +322,15 @@ void VelodyneDecoder::decode_block(const std::uint8_t* data, const std::uint8_t*
   std::memcpy(o.x, x, sizeof x);
   std::memcpy(o.y, y, sizeof y);
   std::memcpy(o.z, z, sizeof z);
+  std::memcpy(o.intensity, intensity, sizeof intensity);
 }
 
 // Slots [j0, j1) of a block, all in the current frame: completeness marks,
-// then every slot written at the next index of the writer's columns, only a
+// and every slot written at the next index of the writer's columns, only a
 // kept return advancing it (no branch per slot).
 void VelodyneDecoder::write_run(const Slots& o, int slot0, std::int64_t fire0_us, const std::int32_t* fire_off, int j0,
                                 int j1, FrameAccumulator::Writer& w) noexcept {
-  const SpinScan::Hot h = spin_.hot();
-  for (int j = j0; j < j1; ++j) h.mark(o.ac[j]);
+  std::uint8_t* bins = spin_.hot().bins;
   const auto s0 = static_cast<std::size_t>(slot0);
   const std::uint16_t* ring = st_.ring.data() + s0;
   const std::int32_t* off = fire_off + s0;
@@ -334,12 +338,14 @@ void VelodyneDecoder::write_run(const Slots& o, int slot0, std::int64_t fire0_us
   std::uint16_t* wr = w.ring;
   std::uint32_t* wt = w.t_ns;
   std::size_t n = w.n;
-  // Point times: (stamp - frame start + slot offset) [us] * 1000, in 32 bits
-  // when the block lies after the frame's start and within 4.29 s of it.
+  // Point times (stamp - frame start + slot offset) [us] * 1000 in 32-bit
+  // arithmetic when every slot's lies in [0, 4.29 s] (the slot offsets rise
+  // with j); otherwise offset_ns() for each.
   const std::int64_t tb = fire0_us - frame_t0_us_;
-  const bool plain = tb >= 0 && (tb + fire_off_max_) * 1000 <= 0xFFFFFFFFLL;
-  const auto tb_ns = static_cast<std::uint32_t>(plain ? tb * 1000 : 0);
+  const bool plain = tb + off[j0] >= 0 && (tb + off[j1 - 1]) * 1000 <= 0xFFFFFFFFLL;
+  const auto tb_ns = static_cast<std::uint32_t>(static_cast<std::uint64_t>(tb * 1000));  // modulo 2^32
   for (int j = j0; j < j1; ++j) {
+    bins[o.bin[j]] = 1;
     wx[n] = o.x[j];
     wy[n] = o.y[j];
     wz[n] = o.z[j];
@@ -362,9 +368,8 @@ void VelodyneDecoder::write_checked(const Slots& o, int slot0, std::int64_t fire
                                     int j0, int j1) noexcept {
   for (int j = j0; j < j1; ++j) {
     const auto s = static_cast<std::size_t>(slot0 + j);
-    const int ac = o.ac[j];
-    const bool next = spin_.in_next(ac);
-    spin_.mark(ac, next);
+    const bool next = spin_.in_next(o.ac[j]);
+    spin_.mark_bin(o.bin[j], next);
     if (o.keep[j] == 0) continue;
     const std::uint32_t t_ns = offset_ns(fire0_us + fire_off[s], next ? next_t0_us_ : frame_t0_us_);
     if (next) {

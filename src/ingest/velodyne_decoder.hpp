@@ -80,7 +80,8 @@ class VelodyneDecoder final : public ScanDecoder {
   // A block's 32 slots decoded, before they are assigned to a frame.
   struct Slots {
     int fire_az[32];    // firing azimuth [0.01 deg]
-    int ac[32];         // corrected azimuth [0.01 deg]: frame and completeness bin
+    int ac[32];         // corrected azimuth [0.01 deg]: the frame of the point
+    int bin[32];        // its completeness bin (SpinScan::Hot::bin)
     std::int32_t keep[32];  // 1: a return inside the range and field-of-view gates
     float x[32], y[32], z[32], intensity[32];
   };

@@ -64,11 +64,11 @@ class SpinScan {
     if (fov_min_ <= fov_max_) {
       fov_lo_ = fov_min_;
       fov_len_ = static_cast<unsigned>(fov_max_ - fov_min_ + 1);
-      fov_out_ = false;
+      fov_out_ = 0;
     } else {
       fov_lo_ = fov_max_ + 1;
       fov_len_ = static_cast<unsigned>(fov_min_ - fov_max_ - 1);
-      fov_out_ = true;
+      fov_out_ = 1;
     }
     for (int b = 0; b < 360; ++b) fov_bins_ += in_fov(b * 100 + 50) ? 1 : 0;
     trig_.resize(kFull);
@@ -78,8 +78,13 @@ class SpinScan {
     }
   }
 
+  // 1 when a in [0, 36000) lies in the field of view: an int throughout, so
+  // that loops over arrays of azimuths vectorise at the width of an int.
+  static int fov_test(int a, int lo, unsigned len, int out) noexcept {
+    return (static_cast<unsigned>(a - lo) < len ? 1 : 0) ^ out;
+  }
   // a in [0, 36000) lies in [fov_min, fov_max] (wrapping when min > max).
-  bool in_fov(int a) const noexcept { return (static_cast<unsigned>(a - fov_lo_) < fov_len_) != fov_out_; }
+  bool in_fov(int a) const noexcept { return fov_test(a, fov_lo_, fov_len_, fov_out_) != 0; }
   bool in_range(float r) const noexcept { return r >= min_r_ && r <= max_r_; }
   // cos and sin of azimuth a side by side: one cache line per lookup.
   struct CosSin {
@@ -180,9 +185,9 @@ class SpinScan {
     std::uint8_t* bins;
     int fov_lo;
     unsigned fov_len;
-    bool fov_out;
+    int fov_out;
     float min_r, max_r;
-    bool in_fov(int a) const noexcept { return (static_cast<unsigned>(a - fov_lo) < fov_len) != fov_out; }
+    bool in_fov(int a) const noexcept { return fov_test(a, fov_lo, fov_len, fov_out) != 0; }
     bool in_range(float r) const noexcept { return (r >= min_r) & (r <= max_r); }
     void mark(int a) const noexcept {
       if (in_fov(a)) bins[static_cast<unsigned>(a) / 100U] = 1;
@@ -191,7 +196,7 @@ class SpinScan {
     // (a / 100 as (a + 0.5) * 0.01 in float, exact for a in [0, 36000): vectorises.)
     int bin(int a) const noexcept {
       const int b = static_cast<int>((static_cast<float>(a) + 0.5F) * 0.01F);
-      return in_fov(a) ? b : kNoBin;
+      return fov_test(a, fov_lo, fov_len, fov_out) != 0 ? b : kNoBin;
     }
   };
   // Valid until the next promote_bins().
@@ -240,7 +245,7 @@ class SpinScan {
   int cut_ = 0, fov_min_ = 0, fov_max_ = kFull;
   int fov_lo_ = 0;
   unsigned fov_len_ = kFull + 1;
-  bool fov_out_ = false;
+  int fov_out_ = 0;
   float min_r_ = 0.0F, max_r_ = 1000.0F;
   std::vector<CosSin> trig_;
   // 360 1-deg bins and one (kNoBin) for azimuths outside the field of view.

@@ -142,6 +142,14 @@ VelodyneCalibration load_velodyne_calibration(const std::string& path) {
   return parse_velodyne_calibration(text, path);
 }
 
+bool VelodyneDecoder::avx2_supported() noexcept {
+#if RT_VELODYNE_AVX2
+  return __builtin_cpu_supports("avx2") != 0;
+#else
+  return false;
+#endif
+}
+
 VelodyneDecoder::VelodyneDecoder(VelodyneModel model, VelodyneCalibration calibration, SpinOptions options)
     : model_(model), cal_(std::move(calibration)), opt_(options), spin_(options) {
   lasers_ = velodyne_lasers(model_);
@@ -195,6 +203,7 @@ VelodyneDecoder::VelodyneDecoder(VelodyneModel model, VelodyneCalibration calibr
     }
   }
   fire_off_max_ = *std::max_element(fire_off_.begin(), fire_off_.end());
+  avx2_ = avx2_supported();
   // The laser tables by slot index, for loops over a block's slots: VLP-16
   // blocks hold two 16-laser sequences, the others one laser per slot (bank * 32 + j).
   for (std::size_t k = 0; k < 128; ++k) {
@@ -241,10 +250,12 @@ std::uint32_t VelodyneDecoder::offset_ns(std::int64_t fire, std::int64_t t0) noe
 
 // Everything of a block's 32 slots that does not depend on the frame they go
 // to: plain loops over arrays, which the compiler vectorises (no branch, no
-// table lookup in the arithmetic ones).
+// table lookup in the arithmetic ones). Compiled twice on x86-64: for the
+// baseline (SSE2) and for AVX2, chosen at run time (the same IEEE operations
+// lane by lane, no contraction: the same results bit for bit).
 template <bool RosRot>
-void VelodyneDecoder::decode_block(const std::uint8_t* data, const std::uint8_t* twin, int slot0, int base, int diff,
-                                   Slots& o) noexcept {
+[[gnu::always_inline]] inline void VelodyneDecoder::decode_block_impl(const std::uint8_t* data, const std::uint8_t* twin,
+                                                                      int slot0, int base, int diff, Slots& o) noexcept {
   constexpr int kSlots = 32;
   const float basef = static_cast<float>(base), difff = static_cast<float>(diff);
   const float res = resolution_;
@@ -294,7 +305,7 @@ void VelodyneDecoder::decode_block(const std::uint8_t* data, const std::uint8_t*
     const SpinScan::CosSin t = h.trig[a];
     c[j] = t.c;
     sn[j] = t.s;
-    fov[j] = h.in_fov(a) ? 1 : 0;
+    fov[j] = SpinScan::fov_test(a, h.fov_lo, h.fov_len, h.fov_out);
   }
   const float min_r = h.min_r, max_r = h.max_r;
   // Results into locals first: stores through `o` could alias the tables.
@@ -324,6 +335,26 @@ void VelodyneDecoder::decode_block(const std::uint8_t* data, const std::uint8_t*
   std::memcpy(o.z, z, sizeof z);
   std::memcpy(o.intensity, intensity, sizeof intensity);
 }
+
+template <bool RosRot>
+void VelodyneDecoder::decode_block(const std::uint8_t* data, const std::uint8_t* twin, int slot0, int base, int diff,
+                                   Slots& o) noexcept {
+#if RT_VELODYNE_AVX2
+  if (avx2_) {
+    decode_block_avx2<RosRot>(data, twin, slot0, base, diff, o);
+    return;
+  }
+#endif
+  decode_block_impl<RosRot>(data, twin, slot0, base, diff, o);
+}
+
+#if RT_VELODYNE_AVX2
+template <bool RosRot>
+__attribute__((target("avx2"))) void VelodyneDecoder::decode_block_avx2(const std::uint8_t* data, const std::uint8_t* twin,
+                                                                         int slot0, int base, int diff, Slots& o) noexcept {
+  decode_block_impl<RosRot>(data, twin, slot0, base, diff, o);
+}
+#endif
 
 // Slots [j0, j1) of a block, all in the current frame: completeness marks,
 // and every slot written at the next index of the writer's columns, only a

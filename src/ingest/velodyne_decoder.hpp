@@ -49,6 +49,13 @@ VelodyneCalibration load_velodyne_calibration(const std::string& path);
 VelodyneCalibration parse_velodyne_calibration(const std::string& yaml_text, const std::string& origin);
 
 
+// The block decode is built for AVX2 too where the compiler targets x86-64.
+#if defined(__x86_64__) && defined(__GNUC__)
+#define RT_VELODYNE_AVX2 1
+#else
+#define RT_VELODYNE_AVX2 0
+#endif
+
 class VelodyneDecoder final : public ScanDecoder {
  public:
   VelodyneDecoder(VelodyneModel model, VelodyneCalibration calibration, SpinOptions options = {});
@@ -61,6 +68,11 @@ class VelodyneDecoder final : public ScanDecoder {
   std::size_t max_points_per_frame() const noexcept override { return max_points_; }
   std::string describe() const override;
   std::int64_t frame_due_ns() const noexcept override { return spin_.frame_due_ns(); }
+
+  // The AVX2 build of the block decode, when the CPU has it (default); off
+  // selects the baseline build (tests compare the two).
+  void use_avx2(bool on) noexcept { avx2_ = on && RT_VELODYNE_AVX2 && avx2_supported(); }
+  static bool avx2_supported() noexcept;
 
  private:
   void finish_frame() noexcept;
@@ -87,6 +99,12 @@ class VelodyneDecoder final : public ScanDecoder {
   };
   template <bool RosRot>
   void decode_block(const std::uint8_t* data, const std::uint8_t* twin, int slot0, int base, int diff, Slots& o) noexcept;
+  template <bool RosRot>
+  void decode_block_impl(const std::uint8_t* data, const std::uint8_t* twin, int slot0, int base, int diff, Slots& o) noexcept;
+#if RT_VELODYNE_AVX2
+  template <bool RosRot>
+  void decode_block_avx2(const std::uint8_t* data, const std::uint8_t* twin, int slot0, int base, int diff, Slots& o) noexcept;
+#endif
   void write_run(const Slots& o, int slot0, std::int64_t fire0_us, const std::int32_t* fire_off, int j0, int j1,
                  FrameAccumulator::Writer& w) noexcept;
   void write_checked(const Slots& o, int slot0, std::int64_t fire0_us, const std::int32_t* fire_off, int j0, int j1) noexcept;
@@ -108,6 +126,7 @@ class VelodyneDecoder final : public ScanDecoder {
   double sequence_us_ = 55.296;                     // [us]
   std::array<std::int32_t, 12 * 128> fire_off_{};   // per (firing sequence of the block, slot): firing time after the stamp [us]
   std::int32_t fire_off_max_ = 0;
+  bool avx2_ = false;
 
   FrameAccumulator acc_;
   std::uint32_t next_frame_id_ = 0;

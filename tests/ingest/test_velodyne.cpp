@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "ingest/frame_source_factory.hpp"
+#include "ingest/pcap_stream.hpp"
 #include "ingest/pcd_io.hpp"
 #include "ingest/velodyne_decoder.hpp"
 #include "point_match.hpp"
@@ -289,6 +290,47 @@ TEST_CASE("velodyne: frame_due_ns from the revolution still to come at the measu
   // The cut is at 0 deg: 45 packets still to come, of which 90 % counts.
   CHECK(due > 0.9 * period * 44.0 / 75.0);
   CHECK(due < 0.9 * period * 46.0 / 75.0);
+}
+
+TEST_CASE("velodyne: the AVX2 and baseline builds of the block decode agree bit for bit", "[ingest][velodyne]") {
+  const auto dir = rt::test::shared_data() / "nebula/velodyne_vls128";
+  RT_REQUIRE_DATA(dir);
+  if (!VelodyneDecoder::avx2_supported()) {
+    WARN("SKIPPED: no AVX2 build or CPU support");
+    return;
+  }
+  const auto cal = load_velodyne_calibration((dir / "VLS128.yaml").string());
+  for (const bool ros : {false, true}) {
+    SpinOptions so;
+    so.ros_compatible_azimuth = ros;
+    so.min_range_m = 0.3;
+    so.fov_min_deg = 10;
+    so.fov_max_deg = 350;
+    VelodyneDecoder wide(VelodyneModel::kVLS128, cal, so), base(VelodyneModel::kVLS128, cal, so);
+    base.use_avx2(false);
+    PcapPacketStream s(PcapReplayOptions{.path = (dir / "DERIVED_velodyne_vls128_from_bag.pcap").string(), .port = 2368, .speed = 0});
+    Packet p;
+    Frame a, b;
+    std::size_t frames = 0;
+    while (s.next(p, std::chrono::milliseconds(0)) == PacketStatus::kPacket) {
+      (void)wide.feed(p.data, p.size, p.host_time_ns);
+      (void)base.feed(p.data, p.size, p.host_time_ns);
+      while (wide.pop_frame(a)) {
+        REQUIRE(base.pop_frame(b));
+        ++frames;
+        REQUIRE(a.points.size() == b.points.size());
+        const auto n = a.points.size();
+        CHECK(std::memcmp(a.points.x.data(), b.points.x.data(), n * sizeof(float)) == 0);
+        CHECK(std::memcmp(a.points.y.data(), b.points.y.data(), n * sizeof(float)) == 0);
+        CHECK(std::memcmp(a.points.z.data(), b.points.z.data(), n * sizeof(float)) == 0);
+        CHECK(a.points.intensity == b.points.intensity);
+        CHECK(a.points.ring == b.points.ring);
+        CHECK(a.points.t_offset_ns == b.points.t_offset_ns);
+        CHECK(a.completeness == b.completeness);
+      }
+    }
+    CHECK(frames >= 3);  // the capture holds 3 whole revolutions and parts
+  }
 }
 
 TEST_CASE("velodyne refusals", "[ingest][velodyne]") {

@@ -4,7 +4,7 @@
 //
 //   bench-ingest [DATA_DIR] [--udp-seconds N] [--runs N] [--coalesce-us N]
 //                [--only SUBSTRING] [--no-decode] [--no-live] [--decode-passes N]
-//                [--no-hold] [--timeout-ms N]
+//                [--no-hold] [--timeout-ms N] [--batch N]
 //
 // The live CPU share is the receiving thread's own (user + system time of
 // this thread; the sender is another process), per case the median of --runs
@@ -382,6 +382,7 @@ int main(int argc, char** argv) {
     else if (a == "--coalesce-us" && i + 1 < argc) uo.udp.coalesce_us = std::atoi(argv[++i]);
     else if (a == "--timeout-ms" && i + 1 < argc) uo.timeout_ms = std::max(1, std::atoi(argv[++i]));
     else if (a == "--no-hold") uo.hold = false;
+    else if (a == "--batch" && i + 1 < argc) uo.udp.batch = std::max(1, std::atoi(argv[++i]));
     else if (a == "--only" && i + 1 < argc) only = argv[++i];
     else if (a == "--decode-passes" && i + 1 < argc) decode_passes = std::atoi(argv[++i]);
     else if (a == "--no-decode") do_decode = false;
@@ -416,8 +417,8 @@ int main(int argc, char** argv) {
     }
   }
   if (!do_live) return 0;
-  std::printf("live UDP on loopback at the capture's original rate, %.0f s per run, median of %d runs, coalesce %d us, hold %s, timeout %d ms:\n",
-              udp_seconds, runs, uo.udp.coalesce_us, uo.hold ? "on" : "off", uo.timeout_ms);
+  std::printf("live UDP on loopback at the capture's original rate, %.0f s per run, median of %d runs, coalesce %d us, hold %s, batch %d, timeout %d ms:\n",
+              udp_seconds, runs, uo.udp.coalesce_us, uo.hold ? "on" : "off", uo.udp.batch, uo.timeout_ms);
   // The two high-rate sensors (1.3 and 1.9 Mpoints/s) with and without decode, then lower-rate ones.
   for (int i : {0, 3}) {
     if (!wanted(cases[static_cast<std::size_t>(i)])) continue;

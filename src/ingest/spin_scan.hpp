@@ -213,20 +213,28 @@ class SpinScan {
   }
 
   // The revolution period from the host times of successive regular frame
-  // ends (the last channel's cut), for frame_due_ns(): the shorter of the
-  // last two plausible intervals. The interval across a frame cut short (a
-  // gap, a restart) is not one.
+  // ends (the last channel's cut), for frame_due_ns(): the median of the last
+  // three plausible intervals (the shorter of the first two), so that one
+  // short revolution (a replay's loop, a frame ended late and the next one
+  // early) does not count. The interval across a frame cut short (a gap, a
+  // restart) is not one.
   void frame_end(std::int64_t host_ns) noexcept {
     const std::int64_t dt = last_end_ns_ > 0 ? host_ns - last_end_ns_ : 0;
     last_end_ns_ = host_ns;
     if (dt < kMinPeriodNs || dt > kMaxPeriodNs) return;
-    period_ns_ = last_dt_ns_ > 0 ? std::min(dt, last_dt_ns_) : 0;
-    last_dt_ns_ = dt;
+    dt_ns_[2] = dt_ns_[1];
+    dt_ns_[1] = dt_ns_[0];
+    dt_ns_[0] = dt;
+    if (dt_ns_[2] > 0) {
+      period_ns_ = std::max(std::min(dt_ns_[0], dt_ns_[1]), std::min(std::max(dt_ns_[0], dt_ns_[1]), dt_ns_[2]));
+    } else if (dt_ns_[1] > 0) {
+      period_ns_ = std::min(dt_ns_[0], dt_ns_[1]);
+    }
   }
   void frame_cut_short() noexcept { last_end_ns_ = 0; }
   // A lower bound of the time from the last firing until the current frame
   // ends (its last channel crosses the cut) [ns]: 90 % of the revolution
-  // still to go at the shorter of the last two periods; 0 while unknown.
+  // still to go at the period above; 0 while unknown.
   std::int64_t frame_due_ns() const noexcept {
     if (period_ns_ <= 0 || trail_.prev < 0) return 0;
     const std::int64_t to_go = kFull - trail_.prev;  // (0, 36000]
@@ -277,7 +285,8 @@ class SpinScan {
   std::uint64_t lost_ = 0;
   // Revolution period (frame_end()): 20-300 ms covers 200-3000 rpm.
   static constexpr std::int64_t kMinPeriodNs = 20000000, kMaxPeriodNs = 300000000;
-  std::int64_t last_end_ns_ = 0, last_dt_ns_ = 0, period_ns_ = 0;
+  std::int64_t last_end_ns_ = 0, period_ns_ = 0;
+  std::array<std::int64_t, 3> dt_ns_{};  // the last three intervals, newest first
 };
 
 }  // namespace rt

@@ -38,19 +38,30 @@ bool DecodingFrameSource::take(Frame& frame) noexcept {
   return false;
 }
 
+void DecodingFrameSource::count_drops() noexcept {
+  std::uint64_t dropped = decoder_->packets_lost();
+  if (opt_.stream_drops) dropped += opt_.stream_drops();
+  counters_.packets_dropped.store(dropped, std::memory_order_relaxed);
+}
+
 SourceStatus DecodingFrameSource::next(Frame& frame, std::chrono::milliseconds timeout) {
   if (take(frame)) return SourceStatus::kFrame;
   if (ended_) return SourceStatus::kEnd;
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  using Clock = std::chrono::steady_clock;
+  const auto deadline = Clock::now() + timeout;
+  // The time left, rounded up to whole milliseconds: rounded down, the last
+  // fraction of a millisecond before the deadline became a zero timeout, and
+  // the stream was polled without waiting until the deadline passed (tens
+  // of thousands of recvmmsg + poll calls a second on a live socket).
+  auto left = timeout;
+  // The clock is read after the stream returned without a packet and every
+  // kClockEvery packets (a live stream blocks only between its batches, so
+  // the time left passed meanwhile is stale by a few packets' decode only);
+  // the drop count is refreshed as often and whenever next() returns.
+  constexpr unsigned kClockEvery = 16;
+  unsigned packets = 0;
   Packet p;
   for (;;) {
-    const auto now = std::chrono::steady_clock::now();
-    // The time left rounded up to whole milliseconds: rounded down, the last
-    // fraction of a millisecond before the deadline became a zero timeout, and
-    // the stream was polled without waiting until the deadline passed (tens
-    // of thousands of recvmmsg + poll calls a second on a live socket).
-    const auto left = deadline > now ? std::chrono::ceil<std::chrono::milliseconds>(deadline - now)
-                                     : std::chrono::milliseconds(0);
     const PacketStatus st = stream_->next(p, left);
     if (st == PacketStatus::kEnd) {
       decoder_->flush();
@@ -60,15 +71,25 @@ SourceStatus DecodingFrameSource::next(Frame& frame, std::chrono::milliseconds t
     }
     if (st == PacketStatus::kPacket) {
       if (opt_.port != 0 && p.dst_port != 0 && p.dst_port != opt_.port) continue;
-      counters_.packets_received.fetch_add(1, std::memory_order_relaxed);
+      // One writer (this thread): a load and a store, no locked read-modify-write.
+      counters_.packets_received.store(counters_.packets_received.load(std::memory_order_relaxed) + 1,
+                                       std::memory_order_relaxed);
       counters_.last_packet_host_ns.store(opt_.replay ? realtime_ns() : p.host_time_ns, std::memory_order_relaxed);
       if (const auto r = decoder_->feed(p.data, p.size, p.host_time_ns)) counters_.refuse(*r);
-      std::uint64_t dropped = decoder_->packets_lost();
-      if (opt_.stream_drops) dropped += opt_.stream_drops();
-      counters_.packets_dropped.store(dropped, std::memory_order_relaxed);
-      if (take(frame)) return SourceStatus::kFrame;
+      if (take(frame)) {
+        count_drops();
+        return SourceStatus::kFrame;
+      }
+      if (++packets < kClockEvery && timeout.count() > 0) continue;
+      packets = 0;
+      count_drops();
     }
-    if (std::chrono::steady_clock::now() >= deadline) return SourceStatus::kTimeout;
+    const auto now = Clock::now();
+    if (now >= deadline) {
+      count_drops();
+      return SourceStatus::kTimeout;
+    }
+    left = std::chrono::ceil<std::chrono::milliseconds>(deadline - now);
   }
 }
 

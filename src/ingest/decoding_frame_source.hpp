@@ -49,6 +49,7 @@ class DecodingFrameSource final : public FrameSource {
  private:
   // A finished frame from the decoder, after the incomplete-frame policy. True = deliver.
   bool take(Frame& frame) noexcept;
+  void count_drops() noexcept;  // packets_dropped: the decoder's losses and the stream's drops
 
   std::unique_ptr<PacketStream> stream_;
   std::unique_ptr<ScanDecoder> decoder_;

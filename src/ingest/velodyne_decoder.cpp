@@ -8,6 +8,10 @@
 #include <cstring>
 #include <stdexcept>
 
+#if RT_VELODYNE_AVX2
+#include <immintrin.h>
+#endif
+
 #include "ingest/bytes.hpp"
 
 namespace rt {
@@ -144,7 +148,7 @@ VelodyneCalibration load_velodyne_calibration(const std::string& path) {
 
 bool VelodyneDecoder::avx2_supported() noexcept {
 #if RT_VELODYNE_AVX2
-  return __builtin_cpu_supports("avx2") != 0;
+  return __builtin_cpu_supports("avx2") != 0 && __builtin_cpu_supports("popcnt") != 0;
 #else
   return false;
 #endif
@@ -203,6 +207,7 @@ VelodyneDecoder::VelodyneDecoder(VelodyneModel model, VelodyneCalibration calibr
     }
   }
   fire_off_max_ = *std::max_element(fire_off_.begin(), fire_off_.end());
+  for (std::size_t k = 0; k < fire_off_.size(); ++k) fire_off_ns_[k] = static_cast<std::uint32_t>(fire_off_[k]) * 1000U;
   avx2_ = avx2_supported();
   // The laser tables by slot index, for loops over a block's slots: VLP-16
   // blocks hold two 16-laser sequences, the others one laser per slot (bank * 32 + j).
@@ -393,6 +398,66 @@ void VelodyneDecoder::write_run(const Slots& o, int slot0, std::int64_t fire0_us
   w.n = n;
 }
 
+#if RT_VELODYNE_AVX2
+namespace {
+// Left-packing 8 lanes by a mask of kept lanes (AVX2 has no compress): per
+// mask, the kept lanes' indices in order, 3 bits each, and the byte shuffle
+// doing the same for 8 16-bit lanes.
+struct PackTables {
+  std::uint32_t lanes[256];
+  alignas(16) std::uint8_t bytes16[256][16];
+  PackTables() noexcept {
+    for (int m = 0; m < 256; ++m) {
+      std::uint32_t packed = 0;
+      int k = 0;
+      for (int i = 0; i < 8; ++i) {
+        if ((m >> i) & 1) {
+          packed |= static_cast<std::uint32_t>(i) << (3 * k);
+          bytes16[m][2 * k] = static_cast<std::uint8_t>(2 * i);
+          bytes16[m][2 * k + 1] = static_cast<std::uint8_t>(2 * i + 1);
+          ++k;
+        }
+      }
+      for (; k < 8; ++k) bytes16[m][2 * k] = bytes16[m][2 * k + 1] = 0x80;  // zero
+      lanes[m] = packed;
+    }
+  }
+};
+const PackTables kPack;
+}  // namespace
+
+// write_run() for a whole block with its point times in 32-bit arithmetic:
+// 8 slots at a time, the kept ones packed to the front of each column with
+// one permutation (the same points at the same indices as write_run).
+__attribute__((target("avx2,popcnt"))) void VelodyneDecoder::write_block_avx2(const Slots& o, int slot0, std::uint32_t tb_ns,
+                                                                        const std::uint32_t* off_ns,
+                                                                        FrameAccumulator::Writer& w) noexcept {
+  std::uint8_t* bins = spin_.hot().bins;
+  for (int j = 0; j < 32; ++j) bins[o.bin[j]] = 1;
+  const std::uint16_t* ring = st_.ring.data() + slot0;
+  std::size_t n = w.n;
+  const __m256i shifts = _mm256_setr_epi32(0, 3, 6, 9, 12, 15, 18, 21);
+  const __m256i seven = _mm256_set1_epi32(7);
+  const __m256i tb = _mm256_set1_epi32(static_cast<int>(tb_ns));
+  for (int g = 0; g < 32; g += 8) {
+    const __m256i keep = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(o.keep + g));
+    const int m = _mm256_movemask_ps(_mm256_castsi256_ps(_mm256_cmpgt_epi32(keep, _mm256_setzero_si256())));
+    const __m256i idx = _mm256_and_si256(_mm256_srlv_epi32(_mm256_set1_epi32(static_cast<int>(kPack.lanes[m])), shifts), seven);
+    _mm256_storeu_ps(w.x + n, _mm256_permutevar8x32_ps(_mm256_loadu_ps(o.x + g), idx));
+    _mm256_storeu_ps(w.y + n, _mm256_permutevar8x32_ps(_mm256_loadu_ps(o.y + g), idx));
+    _mm256_storeu_ps(w.z + n, _mm256_permutevar8x32_ps(_mm256_loadu_ps(o.z + g), idx));
+    _mm256_storeu_ps(w.intensity + n, _mm256_permutevar8x32_ps(_mm256_loadu_ps(o.intensity + g), idx));
+    const __m256i t = _mm256_add_epi32(tb, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(off_ns + g)));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(w.t_ns + n), _mm256_permutevar8x32_epi32(t, idx));
+    const __m128i r = _mm_loadu_si128(reinterpret_cast<const __m128i*>(ring + g));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(w.ring + n),
+                     _mm_shuffle_epi8(r, _mm_load_si128(reinterpret_cast<const __m128i*>(kPack.bytes16[m]))));
+    n += static_cast<std::size_t>(__builtin_popcount(static_cast<unsigned>(m)));
+  }
+  w.n = n;
+}
+#endif
+
 // The same near the cut (a frame has begun: each point goes by its corrected
 // azimuth) or near the frame's bound: checked appends.
 void VelodyneDecoder::write_checked(const Slots& o, int slot0, std::int64_t fire0_us, const std::int32_t* fire_off,
@@ -498,7 +563,18 @@ std::optional<RefusalReason> VelodyneDecoder::feed(const std::uint8_t* d, std::s
     if (!spin_.pending() && spin_.advance_quiet(o.fire_az[0], o.fire_az[0] + wrap(o.fire_az[31] - o.fire_az[0]))) {
       last_fire_az_ = o.fire_az[31];
       if (acc_.writer(32, w)) {
+#if RT_VELODYNE_AVX2
+        const std::int64_t tb = static_cast<std::int64_t>(ts_us) - frame_t0_us_;
+        if (avx2_ && tb + fire_off[slot0] >= 0 && (tb + fire_off[slot0 + 31]) * 1000 <= 0xFFFFFFFFLL) {
+          // (stamp - frame start + slot offset) [us] * 1000 in 32-bit arithmetic (modulo 2^32), as write_run.
+          write_block_avx2(o, slot0, static_cast<std::uint32_t>(static_cast<std::uint64_t>(tb * 1000)),
+                           fire_off_ns_.data() + (fire_off - fire_off_.data()) + slot0, w);
+        } else {
+          write_run(o, slot0, ts_us, fire_off, 0, 32, w);
+        }
+#else
         write_run(o, slot0, ts_us, fire_off, 0, 32, w);
+#endif
         acc_.commit(w);
       } else {
         write_checked(o, slot0, ts_us, fire_off, 0, 32);

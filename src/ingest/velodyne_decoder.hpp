@@ -104,6 +104,8 @@ class VelodyneDecoder final : public ScanDecoder {
 #if RT_VELODYNE_AVX2
   template <bool RosRot>
   void decode_block_avx2(const std::uint8_t* data, const std::uint8_t* twin, int slot0, int base, int diff, Slots& o) noexcept;
+  void write_block_avx2(const Slots& o, int slot0, std::uint32_t tb_ns, const std::uint32_t* off_ns,
+                        FrameAccumulator::Writer& w) noexcept;
 #endif
   void write_run(const Slots& o, int slot0, std::int64_t fire0_us, const std::int32_t* fire_off, int j0, int j1,
                  FrameAccumulator::Writer& w) noexcept;
@@ -126,6 +128,7 @@ class VelodyneDecoder final : public ScanDecoder {
   double sequence_us_ = 55.296;                     // [us]
   std::array<std::int32_t, 12 * 128> fire_off_{};   // per (firing sequence of the block, slot): firing time after the stamp [us]
   std::int32_t fire_off_max_ = 0;
+  std::array<std::uint32_t, 12 * 128> fire_off_ns_{};  // fire_off_ [ns]
   bool avx2_ = false;
 
   FrameAccumulator acc_;

@@ -258,7 +258,30 @@ std::uint32_t VelodyneDecoder::offset_ns(std::int64_t fire, std::int64_t t0) noe
 // table lookup in the arithmetic ones). Compiled twice on x86-64: for the
 // baseline (SSE2) and for AVX2, chosen at run time (the same IEEE operations
 // lane by lane, no contraction: the same results bit for bit).
-template <bool RosRot>
+#if RT_VELODYNE_AVX2
+namespace {
+// A block's 32 slots of 3 bytes into int32 distances (and reflectivities when
+// `refl`), 8 at a time: two 12-byte groups of 4 slots, spread by a byte
+// shuffle. The last load reads 4 bytes past the block's data: the next
+// block's flag, or the packet's stamp after the last block.
+__attribute__((target("avx2"))) void unpack_slots_avx2(const std::uint8_t* data, std::int32_t* raw, std::int32_t* refl) noexcept {
+  constexpr char Z = -128;  // a zero byte
+  const __m256i to_raw = _mm256_setr_epi8(0, 1, Z, Z, 3, 4, Z, Z, 6, 7, Z, Z, 9, 10, Z, Z,  //
+                                          0, 1, Z, Z, 3, 4, Z, Z, 6, 7, Z, Z, 9, 10, Z, Z);
+  const __m256i to_refl = _mm256_setr_epi8(2, Z, Z, Z, 5, Z, Z, Z, 8, Z, Z, Z, 11, Z, Z, Z,  //
+                                           2, Z, Z, Z, 5, Z, Z, Z, 8, Z, Z, Z, 11, Z, Z, Z);
+  for (int g = 0; g < 32; g += 8) {
+    const std::uint8_t* p = data + static_cast<std::size_t>(g) * 3;
+    const __m256i v = _mm256_inserti128_si256(_mm256_castsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p))),
+                                              _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 12)), 1);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(raw + g), _mm256_shuffle_epi8(v, to_raw));
+    if (refl != nullptr) _mm256_storeu_si256(reinterpret_cast<__m256i*>(refl + g), _mm256_shuffle_epi8(v, to_refl));
+  }
+}
+}  // namespace
+#endif
+
+template <bool RosRot, bool Wide>
 [[gnu::always_inline]] inline void VelodyneDecoder::decode_block_impl(const std::uint8_t* data, const std::uint8_t* twin,
                                                                       int slot0, int base, int diff, Slots& o) noexcept {
   constexpr int kSlots = 32;
@@ -276,18 +299,28 @@ template <bool RosRot>
   const float* vert_sin = st_.vert_sin.data() + s0;
   const float* vert_cos = st_.vert_cos.data() + s0;
   const float* horiz_off = st_.horiz_off.data() + s0;
-  // Each slot: u16 distance, u8 reflectivity (one 32-bit load; the block's
-  // last slot reads the next block's first byte or the packet's stamp).
+  // Each slot: u16 distance, u8 reflectivity.
   std::int32_t raw[kSlots], again[kSlots], refl[kSlots];
-  for (int j = 0; j < kSlots; ++j) {
-    std::uint32_t v;
-    std::memcpy(&v, data + static_cast<std::size_t>(j) * 3, 4);
-    raw[j] = static_cast<std::int32_t>(v & 0xFFFFU);
-    refl[j] = static_cast<std::int32_t>((v >> 16) & 0xFFU);
+#if RT_VELODYNE_AVX2
+  if constexpr (Wide) {
+    unpack_slots_avx2(data, raw, refl);
+    if (twin != nullptr) unpack_slots_avx2(twin, again, nullptr);
+  } else
+#endif
+  {
+    // One 32-bit load a slot (the block's last slot reads the next block's
+    // first byte or the packet's stamp).
+    for (int j = 0; j < kSlots; ++j) {
+      std::uint32_t v;
+      std::memcpy(&v, data + static_cast<std::size_t>(j) * 3, 4);
+      raw[j] = static_cast<std::int32_t>(v & 0xFFFFU);
+      refl[j] = static_cast<std::int32_t>((v >> 16) & 0xFFU);
+    }
+    if (twin != nullptr) {
+      for (int j = 0; j < kSlots; ++j) again[j] = bytes::u16(twin + static_cast<std::size_t>(j) * 3);
+    }
   }
-  if (twin != nullptr) {
-    for (int j = 0; j < kSlots; ++j) again[j] = bytes::u16(twin + static_cast<std::size_t>(j) * 3);
-  } else {
+  if (twin == nullptr) {
     for (int j = 0; j < kSlots; ++j) again[j] = -1;  // never a distance
   }
   // The firing azimuth of each slot, interpolated by its firing time (the
@@ -350,14 +383,14 @@ void VelodyneDecoder::decode_block(const std::uint8_t* data, const std::uint8_t*
     return;
   }
 #endif
-  decode_block_impl<RosRot>(data, twin, slot0, base, diff, o);
+  decode_block_impl<RosRot, false>(data, twin, slot0, base, diff, o);
 }
 
 #if RT_VELODYNE_AVX2
 template <bool RosRot>
 __attribute__((target("avx2"))) void VelodyneDecoder::decode_block_avx2(const std::uint8_t* data, const std::uint8_t* twin,
                                                                          int slot0, int base, int diff, Slots& o) noexcept {
-  decode_block_impl<RosRot>(data, twin, slot0, base, diff, o);
+  decode_block_impl<RosRot, true>(data, twin, slot0, base, diff, o);
 }
 #endif
 
@@ -424,6 +457,7 @@ struct PackTables {
   }
 };
 const PackTables kPack;
+constexpr std::array<std::uint32_t, 32> kNoOffsets{};  // saturated point times: the same for every slot
 }  // namespace
 
 // write_run() for a whole block with its point times in 32-bit arithmetic:
@@ -564,11 +598,17 @@ std::optional<RefusalReason> VelodyneDecoder::feed(const std::uint8_t* d, std::s
       last_fire_az_ = o.fire_az[31];
       if (acc_.writer(32, w)) {
 #if RT_VELODYNE_AVX2
+        // The point times as offset_ns() computes them: (stamp - frame start +
+        // slot offset) [us] * 1000 in 32-bit arithmetic (modulo 2^32) when all
+        // lie in [0, 4.29 s]; all 0xFFFFFFFF when all saturate (before the
+        // frame's start, i.e. an hour on, or 4.29 s after it).
         const std::int64_t tb = static_cast<std::int64_t>(ts_us) - frame_t0_us_;
-        if (avx2_ && tb + fire_off[slot0] >= 0 && (tb + fire_off[slot0 + 31]) * 1000 <= 0xFFFFFFFFLL) {
-          // (stamp - frame start + slot offset) [us] * 1000 in 32-bit arithmetic (modulo 2^32), as write_run.
-          write_block_avx2(o, slot0, static_cast<std::uint32_t>(static_cast<std::uint64_t>(tb * 1000)),
-                           fire_off_ns_.data() + (fire_off - fire_off_.data()) + slot0, w);
+        const std::int64_t first = tb + fire_off[slot0], last = tb + fire_off[slot0 + 31];
+        const bool plain = first >= 0 && last * 1000 <= 0xFFFFFFFFLL;
+        const bool saturated = (last < 0 && (first + 3600LL * 1000000LL) * 1000 > 0xFFFFFFFFLL) || first * 1000 > 0xFFFFFFFFLL;
+        if (avx2_ && (plain || saturated)) {
+          write_block_avx2(o, slot0, plain ? static_cast<std::uint32_t>(static_cast<std::uint64_t>(tb * 1000)) : 0xFFFFFFFFU,
+                           plain ? fire_off_ns_.data() + (fire_off - fire_off_.data()) + slot0 : kNoOffsets.data(), w);
         } else {
           write_run(o, slot0, ts_us, fire_off, 0, 32, w);
         }

@@ -99,7 +99,7 @@ class VelodyneDecoder final : public ScanDecoder {
   };
   template <bool RosRot>
   void decode_block(const std::uint8_t* data, const std::uint8_t* twin, int slot0, int base, int diff, Slots& o) noexcept;
-  template <bool RosRot>
+  template <bool RosRot, bool Wide>
   void decode_block_impl(const std::uint8_t* data, const std::uint8_t* twin, int slot0, int base, int diff, Slots& o) noexcept;
 #if RT_VELODYNE_AVX2
   template <bool RosRot>

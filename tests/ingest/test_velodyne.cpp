@@ -308,11 +308,13 @@ TEST_CASE("velodyne: the AVX2 and baseline builds of the block decode agree bit 
     so.fov_max_deg = 350;
     VelodyneDecoder wide(VelodyneModel::kVLS128, cal, so), base(VelodyneModel::kVLS128, cal, so);
     base.use_avx2(false);
-    PcapPacketStream s(PcapReplayOptions{.path = (dir / "DERIVED_velodyne_vls128_from_bag.pcap").string(), .port = 2368, .speed = 0});
+    // Twice over: the second pass's stamps jump back, so frames across the
+    // seam take the saturated point times too.
+    PcapPacketStream s(PcapReplayOptions{.path = (dir / "DERIVED_velodyne_vls128_from_bag.pcap").string(), .port = 2368, .speed = 0, .loop = true});
     Packet p;
     Frame a, b;
-    std::size_t frames = 0;
-    while (s.next(p, std::chrono::milliseconds(0)) == PacketStatus::kPacket) {
+    std::size_t frames = 0, saturated = 0;
+    for (int k = 0; k < 3600 && s.next(p, std::chrono::milliseconds(0)) == PacketStatus::kPacket; ++k) {
       (void)wide.feed(p.data, p.size, p.host_time_ns);
       (void)base.feed(p.data, p.size, p.host_time_ns);
       while (wide.pop_frame(a)) {
@@ -327,9 +329,11 @@ TEST_CASE("velodyne: the AVX2 and baseline builds of the block decode agree bit 
         CHECK(a.points.ring == b.points.ring);
         CHECK(a.points.t_offset_ns == b.points.t_offset_ns);
         CHECK(a.completeness == b.completeness);
+        saturated += static_cast<std::size_t>(std::count(a.points.t_offset_ns.begin(), a.points.t_offset_ns.end(), 0xFFFFFFFFU));
       }
     }
-    CHECK(frames >= 3);  // the capture holds 3 whole revolutions and parts
+    CHECK(frames >= 6);  // the capture holds 3 whole revolutions and parts
+    CHECK(saturated > 0);
   }
 }
 

@@ -15,11 +15,10 @@ std::string DecodingFrameSource::describe() const {
 }
 
 std::int64_t DecodingFrameSource::frame_due_steady_ns() const noexcept {
-  const std::int64_t due = decoder_->frame_due_ns();
-  const std::int64_t last = counters_.last_packet_host_ns.load(std::memory_order_relaxed);
-  if (due <= 0 || last <= 0) return 0;
-  // The packet's stamp is CLOCK_REALTIME: carried over to the monotonic clock.
-  return last + due - realtime_ns() + steady_ns();
+  const std::int64_t due = decoder_->frame_due_host_ns();
+  if (due <= 0) return 0;
+  // Live packets are stamped on CLOCK_REALTIME: carried over to the monotonic clock.
+  return due - realtime_ns() + steady_ns();
 }
 
 bool DecodingFrameSource::take(Frame& frame) noexcept {

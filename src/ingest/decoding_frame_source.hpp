@@ -42,8 +42,8 @@ class DecodingFrameSource final : public FrameSource {
 
   std::uint64_t packets_ignored() const noexcept { return decoder_->packets_ignored(); }
   // CLOCK_MONOTONIC time [ns] before which the frame under assembly cannot be
-  // complete (ScanDecoder::frame_due_ns from the last packet's receive
-  // stamp); 0 when unknown. For a live stream's hold (UdpPacketStream::set_hold).
+  // complete (ScanDecoder::frame_due_host_ns, from the receive stamps of a
+  // live stream); 0 when unknown. For the stream's hold (UdpPacketStream::set_hold).
   std::int64_t frame_due_steady_ns() const noexcept;
 
  private:

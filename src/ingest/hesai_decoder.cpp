@@ -226,7 +226,7 @@ std::optional<RefusalReason> HesaiDecoder::feed(const std::uint8_t* d, std::size
   }
   last_az0_ = az[0];
   last_stamp_ = stamp_word;
-  spin_.packet(az[0]);
+  spin_.packet(az[0], host_ns);
   const std::int64_t now_ns = plausible_epoch_ns(sensor_ns) ? sensor_ns : host_ns;  // as FrameAccumulator stamps
   // Dual return: blocks come in pairs of one firing; a channel that saw one
   // echo repeats it in both blocks, one point, kept from the first block.

@@ -47,7 +47,7 @@ class HesaiDecoder final : public ScanDecoder {
   std::uint64_t packets_ignored() const noexcept override { return ignored_; }
   std::size_t max_points_per_frame() const noexcept override { return max_points_; }
   std::string describe() const override;
-  std::int64_t frame_due_ns() const noexcept override { return spin_.frame_due_ns(); }
+  std::int64_t frame_due_host_ns() const noexcept override { return spin_.frame_due_host_ns(); }
 
   struct Layout {
     std::size_t size = 0;          // packet size [B] (without the optional 4 B sequence of the 40P)

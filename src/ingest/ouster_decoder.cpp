@@ -72,14 +72,14 @@ OusterDecoder::OusterDecoder(OusterMetadata metadata, OusterDecodeOptions option
   if (md_.frame_rate_hz > 0 && w_ > 0) column_ns_ = static_cast<std::int64_t>(1e9 / (md_.frame_rate_hz * w_));
 }
 
-std::int64_t OusterDecoder::frame_due_ns() const noexcept {
+std::int64_t OusterDecoder::frame_due_host_ns() const noexcept {
   if (last_mid_ < 0 || column_ns_ <= 0) return 0;
   // Columns from the last one taken to the window's last, and a whole
   // revolution more when the frame is already finished.
   const int win_end = (md_.column_window[0] + md_.window_columns() - 1) % w_;
   int to_go = (win_end - last_mid_ + w_) % w_;
   if (!acc_.active()) to_go += w_;
-  return column_ns_ / 10 * 9 * to_go;
+  return last_host_ns_ + column_ns_ / 10 * 9 * to_go;
 }
 
 std::string OusterDecoder::describe() const {
@@ -232,6 +232,7 @@ std::optional<RefusalReason> OusterDecoder::feed(const std::uint8_t* data, std::
     fresh = true;
     ++received_;
     last_mid_ = mid;
+    last_host_ns_ = host_ns;
     // Unsigned difference: any 64-bit stamps, no overflow; earlier columns (reordering) get 0.
     const std::uint64_t dt = static_cast<std::uint64_t>(ts) - static_cast<std::uint64_t>(first_ts_);
     const auto t_ns = dt > 0xFFFFFFFFULL ? (dt >> 63 ? 0U : 0xFFFFFFFFU) : static_cast<std::uint32_t>(dt);

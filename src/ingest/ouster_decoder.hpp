@@ -34,9 +34,9 @@ class OusterDecoder final : public ScanDecoder {
   std::uint64_t packets_ignored() const noexcept override { return ignored_; }
   std::size_t max_points_per_frame() const noexcept override { return max_points_; }
   std::string describe() const override;
-  // The window's columns still to come after the last one received, at the
-  // metadata's column rate (90 % of it: a lower bound).
-  std::int64_t frame_due_ns() const noexcept override;
+  // After the last column taken, the window's columns still to come at the
+  // metadata's column rate (90 % of the time: a lower bound).
+  std::int64_t frame_due_host_ns() const noexcept override;
 
   const OusterMetadata& metadata() const noexcept { return md_; }
 
@@ -74,6 +74,7 @@ class OusterDecoder final : public ScanDecoder {
   std::uint16_t finished_id_ = 0;   // frame id of the last finished frame
   std::uint64_t lost_ = 0, ignored_ = 0;
   int last_mid_ = -1;                 // measurement id of the last column taken
+  std::int64_t last_host_ns_ = 0;     // its packet's host time
   std::int64_t column_ns_ = 0;        // nominal time between columns [ns]
 };
 

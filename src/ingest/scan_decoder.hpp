@@ -37,11 +37,12 @@ class ScanDecoder {
   virtual std::uint64_t packets_ignored() const noexcept = 0;
   virtual std::size_t max_points_per_frame() const noexcept = 0;
   virtual std::string describe() const = 0;
-  // A lower bound of the time from the packet last fed until the frame under
-  // assembly (when none is, the next one) can be complete [ns], from the part
-  // of the revolution still to come at the sensor's pace; 0 when unknown. A
-  // live source need not receive before then (UdpPacketStream::set_hold).
-  virtual std::int64_t frame_due_ns() const noexcept { return 0; }
+  // A host time [ns, the clock of feed()'s host_ns] before which the frame
+  // under assembly (when none is, the next one) cannot be complete: the last
+  // packet it took plus a lower bound of the part of the revolution still to
+  // come at the sensor's pace; 0 when unknown. A live source need not receive
+  // before then (UdpPacketStream::set_hold).
+  virtual std::int64_t frame_due_host_ns() const noexcept { return 0; }
 };
 
 // Sensor clocks that are not synchronised (Ouster's internal oscillator,

@@ -98,7 +98,8 @@ class SpinScan {
   // azimuth advance (gaps of 90 deg or more are a field-of-view gap or a
   // restart). A late packet that falls into the last gap takes one back, so
   // small reordering is not counted as loss.
-  void packet(int first_azimuth) noexcept {
+  void packet(int first_azimuth, std::int64_t host_ns) noexcept {
+    last_host_ns_ = host_ns;
     if (prev_packet_az_ >= 0) {
       const int adv = wrap(first_azimuth - prev_packet_az_);
       if (adv >= kFull / 2) {
@@ -213,7 +214,7 @@ class SpinScan {
   }
 
   // The revolution period from the host times of successive regular frame
-  // ends (the last channel's cut), for frame_due_ns(): the median of the last
+  // ends (the last channel's cut), for frame_due_host_ns(): the median of the last
   // three plausible intervals (the shorter of the first two), so that one
   // short revolution (a replay's loop, a frame ended late and the next one
   // early) does not count. The interval across a frame cut short (a gap, a
@@ -232,13 +233,13 @@ class SpinScan {
     }
   }
   void frame_cut_short() noexcept { last_end_ns_ = 0; }
-  // A lower bound of the time from the last firing until the current frame
-  // ends (its last channel crosses the cut) [ns]: 90 % of the revolution
-  // still to go at the period above; 0 while unknown.
-  std::int64_t frame_due_ns() const noexcept {
+  // The last packet's host time plus a lower bound of the time until the
+  // current frame ends (its last channel crosses the cut) [ns]: 90 % of the
+  // revolution still to go at the period above; 0 while unknown.
+  std::int64_t frame_due_host_ns() const noexcept {
     if (period_ns_ <= 0 || trail_.prev < 0) return 0;
     const std::int64_t to_go = kFull - trail_.prev;  // (0, 36000]
-    return period_ns_ / 10 * 9 / kFull * to_go;
+    return last_host_ns_ + period_ns_ / 10 * 9 / kFull * to_go;
   }
 
   // Share of the field of view's 1-deg bins fired in the current frame.
@@ -286,6 +287,7 @@ class SpinScan {
   // Revolution period (frame_end()): 20-300 ms covers 200-3000 rpm.
   static constexpr std::int64_t kMinPeriodNs = 20000000, kMaxPeriodNs = 300000000;
   std::int64_t last_end_ns_ = 0, period_ns_ = 0;
+  std::int64_t last_host_ns_ = 0;  // host time of the last packet (packet())
   std::array<std::int64_t, 3> dt_ns_{};  // the last three intervals, newest first
 };
 

@@ -542,7 +542,7 @@ std::optional<RefusalReason> VelodyneDecoder::feed(const std::uint8_t* d, std::s
   last_az0_ = az[0];
   last_ts_us_ = ts_us;
 
-  spin_.packet(az[0]);
+  spin_.packet(az[0], host_ns);
 
   // Azimuth of each block and the step used to interpolate its firings. By
   // the manual: the block's own azimuth and the step to the next firing

@@ -67,7 +67,7 @@ class VelodyneDecoder final : public ScanDecoder {
   std::uint64_t packets_ignored() const noexcept override { return ignored_; }
   std::size_t max_points_per_frame() const noexcept override { return max_points_; }
   std::string describe() const override;
-  std::int64_t frame_due_ns() const noexcept override { return spin_.frame_due_ns(); }
+  std::int64_t frame_due_host_ns() const noexcept override { return spin_.frame_due_host_ns(); }
 
   // The AVX2 build of the block decode, when the CPU has it (default); off
   // selects the baseline build (tests compare the two).

@@ -318,21 +318,22 @@ TEST_CASE("ouster assembly: loss, duplicates, reordering, restart", "[ingest][ou
   }
 }
 
-TEST_CASE("ouster: frame_due_ns is the window still to come at 90 % of the column rate", "[ingest][ouster]") {
+TEST_CASE("ouster: frame_due_host_ns: the window still to come at 90 % of the column rate", "[ingest][ouster]") {
   constexpr int kBeams = 4, kCols = 512, kCpp = 16;
   OusterDecoder d(parse_ouster_metadata(rt::test::small_ouster_metadata(kBeams, kCols, kCpp)));
-  CHECK(d.frame_due_ns() == 0);  // nothing received yet
+  CHECK(d.frame_due_host_ns() == 0);  // nothing received yet
+  constexpr std::int64_t kHost = 1700000000000000000LL;
   const std::int64_t col = 1000000000LL / (10 * kCols) / 10 * 9;  // 512x10: 195312 ns a column, 90 %
   auto p = rt::test::rng19_packet(kBeams, kCpp, 3, 0, 10000);
-  REQUIRE_FALSE(d.feed(p.data(), p.size(), 0).has_value());
-  CHECK(d.frame_due_ns() == col * (kCols - kCpp));  // columns 16..511 to come
+  REQUIRE_FALSE(d.feed(p.data(), p.size(), kHost).has_value());
+  CHECK(d.frame_due_host_ns() == kHost + col * (kCols - kCpp));  // columns 16..511 to come
   for (int k = 1; k < kCols / kCpp; ++k) {
     p = rt::test::rng19_packet(kBeams, kCpp, 3, k * kCpp, 10000);
-    REQUIRE_FALSE(d.feed(p.data(), p.size(), 0).has_value());
+    REQUIRE_FALSE(d.feed(p.data(), p.size(), kHost + k).has_value());
   }
   Frame f;
   CHECK(d.pop_frame(f));
-  CHECK(d.frame_due_ns() == col * kCols);  // finished: the next frame's window, a revolution on
+  CHECK(d.frame_due_host_ns() == kHost + kCols / kCpp - 1 + col * kCols);  // finished: the next frame's window, a revolution on
 }
 
 TEST_CASE("ouster: incomplete-frame policy drops and counts", "[ingest][ouster]") {

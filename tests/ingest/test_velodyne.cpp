@@ -269,7 +269,7 @@ TEST_CASE("velodyne assembly: cut, loss, duplicates, reordering, restart", "[ing
   CHECK(frames[0].points.t_offset_ns.back() > 74U * 1327000U);
 }
 
-TEST_CASE("velodyne: frame_due_ns from the revolution still to come at the measured period", "[ingest][velodyne]") {
+TEST_CASE("velodyne: frame_due_host_ns from the revolution still to come at the measured period", "[ingest][velodyne]") {
   VelodyneDecoder d(VelodyneModel::kVLP16, flat16());
   // 75 packets of 4.8 deg a revolution, 1327 us apart: a 99.5 ms period.
   constexpr std::int64_t kPacketNs = 1327000;
@@ -282,11 +282,11 @@ TEST_CASE("velodyne: frame_due_ns from the revolution still to come at the measu
     while (d.pop_frame(f)) {}
   };
   for (int k = 0; k < 75 * 2; ++k) feed(k);
-  CHECK(d.frame_due_ns() == 0);  // one period measured: not yet trusted
+  CHECK(d.frame_due_host_ns() == 0);  // one period measured: not yet trusted
   for (int k = 0; k < 75; ++k) feed(k);
   for (int k = 0; k < 30; ++k) feed(k);  // 30 of 75 packets into the revolution
   const double period = 75.0 * static_cast<double>(kPacketNs);
-  const auto due = static_cast<double>(d.frame_due_ns());
+  const auto due = static_cast<double>(d.frame_due_host_ns() - host);
   // The cut is at 0 deg: 45 packets still to come, of which 90 % counts.
   CHECK(due > 0.9 * period * 44.0 / 75.0);
   CHECK(due < 0.9 * period * 46.0 / 75.0);

@@ -41,10 +41,15 @@ class DecodingFrameSource final : public FrameSource {
   std::size_t max_points_per_frame() const noexcept override { return decoder_->max_points_per_frame(); }
 
   std::uint64_t packets_ignored() const noexcept { return decoder_->packets_ignored(); }
+  // CLOCK_MONOTONIC time [ns] before which the frame under assembly cannot be
+  // complete (ScanDecoder::frame_due_host_ns, from the receive stamps of a
+  // live stream); 0 when unknown. For the stream's hold (UdpPacketStream::set_hold).
+  std::int64_t frame_due_steady_ns() const noexcept;
 
  private:
   // A finished frame from the decoder, after the incomplete-frame policy. True = deliver.
   bool take(Frame& frame) noexcept;
+  void count_drops() noexcept;  // packets_dropped: the decoder's losses and the stream's drops
 
   std::unique_ptr<PacketStream> stream_;
   std::unique_ptr<ScanDecoder> decoder_;

@@ -49,6 +49,13 @@ VelodyneCalibration load_velodyne_calibration(const std::string& path);
 VelodyneCalibration parse_velodyne_calibration(const std::string& yaml_text, const std::string& origin);
 
 
+// The block decode is built for AVX2 too where the compiler targets x86-64.
+#if defined(__x86_64__) && defined(__GNUC__)
+#define RT_VELODYNE_AVX2 1
+#else
+#define RT_VELODYNE_AVX2 0
+#endif
+
 class VelodyneDecoder final : public ScanDecoder {
  public:
   VelodyneDecoder(VelodyneModel model, VelodyneCalibration calibration, SpinOptions options = {});
@@ -60,6 +67,12 @@ class VelodyneDecoder final : public ScanDecoder {
   std::uint64_t packets_ignored() const noexcept override { return ignored_; }
   std::size_t max_points_per_frame() const noexcept override { return max_points_; }
   std::string describe() const override;
+  std::int64_t frame_due_host_ns() const noexcept override { return spin_.frame_due_host_ns(); }
+
+  // The AVX2 build of the block decode, when the CPU has it (default); off
+  // selects the baseline build (tests compare the two).
+  void use_avx2(bool on) noexcept { avx2_ = on && RT_VELODYNE_AVX2 && avx2_supported(); }
+  static bool avx2_supported() noexcept;
 
  private:
   void finish_frame() noexcept;
@@ -73,9 +86,39 @@ class VelodyneDecoder final : public ScanDecoder {
   std::size_t max_points_ = 0;
   struct LaserTable {
     float cos_rot, sin_rot, cos_vert, sin_vert, dist_corr, vert_off, horiz_off;
-    float rot_units;  // rot_correction [0.01 deg]
+    float rot_units;           // rot_correction [0.01 deg]
+    float vert_sin, vert_cos;  // vert_off * sin_vert, vert_off * cos_vert
   };
+  // A block's 32 slots decoded, before they are assigned to a frame.
+  struct Slots {
+    int fire_az[32];    // firing azimuth [0.01 deg]
+    int ac[32];         // corrected azimuth [0.01 deg]: the frame of the point
+    int bin[32];        // its completeness bin (SpinScan::Hot::bin)
+    std::int32_t keep[32];  // 1: a return inside the range and field-of-view gates
+    float x[32], y[32], z[32], intensity[32];
+  };
+  template <bool RosRot>
+  void decode_block(const std::uint8_t* data, const std::uint8_t* twin, int slot0, int base, int diff, Slots& o) noexcept;
+  template <bool RosRot, bool Wide>
+  void decode_block_impl(const std::uint8_t* data, const std::uint8_t* twin, int slot0, int base, int diff, Slots& o) noexcept;
+#if RT_VELODYNE_AVX2
+  template <bool RosRot>
+  void decode_block_avx2(const std::uint8_t* data, const std::uint8_t* twin, int slot0, int base, int diff, Slots& o) noexcept;
+  void write_block_avx2(const Slots& o, int slot0, std::uint32_t tb_ns, const std::uint32_t* off_ns,
+                        FrameAccumulator::Writer& w) noexcept;
+#endif
+  void write_run(const Slots& o, int slot0, std::int64_t fire0_us, const std::int32_t* fire_off, int j0, int j1,
+                 FrameAccumulator::Writer& w) noexcept;
+  void write_checked(const Slots& o, int slot0, std::int64_t fire0_us, const std::int32_t* fire_off, int j0, int j1) noexcept;
+  static std::uint32_t offset_ns(std::int64_t fire, std::int64_t t0) noexcept;
+
   std::vector<LaserTable> lt_;
+  // The laser tables by slot index (bank * 32 + j; VLP-16: j, laser j % 16).
+  struct SlotTable {
+    std::array<float, 128> rot_units, dist_corr, cos_rot, sin_rot, cos_vert, sin_vert, vert_sin, vert_cos, horiz_off;
+    std::array<std::uint16_t, 128> ring;
+  };
+  SlotTable st_{};
   SpinScan spin_;
   bool ros_rot_ = false;  // fold rot_correction into the rounded azimuth (nebula VLS-128)
   int last_az0_ = -1;              // first azimuth and stamp of the previous packet (duplicate check)
@@ -83,6 +126,10 @@ class VelodyneDecoder final : public ScanDecoder {
   std::uint64_t ignored_ = 0;
   std::array<float, 128> slot_us_{}, slot_frac_{};  // per (bank, slot): firing time [us], share of a sequence
   double sequence_us_ = 55.296;                     // [us]
+  std::array<std::int32_t, 12 * 128> fire_off_{};   // per (firing sequence of the block, slot): firing time after the stamp [us]
+  std::int32_t fire_off_max_ = 0;
+  std::array<std::uint32_t, 12 * 128> fire_off_ns_{};  // fire_off_ [ns]
+  bool avx2_ = false;
 
   FrameAccumulator acc_;
   std::uint32_t next_frame_id_ = 0;

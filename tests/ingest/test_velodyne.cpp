@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "ingest/frame_source_factory.hpp"
+#include "ingest/pcap_stream.hpp"
 #include "ingest/pcd_io.hpp"
 #include "ingest/velodyne_decoder.hpp"
 #include "point_match.hpp"
@@ -266,6 +267,74 @@ TEST_CASE("velodyne assembly: cut, loss, duplicates, reordering, restart", "[ing
   CHECK(frames.back().completeness < 0.2F);  // the restart's short frame
   CHECK(frames[0].time_source == TimeSource::kHost);
   CHECK(frames[0].points.t_offset_ns.back() > 74U * 1327000U);
+}
+
+TEST_CASE("velodyne: frame_due_host_ns from the revolution still to come at the measured period", "[ingest][velodyne]") {
+  VelodyneDecoder d(VelodyneModel::kVLP16, flat16());
+  // 75 packets of 4.8 deg a revolution, 1327 us apart: a 99.5 ms period.
+  constexpr std::int64_t kPacketNs = 1327000;
+  std::int64_t host = 1700000000000000000LL;
+  std::uint32_t ts = 1000;
+  Frame f;
+  auto feed = [&](int k) {
+    const auto p = vlp16_packet((k * 480) % 36000, ts += 1327);
+    REQUIRE_FALSE(d.feed(p.data(), p.size(), host += kPacketNs).has_value());
+    while (d.pop_frame(f)) {}
+  };
+  for (int k = 0; k < 75 * 2; ++k) feed(k);
+  CHECK(d.frame_due_host_ns() == 0);  // one period measured: not yet trusted
+  for (int k = 0; k < 75; ++k) feed(k);
+  for (int k = 0; k < 30; ++k) feed(k);  // 30 of 75 packets into the revolution
+  const double period = 75.0 * static_cast<double>(kPacketNs);
+  const auto due = static_cast<double>(d.frame_due_host_ns() - host);
+  // The cut is at 0 deg: 45 packets still to come, of which 90 % counts.
+  CHECK(due > 0.9 * period * 44.0 / 75.0);
+  CHECK(due < 0.9 * period * 46.0 / 75.0);
+}
+
+TEST_CASE("velodyne: the AVX2 and baseline builds of the block decode agree bit for bit", "[ingest][velodyne]") {
+  const auto dir = rt::test::shared_data() / "nebula/velodyne_vls128";
+  RT_REQUIRE_DATA(dir);
+  if (!VelodyneDecoder::avx2_supported()) {
+    WARN("SKIPPED: no AVX2 build or CPU support");
+    return;
+  }
+  const auto cal = load_velodyne_calibration((dir / "VLS128.yaml").string());
+  for (const bool ros : {false, true}) {
+    SpinOptions so;
+    so.ros_compatible_azimuth = ros;
+    so.min_range_m = 0.3;
+    so.fov_min_deg = 10;
+    so.fov_max_deg = 350;
+    VelodyneDecoder wide(VelodyneModel::kVLS128, cal, so), base(VelodyneModel::kVLS128, cal, so);
+    base.use_avx2(false);
+    // Twice over: the second pass's stamps jump back, so frames across the
+    // seam take the saturated point times too.
+    PcapPacketStream s(PcapReplayOptions{.path = (dir / "DERIVED_velodyne_vls128_from_bag.pcap").string(), .port = 2368, .speed = 0, .loop = true});
+    Packet p;
+    Frame a, b;
+    std::size_t frames = 0, saturated = 0;
+    for (int k = 0; k < 3600 && s.next(p, std::chrono::milliseconds(0)) == PacketStatus::kPacket; ++k) {
+      (void)wide.feed(p.data, p.size, p.host_time_ns);
+      (void)base.feed(p.data, p.size, p.host_time_ns);
+      while (wide.pop_frame(a)) {
+        REQUIRE(base.pop_frame(b));
+        ++frames;
+        REQUIRE(a.points.size() == b.points.size());
+        const auto n = a.points.size();
+        CHECK(std::memcmp(a.points.x.data(), b.points.x.data(), n * sizeof(float)) == 0);
+        CHECK(std::memcmp(a.points.y.data(), b.points.y.data(), n * sizeof(float)) == 0);
+        CHECK(std::memcmp(a.points.z.data(), b.points.z.data(), n * sizeof(float)) == 0);
+        CHECK(a.points.intensity == b.points.intensity);
+        CHECK(a.points.ring == b.points.ring);
+        CHECK(a.points.t_offset_ns == b.points.t_offset_ns);
+        CHECK(a.completeness == b.completeness);
+        saturated += static_cast<std::size_t>(std::count(a.points.t_offset_ns.begin(), a.points.t_offset_ns.end(), 0xFFFFFFFFU));
+      }
+    }
+    CHECK(frames >= 6);  // the capture holds 3 whole revolutions and parts
+    CHECK(saturated > 0);
+  }
 }
 
 TEST_CASE("velodyne refusals", "[ingest][velodyne]") {

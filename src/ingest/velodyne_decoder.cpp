@@ -338,12 +338,25 @@ template <bool RosRot, bool Wide>
   // cos/sin of the angle the point is computed at, and the field of view there.
   float c[kSlots], sn[kSlots];
   std::int32_t fov[kSlots];
-  for (int j = 0; j < kSlots; ++j) {
-    const int a = RosRot ? o.ac[j] : o.fire_az[j];
-    const SpinScan::CosSin t = h.trig[a];
-    c[j] = t.c;
-    sn[j] = t.s;
-    fov[j] = SpinScan::fov_test(a, h.fov_lo, h.fov_len, h.fov_out);
+  const int* at = RosRot ? o.ac : o.fire_az;
+  for (int g = 0; g < kSlots; g += 8) {
+    if (!RosRot && at[g] == at[g + 7]) {
+      // Eight slots of one firing group (VLS-128: the azimuths rise with j, so all equal).
+      const SpinScan::CosSin t = h.trig[at[g]];
+      const std::int32_t in = SpinScan::fov_test(at[g], h.fov_lo, h.fov_len, h.fov_out);
+      for (int j = g; j < g + 8; ++j) {
+        c[j] = t.c;
+        sn[j] = t.s;
+        fov[j] = in;
+      }
+      continue;
+    }
+    for (int j = g; j < g + 8; ++j) {
+      const SpinScan::CosSin t = h.trig[at[j]];
+      c[j] = t.c;
+      sn[j] = t.s;
+      fov[j] = SpinScan::fov_test(at[j], h.fov_lo, h.fov_len, h.fov_out);
+    }
   }
   const float min_r = h.min_r, max_r = h.max_r;
   // Results into locals first: stores through `o` could alias the tables.

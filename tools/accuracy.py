@@ -33,14 +33,14 @@ TARGETS = {  # the observer issue's targets over the whole library
 # Targets the observer does not meet yet: --check reports them as MISSED but
 # does not fail on them (every other target is asserted). Each entry names
 # the figure it had when it was listed; remove it as soon as the target is met.
-OPEN = {  # figures of 2026-12-14 (session 3: shared groups, in-line parts, hidden lengths)
+OPEN = {  # figures of 2026-12-14 (session 4: lanes, the heading of unmoved boxes)
     "pose_rmse_m": "0.377 m",
     "dimension_rmse_m": "0.679 m",
-    "orientation_rmse_deg": "55.8 deg",
-    "mota": "0.829",
-    "id_switches_per_50_gt_tracks": "21.8",
-    "class_accuracy": "0.861",
-    "existence_false_mean": "0.529",
+    "orientation_rmse_deg": "23.3 deg",
+    "mota": "0.814",
+    "id_switches_per_50_gt_tracks": "24.7",
+    "class_accuracy": "0.873",
+    "existence_false_mean": "0.558",
 }
 
 
@@ -61,6 +61,15 @@ def crop_boxes(scenario):
         r = max(tr.get("trunk_radius", 0.15), tr.get("crown_radius", 2.0) + tr.get("sway_amplitude", 0.3)) + m
         boxes.append({"min": [tr["x"] - r, tr["y"] - r, -1.0], "max": [tr["x"] + r, tr["y"] + r, 30.0]})
     return boxes
+
+
+def merge(config, site):
+    """The scenario's `site` sections (its lanes, ...) into the daemon's config."""
+    for k, v in (site or {}).items():
+        if isinstance(v, dict) and isinstance(config.get(k), dict):
+            merge(config[k], v)
+        else:
+            config[k] = v
 
 
 def apply_overrides(config, overrides):
@@ -95,6 +104,7 @@ def run_one(build, path, out, domain, min_hits, overrides=None):
         "dds": {"domain_id": domain},
         "log": {"level": "warn"},
     }
+    merge(config, scenario.get("site"))
     apply_overrides(config, overrides)
     cfg = os.path.join(d, "replay.yaml")
     with open(cfg, "w") as f:

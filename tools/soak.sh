@@ -15,6 +15,10 @@
 # (pipeline.realtime_priority), as a node that shares its CPU with other work
 # would be configured; the one-hour run on the shared development machine
 # used RT_SOAK_RTPRIO=10. RT_SOAK_LOG=FILE keeps the daemon's log.
+# RT_SOAK_PROBE=1 also runs a stall probe beside the daemon: a SCHED_FIFO
+# thread (when allowed) that sleeps 5 ms at a time and logs every wake-up more
+# than 25 ms late, with its wall-clock time, so that a late frame can be told
+# apart from a machine that stopped running everything at once.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-3600}
@@ -29,7 +33,8 @@ echo_bin=$build/tools/echo/roadside-echo
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$PWD/tests/cyclonedds-loopback.xml}
 domain=$(( 150 + $$ % 50 ))
 work=$(mktemp -d)
-trap 'kill $dpid $epid 2>/dev/null || true; rm -rf "$work"' EXIT
+ppid=
+trap 'kill $dpid $epid $ppid 2>/dev/null || true; rm -rf "$work"' EXIT
 
 args=(--set "dds.domain_id=$domain" --set pipeline.shedding=none --set dds.diagnostics_period_s=1
       --set "pipeline.realtime_priority=${RT_SOAK_RTPRIO:-0}")
@@ -38,6 +43,23 @@ args=(--set "dds.domain_id=$domain" --set pipeline.shedding=none --set dds.diagn
 dpid=$!
 "$echo_bin" --json --diagnostics --domain "$domain" > "$work/echo.jsonl" &
 epid=$!
+
+if [ "${RT_SOAK_PROBE:-0}" = 1 ]; then
+  probe=(python3 -u -c '
+import time, datetime
+last = time.monotonic()
+while True:
+    time.sleep(0.005)
+    now = time.monotonic()
+    late = (now - last - 0.005) * 1000
+    if late > 25:
+        print(f"{datetime.datetime.now():%Y-%m-%d %H:%M:%S.%f} wake-up {late:.1f} ms late", flush=True)
+    last = now
+')
+  if [ "${RT_SOAK_RTPRIO:-0}" != 0 ] && chrt -f 1 true 2>/dev/null; then probe=(chrt -f "$RT_SOAK_RTPRIO" "${probe[@]}"); fi
+  "${probe[@]}" > "$work/probe.log" &
+  ppid=$!
+fi
 
 rss_kb() { awk '/^VmRSS/ {print $2}' /proc/$dpid/status; }
 sleep "$warmup"
@@ -48,6 +70,11 @@ kill -TERM $dpid
 wait $dpid; rc=$?
 sleep 1
 kill $epid 2>/dev/null || true
+if [ -n "$ppid" ]; then
+  kill $ppid 2>/dev/null || true
+  echo "soak: stall probe: $(wc -l < "$work/probe.log") wake-ups more than 25 ms late"
+  sed 's/^/soak: probe: /' "$work/probe.log"
+fi
 
 # Each late frame's warning names the stage its time went to.
 grep -h "over the .* deadline" "$work/daemon.log" | sed 's/^/soak: /' || true

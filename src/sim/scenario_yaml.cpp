@@ -164,7 +164,7 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
   Scenario sc;
   sc.source = source;
   r.only_keys(root, "", {"name", "seed", "duration_s", "start_epoch_s", "sensor", "mounting", "ground", "effects",
-                         "static", "actors"});
+                         "static", "actors", "site"});
   r.get(root, "", "name", sc.name);
   r.get_u64(root, "", "seed", sc.seed);
   r.get(root, "", "duration_s", sc.duration_s, 0.1, 86400.0);
@@ -219,6 +219,10 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
       r.get(k, "effects.shake", "roll_hz", sc.effects.shake.roll_hz, 0.05, 20.0);
     }
   }
+  // The site's map for the daemon (tracking.lanes, ...): not the
+  // simulator's, which only checks that it is a mapping; tools/accuracy.py
+  // passes it to the daemon's config, whose loader checks its keys.
+  if (const auto site = root["site"]; site && !site.IsMap()) r.fail("site", "expected a mapping of daemon config sections");
   if (const auto st = root["static"]) {
     r.only_keys(st, "static", {"poles", "walls", "trees"});
     auto list = [&](const char* k, auto&& each) {

@@ -24,6 +24,12 @@ MapZone map_zone(const std::vector<MapArea>& areas, double x, double y) noexcept
   return visible ? MapZone::kVisible : MapZone::kOutside;
 }
 
+const Lane* lane_at(const std::vector<Lane>& lanes, double x, double y) noexcept {
+  for (const Lane& l : lanes)
+    if (point_in_polygon(l.vertices, x, y)) return &l;
+  return nullptr;
+}
+
 double delete_time(const TrackingConfig& cfg, MapZone zone) noexcept {
   switch (zone) {
     case MapZone::kVisible: return cfg.t_delete_visible;

@@ -19,6 +19,9 @@ bool point_in_polygon(const std::vector<std::array<double, 2>>& poly, double x, 
 // whole plane is visible (a site without a map behaves as the paper's default).
 MapZone map_zone(const std::vector<MapArea>& areas, double x, double y) noexcept;
 
+// The first lane that contains p, or nullptr.
+const Lane* lane_at(const std::vector<Lane>& lanes, double x, double y) noexcept;
+
 // t_delete(p) [s] for a zone.
 double delete_time(const TrackingConfig& cfg, MapZone zone) noexcept;
 

@@ -272,9 +272,20 @@ void Tracker::align_heading(Track& t, bool cylinder, TrackerStats& stats) const 
   if (t.assoc_frames < static_cast<std::uint32_t>(tracking_.heading_align_frames)) return;
   if (speed < (cylinder ? tracking_.cylinder_heading_speed : tracking_.heading_align_speed)) {
     if (!cylinder) align_static_box(t, stats);
+    if (!t.heading_from_motion) orient_unmoved(t, cylinder, stats);
     return;
   }
   const int k = quadrant_to(t.x(4), std::atan2(t.x(3), t.x(2)));
+  // A car's or a truck's heading, once the motion has set it, turns round
+  // only when the motion stays reversed for heading_align_frames: these do
+  // not turn on the spot, and a filter that rings after a stop swings its
+  // velocity backwards for a few frames (walkers and riders follow at once).
+  const ObjectClass cls = argmax_class(t.cls_smoothed);
+  const bool vehicle = cls == ObjectClass::kCar || cls == ObjectClass::kTruck;
+  if (k == 2 && vehicle && t.heading_from_motion &&
+      ++t.reversed_frames < static_cast<std::uint32_t>(tracking_.heading_align_frames)) return;
+  t.reversed_frames = 0;
+  t.heading_from_motion = true;
   if (k == 0) return;
   // A 90° snap swaps l and w: only where the box could not tell them apart
   // (a young track, or a near-square box). An established elongated track
@@ -305,6 +316,25 @@ void Tracker::align_static_box(Track& t, TrackerStats& stats) const noexcept {
   t.dims[0].swap(t.dims[1]);
   std::swap(t.meas_l, t.meas_w);
   std::swap(t.seen_l, t.seen_w);
+  ++stats.heading_corrections;
+}
+
+void Tracker::orient_unmoved(Track& t, bool cylinder, TrackerStats& stats) const noexcept {
+  // A box tells its axis, not its direction: until the motion shows it, the
+  // heading is the lane's (modulo the box's 180°), outside every lane the one
+  // pointing away from the sensor. Turned only when more than 120° off, so
+  // a box near 90° to the reference does not swing back and forth. A
+  // cylinder has no heading of its own: in a lane it takes the lane's,
+  // elsewhere it keeps the paper's 0°.
+  const Lane* lane = lane_at(tracking_.lanes, t.x(0), t.x(1));
+  if (cylinder) {
+    if (lane == nullptr) return;
+    t.x(4) = wrap_angle(lane->heading_deg * kDeg);
+    return;
+  }
+  const double ref = lane != nullptr ? lane->heading_deg * kDeg : std::atan2(t.x(1), t.x(0));
+  if (std::cos(t.x(4) - ref) >= -0.5) return;
+  t.x(4) = wrap_angle(t.x(4) + kPi);
   ++stats.heading_corrections;
 }
 
@@ -339,15 +369,32 @@ void Tracker::birth(const Detection& d, double now) noexcept {
   Track t;
   t.id = next_id_++;
   if (next_id_ == 0) next_id_ = 1;  // 0 is never an id
-  t.x << d.box.x, d.box.y, 0.0, 0.0, wrap_angle(d.box.yaw), 0.0;  // paper: v = 0, ω = 0
+  // The fit gives the axis, not the direction (yaw in [0°, 180°), w <= l):
+  // a box born in a lane takes the lane's heading (the side along it is l),
+  // elsewhere the heading pointing away from the sensor. A cylinder is born
+  // at the paper's 0°, or along its lane.
+  Box2 b = d.box;
+  if (const Lane* lane = lane_at(tracking_.lanes, b.x, b.y); lane != nullptr) {
+    const double ref = lane->heading_deg * kDeg;
+    if (d.cylinder) {
+      b.yaw = ref;
+    } else {
+      const int k = quadrant_to(b.yaw, ref);
+      b.yaw += k * kHalfPi;
+      if (k % 2 == 1) std::swap(b.l, b.w);
+    }
+  } else if (!d.cylinder && std::cos(b.yaw - std::atan2(b.y, b.x)) < 0.0) {
+    b.yaw += kPi;
+  }
+  t.x << b.x, b.y, 0.0, 0.0, wrap_angle(b.yaw), 0.0;  // paper: v = 0, ω = 0
   t.P.setZero();
   const double ps = tracking_.init_pos_std, vs = tracking_.init_vel_std;
   const double ys = tracking_.init_yaw_std_deg * kDeg, ws = tracking_.init_yaw_rate_std;
   t.P.diagonal() << ps * ps, ps * ps, vs * vs, vs * vs, ys * ys, ws * ws;
   for (int i = 0; i < 3; ++i) t.dims[static_cast<std::size_t>(i)].reset(dim_model(i));
   const double sd = tracking_.dim_meas_std;
-  t.dims[0].update(d.box.l, sd, dim_model(0));
-  t.dims[1].update(d.box.w, sd, dim_model(1));
+  t.dims[0].update(b.l, sd, dim_model(0));
+  t.dims[1].update(b.w, sd, dim_model(1));
   t.dims[2].update(d.height, sd, dim_model(2));
   t.z = 0.5 * t.dims[2].mean();
   t.cls = {};
@@ -366,10 +413,10 @@ void Tracker::birth(const Detection& d, double now) noexcept {
   HistorySample s;
   s.t = now;
   s.associated = true;
-  t.meas_aspect = d.box.w > 1e-3 ? d.box.l / d.box.w : 0.0;
-  t.meas_l = t.seen_l = d.box.l;
-  t.meas_w = t.seen_w = d.box.w;
-  t.meas_volume = d.box.l * d.box.w * d.height;
+  t.meas_aspect = b.w > 1e-3 ? b.l / b.w : 0.0;
+  t.meas_l = t.seen_l = b.l;
+  t.meas_w = t.seen_w = b.w;
+  t.meas_volume = b.l * b.w * d.height;
   s.aspect = t.meas_aspect;
   s.volume = t.meas_volume;
   t.history.push(s);

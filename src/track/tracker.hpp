@@ -93,12 +93,15 @@ class Tracker {
     double meas_l = 0.0, meas_w = 0.0;  // [m] sides of the last measured box, l along the heading
     double seen_l = 0.0, seen_w = 0.0;  // [m] the longest sides measured so far (a cut box's lower bound)
     double meas_volume = 0.0;  // [m^3]
+    bool heading_from_motion = false;  // the velocity has set the heading once (lanes and the line of sight no longer do)
+    std::uint32_t reversed_frames = 0;  // consecutive frames of a velocity against that heading
   };
 
   void predict(Track& t, double dt, double now) const noexcept;
   void update(Track& t, const Detection& d, TrackerStats& stats) noexcept;
   void align_heading(Track& t, bool cylinder, TrackerStats& stats) const noexcept;
   void align_static_box(Track& t, TrackerStats& stats) const noexcept;
+  void orient_unmoved(Track& t, bool cylinder, TrackerStats& stats) const noexcept;
   bool end_cut(const Box2& b, double height, int axis, int sign) const noexcept;
   void refresh(Track& t, double now) noexcept;
   void birth(const Detection& d, double now) noexcept;

@@ -48,6 +48,20 @@ struct MapArea {
   }
 };
 
+// A lane of the site's road map: a polygon and the direction traffic takes in
+// it (paper, future work: "HD-map orientation priors"). A box that has not
+// shown its heading by its motion takes the one of its four headings closest
+// to the lane's; motion, once trusted, overrides it (a car reversing).
+struct Lane {
+  std::vector<std::array<double, 2>> vertices;  // [m] base frame, x y, either orientation
+  double heading_deg = 0.0;                     // [deg] base frame, counter-clockwise from x
+
+  template <class V> void visit(V& v) {
+    v.field("vertices", vertices, {.unit = "m", .doc = "polygon vertices x y in the base frame"});
+    v.field("heading_deg", heading_deg, {.unit = "deg", .min = -360.0, .max = 360.0, .doc = "direction of travel in the lane, counter-clockwise from the base x axis"});
+  }
+};
+
 struct TrackingConfig {
   // --- Association.
   // [m] c_max: gate on the Euclidean centre distance (the paper leaves it
@@ -155,6 +169,11 @@ struct TrackingConfig {
   double t_delete_occluded = 2.0;  // [s] paper: up to 2 s
   double t_delete_outside = 0.0;   // [s] paper: 0 s outside the map (only when a map is configured)
   std::vector<MapArea> areas;      // static map; empty = everywhere visible
+  // Lanes with their direction of travel (empty = none). Outside every lane
+  // a box that has not moved points away from the sensor: its heading has a
+  // positive component along the line of sight (the L-shape fit alone gives
+  // the axis, not the direction; see README "Heading").
+  std::vector<Lane> lanes;
   int max_tracks = 256;            // preallocated capacity; births beyond it are refused
   // An unassociated box overlapping a track's box (grown by this margin) is a
   // fragment of that object (a part the merging missed), not a new object:
@@ -229,6 +248,7 @@ struct TrackingConfig {
     v.field("t_delete_occluded", t_delete_occluded, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "deletion time in occluded areas", .live = true});
     v.field("t_delete_outside", t_delete_outside, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "deletion time outside the map", .live = true});
     v.list("areas", areas, "static map of visible and occluded polygons");
+    v.list("lanes", lanes, "lanes with their direction of travel: the heading of a box that has not moved yet");
     v.field("duplicate_in_line_gap", duplicate_in_line_gap, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "two tracks moving alike one right behind the other within this gap are one body: the smaller is deleted (0 = off)", .live = true});
     v.field("duplicate_same_motion", duplicate_same_motion, {.unit = "m/s", .min = 0.0, .max = 10.0, .doc = "velocity difference below which two in-line tracks move alike", .live = true});
     v.field("birth_overlap_margin", birth_overlap_margin, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "an unassociated box overlapping a track box grown by this margin starts no track", .live = true});

@@ -7,6 +7,19 @@ name: dense_scene
 seed: 707
 duration_s: 10
 sensor: {preset: e1r}
+# The site's road map, merged into the daemon's config by tools/accuracy.py:
+# a junction at x 11.5-18.5 (not mapped), driving on the right.
+site:
+  tracking:
+    lanes:
+      - {vertices: [[-30, -4.75], [11.5, -4.75], [11.5, 0], [-30, 0]], heading_deg: 0}   # main road west, +x, with the bike lane
+      - {vertices: [[-30, 0], [11.5, 0], [11.5, 4.75], [-30, 4.75]], heading_deg: 180}   # main road west, -x, with the bike lane
+      - {vertices: [[18.5, -4.75], [110, -4.75], [110, 0], [18.5, 0]], heading_deg: 0}   # main road east, +x
+      - {vertices: [[18.5, 0], [110, 0], [110, 4.75], [18.5, 4.75]], heading_deg: 180}   # main road east, -x
+      - {vertices: [[11.5, 4.75], [15, 4.75], [15, 80], [11.5, 80]], heading_deg: -90}   # side street north, towards the junction
+      - {vertices: [[15, 4.75], [18.5, 4.75], [18.5, 80], [15, 80]], heading_deg: 90}   # side street north, away
+      - {vertices: [[11.5, -80], [15, -80], [15, -4.75], [11.5, -4.75]], heading_deg: -90}   # side street south, away from the junction
+      - {vertices: [[15, -80], [18.5, -80], [18.5, -4.75], [15, -4.75]], heading_deg: 90}   # side street south, towards
 actors:
   - {id: 1, class: car, speed: 7, waypoints: [[30.0, -1.75], [105.0, -1.75]]}
   - {id: 2, class: car, speed: 7, waypoints: [[22.8, -1.75], [97.8, -1.75]]}

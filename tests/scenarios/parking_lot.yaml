@@ -6,6 +6,12 @@ seed: 808
 duration_s: 15
 sensor: {preset: e1r}
 ground: {slope_x: 0.01}
+# The site's road map, merged into the daemon's config by tools/accuracy.py:
+# the aisle; the parked rows are not lanes (a parked car's direction is not the site's).
+site:
+  tracking:
+    lanes:
+      - {vertices: [[10.5, -20], [15.5, -20], [15.5, 12], [10.5, 12]], heading_deg: 90}   # the one-way aisle between the rows
 actors:
   - {id: 1, class: car, yaw_deg: 0, waypoints: [[8, -6]]}
   - {id: 2, class: car, yaw_deg: 0, waypoints: [[8, -3.5]]}

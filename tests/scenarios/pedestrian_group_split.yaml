@@ -4,6 +4,12 @@ name: pedestrian_group_split
 seed: 404
 duration_s: 15
 sensor: {preset: e1r}
+# The site's road map, merged into the daemon's config by tools/accuracy.py:
+# a one-way street along x.
+site:
+  tracking:
+    lanes:
+      - {vertices: [[-20, -3.5], [60, -3.5], [60, 3.5], [-20, 3.5]], heading_deg: 0}   # one way, +x
 actors:
   - {id: 1, class: pedestrian, speed: 1.3, waypoints: [[3.5, -6.0], [28, -6.0]]}
   - {id: 2, class: pedestrian, speed: 1.3, waypoints: [[3.5, -7.2], [28, -7.2]]}

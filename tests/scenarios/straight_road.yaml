@@ -8,6 +8,13 @@ mounting: {height: 5.9, pitch_deg: 20, roll_deg: 180, yaw_deg: 0}
 effects: {range_noise_m: 0.02, dropout: 0.005, rolling_shutter: true}
 static:
   poles: [{x: 6, y: -5, radius: 0.12, height: 6}]
+# The site's road map, merged into the daemon's config by tools/accuracy.py:
+# a two-lane road along x, driving on the right.
+site:
+  tracking:
+    lanes:
+      - {vertices: [[-20, -3.5], [60, -3.5], [60, 0], [-20, 0]], heading_deg: 0}   # main road, +x
+      - {vertices: [[-20, 0], [60, 0], [60, 3.5], [-20, 3.5]], heading_deg: 180}   # main road, -x
 actors:
   - {id: 1, class: car, speed: 10, waypoints: [[-10, -1.75], [45, -1.75]]}
   - {id: 2, class: car, speed: 9, waypoints: [[45, 1.75], [-10, 1.75]]}

@@ -19,6 +19,13 @@ static:
     - {x: 18, y: -8, crown_radius: 1.8, sway_amplitude: 0.6, sway_hz: 0.7}
     - {x: 10, y: 8, crown_radius: 2.0, sway_amplitude: 0.6, sway_hz: 0.55}
     - {x: 22, y: 8.5, crown_radius: 2.4, sway_amplitude: 0.8, sway_hz: 0.45}
+# The site's road map, merged into the daemon's config by tools/accuracy.py:
+# a two-lane road along x, driving on the right.
+site:
+  tracking:
+    lanes:
+      - {vertices: [[-20, -3.5], [60, -3.5], [60, 0], [-20, 0]], heading_deg: 0}   # +x
+      - {vertices: [[-20, 0], [60, 0], [60, 4.5], [-20, 4.5]], heading_deg: 180}   # -x, with its bike lane
 actors:
   - {id: 1, class: car, speed: 8, waypoints: [[-10, -1.75], [45, -1.75]]}
   - {id: 2, class: cyclist, start_s: 2.0, speed: 4, waypoints: [[40, 3.5], [-5, 3.5]]}

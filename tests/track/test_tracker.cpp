@@ -179,6 +179,95 @@ TEST_CASE("Tracker: a stationary car keeps its heading through noisy box fits", 
   }
 }
 
+rt::Lane lane(double x0, double x1, double y0, double y1, double heading_deg) {
+  rt::Lane l;
+  l.vertices = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+  l.heading_deg = heading_deg;
+  return l;
+}
+
+double heading_error_deg(const rt::TrackedObject& o, double yaw) {
+  return std::abs(std::remainder(o.state[4] - yaw, 2.0 * kPi)) / kDeg;
+}
+
+TEST_CASE("Tracker: a parked car takes its lane's direction; outside lanes it points away from the sensor", "[track][tracker][heading]") {
+  // The fit gives the axis only: a car parked facing -x is born as +x or -x
+  // by the noise of its fit. In a lane whose traffic goes -x it must be -x
+  // from the first frame and stay so; with the lane going +x, +x.
+  for (const double lane_deg : {180.0, 0.0}) {
+    for (const double yaw_deg : {-2.0, 0.0, 3.0}) {
+      Run r;
+      r.trk.lanes = {lane(0.0, 40.0, 0.0, 3.5, lane_deg)};
+      Target car;
+      car.box = {15.0, 1.75, (lane_deg + yaw_deg) * kDeg, 4.5, 1.8, 1.5};
+      run(r, {car}, 30, 11);
+      for (std::size_t k = 0; k < r.frames.size(); ++k) {
+        REQUIRE(r.frames[k].objects.size() == 1);
+        INFO("lane " << lane_deg << " car " << yaw_deg << " frame " << k);
+        CHECK(heading_error_deg(r.frames[k].objects[0], car.box.yaw) < 8.0);
+      }
+    }
+  }
+  SECTION("outside every lane: away from the sensor") {
+    // Axis along y at (12, -8): away from the sensor is -y, at (12, 8) +y.
+    for (const double y : {-8.0, 8.0}) {
+      Run r;
+      r.trk.lanes = {lane(0.0, 40.0, 20.0, 24.0, 0.0)};  // elsewhere
+      Target car;
+      car.box = {12.0, y, 0.5 * kPi, 4.5, 1.8, 1.5};
+      run(r, {car}, 20, 12);
+      const double away = y < 0 ? -0.5 * kPi : 0.5 * kPi;
+      for (const auto& f : r.frames) {
+        REQUIRE(f.objects.size() == 1);
+        INFO("y " << y);
+        CHECK(heading_error_deg(f.objects[0], away) < 8.0);
+      }
+    }
+  }
+}
+
+TEST_CASE("Tracker: a box seen end-on is born along its lane", "[track][tracker][heading]") {
+  // Only the rear face (1.8 m wide, 0.4 m deep) of a car waiting in a lane
+  // going +y: the fit says l = 1.8 along x; the lane says the car points +y.
+  Run r;
+  r.trk.lanes = {lane(10.0, 13.5, -30.0, -4.0, 90.0)};
+  Target rear;
+  rear.box = {11.75, -12.0, 0.0, 1.8, 0.4, 1.5};
+  run(r, {rear}, 3, 13);
+  for (const auto& f : r.frames) {
+    REQUIRE(f.objects.size() == 1);
+    CHECK(heading_error_deg(f.objects[0], 0.5 * kPi) < 8.0);
+  }
+}
+
+TEST_CASE("Tracker: motion overrides the lane: a wrong-way driver keeps the heading of its motion", "[track][tracker][heading]") {
+  // Facing and moving -x at 6 m/s in a lane going +x, braking at 5 m/s^2
+  // (piecewise, 1 m/s every 0.2 s) and standing still for 2 s. Once the
+  // velocity has set the heading, the lane does not turn it back, and
+  // neither does the filter's swing after the stop.
+  Run r;
+  r.trk.lanes = {lane(-10.0, 60.0, -3.5, 0.0, 0.0)};
+  std::vector<Target> phases;
+  double x = 35.0, t = 0.0;
+  for (const double v : {6.0, 5.0, 4.0, 3.0, 2.0, 1.0, 0.0}) {
+    const double len = v == 6.0 ? 2.0 : v == 0.0 ? 1e9 : 0.2;
+    Target p;
+    p.box = {x + v * t, -1.75, kPi, 4.5, 1.8, 1.5};  // at(p, t) = x
+    p.vx = -v;
+    p.t_on = t;
+    p.t_off = t + len;
+    phases.push_back(p);
+    x -= v * len;
+    t += len;
+  }
+  run(r, phases, 45, 14);
+  for (std::size_t k = 10; k < r.frames.size(); ++k) {
+    REQUIRE(r.frames[k].objects.size() == 1);
+    INFO("frame " << k << " vx " << r.frames[k].objects[0].state[2]);
+    CHECK(heading_error_deg(r.frames[k].objects[0], kPi) < 8.0);
+  }
+}
+
 TEST_CASE("Tracker: two close crossing tracks keep their identities", "[track][tracker][association]") {
   // Two pedestrians in an X, passing with 1.0 m between their centres, and
   // two cars passing each other head-on in neighbouring lanes.

@@ -111,8 +111,10 @@ class Child {
   std::string buf_;
 };
 
-// A DDS domain id of its own for each test process, so parallel tests do not meet.
-inline int unique_domain(int salt) { return 1 + static_cast<int>((getpid() * 7 + salt) % 200); }
+// A DDS domain id of its own for each test process, so parallel tests do not
+// meet. Domains are split between the runners: tests 1-170,
+// tools/accuracy.py 171-200, tools/soak.sh 201-230.
+inline int unique_domain(int salt) { return 1 + static_cast<int>((getpid() * 7 + salt) % 170); }
 
 inline std::map<std::string, std::string> loopback_dds_env() {
   return {{"CYCLONEDDS_URI", "file://" + source("tests/cyclonedds-loopback.xml")}};

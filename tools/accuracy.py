@@ -167,7 +167,7 @@ def main():
         os.path.join(root, "tests/scenarios", f) for f in os.listdir(os.path.join(root, "tests/scenarios"))
         if f.endswith(".yaml"))
     out = a.out or tempfile.mkdtemp(prefix="rt-accuracy-")
-    domain = 100 + os.getpid() % 100
+    domain = 171 + os.getpid() % 30  # tests use 1-170, tools/soak.sh 201-230
     results = [run_one(a.build, s, out, domain, a.min_hits, a.set) for s in scenarios]
 
     cols = ["pose_rmse_m", "dimension_rmse_m", "orientation_rmse_deg", "mota", "id_switches", "class_accuracy",

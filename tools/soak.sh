@@ -31,7 +31,7 @@ echo_bin=$build/tools/echo/roadside-echo
 [ -x "$daemon" ] && [ -x "$echo_bin" ] || { echo "soak: build $build first" >&2; exit 2; }
 
 export CYCLONEDDS_URI=${CYCLONEDDS_URI:-file://$PWD/tests/cyclonedds-loopback.xml}
-domain=$(( 150 + $$ % 50 ))
+domain=$(( 201 + $$ % 30 ))  # tests use 1-170, tools/accuracy.py 171-200
 work=$(mktemp -d)
 ppid=
 trap 'kill $dpid $epid $ppid 2>/dev/null || true; rm -rf "$work"' EXIT

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/relative_motion.hpp"
+
 namespace rt {
 
 namespace {
@@ -294,13 +296,8 @@ void Detector::add_cluster_points(std::uint32_t c) noexcept {
 // one behind the other along that motion are the two ends of one body (a
 // cyclist tracked twice), not two people side by side.
 bool Detector::one_body(const TrackHint& a, const TrackHint& b) const noexcept {
-  const double dvx = a.vx - b.vx, dvy = a.vy - b.vy;
-  const double vx = 0.5 * (a.vx + b.vx), vy = 0.5 * (a.vy + b.vy);
-  const double speed = std::hypot(vx, vy);
-  if (speed < config_.split_same_motion || std::hypot(dvx, dvy) >= config_.split_same_motion) return false;
-  const double dx = a.box.x - b.box.x, dy = a.box.y - b.box.y;
-  const double along = std::abs(dx * vx + dy * vy) / speed, across = std::abs(-dx * vy + dy * vx) / speed;
-  return along > across;
+  const RelativeMotion r = relative_motion({a.box.x, a.box.y, a.vx, a.vy}, {b.box.x, b.box.y, b.vx, b.vy});
+  return r.speed >= config_.split_same_motion && r.dv < config_.split_same_motion && r.along > r.lateral;
 }
 
 void Detector::claim_shared_groups(const std::vector<TrackHint>& hints) noexcept {

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 
+#include "core/relative_motion.hpp"
 #include "detect/box_fitting.hpp"
 #include "track/static_map.hpp"
 
@@ -453,15 +454,11 @@ void Tracker::mark_duplicates() noexcept {
         argmax_class(b.cls_smoothed) == ObjectClass::kPedestrian) return false;
     const auto settled = static_cast<std::uint32_t>(tracking_.heading_align_frames);
     if (a.assoc_frames < settled || b.assoc_frames < settled) return false;
-    const double vx = b.x(2), vy = b.x(3), speed = std::hypot(vx, vy);
-    if (speed < tracking_.hidden_length_speed ||
-        std::hypot(a.x(2) - vx, a.x(3) - vy) >= tracking_.duplicate_same_motion) return false;
-    const double ux = vx / speed, uy = vy / speed;
-    const double dx = a.x(0) - b.x(0), dy = a.x(1) - b.x(1);
-    const double along = std::abs(dx * ux + dy * uy), lateral = std::abs(-dx * uy + dy * ux);
+    const RelativeMotion r = relative_motion({a.x(0), a.x(1), a.x(2), a.x(3)}, {b.x(0), b.x(1), b.x(2), b.x(3)});
+    if (r.speed < tracking_.hidden_length_speed || r.dv >= tracking_.duplicate_same_motion) return false;
     const Box2 ba = box_of(a), bb = box_of(b);
-    if (lateral > 0.5 * std::max(ba.w, bb.w)) return false;
-    return along - 0.5 * (ba.l + bb.l) <= tracking_.duplicate_in_line_gap;
+    if (r.lateral > 0.5 * std::max(ba.w, bb.w)) return false;
+    return r.along - 0.5 * (ba.l + bb.l) <= tracking_.duplicate_in_line_gap;
   };
   const std::size_t nt = tracks_.size();
   duplicate_.assign(nt, 0);

@@ -13,6 +13,7 @@ MOTA over all ground-truth object-frames).
   tools/accuracy.py --json out.json tests/scenarios/straight_road.yaml
   tools/accuracy.py --check --strict tests/scenarios/pedestrian_group_split.yaml
                                              # every target asserted, OPEN ignored
+  tools/accuracy.py --seeds 4                # each scenario with 4 seeds, pooled (to compare changes)
 """
 import argparse, json, math, os, subprocess, sys, tempfile
 
@@ -159,6 +160,9 @@ def main():
     ap.add_argument("--check", action="store_true", help="exit 1 if a pooled figure misses its target")
     ap.add_argument("--strict", action="store_true",
                     help="with --check: assert every target, including those listed in OPEN")
+    ap.add_argument("--seeds", type=int, default=1,
+                    help="run each scenario with this many seeds (its own, then +1, +2, ...): the noise, dropouts "
+                         "and shake drawn anew, the scene the same; pooled, to tell a change from chance")
     ap.add_argument("--set", action="append", metavar="KEY=VALUE",
                     help="override a daemon config key, e.g. tracking.publish_min_existence=0.4 (repeatable)")
     a = ap.parse_args()
@@ -168,7 +172,20 @@ def main():
         if f.endswith(".yaml"))
     out = a.out or tempfile.mkdtemp(prefix="rt-accuracy-")
     domain = 171 + os.getpid() % 30  # tests use 1-170, tools/soak.sh 201-230
-    results = [run_one(a.build, s, out, domain, a.min_hits, a.set) for s in scenarios]
+    runs = []
+    for path in scenarios:
+        runs.append(path)
+        for k in range(1, max(1, a.seeds)):
+            sc = yaml.safe_load(open(path))
+            sc["seed"] = int(sc.get("seed", 0)) + k
+            name = os.path.splitext(os.path.basename(path))[0] + f"@{sc['seed']}"
+            sc["name"] = name
+            os.makedirs(os.path.join(out, "seeds"), exist_ok=True)
+            copy = os.path.join(out, "seeds", name + ".yaml")
+            with open(copy, "w") as f:
+                yaml.safe_dump(sc, f)
+            runs.append(copy)
+    results = [run_one(a.build, s, out, domain, a.min_hits, a.set) for s in runs]
 
     cols = ["pose_rmse_m", "dimension_rmse_m", "orientation_rmse_deg", "mota", "id_switches", "class_accuracy",
             "missed", "ex_true", "ex_false"]

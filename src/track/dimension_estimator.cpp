@@ -63,13 +63,17 @@ void DimensionGrid::estimate() noexcept {
 }
 
 void DimensionGrid::swap(DimensionGrid& o) noexcept {
-  // Each grid keeps its own range: the one that grows is extended with the
-  // value of its old last cell (the belief "at least as large as the end").
+  // Each grid keeps its own range. The one that grows knew nothing beyond
+  // its old end but "at least that large": its new cells say "not larger"
+  // (P(d <= d_j) = 1, the old last cell's mass stays at the end), so a width
+  // held at its 5 m cap becomes a 5 m length, not one of 20 m (extending
+  // with the last cell's value put all of that mass on the new end).
   std::swap(log_odds_, o.log_odds_);
   std::swap(mean_, o.mean_);
   std::swap(std_, o.std_);
   auto fix = [](DimensionGrid& g, std::size_t old_n) {
-    for (std::size_t j = old_n; j < g.n_; ++j) g.log_odds_[j] = g.log_odds_[old_n - 1];
+    constexpr float kNotLarger = -20.0F;  // logit of 1 - 2e-9
+    for (std::size_t j = old_n; j < g.n_; ++j) g.log_odds_[j] = kNotLarger;
     g.estimate();
   };
   fix(*this, o.n_);

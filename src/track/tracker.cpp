@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "core/relative_motion.hpp"
 #include "detect/box_fitting.hpp"
@@ -64,7 +66,7 @@ void Tracker::set_view(const ViewLimits& view) noexcept {
   detector_.set_view(view);
 }
 
-bool Tracker::end_cut(const Box2& b, double height, int axis, int sign) const noexcept {
+bool Tracker::end_cut(const Box2& b, double height, int axis, int sign, bool sparse_counts) const noexcept {
   // Samples just beyond the end (0.5 m out), across it and at two heights:
   // any of them out of view, and the object may go on there unseen.
   if (!view_.known) return false;
@@ -76,7 +78,7 @@ bool Tracker::end_cut(const Box2& b, double height, int axis, int sign) const no
   // The far end of a sparsely sampled top: the next beam lands metres beyond it.
   const double ox = b.x - sign * half * ux, oy = b.y - sign * half * uy;  // the other end
   const double r_end = std::hypot(ex, ey);
-  if (tracking_.end_sampling_gap > 0.0 && r_end > std::hypot(ox, oy) &&
+  if (sparse_counts && tracking_.end_sampling_gap > 0.0 && r_end > std::hypot(ox, oy) &&
       view_.beam_gap(r_end, height) > tracking_.end_sampling_gap) {
     return true;
   }
@@ -153,11 +155,21 @@ void Tracker::predict(Track& t, double dt, double now) const noexcept {
 }
 
 void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept {
+  static const long dbg_id = std::getenv("RT_DBG") ? std::atol(std::getenv("RT_DBG")) : -1;
+  if (static_cast<long>(t.id) == dbg_id)
+    std::fprintf(stderr, "DBG id %u af %u det x %.2f y %.2f yaw %.0f l %.2f w %.2f h %.2f n %u cyl %d | trk yaw %.0f L %.2f/%.2f W %.2f/%.2f v %.1f %.1f\n", t.id, t.assoc_frames,
+                 d.box.x, d.box.y, d.box.yaw * 57.3, d.box.l, d.box.w, d.height, d.num_points, d.cylinder ? 1 : 0, t.x(4) * 57.3,
+                 t.dims[0].mean(), t.dims[0].stddev(), t.dims[1].mean(), t.dims[1].stddev(), t.x(2), t.x(3));
   Box2 b = d.box;
   // Rolling shutter: the points were taken t_offset after the stamp.
   b.x -= t.x(2) * d.t_offset_s;
   b.y -= t.x(3) * d.t_offset_s;
   const double speed = std::hypot(t.x(2), t.x(3));
+  // A standing object shows the same every frame: a far top sampled sparsely
+  // is what it is, and a side seen end-on will not show more (see below).
+  // Young tracks (v = 0 at birth) count as moving until the velocity is known.
+  const bool moving = speed >= tracking_.heading_align_speed ||
+                      t.assoc_frames < static_cast<std::uint32_t>(tracking_.heading_align_frames);
   bool with_yaw = true;
   double r_yaw = tracking_.r_yaw_deg * kDeg;
   double yaw_meas = b.yaw;
@@ -187,13 +199,17 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
     const double settled = tracking_.dim_settled_std;
     bool held = false;
     for (int axis = 0; axis < 2; ++axis) {
-      const bool cut_pos = end_cut(b, d.height, axis, +1), cut_neg = end_cut(b, d.height, axis, -1);
+      const bool cut_pos = end_cut(b, d.height, axis, +1, moving), cut_neg = end_cut(b, d.height, axis, -1, moving);
       cut[static_cast<std::size_t>(axis)] = cut_pos || cut_neg;
       if (cut_pos == cut_neg) continue;
       const auto& grid = t.dims[static_cast<std::size_t>(axis)];
       const double seen = axis == 0 ? t.seen_l : t.seen_w;
       const double side = axis == 0 ? b.l : b.w;
-      const double known = std::max(seen, grid.stddev() < settled ? grid.mean() : 0.0);
+      // The longest side seen or the settled estimate; standing, the settled
+      // estimate alone (the maximum of what a neighbour merged in for a frame
+      // would hold for good).
+      const double est = grid.stddev() < settled ? grid.mean() : 0.0;
+      const double known = moving || est <= 0.0 ? std::max(seen, est) : est;
       if (known <= 0.0) continue;
       const double c = std::cos(b.yaw), s = std::sin(b.yaw);
       const double ux = axis == 0 ? c : -s, uy = axis == 0 ? s : c;
@@ -247,9 +263,14 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
   // grow but does not shrink (the project's addition to the paper's grid).
   const double los = std::atan2(b.y, b.x);
   const double radial = std::cos(tracking_.end_on_angle_deg * kDeg);
-  // A side cut by the view is a lower bound too.
-  const bool l_end_on = std::abs(std::cos(t.x(4) - los)) > radial || cut[0];
-  const bool w_end_on = std::abs(std::sin(t.x(4) - los)) > radial || cut[1];
+  // A side cut by the view is a lower bound too. For a standing object only
+  // a cut by the edge of the view counts (the last car of a queue reaching
+  // out of range), not end-on sides or a sparsely sampled top: what it shows
+  // does not change, so its measurement is as good as it gets, and a side
+  // that only grows would keep for good what a neighbour merged into it for
+  // a few frames (a parked truck held 1.3 m too wide for the whole scene).
+  const bool l_end_on = (moving && std::abs(std::cos(t.x(4) - los)) > radial) || cut[0];
+  const bool w_end_on = (moving && std::abs(std::sin(t.x(4) - los)) > radial) || cut[1];
   const double sd = tracking_.dim_meas_std;
   const double settled = tracking_.dim_settled_std;  // an unsettled grid always takes the measurement
   if (!(l_end_on && l < t.dims[0].mean() && t.dims[0].stddev() < settled)) t.dims[0].update(l, sd, dim_model(0));
@@ -293,7 +314,14 @@ void Tracker::align_heading(Track& t, bool cylinder, TrackerStats& stats) const 
   // that lags its velocity is turning, not mislabelled: only 180° applies.
   if (k % 2 == 1) {
     const double ratio = t.dims[0].mean() / std::max(1e-3, t.dims[1].mean());
-    const bool young = t.assoc_frames < static_cast<std::uint32_t>(tracking_.heading_align_frames + tracking_.heading_young_frames);
+    // Young, unless its length is settled beyond what any vehicle is wide
+    // (heading_known_length): the velocity of a box whose neighbour merges
+    // into it for a few frames swings, and a parked 7 m truck is not 90° off.
+    // A settled short side (the 2.5 m front face of a truck coming head-on)
+    // may still be the width.
+    const bool known = t.dims[0].stddev() < tracking_.dim_settled_std && t.dims[0].mean() > tracking_.heading_known_length &&
+                       ratio >= tracking_.heading_square_ratio;
+    const bool young = !known && t.assoc_frames < static_cast<std::uint32_t>(tracking_.heading_align_frames + tracking_.heading_young_frames);
     const bool square = ratio > 1.0 / tracking_.heading_square_ratio && ratio < tracking_.heading_square_ratio;
     if (!young && !square && !cylinder) return;
   }

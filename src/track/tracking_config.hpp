@@ -100,6 +100,10 @@ struct TrackingConfig {
   // 15 -> 40 lowers the library's orientation RMSE 52 -> 46 deg.
   int heading_young_frames = 40;
   double heading_square_ratio = 1.3; // l/w below this is near-square: a 90° snap stays allowed
+  // [m] a settled length above this is no vehicle's width: no 90° snap even
+  // while young (a parked truck whose neighbour merges into it for a frame
+  // gets a velocity that would turn it). Vehicles are at most 2.6 m wide.
+  double heading_known_length = 3.0;
   double end_on_angle_deg = 30.0;    // [deg] a box side within this of the line of sight is seen end-on and does not shrink
   // [m] a box's far end whose top is sampled sparser than this (two beams'
   // hits on a surface at the box's height, preprocess.beam_spacing_deg) is
@@ -216,6 +220,7 @@ struct TrackingConfig {
     v.field("heading_align_speed", heading_align_speed, {.unit = "m/s", .min = 0.0, .max = 50.0, .doc = "speed above which the heading follows the velocity's quadrant", .live = true});
     v.field("heading_align_frames", heading_align_frames, {.unit = "frames", .min = 1, .max = 1000, .doc = "associated frames before the velocity sets the heading", .live = true});
     v.field("heading_young_frames", heading_young_frames, {.unit = "frames", .min = 0, .max = 1000, .doc = "frames during which a 90 deg heading snap is allowed", .live = true});
+    v.field("heading_known_length", heading_known_length, {.unit = "m", .min = 0.0, .max = 50.0, .doc = "a settled length above this is no vehicle's width: no 90 deg snap even while young", .live = true});
     v.field("heading_square_ratio", heading_square_ratio, {.min = 1.0, .max = 5.0, .doc = "l/w below which a box is near-square (90 deg snap allowed)", .live = true});
     v.field("end_on_angle_deg", end_on_angle_deg, {.unit = "deg", .min = 0.0, .max = 89.0, .doc = "angle to the line of sight within which a side is seen end-on", .live = true});
     v.field("end_sampling_gap", end_sampling_gap, {.unit = "m", .min = 0.0, .max = 20.0, .doc = "a far box end sampled sparser than this counts as cut by the view (0 = never)", .live = true});

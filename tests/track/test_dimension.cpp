@@ -84,3 +84,21 @@ TEST_CASE("Swapping l and w grids keeps both estimates", "[track][dim]") {
   CHECK(l.cells() == 200);
   CHECK(w.cells() == 50);
 }
+
+TEST_CASE("A width held at its grid's end becomes a length of that size when swapped", "[track][dim]") {
+  // A merged cluster 7.8 m wide: the width grid (d_max 5 m) saturates at its
+  // end. Turned 90 deg, the 20 m length grid must read about 5 m, not 20 m.
+  rt::DimensionModel ml, mw;
+  mw.d_max = 5.0;
+  rt::DimensionGrid l, w;
+  l.reset(ml);
+  w.reset(mw);
+  for (int k = 0; k < 8; ++k) {
+    l.update(2.0, 0.25, ml);
+    w.update(7.8, 0.25, mw);
+  }
+  REQUIRE(w.mean() > 4.8);
+  l.swap(w);
+  CHECK(l.mean() == Approx(5.0).margin(0.2));
+  CHECK(w.mean() == Approx(2.0).margin(0.15));
+}

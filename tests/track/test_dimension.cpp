@@ -1,5 +1,7 @@
 #include <catch2/catch.hpp>
 
+#include <utility>
+
 #include <cmath>
 #include <random>
 
@@ -68,17 +70,26 @@ TEST_CASE("Forgetting factor: the estimate adapts to a consistent change in size
   CHECK(std::abs(f.mean() - 4.5) < std::abs(h.mean() - 4.5));
 }
 
-TEST_CASE("Swapping l and w grids keeps both estimates", "[track][dim]") {
+namespace {
+// A length grid (d_max 20 m) and a width grid (5 m) after n updates with
+// these sides, then swapped (a 90 deg turn).
+std::pair<rt::DimensionGrid, rt::DimensionGrid> swapped(double l_meas, double w_meas, int n) {
   rt::DimensionModel ml, mw;
   mw.d_max = 5.0;
   rt::DimensionGrid l, w;
   l.reset(ml);
   w.reset(mw);
-  for (int k = 0; k < 20; ++k) {
-    l.update(1.8, 0.25, ml);
-    w.update(4.4, 0.25, mw);
+  for (int k = 0; k < n; ++k) {
+    l.update(l_meas, 0.25, ml);
+    w.update(w_meas, 0.25, mw);
   }
   l.swap(w);
+  return {l, w};
+}
+}  // namespace
+
+TEST_CASE("Swapping l and w grids keeps both estimates", "[track][dim]") {
+  const auto [l, w] = swapped(1.8, 4.4, 20);
   CHECK(l.mean() == Approx(4.4).margin(0.15));
   CHECK(w.mean() == Approx(1.8).margin(0.15));
   CHECK(l.cells() == 200);
@@ -88,17 +99,7 @@ TEST_CASE("Swapping l and w grids keeps both estimates", "[track][dim]") {
 TEST_CASE("A width held at its grid's end becomes a length of that size when swapped", "[track][dim]") {
   // A merged cluster 7.8 m wide: the width grid (d_max 5 m) saturates at its
   // end. Turned 90 deg, the 20 m length grid must read about 5 m, not 20 m.
-  rt::DimensionModel ml, mw;
-  mw.d_max = 5.0;
-  rt::DimensionGrid l, w;
-  l.reset(ml);
-  w.reset(mw);
-  for (int k = 0; k < 8; ++k) {
-    l.update(2.0, 0.25, ml);
-    w.update(7.8, 0.25, mw);
-  }
-  REQUIRE(w.mean() > 4.8);
-  l.swap(w);
+  const auto [l, w] = swapped(2.0, 7.8, 8);
   CHECK(l.mean() == Approx(5.0).margin(0.2));
   CHECK(w.mean() == Approx(2.0).margin(0.15));
 }

@@ -53,6 +53,21 @@ preprocess:
     - {min: [2.65, 7.15, 2.3], max: [7.35, 11.85, 8.0]}
     - {min: [24.65, 7.15, 2.3], max: [29.35, 11.85, 8.0]}
 
+tracking:
+  # The built-in intersection's lanes and their direction of travel (README,
+  # "Lanes"): the heading of a vehicle that has not moved yet. The junction
+  # (x 11.5-20, y -5-5), where traffic turns, is not mapped.
+  lanes:
+    - {vertices: [[-20, -5], [11.5, -5], [11.5, 0], [-20, 0]], heading_deg: 0}   # main road west, +x, with its bike lane
+    - {vertices: [[-20, 0], [11.5, 0], [11.5, 5], [-20, 5]], heading_deg: 180}   # main road west, -x, with its bike lane
+    - {vertices: [[20, -5], [60, -5], [60, 0], [20, 0]], heading_deg: 0}   # main road east, +x
+    - {vertices: [[20, 0], [60, 0], [60, 5], [20, 5]], heading_deg: 180}   # main road east, -x
+    - {vertices: [[11.5, 5], [15, 5], [15, 45], [11.5, 45]], heading_deg: -90}   # side road north, southbound
+    - {vertices: [[15, 5], [17.8, 5], [17.8, 45], [15, 45]], heading_deg: 90}   # side road north, northbound
+    - {vertices: [[17.8, 5], [20, 5], [20, 45], [17.8, 45]], heading_deg: -90}   # side road north, contraflow bike lane
+    - {vertices: [[11.5, -45], [15, -45], [15, -5], [11.5, -5]], heading_deg: -90}   # side road south, southbound
+    - {vertices: [[15, -45], [17.8, -45], [17.8, -5], [15, -5]], heading_deg: 90}   # side road south, northbound
+    - {vertices: [[17.8, -45], [20, -45], [20, -5], [17.8, -5]], heading_deg: -90}   # side road south, contraflow bike lane
 pipeline:
   deadline_ms: 100.0
 

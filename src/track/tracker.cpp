@@ -350,18 +350,18 @@ void Tracker::align_static_box(Track& t, TrackerStats& stats) const noexcept {
 
 void Tracker::orient_unmoved(Track& t, bool cylinder, TrackerStats& stats) const noexcept {
   // A box tells its axis, not its direction: until the motion shows it, the
-  // heading is the lane's (modulo the box's 180°), outside every lane the one
-  // pointing away from the sensor. Turned only when more than 120° off, so
-  // a box near 90° to the reference does not swing back and forth. A
-  // cylinder has no heading of its own: in a lane it takes the lane's,
-  // elsewhere it keeps the paper's 0°.
+  // heading in a lane is the lane's (modulo the box's 180°); outside every
+  // lane nothing tells it, and the box keeps what it has. Turned only when
+  // more than 120° off, so a box near 90° to the lane does not swing back
+  // and forth. A cylinder has no heading of its own: in a lane it takes the
+  // lane's, elsewhere it keeps the paper's 0°.
   const Lane* lane = lane_at(tracking_.lanes, t.x(0), t.x(1));
+  if (lane == nullptr) return;
+  const double ref = lane->heading_deg * kDeg;
   if (cylinder) {
-    if (lane == nullptr) return;
-    t.x(4) = wrap_angle(lane->heading_deg * kDeg);
+    t.x(4) = wrap_angle(ref);
     return;
   }
-  const double ref = lane != nullptr ? lane->heading_deg * kDeg : std::atan2(t.x(1), t.x(0));
   if (std::cos(t.x(4) - ref) >= -0.5) return;
   t.x(4) = wrap_angle(t.x(4) + kPi);
   ++stats.heading_corrections;
@@ -400,8 +400,8 @@ void Tracker::birth(const Detection& d, double now) noexcept {
   if (next_id_ == 0) next_id_ = 1;  // 0 is never an id
   // The fit gives the axis, not the direction (yaw in [0°, 180°), w <= l):
   // a box born in a lane takes the lane's heading (the side along it is l),
-  // elsewhere the heading pointing away from the sensor. A cylinder is born
-  // at the paper's 0°, or along its lane.
+  // elsewhere the fit's (the paper's convention). A cylinder is born at the
+  // paper's 0°, or along its lane.
   Box2 b = d.box;
   if (const Lane* lane = lane_at(tracking_.lanes, b.x, b.y); lane != nullptr) {
     const double ref = lane->heading_deg * kDeg;
@@ -412,8 +412,6 @@ void Tracker::birth(const Detection& d, double now) noexcept {
       b.yaw += k * kHalfPi;
       if (k % 2 == 1) std::swap(b.l, b.w);
     }
-  } else if (!d.cylinder && std::cos(b.yaw - std::atan2(b.y, b.x)) < 0.0) {
-    b.yaw += kPi;
   }
   t.x << b.x, b.y, 0.0, 0.0, wrap_angle(b.yaw), 0.0;  // paper: v = 0, ω = 0
   t.P.setZero();

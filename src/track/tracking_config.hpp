@@ -174,9 +174,9 @@ struct TrackingConfig {
   double t_delete_outside = 0.0;   // [s] paper: 0 s outside the map (only when a map is configured)
   std::vector<MapArea> areas;      // static map; empty = everywhere visible
   // Lanes with their direction of travel (empty = none). Outside every lane
-  // a box that has not moved points away from the sensor: its heading has a
-  // positive component along the line of sight (the L-shape fit alone gives
-  // the axis, not the direction; see README "Heading").
+  // a box that has not moved keeps the heading its fit was born with (yaw in
+  // [0°, 180°), the paper's convention: the fit gives the axis, not the
+  // direction; see README "Lanes").
   std::vector<Lane> lanes;
   int max_tracks = 256;            // preallocated capacity; births beyond it are refused
   // An unassociated box overlapping a track's box (grown by this margin) is a

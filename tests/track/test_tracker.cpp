@@ -190,7 +190,7 @@ double heading_error_deg(const rt::TrackedObject& o, double yaw) {
   return std::abs(std::remainder(o.state[4] - yaw, 2.0 * kPi)) / kDeg;
 }
 
-TEST_CASE("Tracker: a parked car takes its lane's direction; outside lanes it points away from the sensor", "[track][tracker][heading]") {
+TEST_CASE("Tracker: a parked car takes its lane's direction; outside lanes it keeps the fit's", "[track][tracker][heading]") {
   // The fit gives the axis only: a car parked facing -x is born as +x or -x
   // by the noise of its fit. In a lane whose traffic goes -x it must be -x
   // from the first frame and stay so; with the lane going +x, +x.
@@ -208,19 +208,22 @@ TEST_CASE("Tracker: a parked car takes its lane's direction; outside lanes it po
       }
     }
   }
-  SECTION("outside every lane: away from the sensor") {
-    // Axis along y at (12, -8): away from the sensor is -y, at (12, 8) +y.
+  SECTION("outside every lane: the fit's axis, held") {
+    // Nothing tells the direction: the box is born along its axis as the fit
+    // gives it (yaw in [0, 180), the paper's convention) and keeps it.
     for (const double y : {-8.0, 8.0}) {
       Run r;
       r.trk.lanes = {lane(0.0, 40.0, 20.0, 24.0, 0.0)};  // elsewhere
       Target car;
       car.box = {12.0, y, 0.5 * kPi, 4.5, 1.8, 1.5};
       run(r, {car}, 20, 12);
-      const double away = y < 0 ? -0.5 * kPi : 0.5 * kPi;
+      REQUIRE(r.frames[0].objects.size() == 1);
+      const double h0 = r.frames[0].objects[0].state[4];
+      CHECK(std::abs(std::sin(h0 - car.box.yaw)) < std::sin(8.0 * kDeg));  // along the axis
       for (const auto& f : r.frames) {
         REQUIRE(f.objects.size() == 1);
         INFO("y " << y);
-        CHECK(heading_error_deg(f.objects[0], away) < 8.0);
+        CHECK(heading_error_deg(f.objects[0], h0) < 8.0);
       }
     }
   }

@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 
 #include "core/relative_motion.hpp"
 #include "detect/box_fitting.hpp"
@@ -155,11 +153,6 @@ void Tracker::predict(Track& t, double dt, double now) const noexcept {
 }
 
 void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept {
-  static const long dbg_id = std::getenv("RT_DBG") ? std::atol(std::getenv("RT_DBG")) : -1;
-  if (static_cast<long>(t.id) == dbg_id)
-    std::fprintf(stderr, "DBG id %u af %u det x %.2f y %.2f yaw %.0f l %.2f w %.2f h %.2f n %u cyl %d | trk yaw %.0f L %.2f/%.2f W %.2f/%.2f v %.1f %.1f\n", t.id, t.assoc_frames,
-                 d.box.x, d.box.y, d.box.yaw * 57.3, d.box.l, d.box.w, d.height, d.num_points, d.cylinder ? 1 : 0, t.x(4) * 57.3,
-                 t.dims[0].mean(), t.dims[0].stddev(), t.dims[1].mean(), t.dims[1].stddev(), t.x(2), t.x(3));
   Box2 b = d.box;
   // Rolling shutter: the points were taken t_offset after the stamp.
   b.x -= t.x(2) * d.t_offset_s;

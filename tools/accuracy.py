@@ -34,14 +34,14 @@ TARGETS = {  # the observer issue's targets over the whole library
 # Targets the observer does not meet yet: --check reports them as MISSED but
 # does not fail on them (every other target is asserted). Each entry names
 # the figure it had when it was listed; remove it as soon as the target is met.
-OPEN = {  # figures of 2026-12-14 (session 4: lanes, standing tracks' sides, the grid swap), one seed
-    "pose_rmse_m": "0.383 m",
-    "dimension_rmse_m": "0.554 m",
-    "orientation_rmse_deg": "23.9 deg",
-    "mota": "0.841",
-    "id_switches_per_50_gt_tracks": "25.9",
-    "class_accuracy": "0.874",
-    "existence_false_mean": "0.557",
+OPEN = {  # figures of 2026-12-14 (session 4: lanes, standing tracks, parked parts joined), one seed
+    "pose_rmse_m": "0.361 m",
+    "dimension_rmse_m": "0.524 m",
+    "orientation_rmse_deg": "21.5 deg",
+    "mota": "0.847",
+    "id_switches_per_50_gt_tracks": "27.6",
+    "class_accuracy": "0.904",
+    "existence_false_mean": "0.517",
 }
 
 

@@ -66,6 +66,16 @@ struct DetectionConfig {
   double fragment_min_z = 1.0;            // [m]
   double fragment_z_tolerance = 0.3;      // [m]
   double fragment_max_gap = 5.0;          // [m]
+  // A standing vehicle seen from a pole is often two clusters: its roof rows
+  // lie a beam spacing apart (1.2 m on a car roof at 19 m) and its side is
+  // hidden by the car parked next to it. A group in line with a standing
+  // track (not a pedestrian), within standing_join_gap of its box along its
+  // axis, joins it when the two together are at most standing_join_length
+  // long (one car; two queued cars are longer). The tracker deletes the
+  // smaller of two standing tracks that stand so (README, "Births and
+  // fragments").
+  double standing_join_gap = 1.2;      // [m] 0 = off
+  double standing_join_length = 5.5;   // [m]
   // A cluster whose ground footprint is at most radial_line_width across the
   // line of sight and at least radial_line_length (and 3 times its width)
   // along it is a radial line (Detection::radial_line). 0 = off.
@@ -95,6 +105,8 @@ struct DetectionConfig {
     v.field("split_same_motion", split_same_motion, {.unit = "m/s", .min = 0.0, .max = 10.0, .doc = "claimants moving alike within this, one behind the other, are one body and do not share", .live = true});
     v.field("fragment_min_z", fragment_min_z, {.unit = "m", .min = 0.0, .max = 10.0, .doc = "a cluster whose lowest point is this high is an elevated fragment (roof line) and joins the cluster in front of it; 0 = off", .live = true});
     v.field("fragment_z_tolerance", fragment_z_tolerance, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "the cluster in front must reach up to the fragment's bottom less this", .live = true});
+    v.field("standing_join_gap", standing_join_gap, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "a group in line with a standing track within this of its box joins it (two parts of one parked vehicle); 0 = off", .live = true});
+    v.field("standing_join_length", standing_join_length, {.unit = "m", .min = 0.0, .max = 30.0, .doc = "longest track and group together that still join as one standing vehicle", .live = true});
     v.field("fragment_max_gap", fragment_max_gap, {.unit = "m", .min = 0.0, .max = 20.0, .doc = "largest ground gap a fragment joins across", .live = true});
     v.field("radial_line_width", radial_line_width, {.unit = "m", .min = 0.0, .max = 2.0, .doc = "a footprint at most this wide across the line of sight (and long along it) is a radial line: no detection on its own (0 = off)", .live = true});
     v.field("radial_line_length", radial_line_length, {.unit = "m", .min = 0.0, .max = 20.0, .doc = "shortest radial line", .live = true});

@@ -234,7 +234,22 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
       // riding away behind its rider, the rear of a truck whose side is cut
       // into pieces).
       reach.l += 2.0 * (fragment ? config_.fragment_merge_margin : (in_line ? config_.in_line_merge_margin : 0.0));
-      const bool touches = (fragment || in_line) && boxes_overlap(reach, extent, 0.0);
+      bool touches = (fragment || in_line) && boxes_overlap(reach, extent, 0.0);
+      // The other part of a standing vehicle: in line, near its end, and no
+      // longer than one vehicle together with it.
+      if (!touches && hints[h].standing && !hints[h].cylinder && config_.standing_join_gap > 0.0 && lateral <= 0.5 * b.w) {
+        const double c = std::cos(b.yaw), s = std::sin(b.yaw);
+        double lo = -0.5 * b.l, hi = 0.5 * b.l;
+        for (const double px : {extent.x - 0.5 * extent.l, extent.x + 0.5 * extent.l})
+          for (const double py : {extent.y - 0.5 * extent.w, extent.y + 0.5 * extent.w}) {
+            const double a = (px - b.x) * c + (py - b.y) * s;
+            lo = std::min(lo, a);
+            hi = std::max(hi, a);
+          }
+        Box2 grown = b;
+        grown.l += 2.0 * config_.standing_join_gap;
+        touches = hi - lo <= config_.standing_join_length && boxes_overlap(grown, extent, 0.0);
+      }
       if (!inside_box(b, config_.merge_margin, g.cx, g.cy) && !touches) continue;
       const double d2 = dcx * dcx + dcy * dcy;
       if (d2 < best) {

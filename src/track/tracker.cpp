@@ -443,6 +443,11 @@ void Tracker::birth(const Detection& d, double now) noexcept {
   tracks_.push_back(t);
 }
 
+bool Tracker::standing(const Track& t) const noexcept {
+  return t.assoc_frames >= static_cast<std::uint32_t>(tracking_.heading_align_frames) &&
+         std::hypot(t.x(2), t.x(3)) < tracking_.hidden_length_speed;
+}
+
 Box2 Tracker::box_of(const Track& t) const noexcept {
   // A young grid's mean is pulled towards d_max by its uninformed prior (a
   // 0.6 m pedestrian reads 2.5 m after one update): until a side is settled,
@@ -479,6 +484,20 @@ void Tracker::mark_duplicates() noexcept {
     if (r.lateral > 0.5 * std::max(ba.w, bb.w)) return false;
     return r.along - 0.5 * (ba.l + bb.l) <= tracking_.duplicate_in_line_gap;
   };
+  // Two parts of one standing vehicle (roof rows a beam spacing apart, its
+  // side hidden by a neighbour): standing in line, near end to end, and one
+  // vehicle long together (detection.standing_join_*). Not pedestrians.
+  const auto standing_parts = [this](const Track& a, const Track& b) noexcept {
+    if (detection_.standing_join_gap <= 0.0 || !standing(a) || !standing(b)) return false;
+    if (argmax_class(a.cls_smoothed) == ObjectClass::kPedestrian || argmax_class(b.cls_smoothed) == ObjectClass::kPedestrian) return false;
+    const Box2 ba = box_of(a), bb = box_of(b);
+    const double c = std::cos(bb.yaw), s = std::sin(bb.yaw);
+    const double dx = a.x(0) - b.x(0), dy = a.x(1) - b.x(1);
+    const double along = std::abs(dx * c + dy * s), lateral = std::abs(-dx * s + dy * c);
+    if (lateral > 0.5 * std::max(ba.w, bb.w)) return false;
+    const double half = 0.5 * (ba.l + bb.l);
+    return along - half <= detection_.standing_join_gap && along + half <= detection_.standing_join_length;
+  };
   const std::size_t nt = tracks_.size();
   duplicate_.assign(nt, 0);
   for (std::size_t i = 0; i < nt; ++i) {
@@ -489,7 +508,7 @@ void Tracker::mark_duplicates() noexcept {
       if (centre_inside(a, b)) {
         const bool older = b.assoc_frames > a.assoc_frames || (b.assoc_frames == a.assoc_frames && b.id < a.id);
         if (!centre_inside(b, a) || older) duplicate_[i] = 1;
-      } else if (one_body(a, b)) {
+      } else if (one_body(a, b) || standing_parts(a, b)) {
         const bool larger = b.num_points > a.num_points || (b.num_points == a.num_points && b.id < a.id);
         if (larger) duplicate_[i] = 1;
       }
@@ -569,6 +588,7 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
     h.reach.w = std::max(h.box.w, t.meas_w);
     h.moving = t.assoc_frames >= static_cast<std::uint32_t>(tracking_.heading_align_frames) &&
                std::hypot(t.x(2), t.x(3)) > tracking_.heading_align_speed;
+    h.standing = standing(t);
     h.vx = t.x(2);
     h.vy = t.x(3);
     hints_.push_back(h);

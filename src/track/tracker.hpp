@@ -107,6 +107,7 @@ class Tracker {
   void birth(const Detection& d, double now) noexcept;
   bool overlaps_track(const Box2& b) const noexcept;
   Box2 box_of(const Track& t) const noexcept;
+  bool standing(const Track& t) const noexcept;  // velocity trusted, below tracking.hidden_length_speed
   void mark_duplicates() noexcept;
   void write(const Track& t, double now, TrackedObject& o) const noexcept;
   DimensionModel dim_model(int i) const noexcept;

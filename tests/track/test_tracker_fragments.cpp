@@ -3,7 +3,9 @@
 #include <catch2/catch.hpp>
 
 #include <set>
+#include <vector>
 
+#include "track/observer_scene.hpp"
 #include "tracker_rig.hpp"
 
 namespace {
@@ -75,4 +77,29 @@ TEST_CASE("Tracker: publish_min_existence hides young tracks but keeps them", "[
   CHECK(hidden_first);
   CHECK(shown_later);
   CHECK(id == 1);  // the hidden track itself, not a new one
+}
+
+namespace {
+// n frames of standing boxes; the published objects of the last frame.
+rt::ObjectList standing_boxes(const std::vector<rt::test::SceneBox>& boxes, int n, unsigned seed) {
+  rt::test::TrackerRig rig(seed);
+  for (int k = 0; k < n; ++k) {
+    rig.pc.clear();
+    for (const auto& b : boxes) rt::test::add_box(rig.pc, b, rig.rng);
+    rig.tracker.step(rig.pc, kT0 + k * kFrameNs, rig.out, rig.st);
+  }
+  return rig.out;
+}
+}  // namespace
+
+TEST_CASE("Tracker: the two parts of a parked car become one track; two parked cars in line stay two", "[track][tracker][fragments]") {
+  // Seen from a pole, a parked car is often two clusters: its roof rows a beam
+  // spacing apart, its side hidden by the car next to it. Here a 2.2 m rear
+  // part and a 1.8 m front part, 0.6 m apart along the car's axis.
+  const auto one = standing_boxes({{16.9, 1.5, 0.0, 2.2, 1.8, 1.5}, {19.5, 1.5, 0.0, 1.8, 1.8, 1.5}}, 40, 21);
+  REQUIRE(one.objects.size() == 1);
+  CHECK(one.objects[0].dims[0] > 3.8);  // the car's 4.6 m, not a part
+  // Two 4.5 m cars nose to tail 1 m apart: 10 m together, two vehicles.
+  const auto two = standing_boxes({{14.0, 1.5, 0.0, 4.5, 1.8, 1.5}, {19.5, 1.5, 0.0, 4.5, 1.8, 1.5}}, 40, 22);
+  CHECK(two.objects.size() == 2);
 }

@@ -203,54 +203,17 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
                       static_cast<double>(g.y1 - g.y0)};
     double best = 1e300;
     const double g_radius = 0.5 * std::hypot(extent.l, extent.w);
+    const double reach_margin = std::max({config_.fragment_merge_margin, config_.in_line_merge_margin,
+                                          config_.standing_join_gap}) + config_.merge_margin;
     for (std::size_t h = 0; h < nh; ++h) {
       const Box2& b = hints[h].box;
       // Far from this track: none of the tests below can hold (they reach at
       // most the larger of box and reach, plus the margins, plus the group).
       const Box2& rb = hints[h].reach.l > 0.0 ? hints[h].reach : b;
-      const double track_radius = 0.5 * std::hypot(std::max(b.l, rb.l), std::max(b.w, rb.w)) +
-                                  config_.fragment_merge_margin + config_.merge_margin;
+      const double track_radius = 0.5 * std::hypot(std::max(b.l, rb.l), std::max(b.w, rb.w)) + reach_margin;
       const double dcx = b.x - g.cx, dcy = b.y - g.cy;
       if (dcx * dcx + dcy * dcy > (track_radius + g_radius) * (track_radius + g_radius)) continue;
-      // A fragment (a group with a quarter of the track's points or fewer: a
-      // roof line or a side's column of a vehicle partly outside its
-      // predicted box) also merges when it touches the track's reach: the
-      // box at least as long as its last measurement and fragment_merge_margin
-      // longer at each end. A vehicle coming into view grows along its length
-      // faster than its size estimate; across it nothing grows, so a cyclist
-      // in the next lane stays apart.
-      const bool fragment = g.n * 4 <= hints[h].num_points;
-      Box2 reach = rb;
-      // A whole group overlapping the reach itself, in line with a moving
-      // track (its centroid within the track's width), belongs to the track
-      // too: the front face of a truck whose grid still lags its measured
-      // length. Not for a standing track, whose heading the box alone may
-      // have wrong, nor for a neighbour beside it (parked cars 0.65 m apart),
-      // nor for anything larger than the track (a car a pedestrian walks to).
-      const double lateral = std::abs(-(g.cx - b.x) * std::sin(b.yaw) + (g.cy - b.y) * std::cos(b.yaw));
-      const bool in_line = hints[h].moving && g.n <= hints[h].num_points && lateral <= 0.5 * b.w;
-      // Reach grown along the heading: a fragment by fragment_merge_margin,
-      // a group in line by in_line_merge_margin (the rear wheel of a bicycle
-      // riding away behind its rider, the rear of a truck whose side is cut
-      // into pieces).
-      reach.l += 2.0 * (fragment ? config_.fragment_merge_margin : (in_line ? config_.in_line_merge_margin : 0.0));
-      bool touches = (fragment || in_line) && boxes_overlap(reach, extent, 0.0);
-      // The other part of a standing vehicle: in line, near its end, and no
-      // longer than one vehicle together with it.
-      if (!touches && hints[h].standing && !hints[h].cylinder && config_.standing_join_gap > 0.0 && lateral <= 0.5 * b.w) {
-        const double c = std::cos(b.yaw), s = std::sin(b.yaw);
-        double lo = -0.5 * b.l, hi = 0.5 * b.l;
-        for (const double px : {extent.x - 0.5 * extent.l, extent.x + 0.5 * extent.l})
-          for (const double py : {extent.y - 0.5 * extent.w, extent.y + 0.5 * extent.w}) {
-            const double a = (px - b.x) * c + (py - b.y) * s;
-            lo = std::min(lo, a);
-            hi = std::max(hi, a);
-          }
-        Box2 grown = b;
-        grown.l += 2.0 * config_.standing_join_gap;
-        touches = hi - lo <= config_.standing_join_length && boxes_overlap(grown, extent, 0.0);
-      }
-      if (!inside_box(b, config_.merge_margin, g.cx, g.cy) && !touches) continue;
+      if (!joins(g, extent, hints[h])) continue;
       const double d2 = dcx * dcx + dcy * dcy;
       if (d2 < best) {
         best = d2;
@@ -299,6 +262,51 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
     out.push_back(det);
   }
   stats.detections = static_cast<std::uint32_t>(out.size());
+}
+
+// Whether a group belongs to a track: its centroid inside the predicted box
+// (paper), or it reaches the track in one of the ways below.
+bool Detector::joins(const ClusterInfo& g, const Box2& extent, const TrackHint& hint) const noexcept {
+  const Box2& b = hint.box;
+  // A fragment (a group with a quarter of the track's points or fewer: a
+  // roof line or a side's column of a vehicle partly outside its
+  // predicted box) also merges when it touches the track's reach: the
+  // box at least as long as its last measurement and fragment_merge_margin
+  // longer at each end. A vehicle coming into view grows along its length
+  // faster than its size estimate; across it nothing grows, so a cyclist
+  // in the next lane stays apart.
+  const bool fragment = g.n * 4 <= hint.num_points;
+  Box2 reach = (hint.reach.l > 0.0 ? hint.reach : b);
+  // A whole group overlapping the reach itself, in line with a moving
+  // track (its centroid within the track's width), belongs to the track
+  // too: the front face of a truck whose grid still lags its measured
+  // length. Not for a standing track, whose heading the box alone may
+  // have wrong, nor for a neighbour beside it (parked cars 0.65 m apart),
+  // nor for anything larger than the track (a car a pedestrian walks to).
+  const double lateral = std::abs(-(g.cx - b.x) * std::sin(b.yaw) + (g.cy - b.y) * std::cos(b.yaw));
+  const bool in_line = hint.moving && g.n <= hint.num_points && lateral <= 0.5 * b.w;
+  // Reach grown along the heading: a fragment by fragment_merge_margin,
+  // a group in line by in_line_merge_margin (the rear wheel of a bicycle
+  // riding away behind its rider, the rear of a truck whose side is cut
+  // into pieces).
+  reach.l += 2.0 * (fragment ? config_.fragment_merge_margin : (in_line ? config_.in_line_merge_margin : 0.0));
+  bool touches = (fragment || in_line) && boxes_overlap(reach, extent, 0.0);
+  // The other part of a standing vehicle: in line, near its end, and no
+  // longer than one vehicle together with it.
+  if (!touches && hint.standing && !hint.cylinder && config_.standing_join_gap > 0.0 && lateral <= 0.5 * b.w) {
+    const double c = std::cos(b.yaw), s = std::sin(b.yaw);
+    double lo = -0.5 * b.l, hi = 0.5 * b.l;
+    for (const double px : {extent.x - 0.5 * extent.l, extent.x + 0.5 * extent.l})
+      for (const double py : {extent.y - 0.5 * extent.w, extent.y + 0.5 * extent.w}) {
+        const double a = (px - b.x) * c + (py - b.y) * s;
+        lo = std::min(lo, a);
+        hi = std::max(hi, a);
+      }
+    Box2 grown = b;
+    grown.l += 2.0 * config_.standing_join_gap;
+    touches = hi - lo <= config_.standing_join_length && boxes_overlap(grown, extent, 0.0);
+  }
+  return touches || inside_box(b, config_.merge_margin, g.cx, g.cy);
 }
 
 void Detector::add_cluster_points(std::uint32_t c) noexcept {

@@ -81,6 +81,7 @@ class Detector {
   void join_fragments() noexcept;
   void unite(std::uint32_t a, std::uint32_t b) noexcept;
   double join_gap_limit(const ClusterInfo& f) const noexcept;
+  bool joins(const ClusterInfo& g, const Box2& extent, const TrackHint& hint) const noexcept;
   std::uint32_t root(std::uint32_t c) noexcept;
   bool one_body(const TrackHint& a, const TrackHint& b) const noexcept;
   void claim_shared_groups(const std::vector<TrackHint>& hints) noexcept;

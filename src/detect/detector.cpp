@@ -283,7 +283,8 @@ bool Detector::joins(const ClusterInfo& g, const Box2& extent, const TrackHint& 
   // length. Not for a standing track, whose heading the box alone may
   // have wrong, nor for a neighbour beside it (parked cars 0.65 m apart),
   // nor for anything larger than the track (a car a pedestrian walks to).
-  const double lateral = std::abs(-(g.cx - b.x) * std::sin(b.yaw) + (g.cy - b.y) * std::cos(b.yaw));
+  const double c = std::cos(b.yaw), s = std::sin(b.yaw);
+  const double lateral = std::abs(-(g.cx - b.x) * s + (g.cy - b.y) * c);
   const bool in_line = hint.moving && g.n <= hint.num_points && lateral <= 0.5 * b.w;
   // Reach grown along the heading: a fragment by fragment_merge_margin,
   // a group in line by in_line_merge_margin (the rear wheel of a bicycle
@@ -294,7 +295,6 @@ bool Detector::joins(const ClusterInfo& g, const Box2& extent, const TrackHint& 
   // The other part of a standing vehicle: in line, near its end, and no
   // longer than one vehicle together with it.
   if (!touches && hint.standing && !hint.cylinder && config_.standing_join_gap > 0.0 && lateral <= 0.5 * b.w) {
-    const double c = std::cos(b.yaw), s = std::sin(b.yaw);
     double lo = -0.5 * b.l, hi = 0.5 * b.l;
     for (const double px : {extent.x - 0.5 * extent.l, extent.x + 0.5 * extent.l})
       for (const double py : {extent.y - 0.5 * extent.w, extent.y + 0.5 * extent.w}) {

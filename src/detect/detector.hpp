@@ -22,7 +22,7 @@ struct TrackHint {
   std::uint32_t num_points = 0;  // points of the track's last detection (tells a fragment from an object)
   Box2 reach;             // the box at least as large as the last measured one (fragments merge against it)
   bool moving = false;    // the track's velocity is trusted and above tracking.heading_align_speed
-  bool standing = false;  // the track's velocity is trusted and below tracking.hidden_length_speed
+  bool standing = false;  // the track's velocity is trusted and below tracking.heading_align_speed
   double vx = 0.0, vy = 0.0;  // [m/s] the track's velocity estimate
 };
 

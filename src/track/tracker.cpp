@@ -161,8 +161,7 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
   // A standing object shows the same every frame: a far top sampled sparsely
   // is what it is, and a side seen end-on will not show more (see below).
   // Young tracks (v = 0 at birth) count as moving until the velocity is known.
-  const bool moving = speed >= tracking_.heading_align_speed ||
-                      t.assoc_frames < static_cast<std::uint32_t>(tracking_.heading_align_frames);
+  const bool moving = !standing(t);
   bool with_yaw = true;
   double r_yaw = tracking_.r_yaw_deg * kDeg;
   double yaw_meas = b.yaw;
@@ -445,7 +444,7 @@ void Tracker::birth(const Detection& d, double now) noexcept {
 
 bool Tracker::standing(const Track& t) const noexcept {
   return t.assoc_frames >= static_cast<std::uint32_t>(tracking_.heading_align_frames) &&
-         std::hypot(t.x(2), t.x(3)) < tracking_.hidden_length_speed;
+         std::hypot(t.x(2), t.x(3)) < tracking_.heading_align_speed;
 }
 
 Box2 Tracker::box_of(const Track& t) const noexcept {

@@ -93,7 +93,7 @@ class Tracker {
     double meas_l = 0.0, meas_w = 0.0;  // [m] sides of the last measured box, l along the heading
     double seen_l = 0.0, seen_w = 0.0;  // [m] the longest sides measured so far (a cut box's lower bound)
     double meas_volume = 0.0;  // [m^3]
-    bool heading_from_motion = false;  // the velocity has set the heading once (lanes and the line of sight no longer do)
+    bool heading_from_motion = false;  // the velocity has set the heading once (lanes no longer do)
     std::uint32_t reversed_frames = 0;  // consecutive frames of a velocity against that heading
   };
 
@@ -107,7 +107,7 @@ class Tracker {
   void birth(const Detection& d, double now) noexcept;
   bool overlaps_track(const Box2& b) const noexcept;
   Box2 box_of(const Track& t) const noexcept;
-  bool standing(const Track& t) const noexcept;  // velocity trusted, below tracking.hidden_length_speed
+  bool standing(const Track& t) const noexcept;  // velocity trusted, below tracking.heading_align_speed
   void mark_duplicates() noexcept;
   void write(const Track& t, double now, TrackedObject& o) const noexcept;
   DimensionModel dim_model(int i) const noexcept;

@@ -31,6 +31,7 @@ Detector::Detector(const DetectionConfig& config, std::size_t max_points, std::s
   hint_next_.reserve(max_points);
   head_.reserve(max_detections);
   points_.reserve(max_points);
+  carved_.reserve(max_points);
   claim_.reserve(max_detections);
   claims_.reserve(max_points);
   rivals_.reserve(max_detections);
@@ -233,9 +234,12 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
   for (std::size_t h = 0; h < nh && out.size() < max_detections_; ++h) {
     if (head_[h] < 0 && claim_[h] < 0) continue;
     points_.clear();
+    carved_.clear();
     std::uint32_t members = 0;
     for (std::int32_t c = head_[h]; c >= 0; c = hint_next_[static_cast<std::size_t>(c)], ++members) {
+      const std::size_t start = points_.size();
       add_cluster_points(static_cast<std::uint32_t>(c));
+      carve(pts, hints[h], info_[parent_[static_cast<std::size_t>(c)]], start);
     }
     if (claim_[h] >= 0) {
       add_claimed_share(pts, hints, h);
@@ -248,6 +252,14 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
     fit(pts, &hints[h], members, det);
     out.push_back(det);
     ++stats.merged;
+    if (carved_.size() >= static_cast<std::size_t>(std::max(1, config_.min_cluster_points)) && out.size() < max_detections_) {
+      points_.swap(carved_);
+      Detection rest;
+      fit(pts, nullptr, 1, rest);
+      rest.carved = true;
+      out.push_back(rest);
+      ++stats.carved;
+    }
   }
   // ... and one per remaining group.
   for (std::size_t r = 0; r < nc && out.size() < max_detections_; ++r) {
@@ -307,6 +319,29 @@ bool Detector::joins(const ClusterInfo& g, const Box2& extent, const TrackHint& 
     touches = hi - lo <= config_.standing_join_length && boxes_overlap(grown, extent, 0.0);
   }
   return touches || inside_box(b, config_.merge_margin, g.cx, g.cy);
+}
+
+void Detector::carve(const PointCloud& pts, const TrackHint& hint, const ClusterInfo& group, std::size_t start) noexcept {
+  // A standing vehicle does not grow: of a group merged into it for lying
+  // inside its box, the points beyond its settled box (by more than
+  // carve_margin) are someone else's -- a pedestrian walking past a parked
+  // truck closer than the clustering tolerance. They are handed back as a
+  // detection of their own (carved_), so the truck keeps its size and the
+  // pedestrian its track. A group that joined from outside the box (the other
+  // part of a standing vehicle, a fragment) is kept whole.
+  const double m = config_.carve_margin;
+  if (m <= 0.0 || !hint.standing || !hint.settled || hint.cylinder) return;
+  if (!inside_box(hint.box, config_.merge_margin, group.cx, group.cy)) return;
+  std::size_t kept = start;
+  for (std::size_t k = start; k < points_.size(); ++k) {
+    const std::uint32_t p = points_[k];
+    if (inside_box(hint.box, m, pts.x[p], pts.y[p])) {
+      points_[kept++] = p;
+    } else {
+      carved_.push_back(p);
+    }
+  }
+  points_.resize(kept);
 }
 
 void Detector::add_cluster_points(std::uint32_t c) noexcept {

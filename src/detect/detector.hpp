@@ -24,6 +24,7 @@ struct TrackHint {
   bool moving = false;    // the track's velocity is trusted and above tracking.heading_align_speed
   bool standing = false;  // the track's velocity is trusted and below tracking.heading_align_speed
   double vx = 0.0, vy = 0.0;  // [m/s] the track's velocity estimate
+  bool settled = false;   // length and width settled (box = the estimate, not a young grid's)
 };
 
 struct Detection {
@@ -36,6 +37,10 @@ struct Detection {
   // its own, and it stays put while the vehicle moves along). No object has
   // that footprint: it may join a track's box but is no detection alone.
   bool radial_line = false;
+  // Points carved off a standing vehicle's detection (Detector::carve): they
+  // may update another track (a pedestrian passing it) but start none (they
+  // may be the vehicle's own, beyond a box that is still growing).
+  bool carved = false;
   std::int32_t track = -1;    // index into the hints when merged into a predicted box (A_a), else -1
   std::uint32_t num_points = 0;
   std::uint32_t num_clusters = 0;  // clusters merged into this detection
@@ -48,6 +53,7 @@ struct DetectorStats {
   std::uint32_t dropped_huge = 0;
   std::uint32_t merged = 0;     // detections made by merging into a predicted box
   std::uint32_t shared = 0;     // detections with a share of a group claimed by several pedestrian tracks
+  std::uint32_t carved = 0;     // detections made of the points beyond a standing track's box
   std::uint32_t detections = 0;
 };
 
@@ -86,6 +92,7 @@ class Detector {
   bool one_body(const TrackHint& a, const TrackHint& b) const noexcept;
   void claim_shared_groups(const std::vector<TrackHint>& hints) noexcept;
   void add_cluster_points(std::uint32_t c) noexcept;
+  void carve(const PointCloud& pts, const TrackHint& hint, const ClusterInfo& group, std::size_t start) noexcept;
   void add_claimed_share(const PointCloud& pts, const std::vector<TrackHint>& hints, std::size_t h) noexcept;
   // Fits a box to points_ (num_clusters: how many clusters they came from).
   void fit(const PointCloud& pts, const TrackHint* hint, std::uint32_t num_clusters, Detection& det) noexcept;
@@ -100,6 +107,7 @@ class Detector {
   std::vector<std::int32_t> group_head_, next_;  // per group root: linked list of its clusters
   std::vector<std::int32_t> head_, hint_next_;   // per hint: linked list of its clusters
   std::vector<std::uint32_t> points_;   // point ids of the detection being fitted
+  std::vector<std::uint32_t> carved_;   // points of a standing track's detection beyond its box
   std::vector<std::int32_t> claim_;     // per hint: the group it shares out with other claimants, -1 = none
   std::vector<std::uint32_t> claims_;   // per group root: how many hints claim it
   std::vector<std::uint32_t> rivals_;   // the other claimants of the group being shared

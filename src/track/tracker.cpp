@@ -588,6 +588,7 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
     h.moving = t.assoc_frames >= static_cast<std::uint32_t>(tracking_.heading_align_frames) &&
                std::hypot(t.x(2), t.x(3)) > tracking_.heading_align_speed;
     h.standing = standing(t);
+    h.settled = t.dims[0].stddev() < tracking_.dim_settled_std && t.dims[1].stddev() < tracking_.dim_settled_std;
     h.vx = t.x(2);
     h.vy = t.x(3);
     hints_.push_back(h);
@@ -675,7 +676,7 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
   for (std::size_t j = 0; j < nd; ++j) {
     if (det_track_[j] >= 0) continue;
     const Detection& d = detections_[j];
-    if (d.radial_line) {
+    if (d.radial_line || d.carved) {
       ++stats.births_suppressed;
       continue;
     }

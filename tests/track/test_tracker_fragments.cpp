@@ -2,6 +2,8 @@
 // suppressed, and a cluster inside a track's box is that track's.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <set>
 #include <vector>
 
@@ -102,4 +104,53 @@ TEST_CASE("Tracker: the two parts of a parked car become one track; two parked c
   // Two 4.5 m cars nose to tail 1 m apart: 10 m together, two vehicles.
   const auto two = standing_boxes({{14.0, 1.5, 0.0, 4.5, 1.8, 1.5}, {19.5, 1.5, 0.0, 4.5, 1.8, 1.5}}, 40, 22);
   CHECK(two.objects.size() == 2);
+}
+
+namespace {
+struct PassBy {
+  double max_truck_length = 0.0;  // [m] the parked truck's published length, at most (once settled)
+  int ped_frames_missed = 0;      // frames after the first 5 with no track within 0.5 m of the walker
+  std::set<std::uint32_t> ped_ids;
+};
+
+// A pedestrian walks past the rear of a parked 6.5 m truck, 0.35 m from it:
+// closer than the clustering tolerance, so for 2 s the two are one cluster.
+PassBy walk_past_parked_truck(double carve_margin) {
+  rt::DetectionConfig dc;
+  dc.carve_margin = carve_margin;
+  rt::test::TrackerRig rig(31, {}, dc);
+  const rt::test::SceneBox truck{18.5, 5.0, 0.0, 6.5, 2.2, 2.8};
+  PassBy r;
+  for (int k = 0; k < 90; ++k) {
+    const double py = 12.0 - 0.12 * k;  // 1.2 m/s along -y, passing the truck's rear (y 3.9 to 6.1) at frames 49-67
+    rig.pc.clear();
+    rt::test::add_box(rig.pc, truck, rig.rng);
+    rt::test::add_person(rig.pc, 14.75, py, rig.rng);
+    rig.tracker.step(rig.pc, kT0 + k * kFrameNs, rig.out, rig.st);
+    bool ped_seen = false;
+    for (const auto& o : rig.out.objects) {
+      if (k >= 10 && std::hypot(o.state[0] - 18.5, o.state[1] - 5.0) < 1.5) r.max_truck_length = std::max(r.max_truck_length, o.dims[0]);
+      if (std::hypot(o.state[0] - 14.75, o.state[1] - py) < 0.5) {
+        ped_seen = true;
+        if (k >= 5) r.ped_ids.insert(o.id);
+      }
+    }
+    if (k >= 5 && !ped_seen) ++r.ped_frames_missed;
+  }
+  return r;
+}
+}  // namespace
+
+TEST_CASE("Tracker: a pedestrian passing a parked truck closer than the clustering tolerance keeps its track", "[track][tracker][fragments]") {
+  // The truck stands and its size is settled: the walker's points beyond its
+  // box are carved off its detection and update the walker's own track.
+  const PassBy carved = walk_past_parked_truck(0.25);
+  CHECK(carved.max_truck_length < 7.0);
+  CHECK(carved.ped_frames_missed == 0);
+  CHECK(carved.ped_ids.size() == 1);
+  // Without carving the truck swallows the walker: the control shows the
+  // scene is the hard case.
+  const PassBy merged = walk_past_parked_truck(0.0);
+  CHECK(merged.ped_frames_missed > 5);
+  CHECK(merged.max_truck_length > 7.0);
 }

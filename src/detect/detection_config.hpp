@@ -41,6 +41,11 @@ struct DetectionConfig {
   // A whole group in line with a moving track (see Detector::detect) merges
   // when it comes within this of either end of the track's reach.
   double in_line_merge_margin = 1.0;  // [m]
+  // ... when it has at most this many times the track's last points: a
+  // vehicle coming toward the sensor gains points every frame (a truck's body
+  // that comes apart from its rear for a frame has more than the track had),
+  // while a car a pedestrian walks up to has ten times as many.
+  double in_line_max_points_ratio = 1.5;
   // Sharing (the project's addition): a group containing the predicted
   // centres of two or more pedestrian tracks at least this far apart is
   // shared out among them, each point to the nearest centre (people walking
@@ -105,6 +110,7 @@ struct DetectionConfig {
     v.field("fit_max_points", fit_max_points, {.min = 10, .max = 1e6, .doc = "points fed to the L-shape search at most (strided subsample)", .live = true});
     v.field("fragment_merge_margin", fragment_merge_margin, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "a fragment merges when within this of either end of a track's reach (its box, at least its last measured length)", .live = true});
     v.field("in_line_merge_margin", in_line_merge_margin, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "a group in line with a moving track merges when within this of either end of its reach", .live = true});
+    v.field("in_line_max_points_ratio", in_line_max_points_ratio, {.min = 0.0, .max = 100.0, .doc = "a group in line with a moving track joins it only with at most this many times the track's last points", .live = true});
     v.field("merge_margin", merge_margin, {.unit = "m", .min = 0.0, .max = 3.0, .doc = "margin around a predicted box inside which clusters are merged", .live = true});
     v.field("split_min_separation", split_min_separation, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "a group holding the predicted centres of several pedestrian tracks this far apart is shared out among them, point by point (0 = off)", .live = true});
     v.field("split_same_motion", split_same_motion, {.unit = "m/s", .min = 0.0, .max = 10.0, .doc = "claimants moving alike within this, one behind the other, are one body and do not share", .live = true});

@@ -294,10 +294,11 @@ bool Detector::joins(const ClusterInfo& g, const Box2& extent, const TrackHint& 
   // too: the front face of a truck whose grid still lags its measured
   // length. Not for a standing track, whose heading the box alone may
   // have wrong, nor for a neighbour beside it (parked cars 0.65 m apart),
-  // nor for anything larger than the track (a car a pedestrian walks to).
+  // nor for anything much larger than the track (in_line_max_points_ratio:
+  // a car a pedestrian walks to; a truck coming closer gains points).
   const double c = std::cos(b.yaw), s = std::sin(b.yaw);
   const double lateral = std::abs(-(g.cx - b.x) * s + (g.cy - b.y) * c);
-  const bool in_line = hint.moving && g.n <= hint.num_points && lateral <= 0.5 * b.w;
+  const bool in_line = hint.moving && g.n <= config_.in_line_max_points_ratio * hint.num_points && lateral <= 0.5 * b.w;
   // Reach grown along the heading: a fragment by fragment_merge_margin,
   // a group in line by in_line_merge_margin (the rear wheel of a bicycle
   // riding away behind its rider, the rear of a truck whose side is cut

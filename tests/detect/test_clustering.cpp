@@ -317,6 +317,25 @@ TEST_CASE("A whole group in line with a moving track's reach merges; beside it, 
     det.detect(pc, hints, out, st);
     for (const auto& d : out) CHECK(d.track == -1);
   }
+  SECTION("a group with more points than the track had merges up to in_line_max_points_ratio") {
+    // Coming closer, the truck gains points every frame: its face now has
+    // 1.4 times what the whole track had.
+    hints[0].num_points = static_cast<std::uint32_t>(face / 1.4);
+    det.detect(pc, hints, out, st);
+    int taken = 0;
+    for (const auto& d : out) taken += d.track == 0 ? 1 : 0;
+    CHECK(taken == 1);
+    cfg.in_line_max_points_ratio = 1.0;  // no larger than the track: the face stays apart
+    det.reconfigure(cfg);
+    det.detect(pc, hints, out, st);
+    for (const auto& d : out) CHECK(d.track == -1);
+    cfg.in_line_max_points_ratio = 1.5;
+    det.reconfigure(cfg);
+    // Ten times the track's points is no part of it (a car a pedestrian walks to).
+    hints[0].num_points = face / 10;
+    det.detect(pc, hints, out, st);
+    for (const auto& d : out) CHECK(d.track == -1);
+  }
 }
 
 TEST_CASE("Two people clustered together are shared out between their tracks; one body tracked twice is not", "[detect][share]") {

@@ -79,10 +79,13 @@ struct DetectionConfig {
   // long (one car; two queued cars are longer). The tracker deletes the
   // smaller of two standing tracks that stand so (README, "Births and
   // fragments").
-  // A standing vehicle's detection keeps only the points within carve_margin
-  // of its settled box; the rest become a detection of their own (a
-  // pedestrian passing a parked truck closer than cluster_tolerance would
-  // otherwise grow the truck's box and vanish into it). 0 = off.
+  // A standing track with a settled size (not a pedestrian) keeps only what
+  // lies within carve_margin of its box: the rest of its group becomes a
+  // detection of its own (a pedestrian passing a parked truck closer than
+  // cluster_tolerance would otherwise grow the truck's box and vanish into
+  // it). A standing vehicle (classed car, truck or motorcycle) also keeps the
+  // points inside its box when they fell into another track's group (a car
+  // manoeuvring into the slot beside it). 0 = off.
   double carve_margin = 0.25;          // [m]
   double standing_join_gap = 1.2;      // [m] 0 = off
   double standing_join_length = 5.5;   // [m]
@@ -116,7 +119,7 @@ struct DetectionConfig {
     v.field("split_same_motion", split_same_motion, {.unit = "m/s", .min = 0.0, .max = 10.0, .doc = "claimants moving alike within this, one behind the other, are one body and do not share", .live = true});
     v.field("fragment_min_z", fragment_min_z, {.unit = "m", .min = 0.0, .max = 10.0, .doc = "a cluster whose lowest point is this high is an elevated fragment (roof line) and joins the cluster in front of it; 0 = off", .live = true});
     v.field("fragment_z_tolerance", fragment_z_tolerance, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "the cluster in front must reach up to the fragment's bottom less this", .live = true});
-    v.field("carve_margin", carve_margin, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "points of a standing vehicle's detection beyond its settled box by more than this become a detection of their own (0 = off)", .live = true});
+    v.field("carve_margin", carve_margin, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "a standing vehicle owns the points within this of its settled box, and only those: the rest of its group becomes a detection of its own (0 = off)", .live = true});
     v.field("standing_join_gap", standing_join_gap, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "a group in line with a standing track within this of its box joins it (two parts of one parked vehicle); 0 = off", .live = true});
     v.field("standing_join_length", standing_join_length, {.unit = "m", .min = 0.0, .max = 30.0, .doc = "longest track and group together that still join as one standing vehicle", .live = true});
     v.field("fragment_max_gap", fragment_max_gap, {.unit = "m", .min = 0.0, .max = 20.0, .doc = "largest ground gap a fragment joins across", .live = true});

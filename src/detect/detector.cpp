@@ -32,6 +32,10 @@ Detector::Detector(const DetectionConfig& config, std::size_t max_points, std::s
   head_.reserve(max_detections);
   points_.reserve(max_points);
   carved_.reserve(max_points);
+  held_by_.reserve(max_points);
+  held_next_.reserve(max_points);
+  held_head_.reserve(max_detections);
+  holders_.reserve(max_detections);
   claim_.reserve(max_detections);
   claims_.reserve(max_points);
   rivals_.reserve(max_detections);
@@ -229,17 +233,22 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
     hint_next_[c] = head_[static_cast<std::size_t>(h)];
     head_[static_cast<std::size_t>(h)] = static_cast<std::int32_t>(c);
   }
+  hold_points(pts, hints);
   // One detection per predicted box with clusters (A_a), its share of a
-  // shared group included ...
+  // shared group and the points its box holds included ...
   for (std::size_t h = 0; h < nh && out.size() < max_detections_; ++h) {
-    if (head_[h] < 0 && claim_[h] < 0) continue;
+    if (head_[h] < 0 && claim_[h] < 0 && held_head_[h] < 0) continue;
     points_.clear();
     carved_.clear();
     std::uint32_t members = 0;
     for (std::int32_t c = head_[h]; c >= 0; c = hint_next_[static_cast<std::size_t>(c)], ++members) {
       const std::size_t start = points_.size();
-      add_cluster_points(static_cast<std::uint32_t>(c));
+      add_unheld_points(static_cast<std::uint32_t>(c));
       carve(pts, hints[h], info_[parent_[static_cast<std::size_t>(c)]], start);
+    }
+    if (held_head_[h] >= 0) {
+      for (std::int32_t p = held_head_[h]; p >= 0; p = held_next_[static_cast<std::size_t>(p)]) points_.push_back(static_cast<std::uint32_t>(p));
+      ++members;
     }
     if (claim_[h] >= 0) {
       add_claimed_share(pts, hints, h);
@@ -267,8 +276,9 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
     points_.clear();
     std::uint32_t members = 0;
     for (std::int32_t c = group_head_[r]; c >= 0; c = next_[static_cast<std::size_t>(c)], ++members) {
-      add_cluster_points(static_cast<std::uint32_t>(c));
+      add_unheld_points(static_cast<std::uint32_t>(c));
     }
+    if (points_.size() < static_cast<std::size_t>(std::max(1, config_.min_cluster_points))) continue;  // held by standing vehicles
     Detection det;
     fit(pts, nullptr, members, det);
     out.push_back(det);
@@ -345,10 +355,57 @@ void Detector::carve(const PointCloud& pts, const TrackHint& hint, const Cluster
   points_.resize(kept);
 }
 
-void Detector::add_cluster_points(std::uint32_t c) noexcept {
+bool Detector::holds(const TrackHint& hint) const noexcept {
+  return config_.carve_margin > 0.0 && hint.standing && hint.settled && hint.vehicle && !hint.cylinder;
+}
+
+void Detector::hold_points(const PointCloud& pts, const std::vector<TrackHint>& hints) noexcept {
+  // A standing vehicle keeps the points inside its settled box (grown by
+  // carve_margin), whichever group they fell into: a car manoeuvring into
+  // the slot beside it, 0.6 m away, clusters with it, and the group would
+  // otherwise go to the mover, grow its box over both and delete the parked
+  // car as its fragment. The counterpart of carve(): a standing vehicle
+  // neither grows beyond its box nor loses what lies inside it.
+  const std::size_t nh = head_.size(), nc = info_.size();
+  held_head_.assign(nh, -1);
+  holders_.clear();
+  for (std::size_t h = 0; h < nh; ++h) {
+    if (holds(hints[h])) holders_.push_back(static_cast<std::uint32_t>(h));
+  }
+  held_by_.assign(pts.size(), -1);
+  if (holders_.empty()) return;
+  held_next_.assign(pts.size(), -1);
+  const double m = config_.carve_margin;
+  const auto& clusters = clusterer_.clusters();
+  const auto& idx = clusterer_.indices();
+  for (std::size_t r = 0; r < nc; ++r) {
+    if (parent_[r] != r || (owner_[r] < 0 && owner_[r] != -1)) continue;  // no box, or shared out by claims
+    if (owner_[r] >= 0 && holds(hints[static_cast<std::size_t>(owner_[r])])) continue;  // a holder's own group: carve()
+    const ClusterInfo& g = info_[r];
+    const Box2 extent{0.5 * (g.x0 + g.x1), 0.5 * (g.y0 + g.y1), 0.0, static_cast<double>(g.x1 - g.x0),
+                      static_cast<double>(g.y1 - g.y0)};
+    for (const std::uint32_t s : holders_) {
+      if (static_cast<std::int32_t>(s) == owner_[r] || !boxes_overlap(hints[s].box, extent, m)) continue;
+      for (std::int32_t c = group_head_[r]; c >= 0; c = next_[static_cast<std::size_t>(c)]) {
+        const ClusterRange& cr = clusters[static_cast<std::size_t>(c)];
+        for (std::uint32_t k = cr.begin; k < cr.end; ++k) {
+          const std::uint32_t p = idx[k];
+          if (held_by_[p] >= 0 || !inside_box(hints[s].box, m, pts.x[p], pts.y[p])) continue;
+          held_by_[p] = static_cast<std::int32_t>(s);
+          held_next_[p] = held_head_[s];
+          held_head_[s] = static_cast<std::int32_t>(p);
+        }
+      }
+    }
+  }
+}
+
+void Detector::add_unheld_points(std::uint32_t c) noexcept {
   const ClusterRange& r = clusterer_.clusters()[c];
   const auto& idx = clusterer_.indices();
-  for (std::uint32_t k = r.begin; k < r.end; ++k) points_.push_back(idx[k]);
+  for (std::uint32_t k = r.begin; k < r.end; ++k) {
+    if (held_by_[idx[k]] < 0) points_.push_back(idx[k]);
+  }
 }
 
 // Two tracks moving alike (velocities within split_same_motion) and lying

@@ -25,6 +25,7 @@ struct TrackHint {
   bool standing = false;  // the track's velocity is trusted and below tracking.heading_align_speed
   double vx = 0.0, vy = 0.0;  // [m/s] the track's velocity estimate
   bool settled = false;   // length and width settled (box = the estimate, not a young grid's)
+  bool vehicle = false;   // classed car, truck or motorcycle
 };
 
 struct Detection {
@@ -91,8 +92,10 @@ class Detector {
   std::uint32_t root(std::uint32_t c) noexcept;
   bool one_body(const TrackHint& a, const TrackHint& b) const noexcept;
   void claim_shared_groups(const std::vector<TrackHint>& hints) noexcept;
-  void add_cluster_points(std::uint32_t c) noexcept;
   void carve(const PointCloud& pts, const TrackHint& hint, const ClusterInfo& group, std::size_t start) noexcept;
+  bool holds(const TrackHint& hint) const noexcept;
+  void hold_points(const PointCloud& pts, const std::vector<TrackHint>& hints) noexcept;
+  void add_unheld_points(std::uint32_t c) noexcept;
   void add_claimed_share(const PointCloud& pts, const std::vector<TrackHint>& hints, std::size_t h) noexcept;
   // Fits a box to points_ (num_clusters: how many clusters they came from).
   void fit(const PointCloud& pts, const TrackHint* hint, std::uint32_t num_clusters, Detection& det) noexcept;
@@ -108,6 +111,9 @@ class Detector {
   std::vector<std::int32_t> head_, hint_next_;   // per hint: linked list of its clusters
   std::vector<std::uint32_t> points_;   // point ids of the detection being fitted
   std::vector<std::uint32_t> carved_;   // points of a standing track's detection beyond its box
+  std::vector<std::int32_t> held_by_;   // per point: the standing vehicle (hint) whose box holds it, -1 = none
+  std::vector<std::int32_t> held_head_, held_next_;  // per hint / per point: linked list of held points
+  std::vector<std::uint32_t> holders_;  // hints whose boxes hold their points
   std::vector<std::int32_t> claim_;     // per hint: the group it shares out with other claimants, -1 = none
   std::vector<std::uint32_t> claims_;   // per group root: how many hints claim it
   std::vector<std::uint32_t> rivals_;   // the other claimants of the group being shared

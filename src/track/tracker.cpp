@@ -589,6 +589,8 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
                std::hypot(t.x(2), t.x(3)) > tracking_.heading_align_speed;
     h.standing = standing(t);
     h.settled = t.dims[0].stddev() < tracking_.dim_settled_std && t.dims[1].stddev() < tracking_.dim_settled_std;
+    const ObjectClass cls = argmax_class(t.cls_smoothed);
+    h.vehicle = cls == ObjectClass::kCar || cls == ObjectClass::kTruck || cls == ObjectClass::kMotorcycle;
     h.vx = t.x(2);
     h.vy = t.x(3);
     hints_.push_back(h);

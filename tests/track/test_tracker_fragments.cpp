@@ -154,3 +154,53 @@ TEST_CASE("Tracker: a pedestrian passing a parked truck closer than the clusteri
   CHECK(merged.ped_frames_missed > 5);
   CHECK(merged.max_truck_length > 7.0);
 }
+
+namespace {
+struct DriveBy {
+  std::set<std::uint32_t> parked_ids, mover_ids;  // ids published near each car (from frame 10 on)
+  double max_parked_length = 0.0;                 // [m]
+  int parked_frames_missed = 0;
+};
+
+// A car drives past a parked car, side by side 0.35 m apart (closer than the
+// clustering tolerance: one cluster while they overlap along the road).
+DriveBy drive_past_parked_car(double carve_margin) {
+  rt::DetectionConfig dc;
+  dc.carve_margin = carve_margin;
+  rt::test::TrackerRig rig(41, {}, dc);
+  const rt::test::SceneBox parked{18.0, -4.0, 0.0, 4.5, 1.8, 1.5};
+  DriveBy r;
+  for (int k = 0; k < 80; ++k) {
+    const double mx = 4.0 + 0.3 * k;  // 3 m/s along +x, beside the parked car at frames 32-68
+    rig.pc.clear();
+    rt::test::add_box(rig.pc, parked, rig.rng);
+    rt::test::add_box(rig.pc, {mx, -1.85, 0.0, 4.5, 1.8, 1.5}, rig.rng);
+    rig.tracker.step(rig.pc, kT0 + k * kFrameNs, rig.out, rig.st);
+    if (k < 10) continue;
+    bool parked_seen = false;
+    for (const auto& o : rig.out.objects) {
+      if (std::hypot(o.state[0] - 18.0, o.state[1] + 4.0) < 1.0) {
+        parked_seen = true;
+        r.parked_ids.insert(o.id);
+        r.max_parked_length = std::max(r.max_parked_length, o.dims[0]);
+      }
+      if (std::hypot(o.state[0] - mx, o.state[1] + 1.85) < 1.0) r.mover_ids.insert(o.id);
+    }
+    if (!parked_seen) ++r.parked_frames_missed;
+  }
+  return r;
+}
+}  // namespace
+
+TEST_CASE("Tracker: a car driving past a parked one closer than the clustering tolerance leaves it as it was", "[track][tracker][fragments]") {
+  // The parked car holds the points inside its settled box: the mover does
+  // not take them, its box does not grow over both, and the parked car is
+  // not deleted as its fragment.
+  const DriveBy held = drive_past_parked_car(0.25);
+  CHECK(held.parked_frames_missed == 0);
+  CHECK(held.parked_ids.size() == 1);
+  CHECK(held.mover_ids.size() == 1);
+  CHECK(held.max_parked_length < 5.0);
+  const DriveBy merged = drive_past_parked_car(0.0);  // control: without holding and carving
+  CHECK(merged.parked_frames_missed > 10);  // the mover took it
+}

@@ -191,9 +191,9 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
     const double settled = tracking_.dim_settled_std;
     bool held = false;
     for (int axis = 0; axis < 2; ++axis) {
-      const bool cut_pos = end_cut(b, d.height, axis, +1, moving), cut_neg = end_cut(b, d.height, axis, -1, moving);
+      bool cut_pos = end_cut(b, d.height, axis, +1, moving), cut_neg = end_cut(b, d.height, axis, -1, moving);
       cut[static_cast<std::size_t>(axis)] = cut_pos || cut_neg;
-      if (cut_pos == cut_neg) continue;
+      if (!cut_pos && !cut_neg) continue;
       const auto& grid = t.dims[static_cast<std::size_t>(axis)];
       const double seen = axis == 0 ? t.seen_l : t.seen_w;
       const double side = axis == 0 ? b.l : b.w;
@@ -205,6 +205,16 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
       if (known <= 0.0) continue;
       const double c = std::cos(b.yaw), s = std::sin(b.yaw);
       const double ux = axis == 0 ? c : -s, uy = axis == 0 ? s : c;
+      if (cut_pos && cut_neg) {
+        // Both ends may go on unseen (a truck passing under the pole: its top
+        // beyond the real rear is in the blind zone too). The end that lies
+        // where the prediction puts it (within tracking.end_agreement) is the
+        // real one; with neither, the box is measured as it is.
+        const double along = (t.x(0) - b.x) * ux + (t.x(1) - b.y) * uy;  // predicted centre, from the box's
+        const double e_pos = std::abs(along + 0.5 * known - 0.5 * side), e_neg = std::abs(along - 0.5 * known + 0.5 * side);
+        if (std::min(e_pos, e_neg) > tracking_.end_agreement) continue;
+        (e_pos <= e_neg ? cut_pos : cut_neg) = false;
+      }
       const double dir = cut_pos ? 1.0 : -1.0;
       const double g = 0.5 * (known - side) * dir;  // observed end + known/2
       b.x += g * ux;

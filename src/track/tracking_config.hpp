@@ -110,6 +110,9 @@ struct TrackingConfig {
   // no evidence of where the object ends: it counts as cut by the view, and
   // the box is held by its near end (a truck roof at 27 m: ~4 m between beams).
   double end_sampling_gap = 1.0;
+  // With both ends of a side cut by the view, the end within this of where
+  // the prediction puts it is the real one (a truck passing under the pole).
+  double end_agreement = 1.0;  // [m]
   double cylinder_heading_speed = 0.8;  // [m/s] cylinders measure the heading from the velocity above this speed
 
   // --- Dimension estimation (paper, section "Dimension Estimation", after Aeberhard).
@@ -223,6 +226,7 @@ struct TrackingConfig {
     v.field("heading_known_length", heading_known_length, {.unit = "m", .min = 0.0, .max = 50.0, .doc = "a settled length above this is no vehicle's width: no 90 deg snap even while young", .live = true});
     v.field("heading_square_ratio", heading_square_ratio, {.min = 1.0, .max = 5.0, .doc = "l/w below which a box is near-square (90 deg snap allowed)", .live = true});
     v.field("end_on_angle_deg", end_on_angle_deg, {.unit = "deg", .min = 0.0, .max = 89.0, .doc = "angle to the line of sight within which a side is seen end-on", .live = true});
+    v.field("end_agreement", end_agreement, {.unit = "m", .min = 0.0, .max = 10.0, .doc = "with both ends of a side cut by the view, the end within this of its predicted place is taken as real", .live = true});
     v.field("end_sampling_gap", end_sampling_gap, {.unit = "m", .min = 0.0, .max = 20.0, .doc = "a far box end sampled sparser than this counts as cut by the view (0 = never)", .live = true});
     v.field("cylinder_heading_speed", cylinder_heading_speed, {.unit = "m/s", .min = 0.0, .max = 50.0, .doc = "speed above which cylinder fits take the heading from the velocity", .live = true});
     v.field("dim_cell", dim_cell, {.unit = "m", .min = 0.01, .max = 1.0, .doc = "cell size of the dimension grids", .live = false});

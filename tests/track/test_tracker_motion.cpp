@@ -81,3 +81,47 @@ TEST_CASE("Tracker: a turning car's heading and yaw rate follow the turn", "[tra
   CHECK(yaw_err < 4.0 * kPi / 180.0);
   CHECK(rate_err < 0.15);
 }
+
+namespace {
+// A 10 m truck drives toward the pole and under it (6 m/s along -x); only the
+// points the sensor sees are kept. Returns the worst centre error while its
+// rear is 2.5 to 8 m from the pole: its front is then in the blind zone under
+// the pole, and so is the top just beyond its real rear, so both ends of the
+// visible part count as cut by the view.
+double truck_under_the_pole(double end_agreement) {
+  rt::TrackingConfig tc;
+  tc.end_agreement = end_agreement;
+  const rt::ViewLimits view = rt::make_view_limits(rt::MountingConfig{}, 0.3, 30.0, 120.0, -45.0, 45.0, 0.71);
+  rt::Tracker tracker({}, tc, 20000, view);
+  std::mt19937 rng(51);
+  PointCloud all, pc;
+  rt::ObjectList out;
+  rt::TrackerStats st;
+  double worst = 0.0;
+  for (int k = 0; k < 45; ++k) {
+    const double x = 24.0 - 0.6 * k;
+    all.clear();
+    pc.clear();
+    rt::test::add_box(all, {x, 1.8, kPi, 10.0, 2.5, 3.8}, rng);
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      if (view.visible(all.x[i], all.y[i], all.z[i])) pc.push_back(all.x[i], all.y[i], all.z[i]);
+    }
+    tracker.step(pc, 5'000'000'000LL + k * kFrameNs, out, st);
+    const double rear = x + 5.0;
+    if (rear < 2.5 || rear > 8.0) continue;
+    double best = 1e9;
+    for (const auto& o : out.objects) best = std::min(best, std::hypot(o.state[0] - x, o.state[1] - 1.8));
+    worst = std::max(worst, best);
+  }
+  return worst;
+}
+}  // namespace
+
+TEST_CASE("Tracker: a truck passing under the pole is held by its real rear when both ends of its visible part are cut", "[track][motion]") {
+  const double held = truck_under_the_pole(1.0);
+  INFO("worst centre error " << held << " m");
+  CHECK(held < 0.5);
+  // Control: with no end taken as real the box is measured as the visible
+  // part, more than a metre ahead of the truck's centre.
+  CHECK(truck_under_the_pole(0.0) > 1.0);
+}

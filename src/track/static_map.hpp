@@ -22,6 +22,14 @@ MapZone map_zone(const std::vector<MapArea>& areas, double x, double y) noexcept
 // The first lane that contains p, or nullptr.
 const Lane* lane_at(const std::vector<Lane>& lanes, double x, double y) noexcept;
 
+// Distance from p to a polygon's boundary, 0 inside it.
+double distance_to_polygon(const std::vector<std::array<double, 2>>& poly, double x, double y) noexcept;
+
+// The nearest lane within `reach` of p whose direction of travel runs along
+// `axis` [rad] (modulo 180°, within `tolerance` [rad]), or nullptr.
+const Lane* lane_along(const std::vector<Lane>& lanes, double x, double y, double axis, double reach,
+                       double tolerance) noexcept;
+
 // t_delete(p) [s] for a zone.
 double delete_time(const TrackingConfig& cfg, MapZone zone) noexcept;
 

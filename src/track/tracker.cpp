@@ -353,11 +353,13 @@ void Tracker::align_static_box(Track& t, TrackerStats& stats) const noexcept {
 void Tracker::orient_unmoved(Track& t, bool cylinder, TrackerStats& stats) const noexcept {
   // A box tells its axis, not its direction: until the motion shows it, the
   // heading in a lane is the lane's (modulo the box's 180°); outside every
-  // lane nothing tells it, and the box keeps what it has. Turned only when
+  // lane, that of the nearest lane along its axis (lane_near); with none,
+  // nothing tells it and the box keeps what it has. Turned only when
   // more than 120° off, so a box near 90° to the lane does not swing back
   // and forth. A cylinder has no heading of its own: in a lane it takes the
   // lane's, elsewhere it keeps the paper's 0°.
   const Lane* lane = lane_at(tracking_.lanes, t.x(0), t.x(1));
+  if (lane == nullptr && !cylinder) lane = lane_near(t.x(0), t.x(1), t.x(4));
   if (lane == nullptr) return;
   const double ref = lane->heading_deg * kDeg;
   if (cylinder) {
@@ -367,6 +369,13 @@ void Tracker::orient_unmoved(Track& t, bool cylinder, TrackerStats& stats) const
   if (std::cos(t.x(4) - ref) >= -0.5) return;
   t.x(4) = wrap_angle(t.x(4) + kPi);
   ++stats.heading_corrections;
+}
+
+const Lane* Tracker::lane_near(double x, double y, double axis) const noexcept {
+  // Outside every lane (a junction box): the nearest lane that runs along
+  // the box's axis, within tracking.lane_reach.
+  if (tracking_.lane_reach <= 0.0) return nullptr;
+  return lane_along(tracking_.lanes, x, y, axis, tracking_.lane_reach, 30.0 * kDeg);
 }
 
 void Tracker::refresh(Track& t, double now) noexcept {
@@ -414,6 +423,8 @@ void Tracker::birth(const Detection& d, double now) noexcept {
       b.yaw += k * kHalfPi;
       if (k % 2 == 1) std::swap(b.l, b.w);
     }
+  } else if (const Lane* near = d.cylinder ? nullptr : lane_near(b.x, b.y, b.yaw); near != nullptr) {
+    if (std::cos(b.yaw - near->heading_deg * kDeg) < 0.0) b.yaw += kPi;  // the direction only: the axis is the fit's
   }
   t.x << b.x, b.y, 0.0, 0.0, wrap_angle(b.yaw), 0.0;  // paper: v = 0, ω = 0
   t.P.setZero();

@@ -102,6 +102,7 @@ class Tracker {
   void align_heading(Track& t, bool cylinder, TrackerStats& stats) const noexcept;
   void align_static_box(Track& t, TrackerStats& stats) const noexcept;
   void orient_unmoved(Track& t, bool cylinder, TrackerStats& stats) const noexcept;
+  const Lane* lane_near(double x, double y, double axis) const noexcept;
   bool end_cut(const Box2& b, double height, int axis, int sign, bool sparse_counts) const noexcept;
   void refresh(Track& t, double now) noexcept;
   void birth(const Detection& d, double now) noexcept;

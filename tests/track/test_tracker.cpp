@@ -229,6 +229,35 @@ TEST_CASE("Tracker: a parked car takes its lane's direction; outside lanes it ke
   }
 }
 
+TEST_CASE("Tracker: a car standing in a junction takes the direction of the nearest lane along its axis", "[track][tracker][heading]") {
+  // The junction box (x 11.5 to 18.5) is in no lane. The road's lanes on
+  // either side run along the car's axis; the side street's lane, nearer
+  // (1.75 m) but across the axis, says nothing about it.
+  for (const double dir_deg : {180.0, 0.0}) {
+    Run r;
+    r.trk.lanes = {lane(0.0, 11.5, 0.0, 3.5, dir_deg), lane(18.5, 40.0, 0.0, 3.5, dir_deg),
+                   lane(11.5, 15.0, 3.5, 30.0, -90.0)};
+    Target car;
+    car.box = {14.5, 1.75, (dir_deg + 2.0) * kDeg, 4.5, 1.8, 1.5};
+    run(r, {car}, 20, 14);
+    for (std::size_t k = 0; k < r.frames.size(); ++k) {
+      REQUIRE(r.frames[k].objects.size() == 1);
+      INFO("direction " << dir_deg << " frame " << k);
+      CHECK(heading_error_deg(r.frames[k].objects[0], car.box.yaw) < 8.0);
+    }
+  }
+  SECTION("without lane_reach the fit's [0, 180) convention stands: the car facing -x is born facing +x") {
+    Run r;
+    r.trk.lane_reach = 0.0;
+    r.trk.lanes = {lane(0.0, 11.5, 0.0, 3.5, 180.0), lane(18.5, 40.0, 0.0, 3.5, 180.0)};
+    Target car;
+    car.box = {14.5, 1.75, 182.0 * kDeg, 4.5, 1.8, 1.5};
+    run(r, {car}, 3, 14);
+    REQUIRE(r.frames[0].objects.size() == 1);
+    CHECK(heading_error_deg(r.frames[0].objects[0], car.box.yaw) > 170.0);
+  }
+}
+
 TEST_CASE("Tracker: a box seen end-on is born along its lane", "[track][tracker][heading]") {
   // Only the rear face (1.8 m wide, 0.4 m deep) of a car waiting in a lane
   // going +y: the fit says l = 1.8 along x; the lane says the car points +y.

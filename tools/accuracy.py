@@ -34,14 +34,12 @@ TARGETS = {  # the observer issue's targets over the whole library
 # Targets the observer does not meet yet: --check reports them as MISSED but
 # does not fail on them (every other target is asserted). Each entry names
 # the figure it had when it was listed; remove it as soon as the target is met.
-OPEN = {  # figures of 2026-12-14 (session 4: lanes, standing tracks, parked parts joined), one seed
-    "pose_rmse_m": "0.361 m",
-    "dimension_rmse_m": "0.524 m",
-    "orientation_rmse_deg": "21.5 deg",
-    "mota": "0.847",
-    "id_switches_per_50_gt_tracks": "27.6",
-    "class_accuracy": "0.904",
-    "existence_false_mean": "0.517",
+OPEN = {  # figures of 2026-12-20 (session 5: standing boxes own what they cover, in-line joins, cut ends, junctions), one seed
+    "dimension_rmse_m": "0.421 m",
+    "orientation_rmse_deg": "7.6 deg",
+    "id_switches_per_50_gt_tracks": "9.8",
+    "class_accuracy": "0.927",
+    "existence_false_mean": "0.480",
 }
 
 

@@ -372,9 +372,12 @@ void Detector::hold_points(const PointCloud& pts, const std::vector<TrackHint>& 
   for (std::size_t h = 0; h < nh; ++h) {
     if (holds(hints[h])) holders_.push_back(static_cast<std::uint32_t>(h));
   }
-  held_by_.assign(pts.size(), -1);
+  // Point ids come from the clusterer, which keeps at most the reserved
+  // max_points: sizing to that bound never reallocates.
+  const std::size_t np = std::min(pts.size(), held_by_.capacity());
+  held_by_.assign(np, -1);
   if (holders_.empty()) return;
-  held_next_.assign(pts.size(), -1);
+  held_next_.assign(np, -1);
   const double m = config_.carve_margin;
   const auto& clusters = clusterer_.clusters();
   const auto& idx = clusterer_.indices();

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -83,8 +84,17 @@ TEST_CASE("SIGHUP with an invalid file keeps the old configuration in force", "[
 
   write_file("dds: {domain_id: " + dom + ", diagnostics_period_s: 0.2}\npreprocess: {voxel_leaf: 0.2}\n");
   daemon.signal(SIGHUP);
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
-  CHECK(hash_now() != before);
+  // The new hash shows once the reload is through: under a sanitizer on a
+  // loaded machine that takes longer than any fixed sleep, so read on until
+  // it shows (or 15 s pass).
+  const auto changed = [&] {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(15);
+    while (std::chrono::steady_clock::now() < until) {
+      if (hash_now() != before) return true;
+    }
+    return false;
+  };
+  CHECK(changed());
 
   daemon.signal(SIGTERM);
   CHECK(daemon.wait_exit(std::chrono::seconds(10)) == 0);

@@ -38,7 +38,7 @@ OPEN = {  # figures of 2026-12-20 (session 5: standing boxes own what they cover
     "dimension_rmse_m": "0.421 m",
     "orientation_rmse_deg": "7.6 deg",
     "id_switches_per_50_gt_tracks": "9.8",
-    "class_accuracy": "0.927",
+    "class_accuracy": "0.958",
     "existence_false_mean": "0.480",
 }
 
@@ -152,7 +152,9 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("scenarios", nargs="*")
     ap.add_argument("--build", default=os.path.join(root, "build/release"))
-    ap.add_argument("--out", default=None, help="keep the outputs here (default: a temporary folder)")
+    ap.add_argument("--out", default=None,
+                    help="keep the outputs (captures, tracks, evaluations) here; by default they go to a temporary "
+                         "folder that is removed at the end (a 4-seed run writes about 1.4 GB)")
     ap.add_argument("--json", default=None, help="write the per-scenario and pooled figures here")
     ap.add_argument("--min-hits", type=int, default=10, help="ground truth with fewer lidar returns is not scored")
     ap.add_argument("--check", action="store_true", help="exit 1 if a pooled figure misses its target")
@@ -168,7 +170,8 @@ def main():
     scenarios = a.scenarios or sorted(
         os.path.join(root, "tests/scenarios", f) for f in os.listdir(os.path.join(root, "tests/scenarios"))
         if f.endswith(".yaml"))
-    out = a.out or tempfile.mkdtemp(prefix="rt-accuracy-")
+    scratch = None if a.out else tempfile.TemporaryDirectory(prefix="rt-accuracy-")
+    out = a.out or scratch.name
     domain = 171 + os.getpid() % 30  # tests use 1-170, tools/soak.sh 201-230
     runs = []
     for path in scenarios:
@@ -207,7 +210,7 @@ def main():
         print(f"  {k:32s} {v:10.3f}   target {op} {target}   {status}")
     if a.json:
         json.dump({"scenarios": dict(results), "pooled": total}, open(a.json, "w"), indent=1)
-    print(f"outputs in {out}")
+    print(f"outputs in {out}" if a.out else "outputs removed (--out DIR keeps them)")
     open_missed = [k for k in open_targets if k in total and k not in failed]
     if a.check and open_missed:
         print("accuracy: NOT asserted (open, see OPEN in tools/accuracy.py): " + ", ".join(open_missed))

@@ -43,7 +43,7 @@ ClassVector classify_dimension(const TrackingConfig& cfg, int dim, double d, dou
 }
 
 ClassVector classify(const TrackingConfig& cfg, double l, double l_std, double w, double w_std,
-                     double speed, double h, double h_std, bool length_hidden) noexcept {
+                     double speed, double h, double h_std, bool length_hidden, bool min_speed_applies) noexcept {
   const ClassVector pl = classify_dimension(cfg, 0, l, l_std, length_hidden);
   const ClassVector pw = classify_dimension(cfg, 1, w, w_std);
   ClassVector c{};
@@ -57,7 +57,7 @@ ClassVector classify(const TrackingConfig& cfg, double l, double l_std, double w
       const double vmax = cfg.class_priors[static_cast<std::size_t>(j)].max_speed;
       c[static_cast<std::size_t>(j)] *= 1.0 / (1.0 + std::exp((speed - vmax) / 0.5));  // 0.5 m/s soft edge
       const double vmin = cfg.class_priors[static_cast<std::size_t>(j)].min_speed;
-      if (length_hidden && vmin > 0.0) c[static_cast<std::size_t>(j)] *= 1.0 / (1.0 + std::exp((vmin - speed) / 0.5));
+      if (length_hidden && min_speed_applies && vmin > 0.0) c[static_cast<std::size_t>(j)] *= 1.0 / (1.0 + std::exp((vmin - speed) / 0.5));
     }
   }
   normalise(c);

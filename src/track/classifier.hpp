@@ -24,8 +24,11 @@ ClassVector classify_dimension(const TrackingConfig& cfg, int dim, double d, dou
 // The instantaneous class vector from the estimated l and w (and speed [m/s],
 // and height h [m]; < 0 to ignore either). length_hidden: l is a lower bound
 // (TrackingConfig::hidden_length_speed), and the classes' min_speed applies.
+// min_speed_applies: the classes' min_speed applies (moving along the line of
+// sight; not for an object standing end-on).
 ClassVector classify(const TrackingConfig& cfg, double l, double l_std, double w, double w_std,
-                     double speed, double h = -1.0, double h_std = 0.0, bool length_hidden = false) noexcept;
+                     double speed, double h = -1.0, double h_std = 0.0, bool length_hidden = false,
+                     bool min_speed_applies = true) noexcept;
 
 // Temporal smoothing of the class vector: c_s <- β c_s + (1 - β) c.
 void smooth_classes(ClassVector& smoothed, const ClassVector& instant, double beta) noexcept;

@@ -394,14 +394,23 @@ void Tracker::refresh(Track& t, double now) noexcept {
   const bool speed_known = t.assoc_frames >= static_cast<std::uint32_t>(tracking_.heading_align_frames);
   const double speed = std::hypot(t.x(2), t.x(3));
   // Moving along the line of sight: only the front or the back is seen.
-  bool length_hidden = false;
+  bool length_hidden = false, standing_hidden = false;
+  const double range = std::hypot(t.x(0), t.x(1));
+  const double along_los = std::cos(tracking_.hidden_length_angle_deg * kDeg);
   if (speed_known && speed >= tracking_.hidden_length_speed && tracking_.hidden_length_angle_deg > 0.0) {
-    const double range = std::hypot(t.x(0), t.x(1));
     const double c = range > 1e-6 ? std::abs(t.x(0) * t.x(2) + t.x(1) * t.x(3)) / (range * speed) : 0.0;
-    length_hidden = c >= std::cos(tracking_.hidden_length_angle_deg * kDeg);
+    length_hidden = c >= along_los;
+  } else if (standing(t) && tracking_.hidden_length_angle_deg > 0.0 && range > 1e-6) {
+    // Standing in a lane that runs along the line of sight (a motorcycle
+    // waiting at the junction, seen from the front): the same, except that
+    // its speed says nothing of its class.
+    if (const Lane* lane = lane_at(tracking_.lanes, t.x(0), t.x(1)); lane != nullptr) {
+      const double h = lane->heading_deg * kDeg;
+      standing_hidden = std::abs(t.x(0) * std::cos(h) + t.x(1) * std::sin(h)) / range >= along_los;
+    }
   }
   t.cls = classify(tracking_, l, t.dims[0].stddev(), w, t.dims[1].stddev(), speed_known ? speed : -1.0,
-                   t.dims[2].mean(), t.dims[2].stddev(), length_hidden);
+                   t.dims[2].mean(), t.dims[2].stddev(), length_hidden || standing_hidden, length_hidden);
   smooth_classes(t.cls_smoothed, t.cls, tracking_.class_smoothing);
 }
 

@@ -258,6 +258,35 @@ TEST_CASE("Tracker: a car standing in a junction takes the direction of the near
   }
 }
 
+TEST_CASE("Tracker: a motorcycle waiting end-on in a lane is no pedestrian", "[track][tracker][class]") {
+  // Waiting at the junction, pointing at the pole down a lane that runs
+  // along the line of sight: only its 0.8 m front shows, about a
+  // pedestrian's footprint. Standing in that lane its length is a lower
+  // bound (as when riding along the line of sight), without the speed rule.
+  const auto last_class = [](bool with_lane) {
+    Run r;
+    if (with_lane) r.trk.lanes = {lane(0.0, 40.0, -1.75, 1.75, 180.0)};
+    Target moto;
+    moto.box = {20.0, 0.0, kPi, 2.2, 0.8, 1.4};
+    run(r, {moto}, 40, 15);
+    REQUIRE(r.frames.back().objects.size() == 1);
+    return r.frames.back().objects[0].object_class;
+  };
+  CHECK(last_class(true) == rt::ObjectClass::kMotorcycle);
+  // Control: without the lane the short front reads as a pedestrian.
+  CHECK(last_class(false) == rt::ObjectClass::kPedestrian);
+  SECTION("a pedestrian standing in that lane stays a pedestrian") {
+    Run r;
+    r.trk.lanes = {lane(0.0, 40.0, -1.75, 1.75, 180.0)};
+    Target person;
+    person.box = {20.0, 0.0, 0.0, 0.5, 0.5, 1.7};
+    person.person = true;
+    run(r, {person}, 40, 16);
+    REQUIRE(r.frames.back().objects.size() == 1);
+    CHECK(r.frames.back().objects[0].object_class == rt::ObjectClass::kPedestrian);
+  }
+}
+
 TEST_CASE("Tracker: a box seen end-on is born along its lane", "[track][tracker][heading]") {
   // Only the rear face (1.8 m wide, 0.4 m deep) of a car waiting in a lane
   // going +y: the fit says l = 1.8 along x; the lane says the car points +y.

@@ -247,6 +247,7 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
       }
     }
   }
+  t.length_cut = cut[0];
   kf_update(t.x, t.P, Eigen::Vector3d(b.x, b.y, yaw_meas), with_yaw, tracking_.r_pos, r_yaw);
   t.x(0) += grow_x;
   t.x(1) += grow_y;
@@ -409,8 +410,11 @@ void Tracker::refresh(Track& t, double now) noexcept {
       standing_hidden = std::abs(t.x(0) * std::cos(h) + t.x(1) * std::sin(h)) / range >= along_los;
     }
   }
+  // A length cut by the view (the range limit, the blind zone under the
+  // pole, a sparsely sampled far top) is as much a lower bound.
+  const bool cut_hidden = tracking_.cut_length_lower_bound && t.length_cut;
   t.cls = classify(tracking_, l, t.dims[0].stddev(), w, t.dims[1].stddev(), speed_known ? speed : -1.0,
-                   t.dims[2].mean(), t.dims[2].stddev(), length_hidden || standing_hidden, length_hidden);
+                   t.dims[2].mean(), t.dims[2].stddev(), length_hidden || standing_hidden || cut_hidden, length_hidden);
   smooth_classes(t.cls_smoothed, t.cls, tracking_.class_smoothing);
 }
 

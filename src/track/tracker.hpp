@@ -94,6 +94,7 @@ class Tracker {
     double seen_l = 0.0, seen_w = 0.0;  // [m] the longest sides measured so far (a cut box's lower bound)
     double meas_volume = 0.0;  // [m^3]
     bool heading_from_motion = false;  // the velocity has set the heading once (lanes no longer do)
+    bool length_cut = false;   // the last measurement's length was cut by the view (a lower bound)
     std::uint32_t reversed_frames = 0;  // consecutive frames of a velocity against that heading
   };
 

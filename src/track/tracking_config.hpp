@@ -169,6 +169,11 @@ struct TrackingConfig {
   // P(L >= l) instead of the density at l, and the class's min_speed applies
   // (the project's rule; the paper's node misclassified exactly that cyclist).
   double hidden_length_speed = 1.0;      // [m/s]
+  // A track whose last measured length was cut by the view (tracker's
+  // end_cut: the range limit, the field of view, the blind zone under the
+  // pole, a sparsely sampled far top) is classified on P(L >= l) too (a car
+  // coming out of the blind zone shows 2.3 m, a motorcycle's length).
+  bool cut_length_lower_bound = true;
   double hidden_length_angle_deg = 30.0; // [deg]
 
   // --- Object management.
@@ -254,6 +259,7 @@ struct TrackingConfig {
     v.section("truck", class_priors[4], "truck size prior");
     v.field("other_density_scale", other_density_scale, {.min = 0.0, .max = 100.0, .doc = "scale of the flat likelihood of the class other", .live = true});
     v.field("hidden_length_speed", hidden_length_speed, {.unit = "m/s", .min = 0.0, .max = 100.0, .doc = "a track this fast moving along the line of sight has its length hidden (classified on P(L >= l) and the classes' min_speed)", .live = true});
+    v.field("cut_length_lower_bound", cut_length_lower_bound, {.doc = "a length cut by the view is a lower bound for the classifier (P(L >= l))", .live = true});
     v.field("hidden_length_angle_deg", hidden_length_angle_deg, {.unit = "deg", .min = 0.0, .max = 90.0, .doc = "half-angle around the line of sight within which the length is hidden (0 = never)", .live = true});
     v.field("class_smoothing", class_smoothing, {.min = 0.0, .max = 0.999, .doc = "memory of the smoothed class", .live = true});
     v.field("t_delete_visible", t_delete_visible, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "deletion time in visible areas", .live = true});

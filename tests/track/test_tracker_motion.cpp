@@ -83,6 +83,38 @@ TEST_CASE("Tracker: a turning car's heading and yaw rate follow the turn", "[tra
 }
 
 namespace {
+// A tracker that knows the default mounting's view (30 m, 120 deg, +-45 deg
+// beams, the blind zone under the pole), fed only the points of a box that
+// the sensor sees.
+struct PoleRig {
+  rt::ViewLimits view = rt::make_view_limits(rt::MountingConfig{}, 0.3, 30.0, 120.0, -45.0, 45.0, 0.71);
+  rt::Tracker tracker;
+  std::mt19937 rng;
+  PointCloud all, pc;
+  rt::ObjectList out;
+  rt::TrackerStats st;
+
+  PoleRig(const rt::TrackingConfig& tc, unsigned seed) : tracker({}, tc, 20000, view), rng(seed) {}
+  // One frame of `b`; returns how many of its points the sensor does not see.
+  std::size_t step(const rt::test::SceneBox& b, int k) {
+    all.clear();
+    pc.clear();
+    rt::test::add_box(all, b, rng);
+    std::size_t hidden = 0;
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      if (view.visible(all.x[i], all.y[i], all.z[i])) {
+        pc.push_back(all.x[i], all.y[i], all.z[i]);
+      } else {
+        ++hidden;
+      }
+    }
+    tracker.step(pc, 5'000'000'000LL + k * kFrameNs, out, st);
+    return hidden;
+  }
+};
+}  // namespace
+
+namespace {
 // A 10 m truck drives toward the pole and under it (6 m/s along -x); only the
 // points the sensor sees are kept. Returns the worst centre error while its
 // rear is 2.5 to 8 m from the pole: its front is then in the blind zone under
@@ -91,26 +123,15 @@ namespace {
 double truck_under_the_pole(double end_agreement) {
   rt::TrackingConfig tc;
   tc.end_agreement = end_agreement;
-  const rt::ViewLimits view = rt::make_view_limits(rt::MountingConfig{}, 0.3, 30.0, 120.0, -45.0, 45.0, 0.71);
-  rt::Tracker tracker({}, tc, 20000, view);
-  std::mt19937 rng(51);
-  PointCloud all, pc;
-  rt::ObjectList out;
-  rt::TrackerStats st;
+  PoleRig rig(tc, 51);
   double worst = 0.0;
   for (int k = 0; k < 45; ++k) {
     const double x = 24.0 - 0.6 * k;
-    all.clear();
-    pc.clear();
-    rt::test::add_box(all, {x, 1.8, kPi, 10.0, 2.5, 3.8}, rng);
-    for (std::size_t i = 0; i < all.size(); ++i) {
-      if (view.visible(all.x[i], all.y[i], all.z[i])) pc.push_back(all.x[i], all.y[i], all.z[i]);
-    }
-    tracker.step(pc, 5'000'000'000LL + k * kFrameNs, out, st);
+    rig.step({x, 1.8, kPi, 10.0, 2.5, 3.8}, k);
     const double rear = x + 5.0;
     if (rear < 2.5 || rear > 8.0) continue;
     double best = 1e9;
-    for (const auto& o : out.objects) best = std::min(best, std::hypot(o.state[0] - x, o.state[1] - 1.8));
+    for (const auto& o : rig.out.objects) best = std::min(best, std::hypot(o.state[0] - x, o.state[1] - 1.8));
     worst = std::max(worst, best);
   }
   return worst;
@@ -124,4 +145,39 @@ TEST_CASE("Tracker: a truck passing under the pole is held by its real rear when
   // Control: with no end taken as real the box is measured as the visible
   // part, more than a metre ahead of the truck's centre.
   CHECK(truck_under_the_pole(0.0) > 1.0);
+}
+
+namespace {
+// A car drives into view across the 30 m range limit (6 m/s toward the pole,
+// 4.5 m to the side); only the points the sensor sees are kept. Returns how
+// many of the frames in which its rear is still out of range publish it as a
+// car (counted from its fifth frame).
+int car_into_range(bool cut_length_lower_bound, int& frames) {
+  rt::TrackingConfig tc;
+  tc.cut_length_lower_bound = cut_length_lower_bound;
+  PoleRig rig(tc, 52);
+  int as_car = 0;
+  frames = 0;
+  for (int k = 0; k < 20; ++k) {
+    const std::size_t hidden = rig.step({33.5 - 0.6 * k, 4.5, kPi, 4.6, 1.85, 1.5}, k);
+    if (hidden == 0 || k < 5 || rig.out.objects.size() != 1) continue;
+    ++frames;
+    as_car += rig.out.objects[0].object_class == rt::ObjectClass::kCar ? 1 : 0;
+  }
+  return as_car;
+}
+}  // namespace
+
+TEST_CASE("Tracker: a car coming into range is a car while its rear is still out of range", "[track][class]") {
+  int frames = 0;
+  const int held = car_into_range(true, frames);
+  INFO(held << " of " << frames << " frames published as a car");
+  REQUIRE(frames >= 3);
+  CHECK(held == frames);
+  // Control: the visible part's length taken as the length, the car is
+  // something smaller in some of those frames.
+  int frames_control = 0;
+  const int control = car_into_range(false, frames_control);
+  INFO("control: " << control << " of " << frames_control);
+  CHECK(control < frames_control);
 }

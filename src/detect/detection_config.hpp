@@ -79,6 +79,8 @@ struct DetectionConfig {
   // long (one car; two queued cars are longer). The tracker deletes the
   // smaller of two standing tracks that stand so (README, "Births and
   // fragments").
+  double standing_join_gap = 1.2;      // [m] 0 = off
+  double standing_join_length = 5.5;   // [m]
   // A standing track with a settled size (not a pedestrian) keeps only what
   // lies within carve_margin of its box: the rest of its group becomes a
   // detection of its own (a pedestrian passing a parked truck closer than
@@ -87,8 +89,6 @@ struct DetectionConfig {
   // points inside its box when they fell into another track's group (a car
   // manoeuvring into the slot beside it). 0 = off.
   double carve_margin = 0.25;          // [m]
-  double standing_join_gap = 1.2;      // [m] 0 = off
-  double standing_join_length = 5.5;   // [m]
   // A cluster whose ground footprint is at most radial_line_width across the
   // line of sight and at least radial_line_length (and 3 times its width)
   // along it is a radial line (Detection::radial_line). 0 = off.

@@ -11,6 +11,11 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDeg = kPi / 180.0;
 
+// A group's ground-plane extent as an axis-aligned box.
+Box2 extent_of(float x0, float x1, float y0, float y1) noexcept {
+  return {0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.0, static_cast<double>(x1 - x0), static_cast<double>(y1 - y0)};
+}
+
 bool inside_box(const Box2& b, double margin, double x, double y) noexcept {
   const double c = std::cos(b.yaw), s = std::sin(b.yaw);
   const double dx = x - b.x, dy = y - b.y;
@@ -204,8 +209,7 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
   for (std::size_t r = 0; r < nc; ++r) {
     if (parent_[r] != r || owner_[r] < -1) continue;  // no box, or shared out by claims
     const ClusterInfo& g = info_[r];
-    const Box2 extent{0.5 * (g.x0 + g.x1), 0.5 * (g.y0 + g.y1), 0.0, static_cast<double>(g.x1 - g.x0),
-                      static_cast<double>(g.y1 - g.y0)};
+    const Box2 extent = extent_of(g.x0, g.x1, g.y0, g.y1);
     double best = 1e300;
     const double g_radius = 0.5 * std::hypot(extent.l, extent.w);
     const double reach_margin = std::max({config_.fragment_merge_margin, config_.in_line_merge_margin,
@@ -267,7 +271,6 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
       fit(pts, nullptr, 1, rest);
       rest.carved = true;
       out.push_back(rest);
-      ++stats.carved;
     }
   }
   // ... and one per remaining group.
@@ -341,8 +344,7 @@ void Detector::carve(const PointCloud& pts, const TrackHint& hint, const Cluster
   // pedestrian its track. A group that joined from outside the box (the other
   // part of a standing vehicle, a fragment) is kept whole.
   const double m = config_.carve_margin;
-  if (m <= 0.0 || !hint.standing || !hint.settled || hint.cylinder) return;
-  if (!inside_box(hint.box, config_.merge_margin, group.cx, group.cy)) return;
+  if (!carves(hint) || !inside_box(hint.box, config_.merge_margin, group.cx, group.cy)) return;
   std::size_t kept = start;
   for (std::size_t k = start; k < points_.size(); ++k) {
     const std::uint32_t p = points_[k];
@@ -355,9 +357,11 @@ void Detector::carve(const PointCloud& pts, const TrackHint& hint, const Cluster
   points_.resize(kept);
 }
 
-bool Detector::holds(const TrackHint& hint) const noexcept {
-  return config_.carve_margin > 0.0 && hint.standing && hint.settled && hint.vehicle && !hint.cylinder;
+bool Detector::carves(const TrackHint& hint) const noexcept {
+  return config_.carve_margin > 0.0 && hint.standing && hint.settled && !hint.cylinder;
 }
+
+bool Detector::holds(const TrackHint& hint) const noexcept { return carves(hint) && hint.vehicle; }
 
 void Detector::hold_points(const PointCloud& pts, const std::vector<TrackHint>& hints) noexcept {
   // A standing vehicle keeps the points inside its settled box (grown by
@@ -372,21 +376,20 @@ void Detector::hold_points(const PointCloud& pts, const std::vector<TrackHint>& 
   for (std::size_t h = 0; h < nh; ++h) {
     if (holds(hints[h])) holders_.push_back(static_cast<std::uint32_t>(h));
   }
+  if (holders_.empty()) return;  // add_unheld_points() then takes every point without a lookup
   // Point ids come from the clusterer, which keeps at most the reserved
   // max_points: sizing to that bound never reallocates.
   const std::size_t np = std::min(pts.size(), held_by_.capacity());
   held_by_.assign(np, -1);
-  if (holders_.empty()) return;
   held_next_.assign(np, -1);
   const double m = config_.carve_margin;
   const auto& clusters = clusterer_.clusters();
   const auto& idx = clusterer_.indices();
   for (std::size_t r = 0; r < nc; ++r) {
-    if (parent_[r] != r || (owner_[r] < 0 && owner_[r] != -1)) continue;  // no box, or shared out by claims
+    if (parent_[r] != r || owner_[r] < -1) continue;  // no box, or shared out by claims
     if (owner_[r] >= 0 && holds(hints[static_cast<std::size_t>(owner_[r])])) continue;  // a holder's own group: carve()
     const ClusterInfo& g = info_[r];
-    const Box2 extent{0.5 * (g.x0 + g.x1), 0.5 * (g.y0 + g.y1), 0.0, static_cast<double>(g.x1 - g.x0),
-                      static_cast<double>(g.y1 - g.y0)};
+    const Box2 extent = extent_of(g.x0, g.x1, g.y0, g.y1);
     for (const std::uint32_t s : holders_) {
       if (static_cast<std::int32_t>(s) == owner_[r] || !boxes_overlap(hints[s].box, extent, m)) continue;
       for (std::int32_t c = group_head_[r]; c >= 0; c = next_[static_cast<std::size_t>(c)]) {
@@ -406,8 +409,9 @@ void Detector::hold_points(const PointCloud& pts, const std::vector<TrackHint>& 
 void Detector::add_unheld_points(std::uint32_t c) noexcept {
   const ClusterRange& r = clusterer_.clusters()[c];
   const auto& idx = clusterer_.indices();
+  const bool any_held = !holders_.empty();
   for (std::uint32_t k = r.begin; k < r.end; ++k) {
-    if (held_by_[idx[k]] < 0) points_.push_back(idx[k]);
+    if (!any_held || held_by_[idx[k]] < 0) points_.push_back(idx[k]);
   }
 }
 

@@ -54,7 +54,6 @@ struct DetectorStats {
   std::uint32_t dropped_huge = 0;
   std::uint32_t merged = 0;     // detections made by merging into a predicted box
   std::uint32_t shared = 0;     // detections with a share of a group claimed by several pedestrian tracks
-  std::uint32_t carved = 0;     // detections made of the points beyond a standing track's box
   std::uint32_t detections = 0;
 };
 
@@ -93,7 +92,8 @@ class Detector {
   bool one_body(const TrackHint& a, const TrackHint& b) const noexcept;
   void claim_shared_groups(const std::vector<TrackHint>& hints) noexcept;
   void carve(const PointCloud& pts, const TrackHint& hint, const ClusterInfo& group, std::size_t start) noexcept;
-  bool holds(const TrackHint& hint) const noexcept;
+  bool carves(const TrackHint& hint) const noexcept;  // keeps only what its box covers
+  bool holds(const TrackHint& hint) const noexcept;   // ... and takes what its box covers from other groups
   void hold_points(const PointCloud& pts, const std::vector<TrackHint>& hints) noexcept;
   void add_unheld_points(std::uint32_t c) noexcept;
   void add_claimed_share(const PointCloud& pts, const std::vector<TrackHint>& hints, std::size_t h) noexcept;

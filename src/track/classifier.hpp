@@ -23,9 +23,9 @@ ClassVector classify_dimension(const TrackingConfig& cfg, int dim, double d, dou
 
 // The instantaneous class vector from the estimated l and w (and speed [m/s],
 // and height h [m]; < 0 to ignore either). length_hidden: l is a lower bound
-// (TrackingConfig::hidden_length_speed), and the classes' min_speed applies.
-// min_speed_applies: the classes' min_speed applies (moving along the line of
-// sight; not for an object standing end-on).
+// (only the front or back is seen, or the view cut it). min_speed_applies
+// (with length_hidden): the classes' min_speed applies, because the track
+// moves along the line of sight (TrackingConfig::hidden_length_speed).
 ClassVector classify(const TrackingConfig& cfg, double l, double l_std, double w, double w_std,
                      double speed, double h = -1.0, double h_std = 0.0, bool length_hidden = false,
                      bool min_speed_applies = true) noexcept;

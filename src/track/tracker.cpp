@@ -394,27 +394,28 @@ void Tracker::refresh(Track& t, double now) noexcept {
   t.existence = existence(tracking_, t.age_frames, t.history).p;
   const bool speed_known = t.assoc_frames >= static_cast<std::uint32_t>(tracking_.heading_align_frames);
   const double speed = std::hypot(t.x(2), t.x(3));
-  // Moving along the line of sight: only the front or the back is seen.
-  bool length_hidden = false, standing_hidden = false;
+  // The length is a lower bound when only the front or the back is seen:
+  // moving along the line of sight (then the classes' min_speed applies
+  // too), standing in a lane that runs along it (a motorcycle waiting at the
+  // junction, pointing at the pole: its speed says nothing of its class), or
+  // cut by the view in the last measurement (the range limit, the blind zone
+  // under the pole, a sparsely sampled far top).
   const double range = std::hypot(t.x(0), t.x(1));
-  const double along_los = std::cos(tracking_.hidden_length_angle_deg * kDeg);
-  if (speed_known && speed >= tracking_.hidden_length_speed && tracking_.hidden_length_angle_deg > 0.0) {
-    const double c = range > 1e-6 ? std::abs(t.x(0) * t.x(2) + t.x(1) * t.x(3)) / (range * speed) : 0.0;
-    length_hidden = c >= along_los;
-  } else if (standing(t) && tracking_.hidden_length_angle_deg > 0.0 && range > 1e-6) {
-    // Standing in a lane that runs along the line of sight (a motorcycle
-    // waiting at the junction, seen from the front): the same, except that
-    // its speed says nothing of its class.
+  const auto along_line_of_sight = [&](double dx, double dy) {  // (dx, dy) a unit direction
+    return tracking_.hidden_length_angle_deg > 0.0 && range > 1e-6 &&
+           std::abs(t.x(0) * dx + t.x(1) * dy) / range >= std::cos(tracking_.hidden_length_angle_deg * kDeg);
+  };
+  const bool moving_along = speed_known && speed > 0.0 && speed >= tracking_.hidden_length_speed &&
+                            along_line_of_sight(t.x(2) / speed, t.x(3) / speed);
+  bool standing_along = false;
+  if (!moving_along && standing(t)) {
     if (const Lane* lane = lane_at(tracking_.lanes, t.x(0), t.x(1)); lane != nullptr) {
-      const double h = lane->heading_deg * kDeg;
-      standing_hidden = std::abs(t.x(0) * std::cos(h) + t.x(1) * std::sin(h)) / range >= along_los;
+      standing_along = along_line_of_sight(std::cos(lane->heading_deg * kDeg), std::sin(lane->heading_deg * kDeg));
     }
   }
-  // A length cut by the view (the range limit, the blind zone under the
-  // pole, a sparsely sampled far top) is as much a lower bound.
-  const bool cut_hidden = tracking_.cut_length_lower_bound && t.length_cut;
+  const bool cut = tracking_.cut_length_lower_bound && t.length_cut;
   t.cls = classify(tracking_, l, t.dims[0].stddev(), w, t.dims[1].stddev(), speed_known ? speed : -1.0,
-                   t.dims[2].mean(), t.dims[2].stddev(), length_hidden || standing_hidden || cut_hidden, length_hidden);
+                   t.dims[2].mean(), t.dims[2].stddev(), moving_along || standing_along || cut, moving_along);
   smooth_classes(t.cls_smoothed, t.cls, tracking_.class_smoothing);
 }
 
@@ -612,7 +613,9 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
     TrackHint h;
     h.box = {t.x(0), t.x(1), t.x(4), t.dims[0].mean(), t.dims[1].mean()};
     const auto ped = static_cast<std::size_t>(ObjectClass::kPedestrian);
-    h.cylinder = argmax_class(t.cls_smoothed) == ObjectClass::kPedestrian && t.cls_smoothed[ped] > 0.5;
+    const ObjectClass cls = argmax_class(t.cls_smoothed);
+    h.cylinder = cls == ObjectClass::kPedestrian && t.cls_smoothed[ped] > 0.5;
+    h.vehicle = cls == ObjectClass::kCar || cls == ObjectClass::kTruck || cls == ObjectClass::kMotorcycle;
     h.num_points = t.num_points;
     // The last measured box is the least the object covers: a box coming
     // into view grows faster than its grid (fragments are merged against it).
@@ -623,8 +626,6 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
                std::hypot(t.x(2), t.x(3)) > tracking_.heading_align_speed;
     h.standing = standing(t);
     h.settled = t.dims[0].stddev() < tracking_.dim_settled_std && t.dims[1].stddev() < tracking_.dim_settled_std;
-    const ObjectClass cls = argmax_class(t.cls_smoothed);
-    h.vehicle = cls == ObjectClass::kCar || cls == ObjectClass::kTruck || cls == ObjectClass::kMotorcycle;
     h.vx = t.x(2);
     h.vy = t.x(3);
     hints_.push_back(h);

@@ -71,6 +71,22 @@ struct DetectionConfig {
   double fragment_min_z = 1.0;            // [m]
   double fragment_z_tolerance = 0.3;      // [m]
   double fragment_max_gap = 5.0;          // [m]
+  // A roof line beside a side column: at the range limit a vehicle shows its
+  // face, the last beam on its roof, and one column down its side seen at a
+  // grazing angle; the column holds the roof line down to the ground, so the
+  // pair is no elevated fragment by its lowest point, and it stands still
+  // while the vehicle moves under it. Such a cluster also joins the cluster
+  // in front of it (as above, with the bottom of its points above
+  // fragment_min_z as its bottom) when its points below fragment_min_z lie
+  // within side_column_width across the line of sight (one column), its
+  // points above span at least side_roof_width across it (a roof; a
+  // pedestrian whose legs are hidden but for one column has shoulders
+  // narrower than that), and the cluster in front is a face turned to the
+  // sensor, its points at most side_support_depth deep along the line of
+  // sight (a whole vehicle in front is another vehicle). 0 = off.
+  double side_column_width = 0.1;         // [m]
+  double side_roof_width = 1.0;           // [m]
+  double side_support_depth = 0.4;        // [m]
   // A standing vehicle seen from a pole is often two clusters: its roof rows
   // lie a beam spacing apart (1.2 m on a car roof at 19 m) and its side is
   // hidden by the car parked next to it. A group in line with a standing
@@ -122,6 +138,9 @@ struct DetectionConfig {
     v.field("carve_margin", carve_margin, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "a standing vehicle owns the points within this of its settled box, and only those: the rest of its group becomes a detection of its own (0 = off)", .live = true});
     v.field("standing_join_gap", standing_join_gap, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "a group in line with a standing track within this of its box joins it (two parts of one parked vehicle); 0 = off", .live = true});
     v.field("standing_join_length", standing_join_length, {.unit = "m", .min = 0.0, .max = 30.0, .doc = "longest track and group together that still join as one standing vehicle", .live = true});
+    v.field("side_column_width", side_column_width, {.unit = "m", .min = 0.0, .max = 1.0, .doc = "a cluster whose points below fragment_min_z are one column this narrow across the line of sight, beside a roof line, joins the face in front of it like an elevated fragment (0 = off)", .live = true});
+    v.field("side_roof_width", side_roof_width, {.unit = "m", .min = 0.0, .max = 10.0, .doc = "... when its points above fragment_min_z span at least this across the line of sight", .live = true});
+    v.field("side_support_depth", side_support_depth, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "... and the cluster in front is at most this deep along the line of sight (a face turned to the sensor)", .live = true});
     v.field("fragment_max_gap", fragment_max_gap, {.unit = "m", .min = 0.0, .max = 20.0, .doc = "largest ground gap a fragment joins across", .live = true});
     v.field("radial_line_width", radial_line_width, {.unit = "m", .min = 0.0, .max = 2.0, .doc = "a footprint at most this wide across the line of sight (and long along it) is a radial line: no detection on its own (0 = off)", .live = true});
     v.field("radial_line_length", radial_line_length, {.unit = "m", .min = 0.0, .max = 20.0, .doc = "shortest radial line", .live = true});

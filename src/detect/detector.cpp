@@ -91,6 +91,29 @@ void Detector::summarise(const PointCloud& pts) noexcept {
       ci.b_lo = std::min(ci.b_lo, b);
       ci.b_hi = std::max(ci.b_hi, b);
     }
+    // Across the line of sight: the spread of the points below fragment_min_z
+    // (one column down a side seen at a grazing angle) and of those above;
+    // along it, the spread of all (a face turned to the sensor is shallow).
+    double lo_a = 1e300, lo_b = -1e300, hi_a = 1e300, hi_b = -1e300, d_a = 1e300, d_b = -1e300;
+    ci.z0_high = ci.z1;
+    const auto min_z = static_cast<float>(config_.fragment_min_z);
+    for (std::uint32_t k = r.begin; k < r.end; ++k) {
+      const std::uint32_t p = idx[k];
+      const double a = -pts.x[p] * sb + pts.y[p] * cb, d = pts.x[p] * cb + pts.y[p] * sb;
+      d_a = std::min(d_a, d);
+      d_b = std::max(d_b, d);
+      if (pts.z[p] >= min_z) {
+        ci.z0_high = std::min(ci.z0_high, pts.z[p]);
+        hi_a = std::min(hi_a, a);
+        hi_b = std::max(hi_b, a);
+      } else {
+        lo_a = std::min(lo_a, a);
+        lo_b = std::max(lo_b, a);
+      }
+    }
+    ci.low_across = lo_b >= lo_a ? lo_b - lo_a : 0.0;
+    ci.high_across = hi_b >= hi_a ? hi_b - hi_a : 0.0;
+    ci.depth = d_b - d_a;
     // Nearest point of the extent to the sensor (0 when the sensor is above it).
     const double nx = std::clamp(0.0, static_cast<double>(ci.x0), static_cast<double>(ci.x1));
     const double ny = std::clamp(0.0, static_cast<double>(ci.y0), static_cast<double>(ci.y1));
@@ -98,10 +121,10 @@ void Detector::summarise(const PointCloud& pts) noexcept {
   }
 }
 
-double Detector::join_gap_limit(const ClusterInfo& f) const noexcept {
-  // Two adjacent beams (Δθ apart) hit a horizontal surface at height z0,
-  // seen at ground range ρ, Δρ ≈ (ρ² + Δh²) / Δh · Δθ apart; allow 1.5 of that.
-  const double spacing = view_.beam_gap(f.r_near, static_cast<double>(f.z0));
+double Detector::join_gap_limit(const ClusterInfo& f, float bottom) const noexcept {
+  // Two adjacent beams (Δθ apart) hit a horizontal surface at the fragment's
+  // bottom, seen at ground range ρ, Δρ ≈ (ρ² + Δh²) / Δh · Δθ apart; allow 1.5 of that.
+  const double spacing = view_.beam_gap(f.r_near, static_cast<double>(bottom));
   return spacing > 0.0 ? std::min(config_.fragment_max_gap, 1.5 * spacing) : config_.fragment_max_gap;
 }
 
@@ -117,14 +140,22 @@ void Detector::join_fragments() noexcept {
   for (std::size_t c = 0; c < nc; ++c) parent_[c] = static_cast<std::uint32_t>(c);
   for (std::size_t f = 0; f < nc && config_.fragment_min_z > 0.0; ++f) {
     const ClusterInfo& fi = info_[f];
-    if (!fi.usable || fi.huge || fi.z0 < config_.fragment_min_z) continue;
-    const double limit = join_gap_limit(fi);
+    if (!fi.usable || fi.huge) continue;
+    // Elevated (nothing below fragment_min_z), or a roof line held down by
+    // one column of a side seen at a grazing angle.
+    const bool elevated = fi.z0 >= config_.fragment_min_z;
+    const bool side = !elevated && config_.side_column_width > 0.0 && fi.z1 >= config_.fragment_min_z &&
+                      fi.low_across <= config_.side_column_width && fi.high_across >= config_.side_roof_width;
+    if (!elevated && !side) continue;
+    const float bottom = elevated ? fi.z0 : fi.z0_high;
+    const double limit = join_gap_limit(fi, bottom);
     double best = 1e300;
     std::int64_t best_s = -1;
     for (std::size_t s = 0; s < nc; ++s) {
       const ClusterInfo& si = info_[s];
       if (s == f || !si.usable || si.r_near >= fi.r_near) continue;  // the support is nearer to the sensor
-      if (si.z1 + config_.fragment_z_tolerance < fi.z0) continue;    // and reaches up to the fragment
+      if (si.z1 + config_.fragment_z_tolerance < bottom) continue;    // and reaches up to the fragment
+      if (side && si.depth > config_.side_support_depth) continue;  // and, for a side's, is a face toward the sensor
       // The ground gap between the two extents (0 when they overlap).
       const double gx = std::max({0.0, static_cast<double>(si.x0 - fi.x1), static_cast<double>(fi.x0 - si.x1)});
       const double gy = std::max({0.0, static_cast<double>(si.y0 - fi.y1), static_cast<double>(fi.y0 - si.y1)});

@@ -76,6 +76,9 @@ class Detector {
     double cx = 0, cy = 0;                      // centroid [m]
     float x0 = 0, x1 = 0, y0 = 0, y1 = 0;       // ground-plane extent [m]
     float z0 = 0, z1 = 0;                       // lowest and highest point [m]
+    float z0_high = 0;                          // lowest point at or above fragment_min_z [m] (z1 when none)
+    double low_across = 0, high_across = 0;     // spread across the line of sight of the points below / at or above fragment_min_z [m]
+    double depth = 0;                           // spread of the points along the line of sight [m]
     double r_near = 0;                          // ground range of the extent's nearest point [m]
     double bearing = 0, b_lo = 0, b_hi = 0;     // centroid bearing, extent's bearings relative to it [rad]
     std::uint32_t n = 0;
@@ -86,7 +89,7 @@ class Detector {
   void summarise(const PointCloud& pts) noexcept;
   void join_fragments() noexcept;
   void unite(std::uint32_t a, std::uint32_t b) noexcept;
-  double join_gap_limit(const ClusterInfo& f) const noexcept;
+  double join_gap_limit(const ClusterInfo& f, float bottom) const noexcept;
   bool joins(const ClusterInfo& g, const Box2& extent, const TrackHint& hint) const noexcept;
   std::uint32_t root(std::uint32_t c) noexcept;
   bool one_body(const TrackHint& a, const TrackHint& b) const noexcept;

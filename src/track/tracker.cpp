@@ -425,8 +425,10 @@ void Tracker::birth(const Detection& d, double now) noexcept {
   if (next_id_ == 0) next_id_ = 1;  // 0 is never an id
   // The fit gives the axis, not the direction (yaw in [0°, 180°), w <= l):
   // a box born in a lane takes the lane's heading (the side along it is l),
-  // elsewhere the fit's (the paper's convention). A cylinder is born at the
-  // paper's 0°, or along its lane.
+  // elsewhere that of the nearest lane along its axis, or else pointing away
+  // from the sensor (the fit's [0°, 180°) is the paper's convention; see
+  // tracking.birth_away_from_sensor). A cylinder is born at the paper's 0°,
+  // or along its lane.
   Box2 b = d.box;
   if (const Lane* lane = lane_at(tracking_.lanes, b.x, b.y); lane != nullptr) {
     const double ref = lane->heading_deg * kDeg;
@@ -439,6 +441,8 @@ void Tracker::birth(const Detection& d, double now) noexcept {
     }
   } else if (const Lane* near = d.cylinder ? nullptr : lane_near(b.x, b.y, b.yaw); near != nullptr) {
     if (std::cos(b.yaw - near->heading_deg * kDeg) < 0.0) b.yaw += kPi;  // the direction only: the axis is the fit's
+  } else if (!d.cylinder && tracking_.birth_away_from_sensor && std::cos(b.yaw - std::atan2(b.y, b.x)) < 0.0) {
+    b.yaw += kPi;  // away from the sensor (tracking.birth_away_from_sensor)
   }
   t.x << b.x, b.y, 0.0, 0.0, wrap_angle(b.yaw), 0.0;  // paper: v = 0, ω = 0
   t.P.setZero();

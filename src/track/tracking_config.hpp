@@ -185,10 +185,17 @@ struct TrackingConfig {
   // a box that has not moved takes the direction of the nearest lane within
   // lane_reach that runs along its axis (within 30°: a car crossing a
   // junction, between the lanes it comes from and goes to); with none it
-  // keeps the heading its fit was born with (yaw in [0°, 180°), the paper's
-  // convention: the fit gives the axis, not the direction; README "Lanes").
+  // keeps the heading it was born with (the fit gives the axis, not the
+  // direction: birth_away_from_sensor below; README "Lanes").
   std::vector<Lane> lanes;
   double lane_reach = 5.0;         // [m] 0 = only inside lanes
+  // A box born with no lane to give it a direction (and not a cylinder)
+  // points away from the sensor (cos(yaw - bearing) >= 0) instead of along
+  // the fit's [0°, 180°) convention, whose seam at 0° is the sensor's own
+  // axis: a car parked along it was born 0° or 180° by a degree of fit
+  // noise. The seam moves to boxes across the line of sight. Its velocity,
+  // once trusted, still sets the heading.
+  bool birth_away_from_sensor = true;
   int max_tracks = 256;            // preallocated capacity; births beyond it are refused
   // An unassociated box overlapping a track's box (grown by this margin) is a
   // fragment of that object (a part the merging missed), not a new object:
@@ -266,6 +273,7 @@ struct TrackingConfig {
     v.field("t_delete_occluded", t_delete_occluded, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "deletion time in occluded areas", .live = true});
     v.field("t_delete_outside", t_delete_outside, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "deletion time outside the map", .live = true});
     v.list("areas", areas, "static map of visible and occluded polygons");
+    v.field("birth_away_from_sensor", birth_away_from_sensor, {.doc = "a box born outside every lane's reach points away from the sensor (false: the fit's [0, 180) deg)", .live = true});
     v.field("lane_reach", lane_reach, {.unit = "m", .min = 0.0, .max = 100.0, .doc = "a box outside every lane takes the direction of the nearest lane within this that runs along its axis (0 = only inside lanes)", .live = true});
     v.list("lanes", lanes, "lanes with their direction of travel: the heading of a box that has not moved yet");
     v.field("duplicate_in_line_gap", duplicate_in_line_gap, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "two tracks moving alike one right behind the other within this gap are one body: the smaller is deleted (0 = off)", .live = true});

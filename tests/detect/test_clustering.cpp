@@ -215,6 +215,80 @@ TEST_CASE("Elevated fragments (roof scan lines) join the cluster in front of the
   }
 }
 
+namespace {
+// What the e1r on the 5.9 m pole sees of a car at the 30 m range limit (the
+// simulator's points, straight road, 1.8 s): its face at x = 26.05 (four
+// beams, 0.4 to 1.4 m), one column down its near side at y = 0.82 (the beams
+// hit it at fixed places as they climb), and the last beam in range on its
+// roof at x = 27.53. The side column and the roof line are one cluster,
+// 0.9 m behind the face; its lowest point is 0.2 m up.
+void car_at_the_range_limit(PointCloud& pc, double face_depth = 0.0) {
+  for (double y = 1.06; y <= 2.61; y += 0.27) {
+    for (const double z : {0.40, 0.74, 1.07, 1.40}) {
+      pc.push_back(26.05F, static_cast<float>(y), static_cast<float>(z));
+      // A deeper support: the car in front seen along its side.
+      for (double d = 0.2; d <= face_depth; d += 0.2) pc.push_back(static_cast<float>(26.05 - d), 1.06F, static_cast<float>(z));
+    }
+  }
+  const float side[5][3] = {{26.97F, 0.82F, 0.21F}, {27.13F, 0.83F, 0.52F}, {27.23F, 0.83F, 0.85F}, {27.34F, 0.82F, 1.18F}, {27.51F, 0.83F, 1.50F}};
+  for (const auto& p : side) pc.push_back(p[0], p[1], p[2]);
+  for (double y = 1.10; y <= 2.51; y += 0.28) pc.push_back(27.53F, static_cast<float>(y), 1.50F);
+}
+}  // namespace
+
+TEST_CASE("A roof line held down by one column of a grazing side joins the face in front of it", "[detect][fragments]") {
+  const rt::MountingConfig pole;
+  const auto view = rt::make_view_limits(pole, 0.5, 30.0, 120.0, -45.0, 45.0, 0.71);
+  rt::DetectionConfig cfg;
+  cfg.min_cluster_points = 3;
+  std::vector<rt::Detection> out;
+  rt::DetectorStats st;
+  PointCloud pc;
+  car_at_the_range_limit(pc);
+  SECTION("joined: one car") {
+    rt::Detector det(cfg, pc.size(), 16, view);
+    det.detect(pc, {}, out, st);
+    CHECK(st.clusters == 2);
+    REQUIRE(out.size() == 1);
+    CHECK(out[0].num_clusters == 2);
+    CHECK(out[0].num_points == pc.size());
+  }
+  SECTION("off (side_column_width 0): two objects") {
+    cfg.side_column_width = 0.0;
+    rt::Detector det(cfg, pc.size(), 16, view);
+    det.detect(pc, {}, out, st);
+    CHECK(out.size() == 2);
+  }
+  SECTION("a whole vehicle in front, 1.6 m deep, is another vehicle") {
+    pc.clear();
+    car_at_the_range_limit(pc, 1.6);
+    rt::Detector det(cfg, pc.size(), 16, view);
+    det.detect(pc, {}, out, st);
+    CHECK(out.size() == 2);
+  }
+  SECTION("a pedestrian behind a face, legs hidden but for one column, keeps apart") {
+    pc.clear();
+    // The face (a car's rear) at x = 12.6; the pedestrian 0.6 m behind it,
+    // within the beam gap at 13 m and beyond the clustering tolerance.
+    for (double y = -2.1; y <= -0.89; y += 0.2) {
+      for (const double z : {0.2, 0.6, 1.0, 1.4}) pc.push_back(12.6F, static_cast<float>(y), static_cast<float>(z));
+    }
+    for (const double z : {0.3, 0.6, 0.9}) pc.push_back(13.2F, -1.5F, static_cast<float>(z));
+    for (double y = -1.75; y <= -1.24; y += 0.1) {
+      for (const double z : {1.1, 1.3, 1.5, 1.7}) pc.push_back(13.2F, static_cast<float>(y), static_cast<float>(z));
+    }
+    rt::Detector det(cfg, pc.size(), 16, view);
+    det.detect(pc, {}, out, st);
+    CHECK(out.size() == 2);
+    SECTION("control: side_roof_width 0.4 takes shoulders for a roof") {
+      cfg.side_roof_width = 0.4;
+      det.reconfigure(cfg);
+      det.detect(pc, {}, out, st);
+      CHECK(out.size() == 1);
+    }
+  }
+}
+
 TEST_CASE("A radial line (one column down a side seen at a grazing angle) is marked; a rear face or a person is not", "[detect][fragments]") {
   std::mt19937 rng(8);
   PointCloud pc;

@@ -208,9 +208,10 @@ TEST_CASE("Tracker: a parked car takes its lane's direction; outside lanes it ke
       }
     }
   }
-  SECTION("outside every lane: the fit's axis, held") {
+  SECTION("outside every lane: the fit's axis, pointing away from the sensor, held") {
     // Nothing tells the direction: the box is born along its axis as the fit
-    // gives it (yaw in [0, 180), the paper's convention) and keeps it.
+    // gives it, pointing away from the sensor (tracking.birth_away_from_sensor),
+    // and keeps it.
     for (const double y : {-8.0, 8.0}) {
       Run r;
       r.trk.lanes = {lane(0.0, 40.0, 20.0, 24.0, 0.0)};  // elsewhere
@@ -220,12 +221,42 @@ TEST_CASE("Tracker: a parked car takes its lane's direction; outside lanes it ke
       REQUIRE(r.frames[0].objects.size() == 1);
       const double h0 = r.frames[0].objects[0].state[4];
       CHECK(std::abs(std::sin(h0 - car.box.yaw)) < std::sin(8.0 * kDeg));  // along the axis
+      CHECK(std::cos(h0 - std::atan2(y, 12.0)) > 0.0);                      // away from the sensor
       for (const auto& f : r.frames) {
         REQUIRE(f.objects.size() == 1);
         INFO("y " << y);
         CHECK(heading_error_deg(f.objects[0], h0) < 8.0);
       }
     }
+  }
+}
+
+TEST_CASE("Tracker: a car parked along the sensor's axis is born pointing away, whichever side of 0 deg its fit falls", "[track][tracker][heading]") {
+  // No lane: the fit's [0, 180) convention has its seam at 0 deg, the
+  // sensor's own axis, and a car parked along it was born 0 or 180 deg by a
+  // degree of fit noise. Pointing away from the sensor, every one is born
+  // within the fit's error of 0 deg and stays there.
+  for (const double y : {-6.0, 3.0}) {  // a side in view (end-on, the fit has only the face's axis)
+    for (const double yaw_deg : {-3.0, -1.0, 0.0, 2.0}) {
+      Run r;
+      Target car;
+      car.box = {18.0, y, yaw_deg * kDeg, 4.6, 1.8, 1.5};
+      run(r, {car}, 20, 15);
+      for (std::size_t k = 0; k < r.frames.size(); ++k) {
+        REQUIRE(r.frames[k].objects.size() == 1);
+        INFO("y " << y << " yaw " << yaw_deg << " frame " << k);
+        CHECK(heading_error_deg(r.frames[k].objects[0], car.box.yaw) < 8.0);
+      }
+    }
+  }
+  SECTION("control: with the fit's convention a car at -3 deg is born at 177 deg") {
+    Run r;
+    r.trk.birth_away_from_sensor = false;
+    Target car;
+    car.box = {18.0, 3.0, -3.0 * kDeg, 4.6, 1.8, 1.5};
+    run(r, {car}, 3, 15);
+    REQUIRE(r.frames[0].objects.size() == 1);
+    CHECK(heading_error_deg(r.frames[0].objects[0], car.box.yaw) > 170.0);
   }
 }
 
@@ -246,7 +277,7 @@ TEST_CASE("Tracker: a car standing in a junction takes the direction of the near
       CHECK(heading_error_deg(r.frames[k].objects[0], car.box.yaw) < 8.0);
     }
   }
-  SECTION("without lane_reach the fit's [0, 180) convention stands: the car facing -x is born facing +x") {
+  SECTION("without lane_reach nothing gives the direction: the car facing -x is born pointing away (+x)") {
     Run r;
     r.trk.lane_reach = 0.0;
     r.trk.lanes = {lane(0.0, 11.5, 0.0, 3.5, 180.0), lane(18.5, 40.0, 0.0, 3.5, 180.0)};

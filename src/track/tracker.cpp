@@ -737,6 +737,7 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
   if (out.objects.capacity() < tracks_.capacity()) out.objects.reserve(tracks_.capacity());  // first call only
   for (const Track& t : tracks_) {
     if (t.existence < tracking_.publish_min_existence) continue;  // hidden, kept internally
+    if (t.assoc_frames < static_cast<std::uint32_t>(tracking_.publish_min_associations)) continue;  // not confirmed yet
     out.objects.emplace_back();
     write(t, now, out.objects.back());
   }

@@ -215,6 +215,13 @@ struct TrackingConfig {
   // objects). Hidden tracks are kept, predicted and updated internally; they
   // appear as soon as their existence rises. 0 publishes every track.
   double publish_min_existence = 0.0;  // [1]
+  // ... and only tracks associated in at least this many frames, their
+  // birth included (the project's choice): a track in its birth frame has
+  // no velocity, no class (the paper's "other", not classified yet) and an
+  // undecided existence (0.5), and a cluster seen once is as often a
+  // fragment as an object. From its second association on it is published,
+  // 100 ms after it was first seen. 1 publishes every track from its birth.
+  int publish_min_associations = 2;    // [frames]
 
   template <class V> void visit(V& v) {
     v.field("gate_distance", gate_distance, {.unit = "m", .min = 0.1, .max = 20.0, .doc = "association gate c_max", .live = true});
@@ -279,6 +286,7 @@ struct TrackingConfig {
     v.field("duplicate_in_line_gap", duplicate_in_line_gap, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "two tracks moving alike one right behind the other within this gap are one body: the smaller is deleted (0 = off)", .live = true});
     v.field("duplicate_same_motion", duplicate_same_motion, {.unit = "m/s", .min = 0.0, .max = 10.0, .doc = "velocity difference below which two in-line tracks move alike", .live = true});
     v.field("birth_overlap_margin", birth_overlap_margin, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "an unassociated box overlapping a track box grown by this margin starts no track", .live = true});
+    v.field("publish_min_associations", publish_min_associations, {.unit = "frames", .min = 1, .max = 100, .doc = "tracks associated in fewer frames (birth included) are kept internally but not published", .live = true});
     v.field("publish_min_existence", publish_min_existence, {.min = 0.0, .max = 1.0, .doc = "tracks with a lower existence probability are kept internally but not published", .live = true});
     v.field("max_tracks", max_tracks, {.min = 1, .max = 4096, .doc = "track capacity", .live = false});
   }

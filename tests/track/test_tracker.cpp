@@ -34,7 +34,7 @@ rt::test::SceneBox at(const Target& t, double time) {
 
 struct Run {
   rt::DetectionConfig det;
-  rt::TrackingConfig trk;
+  rt::TrackingConfig trk = rt::test::from_birth({});
   std::vector<rt::ObjectList> frames;
   std::vector<rt::TrackerStats> stats;
 };

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <set>
 #include <vector>
 
@@ -79,6 +80,38 @@ TEST_CASE("Tracker: publish_min_existence hides young tracks but keeps them", "[
   CHECK(hidden_first);
   CHECK(shown_later);
   CHECK(id == 1);  // the hidden track itself, not a new one
+}
+
+TEST_CASE("Tracker: a track is published from its second association; a cluster seen once never", "[track][tracker][existence]") {
+  // The default (tracking.publish_min_associations 2), not the tests' from_birth.
+  auto run = [](const rt::TrackingConfig& tc, std::vector<std::size_t>& published, std::vector<std::uint32_t>& ids) {
+    rt::Tracker tracker({}, tc, 20000);
+    rt::PointCloud pc;
+    rt::ObjectList out;
+    rt::TrackerStats st;
+    std::mt19937 rng(6);
+    for (int k = 0; k < 6; ++k) {
+      pc.clear();
+      car_with_inner_blob(pc, 12.0, false);
+      if (k == 2) rt::test::add_person(pc, 6.0, 5.0, rng);  // one frame only
+      tracker.step(pc, kT0 + k * kFrameNs, out, st);
+      published.push_back(out.objects.size());
+      for (const auto& o : out.objects) ids.push_back(o.id);
+    }
+  };
+  std::vector<std::size_t> published;
+  std::vector<std::uint32_t> ids;
+  run(rt::TrackingConfig{}, published, ids);
+  CHECK(published == std::vector<std::size_t>{0, 1, 1, 1, 1, 1});  // the person seen once: never
+  CHECK(std::set<std::uint32_t>(ids.begin(), ids.end()) == std::set<std::uint32_t>{1});  // the car's own track
+  SECTION("control: publish_min_associations 1 publishes both from their birth") {
+    rt::TrackingConfig tc;
+    tc.publish_min_associations = 1;
+    published.clear();
+    ids.clear();
+    run(tc, published, ids);
+    CHECK(published == std::vector<std::size_t>{1, 1, 2, 1, 1, 1});
+  }
 }
 
 namespace {

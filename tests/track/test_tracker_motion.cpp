@@ -94,7 +94,7 @@ struct PoleRig {
   rt::ObjectList out;
   rt::TrackerStats st;
 
-  PoleRig(const rt::TrackingConfig& tc, unsigned seed) : tracker({}, tc, 20000, view), rng(seed) {}
+  PoleRig(const rt::TrackingConfig& tc, unsigned seed) : tracker({}, rt::test::from_birth(tc), 20000, view), rng(seed) {}
   // One frame of `b`; returns how many of its points the sensor does not see.
   std::size_t step(const rt::test::SceneBox& b, int k) {
     all.clear();

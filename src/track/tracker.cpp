@@ -89,6 +89,25 @@ bool Tracker::end_cut(const Box2& b, double height, int axis, int sign, bool spa
   return false;
 }
 
+bool Tracker::out_of_view(const Track& t) const noexcept {
+  // Every corner of the box and its centre, at the bottom and the top,
+  // outside the sensor's view (range, field of view, the blind zone under
+  // the pole): nothing of it can be seen, and nothing will update it there.
+  if (!view_.known) return false;
+  const double c = std::cos(t.x(4)), s = std::sin(t.x(4));
+  const double hl = 0.5 * t.dims[0].mean(), hw = 0.5 * t.dims[1].mean();
+  const double top = std::max(0.5, t.dims[2].mean());
+  for (const double a : {-1.0, 0.0, 1.0}) {
+    for (const double b : {-1.0, 0.0, 1.0}) {
+      const double x = t.x(0) + a * hl * c - b * hw * s, y = t.x(1) + a * hl * s + b * hw * c;
+      for (const double z : {0.3, top}) {
+        if (view_.visible(x, y, z)) return false;
+      }
+    }
+  }
+  return true;
+}
+
 void Tracker::reset() noexcept {
   tracks_.clear();
   have_stamp_ = false;
@@ -702,7 +721,8 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
   std::size_t kept = 0;
   for (std::size_t i = 0; i < nt; ++i) {
     Track& t = tracks_[i];
-    const double t_del = delete_time(tracking_, map_zone(tracking_.areas, t.x(0), t.x(1)));
+    double t_del = delete_time(tracking_, map_zone(tracking_.areas, t.x(0), t.x(1)));
+    if (tracking_.delete_out_of_view && !t.associated && out_of_view(t)) t_del = 0.0;
     if (now - t.last_update_t > t_del + 1e-9 || duplicate_[i] != 0) {
       ++stats.deletions;
       stats.duplicates += duplicate_[i];

@@ -110,6 +110,7 @@ class Tracker {
   bool overlaps_track(const Box2& b) const noexcept;
   Box2 box_of(const Track& t) const noexcept;
   bool standing(const Track& t) const noexcept;  // velocity trusted, below tracking.heading_align_speed
+  bool out_of_view(const Track& t) const noexcept;  // no part of its box is in the sensor's view
   void mark_duplicates() noexcept;
   void write(const Track& t, double now, TrackedObject& o) const noexcept;
   DimensionModel dim_model(int i) const noexcept;

@@ -180,6 +180,13 @@ struct TrackingConfig {
   double t_delete_visible = 1.0;   // [s] paper: 1 s
   double t_delete_occluded = 2.0;  // [s] paper: up to 2 s
   double t_delete_outside = 0.0;   // [s] paper: 0 s outside the map (only when a map is configured)
+  // A track not associated this frame whose whole box has left the sensor's
+  // view (beyond the range, outside the field of view, in the blind zone
+  // under the pole) is deleted at once, as outside the map: nothing can
+  // update it there, and coasting it for t_delete_visible published a box
+  // where no object can be seen (the project's generalisation of the
+  // paper's 0 s outside the map to the view the mounting gives).
+  bool delete_out_of_view = true;
   std::vector<MapArea> areas;      // static map; empty = everywhere visible
   // Lanes with their direction of travel (empty = none). Outside every lane
   // a box that has not moved takes the direction of the nearest lane within
@@ -278,6 +285,7 @@ struct TrackingConfig {
     v.field("class_smoothing", class_smoothing, {.min = 0.0, .max = 0.999, .doc = "memory of the smoothed class", .live = true});
     v.field("t_delete_visible", t_delete_visible, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "deletion time in visible areas", .live = true});
     v.field("t_delete_occluded", t_delete_occluded, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "deletion time in occluded areas", .live = true});
+    v.field("delete_out_of_view", delete_out_of_view, {.doc = "an unassociated track whose whole box is out of the sensor's view is deleted at once", .live = true});
     v.field("t_delete_outside", t_delete_outside, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "deletion time outside the map", .live = true});
     v.list("areas", areas, "static map of visible and occluded polygons");
     v.field("birth_away_from_sensor", birth_away_from_sensor, {.doc = "a box born outside every lane's reach points away from the sensor (false: the fit's [0, 180) deg)", .live = true});

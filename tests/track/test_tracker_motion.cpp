@@ -181,3 +181,36 @@ TEST_CASE("Tracker: a car coming into range is a car while its rear is still out
   INFO("control: " << control << " of " << frames_control);
   CHECK(control < frames_control);
 }
+
+namespace {
+// A car drives out of range (8 m/s away from the pole, 4.5 m to the side);
+// only the points the sensor sees are kept. Returns how many frames its track
+// is still published after the last frame in which any of it is seen.
+int frames_after_leaving(bool delete_out_of_view) {
+  rt::TrackingConfig tc;
+  tc.delete_out_of_view = delete_out_of_view;
+  PoleRig rig(tc, 53);
+  int last_seen = -1, published_after = 0;
+  for (int k = 0; k < 40; ++k) {
+    const rt::test::SceneBox car{20.0 + 0.8 * k, 4.5, 0.0, 4.6, 1.85, 1.5};
+    rig.step(car, k);
+    if (!rig.pc.empty()) {
+      last_seen = k;
+      REQUIRE(rig.out.objects.size() == 1);  // tracked while any of it is seen
+    } else if (last_seen >= 0 && !rig.out.objects.empty()) {
+      ++published_after;
+    }
+  }
+  REQUIRE(last_seen >= 5);
+  return published_after;
+}
+}  // namespace
+
+TEST_CASE("Tracker: a track whose box has left the view is deleted at once", "[track][motion][management]") {
+  // Nothing of it can be seen or update it out there: no phantom box.
+  CHECK(frames_after_leaving(true) == 0);
+  // Control: coasting for t_delete_visible (1 s) in the "visible" default map.
+  const int coasted = frames_after_leaving(false);
+  INFO("control: published " << coasted << " frames after it left");
+  CHECK(coasted >= 5);
+}

@@ -144,9 +144,9 @@ void Detector::join_fragments() noexcept {
     // Elevated (nothing below fragment_min_z), or a roof line held down by
     // one column of a side seen at a grazing angle.
     const bool elevated = fi.z0 >= config_.fragment_min_z;
-    const bool side = !elevated && config_.side_column_width > 0.0 && fi.z1 >= config_.fragment_min_z &&
-                      fi.low_across <= config_.side_column_width && fi.high_across >= config_.side_roof_width;
-    if (!elevated && !side) continue;
+    const bool side_column = !elevated && config_.side_column_width > 0.0 && fi.z1 >= config_.fragment_min_z &&
+                             fi.low_across <= config_.side_column_width && fi.high_across >= config_.side_roof_width;
+    if (!elevated && !side_column) continue;
     const float bottom = elevated ? fi.z0 : fi.z0_high;
     const double limit = join_gap_limit(fi, bottom);
     double best = 1e300;
@@ -155,7 +155,7 @@ void Detector::join_fragments() noexcept {
       const ClusterInfo& si = info_[s];
       if (s == f || !si.usable || si.r_near >= fi.r_near) continue;  // the support is nearer to the sensor
       if (si.z1 + config_.fragment_z_tolerance < bottom) continue;    // and reaches up to the fragment
-      if (side && si.depth > config_.side_support_depth) continue;  // and, for a side's, is a face toward the sensor
+      if (side_column && si.depth > config_.side_support_depth) continue;  // and, for a side column's, is a face turned to the sensor
       // The ground gap between the two extents (0 when they overlap).
       const double gx = std::max({0.0, static_cast<double>(si.x0 - fi.x1), static_cast<double>(fi.x0 - si.x1)});
       const double gy = std::max({0.0, static_cast<double>(si.y0 - fi.y1), static_cast<double>(fi.y0 - si.y1)});

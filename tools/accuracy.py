@@ -34,10 +34,10 @@ TARGETS = {  # the observer issue's targets over the whole library
 # Targets the observer does not meet yet: --check reports them as MISSED but
 # does not fail on them (every other target is asserted). Each entry names
 # the figure it had when it was listed; remove it as soon as the target is met.
-OPEN = {  # figures of 2026-12-20 (session 6: side columns joined, births pointing away, published from the second association, deleted out of view), one seed
-    "dimension_rmse_m": "0.361 m",
-    "id_switches_per_50_gt_tracks": "4.0",
-    "existence_false_mean": "0.550",
+OPEN = {  # figures of 2026-12-20 (session 6: side columns joined, births pointing away, published from the second association, deleted out of view, young tracks gated across their axis), one seed
+    "dimension_rmse_m": "0.360 m",
+    "id_switches_per_50_gt_tracks": "3.4",
+    "existence_false_mean": "0.522",
 }
 
 

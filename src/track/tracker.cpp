@@ -682,6 +682,7 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
     if (det_track_[j] < 0 && !detections_[j].radial_line) cols_.push_back(j);  // a radial line alone is no object
   }
   if (!rows_.empty() && !cols_.empty()) {
+    constexpr double kAxisRatio = 1.2;  // a box this much longer than wide has an axis to move along
     cost_.resize(rows_.size() * cols_.size());
     bool any = false;
     for (std::size_t r = 0; r < rows_.size(); ++r) {
@@ -689,7 +690,16 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
       for (std::size_t c = 0; c < cols_.size(); ++c) {
         const Box2& b = detections_[cols_[c]].box;
         const double dist = std::hypot(b.x - t.x(0), b.y - t.x(1));
-        const bool ok = dist <= tracking_.gate_distance;
+        bool ok = dist <= tracking_.gate_distance;
+        // A young track (velocity not trusted yet) with an axis (longer than
+        // wide) does not jump across it: no vehicle moves sideways by more
+        // than young_lateral_gate in a frame (tracking.young_lateral_gate).
+        if (ok && tracking_.young_lateral_gate > 0.0 &&
+            t.assoc_frames < static_cast<std::uint32_t>(tracking_.heading_align_frames) &&
+            t.dims[0].mean() > kAxisRatio * t.dims[1].mean()) {
+          const double across = -(b.x - t.x(0)) * std::sin(t.x(4)) + (b.y - t.x(1)) * std::cos(t.x(4));
+          ok = std::abs(across) <= tracking_.young_lateral_gate;
+        }
         any = any || ok;
         cost_[r * cols_.size() + c] = ok ? dist : kGatedCost;
       }

@@ -71,6 +71,14 @@ struct TrackingConfig {
   // Measured over the scenario library (tools/accuracy.py): 2.5 m -> 4 m
   // raises MOTA 0.40 -> 0.43 and lowers ID switches 109 -> 104 per 50 tracks.
   double gate_distance = 4.0;
+  // [m] ... but a young track (velocity not trusted yet, fewer than
+  // heading_align_frames associations) whose box has an axis (longer than
+  // 1.2 times its width) takes no detection farther than this across that
+  // axis: the 4 m gate is for a young track's unknown speed along its way,
+  // and a vehicle does not move sideways 2 m in a frame. A young fragment
+  // hopped from a cyclist to the cars in the next lanes at 12 m/s across
+  // them. 0 = off (the project's addition).
+  double young_lateral_gate = 1.5;
 
   // --- Kalman filter (paper, section "State fusion"). W = diag(q_ax, q_ay, q_ω̇).
   double q_ax = 4.0;           // [m^2/s^4] white acceleration noise x; σ_a = 2 m/s^2 covers urban braking
@@ -232,6 +240,7 @@ struct TrackingConfig {
 
   template <class V> void visit(V& v) {
     v.field("gate_distance", gate_distance, {.unit = "m", .min = 0.1, .max = 20.0, .doc = "association gate c_max", .live = true});
+    v.field("young_lateral_gate", young_lateral_gate, {.unit = "m", .min = 0.0, .max = 20.0, .doc = "a young track with an axis takes no detection farther than this across it (0 = off)", .live = true});
     v.field("q_ax", q_ax, {.unit = "m^2/s^4", .min = 0.0, .max = 1e3, .doc = "process noise of the x acceleration (W)", .live = true});
     v.field("q_ay", q_ay, {.unit = "m^2/s^4", .min = 0.0, .max = 1e3, .doc = "process noise of the y acceleration (W)", .live = true});
     v.field("q_yaw_acc", q_yaw_acc, {.unit = "rad^2/s^4", .min = 0.0, .max = 1e3, .doc = "process noise of the yaw acceleration (W)", .live = true});

@@ -360,6 +360,33 @@ TEST_CASE("Tracker: motion overrides the lane: a wrong-way driver keeps the head
   }
 }
 
+TEST_CASE("Tracker: a young track does not jump across its axis to the car in the next lane", "[track][tracker][association]") {
+  // A car seen for two frames vanishes (it drove into a blind spot); in the
+  // same frame a car appears 3 m to its side, inside the 4 m gate. A young
+  // track's speed is unknown along its way, not across it.
+  auto ids = [](double lateral_gate) {
+    Run r;
+    r.trk.young_lateral_gate = lateral_gate;
+    Target a, b;
+    a.box = {15.0, 0.0, 0.0, 4.5, 1.8, 1.5};
+    a.t_off = 0.15;  // frames 0 and 1
+    b.box = {15.0, 3.0, 0.0, 4.5, 1.8, 1.5};
+    b.t_on = 0.15;
+    run(r, {a, b}, 5, 16);
+    REQUIRE(r.frames[1].objects.size() == 1);
+    const std::uint32_t first = r.frames[1].objects[0].id;
+    const auto* on_b = nearest(r.frames[4], 15.0, 3.0);
+    REQUIRE(on_b != nullptr);
+    return std::make_pair(first, on_b->id);
+  };
+  const auto gated = ids(1.5);
+  CHECK(gated.first != gated.second);  // the car in the next lane is a track of its own
+  SECTION("control: without the lateral gate the young track jumps to it") {
+    const auto open = ids(0.0);
+    CHECK(open.first == open.second);
+  }
+}
+
 TEST_CASE("Tracker: two close crossing tracks keep their identities", "[track][tracker][association]") {
   // Two pedestrians in an X, passing with 1.0 m between their centres, and
   // two cars passing each other head-on in neighbouring lanes.

@@ -56,6 +56,8 @@ void Detector::summarise(const PointCloud& pts) noexcept {
   const std::size_t nc = clusters.size();
   info_.resize(nc);
   const auto max_pts = static_cast<std::uint32_t>(std::max(1, config_.max_cluster_points));
+  const bool side_columns = config_.fragment_min_z > 0.0 && config_.side_column_width > 0.0;
+  const auto min_z = static_cast<float>(config_.fragment_min_z);
   for (std::size_t c = 0; c < nc; ++c) {
     const ClusterRange& r = clusters[c];
     ClusterInfo& ci = info_[c];
@@ -91,12 +93,18 @@ void Detector::summarise(const PointCloud& pts) noexcept {
       ci.b_lo = std::min(ci.b_lo, b);
       ci.b_hi = std::max(ci.b_hi, b);
     }
+    // Nearest point of the extent to the sensor (0 when the sensor is above it).
+    const double nx = std::clamp(0.0, static_cast<double>(ci.x0), static_cast<double>(ci.x1));
+    const double ny = std::clamp(0.0, static_cast<double>(ci.y0), static_cast<double>(ci.y1));
+    ci.r_near = std::hypot(nx, ny);
     // Across the line of sight: the spread of the points below fragment_min_z
     // (one column down a side seen at a grazing angle) and of those above;
     // along it, the spread of all (a face turned to the sensor is shallow).
-    double lo_a = 1e300, lo_b = -1e300, hi_a = 1e300, hi_b = -1e300, d_a = 1e300, d_b = -1e300;
+    // Only the side-column joining reads them: no second pass without it.
     ci.z0_high = ci.z1;
-    const auto min_z = static_cast<float>(config_.fragment_min_z);
+    ci.low_across = ci.high_across = ci.depth = 0.0;
+    if (!side_columns) continue;
+    double lo_a = 1e300, lo_b = -1e300, hi_a = 1e300, hi_b = -1e300, d_a = 1e300, d_b = -1e300;
     for (std::uint32_t k = r.begin; k < r.end; ++k) {
       const std::uint32_t p = idx[k];
       const double a = -pts.x[p] * sb + pts.y[p] * cb, d = pts.x[p] * cb + pts.y[p] * sb;
@@ -114,10 +122,6 @@ void Detector::summarise(const PointCloud& pts) noexcept {
     ci.low_across = lo_b >= lo_a ? lo_b - lo_a : 0.0;
     ci.high_across = hi_b >= hi_a ? hi_b - hi_a : 0.0;
     ci.depth = d_b - d_a;
-    // Nearest point of the extent to the sensor (0 when the sensor is above it).
-    const double nx = std::clamp(0.0, static_cast<double>(ci.x0), static_cast<double>(ci.x1));
-    const double ny = std::clamp(0.0, static_cast<double>(ci.y0), static_cast<double>(ci.y1));
-    ci.r_near = std::hypot(nx, ny);
   }
 }
 

@@ -687,19 +687,18 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
     bool any = false;
     for (std::size_t r = 0; r < rows_.size(); ++r) {
       const Track& t = tracks_[rows_[r]];
+      // A young track (velocity not trusted yet) with an axis (longer than
+      // wide) does not jump across it: no vehicle moves sideways by more
+      // than young_lateral_gate in a frame (tracking.young_lateral_gate).
+      const bool lateral_gate = tracking_.young_lateral_gate > 0.0 &&
+                                t.assoc_frames < static_cast<std::uint32_t>(tracking_.heading_align_frames) &&
+                                t.dims[0].mean() > kAxisRatio * t.dims[1].mean();
+      const double cy = std::cos(t.x(4)), sy = std::sin(t.x(4));
       for (std::size_t c = 0; c < cols_.size(); ++c) {
         const Box2& b = detections_[cols_[c]].box;
         const double dist = std::hypot(b.x - t.x(0), b.y - t.x(1));
         bool ok = dist <= tracking_.gate_distance;
-        // A young track (velocity not trusted yet) with an axis (longer than
-        // wide) does not jump across it: no vehicle moves sideways by more
-        // than young_lateral_gate in a frame (tracking.young_lateral_gate).
-        if (ok && tracking_.young_lateral_gate > 0.0 &&
-            t.assoc_frames < static_cast<std::uint32_t>(tracking_.heading_align_frames) &&
-            t.dims[0].mean() > kAxisRatio * t.dims[1].mean()) {
-          const double across = -(b.x - t.x(0)) * std::sin(t.x(4)) + (b.y - t.x(1)) * std::cos(t.x(4));
-          ok = std::abs(across) <= tracking_.young_lateral_gate;
-        }
+        if (ok && lateral_gate) ok = std::abs(-(b.x - t.x(0)) * sy + (b.y - t.x(1)) * cy) <= tracking_.young_lateral_gate;
         any = any || ok;
         cost_[r * cols_.size() + c] = ok ? dist : kGatedCost;
       }

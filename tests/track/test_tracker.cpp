@@ -190,6 +190,15 @@ double heading_error_deg(const rt::TrackedObject& o, double yaw) {
   return std::abs(std::remainder(o.state[4] - yaw, 2.0 * kPi)) / kDeg;
 }
 
+// Every frame of the run has one track, within 8 degrees of `yaw`.
+void holds_heading(const Run& r, double yaw) {
+  for (std::size_t k = 0; k < r.frames.size(); ++k) {
+    REQUIRE(r.frames[k].objects.size() == 1);
+    INFO("frame " << k);
+    CHECK(heading_error_deg(r.frames[k].objects[0], yaw) < 8.0);
+  }
+}
+
 TEST_CASE("Tracker: a parked car takes its lane's direction; outside lanes it keeps the fit's", "[track][tracker][heading]") {
   // The fit gives the axis only: a car parked facing -x is born as +x or -x
   // by the noise of its fit. In a lane whose traffic goes -x it must be -x
@@ -201,11 +210,8 @@ TEST_CASE("Tracker: a parked car takes its lane's direction; outside lanes it ke
       Target car;
       car.box = {15.0, 1.75, (lane_deg + yaw_deg) * kDeg, 4.5, 1.8, 1.5};
       run(r, {car}, 30, 11);
-      for (std::size_t k = 0; k < r.frames.size(); ++k) {
-        REQUIRE(r.frames[k].objects.size() == 1);
-        INFO("lane " << lane_deg << " car " << yaw_deg << " frame " << k);
-        CHECK(heading_error_deg(r.frames[k].objects[0], car.box.yaw) < 8.0);
-      }
+      INFO("lane " << lane_deg << " car " << yaw_deg);
+      holds_heading(r, car.box.yaw);
     }
   }
   SECTION("outside every lane: the fit's axis, pointing away from the sensor, held") {
@@ -242,11 +248,8 @@ TEST_CASE("Tracker: a car parked along the sensor's axis is born pointing away, 
       Target car;
       car.box = {18.0, y, yaw_deg * kDeg, 4.6, 1.8, 1.5};
       run(r, {car}, 20, 15);
-      for (std::size_t k = 0; k < r.frames.size(); ++k) {
-        REQUIRE(r.frames[k].objects.size() == 1);
-        INFO("y " << y << " yaw " << yaw_deg << " frame " << k);
-        CHECK(heading_error_deg(r.frames[k].objects[0], car.box.yaw) < 8.0);
-      }
+      INFO("y " << y << " yaw " << yaw_deg);
+      holds_heading(r, car.box.yaw);
     }
   }
   SECTION("control: with the fit's convention a car at -3 deg is born at 177 deg") {
@@ -271,11 +274,8 @@ TEST_CASE("Tracker: a car standing in a junction takes the direction of the near
     Target car;
     car.box = {14.5, 1.75, (dir_deg + 2.0) * kDeg, 4.5, 1.8, 1.5};
     run(r, {car}, 20, 14);
-    for (std::size_t k = 0; k < r.frames.size(); ++k) {
-      REQUIRE(r.frames[k].objects.size() == 1);
-      INFO("direction " << dir_deg << " frame " << k);
-      CHECK(heading_error_deg(r.frames[k].objects[0], car.box.yaw) < 8.0);
-    }
+    INFO("direction " << dir_deg);
+    holds_heading(r, car.box.yaw);
   }
   SECTION("without lane_reach nothing gives the direction: the car facing -x is born pointing away (+x)") {
     Run r;

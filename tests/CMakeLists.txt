@@ -20,7 +20,11 @@ function(rt_test name)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
+  # A test name is a CMake list element: a ';' in a TEST_CASE name splits it
+  # into names that match no test case. --warn NoTests makes such a run fail
+  # instead of passing with nothing run.
   catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                       EXTRA_ARGS --warn NoTests
                        PROPERTIES LABELS ${ARG_LABELS} TIMEOUT 300)
 endfunction()
 

@@ -68,7 +68,7 @@ TEST_CASE("Grid clustering has exact Euclidean-distance semantics (random clouds
   }
 }
 
-TEST_CASE("Clustering drops clusters below min size; two boxes 0.5 m apart stay apart", "[detect][cluster]") {
+TEST_CASE("Clustering drops clusters below min size, two boxes 0.5 m apart stay apart", "[detect][cluster]") {
   std::mt19937 rng(3);
   PointCloud pc;
   rt::test::add_box(pc, {10.0, 0.0, 0.0, 4.5, 1.8, 1.5}, rng);
@@ -289,7 +289,7 @@ TEST_CASE("A roof line held down by one column of a grazing side joins the face 
   }
 }
 
-TEST_CASE("A radial line (one column down a side seen at a grazing angle) is marked; a rear face or a person is not", "[detect][fragments]") {
+TEST_CASE("A radial line (one column down a side seen at a grazing angle) is marked, a rear face or a person is not", "[detect][fragments]") {
   std::mt19937 rng(8);
   PointCloud pc;
   // One column of the near side of a truck in the next lane (y = 0.5 m):
@@ -356,7 +356,7 @@ TEST_CASE("A fragment beyond the end of a track's reach merges along the track, 
   }
 }
 
-TEST_CASE("A whole group in line with a moving track's reach merges; beside it, or for a standing track, it does not", "[detect][merge]") {
+TEST_CASE("A whole group in line with a moving track's reach merges, beside it, or for a standing track, it does not", "[detect][merge]") {
   std::mt19937 rng(13);
   PointCloud pc;
   // A truck coming toward the sensor: its front face (x = 23.8) left its
@@ -412,7 +412,7 @@ TEST_CASE("A whole group in line with a moving track's reach merges; beside it, 
   }
 }
 
-TEST_CASE("Two people clustered together are shared out between their tracks; one body tracked twice is not", "[detect][share]") {
+TEST_CASE("Two people clustered together are shared out between their tracks, one body tracked twice is not", "[detect][share]") {
   std::mt19937 rng(21);
   PointCloud pc;
   // Side by side, walking along +x, 0.7 m apart centre to centre: one cluster

@@ -132,7 +132,7 @@ TEST_CASE("Cylinder fit for small clusters and for pedestrian tracks", "[detect]
   CHECK(dc.box.yaw == Approx(0.3));  // the track's heading is kept
 }
 
-TEST_CASE("wrap_angle maps to (-pi, pi]", "[detect]") {
+TEST_CASE("wrap_angle maps every angle into the half-open interval from -pi (excluded) to pi", "[detect]") {
   CHECK(rt::wrap_angle(3.0 * kPi) == Approx(kPi));
   CHECK(rt::wrap_angle(-kPi) == Approx(kPi));
   CHECK(rt::wrap_angle(0.1 - 4.0 * kPi) == Approx(0.1));

@@ -9,7 +9,7 @@
 
 namespace fs = std::filesystem;
 
-TEST_CASE("readers: schemas of the recording and the truth; errors name file and line", "[eval][io]") {
+TEST_CASE("readers: schemas of the recording and the truth, errors name file and line", "[eval][io]") {
   const auto dir = fs::temp_directory_path() / "rt_eval_io";
   fs::create_directories(dir);
   {
@@ -38,7 +38,7 @@ TEST_CASE("readers: schemas of the recording and the truth; errors name file and
   fs::remove_all(dir);
 }
 
-TEST_CASE("evaluate: the report's JSON carries the figures; plots are written", "[eval][report]") {
+TEST_CASE("evaluate: the report's JSON carries the figures, plots are written", "[eval][report]") {
   std::vector<rt::eval::TruthFrame> truth;
   std::vector<rt::eval::TrackFrame> tracks;
   for (int k = 0; k < 30; ++k) {

@@ -37,7 +37,7 @@ Observed observe(Child& echo, std::size_t lists, std::chrono::seconds timeout) {
 
 }  // namespace
 
-TEST_CASE("a full disk stops the recording with an error in the diagnostics; tracking goes on", "[faults]") {
+TEST_CASE("a full disk stops the recording with an error in the diagnostics, tracking goes on", "[faults]") {
   // What is asserted: with output.jsonl on a device that is always full, the
   // daemon keeps publishing object lists, and its diagnostics name the error.
   const std::string dom = std::to_string(rt::test::unique_domain(11));
@@ -129,7 +129,7 @@ TEST_CASE("a subscriber that comes and goes, and one that is stuck, do not distu
   CHECK(daemon.wait_exit(std::chrono::seconds(10)) == 0);
 }
 
-TEST_CASE("a truncated capture ends cleanly; a corrupted one stops with a clear error", "[faults][pcap]") {
+TEST_CASE("a truncated capture ends cleanly, a corrupted one stops with a clear error", "[faults][pcap]") {
   // Asserted: a capture cut in the middle of a record is replayed up to the
   // cut and the daemon ends with exit 0; a capture whose file header is
   // garbage stops the start with exit 1 and a message naming the file.

@@ -152,7 +152,7 @@ TEST_CASE("an unsynchronised sensor clock counts the deadline from the last pack
   for (const auto& t : sink.timings) CHECK(t.reference_ns == t.last_packet_ns);
 }
 
-TEST_CASE("a repeated sensor stamp is skipped; a step back resets and goes on", "[pipeline]") {
+TEST_CASE("a repeated sensor stamp is skipped, a step back resets and goes on", "[pipeline]") {
   rt::DaemonConfig cfg;
   cfg.pipeline.shedding = rt::Shedding::kNone;
   RecordingSink sink;

@@ -131,7 +131,7 @@ TEST_CASE("Preprocessor refuses points beyond its reserved capacity without grow
   CHECK(st.after_voxel == 10);
 }
 
-TEST_CASE("Ground removal follows a sloped ground plane; heights are above it", "[preprocess]") {
+TEST_CASE("Ground removal follows a sloped ground plane, heights are above it", "[preprocess]") {
   rt::MountingConfig m;  // the paper's node
   rt::PreprocessConfig c;
   c.voxel_leaf = 0.01;

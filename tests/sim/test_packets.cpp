@@ -226,7 +226,7 @@ TEST_CASE("ground truth line: schema and values", "[sim][truth]") {
   CHECK(car.at("z").get<double>() == Approx(0.75));
 }
 
-TEST_CASE("scene: walls end at their height; an actor appearing mid-sweep is seen by the later columns", "[sim][geometry]") {
+TEST_CASE("scene: walls end at their height, an actor appearing mid-sweep is seen by the later columns", "[sim][geometry]") {
   rt::sim::Scenario sc;
   sc.effects.range_noise_m = 0.0;
   sc.effects.dropout = 0.0;

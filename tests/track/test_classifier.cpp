@@ -45,7 +45,7 @@ TEST_CASE("A larger σ of the estimate flattens the posterior", "[track][class]"
   CHECK(p(blurred, ObjectClass::kCar) < p(sharp, ObjectClass::kCar));
 }
 
-TEST_CASE("Length and width combine; 'other' takes boxes that fit no class", "[track][class]") {
+TEST_CASE("Length and width combine, 'other' takes boxes that fit no class", "[track][class]") {
   const rt::TrackingConfig cfg;
   CHECK(rt::argmax_class(rt::classify(cfg, 4.6, 0.1, 1.8, 0.1, -1.0)) == ObjectClass::kCar);
   CHECK(rt::argmax_class(rt::classify(cfg, 0.6, 0.1, 0.5, 0.1, -1.0)) == ObjectClass::kPedestrian);

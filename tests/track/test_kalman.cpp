@@ -44,7 +44,7 @@ TEST_CASE("KF: a constant-velocity target's velocity converges, P stays SPD", "[
   CHECK(std::sqrt(P(0, 0)) < 0.15);  // better than one measurement
 }
 
-TEST_CASE("KF: the input u enters through B; Q = B W B^T", "[track][kf]") {
+TEST_CASE("KF: the input u enters through B, Q = B W B^T", "[track][kf]") {
   rt::State6 x = rt::State6::Zero();
   rt::Cov6 P = rt::Cov6::Identity();
   rt::MotionNoise w{1.0, 2.0, 0.5};

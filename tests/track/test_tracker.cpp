@@ -199,7 +199,7 @@ void holds_heading(const Run& r, double yaw) {
   }
 }
 
-TEST_CASE("Tracker: a parked car takes its lane's direction; outside lanes it keeps the fit's", "[track][tracker][heading]") {
+TEST_CASE("Tracker: a parked car takes its lane's direction, outside lanes it keeps the fit's", "[track][tracker][heading]") {
   // The fit gives the axis only: a car parked facing -x is born as +x or -x
   // by the noise of its fit. In a lane whose traffic goes -x it must be -x
   // from the first frame and stay so; with the lane going +x, +x.
@@ -413,7 +413,7 @@ TEST_CASE("Tracker: two close crossing tracks keep their identities", "[track][t
   }
 }
 
-TEST_CASE("Tracker: time going backwards or jumping resets; a repeated stamp does not predict", "[track][tracker][time]") {
+TEST_CASE("Tracker: time going backwards or jumping resets, a repeated stamp does not predict", "[track][tracker][time]") {
   rt::test::TrackerRig rig(1);
   auto& [tracker, rng, pc, out, st] = rig;
   rt::test::add_box(pc, {12.0, 0.0, 0.0, 4.5, 1.8, 1.5}, rng);
@@ -441,7 +441,7 @@ TEST_CASE("Tracker: time going backwards or jumping resets; a repeated stamp doe
   CHECK(out.objects.empty());
 }
 
-TEST_CASE("Tracker: deletion times from the static map; no births in occluded areas", "[track][tracker][map]") {
+TEST_CASE("Tracker: deletion times from the static map, no births in occluded areas", "[track][tracker][map]") {
   rt::MapArea vis;
   vis.vertices = {{0.0, -15.0}, {30.0, -15.0}, {30.0, 15.0}, {0.0, 15.0}};
   rt::MapArea occ;

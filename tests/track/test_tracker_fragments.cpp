@@ -82,7 +82,7 @@ TEST_CASE("Tracker: publish_min_existence hides young tracks but keeps them", "[
   CHECK(id == 1);  // the hidden track itself, not a new one
 }
 
-TEST_CASE("Tracker: a track is published from its second association; a cluster seen once never", "[track][tracker][existence]") {
+TEST_CASE("Tracker: a track is published from its second association, a cluster seen once never", "[track][tracker][existence]") {
   // The default (tracking.publish_min_associations 2), not the tests' from_birth.
   auto run = [](const rt::TrackingConfig& tc, std::vector<std::size_t>& published, std::vector<std::uint32_t>& ids) {
     rt::Tracker tracker({}, tc, 20000);
@@ -110,7 +110,8 @@ TEST_CASE("Tracker: a track is published from its second association; a cluster 
     published.clear();
     ids.clear();
     run(tc, published, ids);
-    CHECK(published == std::vector<std::size_t>{1, 1, 2, 1, 1, 1});
+    // The person from its birth frame on, coasting (t_delete_visible 1 s).
+    CHECK(published == std::vector<std::size_t>{1, 1, 2, 2, 2, 2});
   }
 }
 
@@ -127,7 +128,7 @@ rt::ObjectList standing_boxes(const std::vector<rt::test::SceneBox>& boxes, int 
 }
 }  // namespace
 
-TEST_CASE("Tracker: the two parts of a parked car become one track; two parked cars in line stay two", "[track][tracker][fragments]") {
+TEST_CASE("Tracker: the two parts of a parked car become one track, two parked cars in line stay two", "[track][tracker][fragments]") {
   // Seen from a pole, a parked car is often two clusters: its roof rows a beam
   // spacing apart, its side hidden by the car next to it. Here a 2.2 m rear
   // part and a 1.8 m front part, 0.6 m apart along the car's axis.

@@ -44,6 +44,16 @@ void DimensionGrid::update(double d_meas, double sigma, const DimensionModel& m)
   estimate();
 }
 
+void DimensionGrid::update_lower_bound(double d_meas, double sigma, const DimensionModel& m) noexcept {
+  if (!std::isfinite(d_meas) || d_meas < 0.0) return;
+  const double below = d_meas - 2.0 * std::max(sigma, 0.0);  // within 2σ of d̃ the model itself decides
+  for (std::size_t j = 0; j < n_; ++j) {
+    if ((static_cast<double>(j) + 0.5) * cell_ >= below) break;
+    log_odds_[j] = std::max(log_odds_[j], 0.0F);
+  }
+  update(d_meas, sigma, m);
+}
+
 void DimensionGrid::estimate() noexcept {
   // P(d <= d_j) = 1 / (1 + exp(L_j)); the density is its finite difference,
   // the mass above the last cell is put on the last cell.

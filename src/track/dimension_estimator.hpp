@@ -31,6 +31,12 @@ class DimensionGrid {
 
   void reset(const DimensionModel& m) noexcept;
   void update(double d_meas, double sigma, const DimensionModel& m) noexcept;
+  // A measurement that is a lower bound (the object is at least d_meas, its
+  // far end hidden): the evidence "not as large as d_j" of the cells below
+  // d_meas - 2σ is contradicted and cleared (log-odds raised to 0) before the
+  // update, so a side coming into view grows with its measurement instead of
+  // lagging the forgetting factor's ~8 frames behind.
+  void update_lower_bound(double d_meas, double sigma, const DimensionModel& m) noexcept;
   // Density-weighted mean and standard deviation [m] (finite differences of the cumulative).
   double mean() const noexcept { return mean_; }
   double stddev() const noexcept { return std_; }

@@ -295,7 +295,17 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
   const bool w_end_on = (moving && std::abs(std::sin(t.x(4) - los)) > radial) || cut[1];
   const double sd = tracking_.dim_meas_std;
   const double settled = tracking_.dim_settled_std;  // an unsettled grid always takes the measurement
-  if (!(l_end_on && l < t.dims[0].mean() && t.dims[0].stddev() < settled)) t.dims[0].update(l, sd, dim_model(0));
+  // A lower-bound length longer than the estimate lifts the grid at once
+  // (tracking.dim_lower_bound_growth); a settled one not by more than
+  // dim_lower_bound_jump.
+  const double l_est = t.dims[0].mean();
+  const bool l_grows = tracking_.dim_lower_bound_growth && !d.cylinder && l_end_on && l > l_est &&
+                       (t.dims[0].stddev() >= settled || l - l_est <= tracking_.dim_lower_bound_jump);
+  if (l_grows) {
+    t.dims[0].update_lower_bound(l, sd, dim_model(0));
+  } else if (!(l_end_on && l < l_est && t.dims[0].stddev() < settled)) {
+    t.dims[0].update(l, sd, dim_model(0));
+  }
   if (!(w_end_on && w < t.dims[1].mean() && t.dims[1].stddev() < settled)) t.dims[1].update(w, sd, dim_model(1));
   t.dims[2].update(d.height, sd, dim_model(2));
   t.z = 0.5 * t.dims[2].mean();

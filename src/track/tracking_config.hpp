@@ -131,6 +131,19 @@ struct TrackingConfig {
   double dim_p_min = 0.1;      // P_min of p_d
   double dim_meas_std = 0.25;  // [m] σ of a measured box side (the width of p_d's step)
   double dim_settled_std = 0.4;  // [m] a dimension with σ below this is settled: it grows partial boxes and resists end-on shrinking
+  // A length that is a lower bound (its far end hidden: seen end-on while
+  // moving, or cut by the view) and longer than the estimate is evidence
+  // that the object is at least that long: the grid's cells below it, less
+  // 2 dim_meas_std, lose their evidence against it before the update
+  // (DimensionGrid::update_lower_bound), so a vehicle coming into view grows
+  // with its measurement instead of lagging the forgetting factor's ~8
+  // frames behind (a truck entering at 7 m/s was held 3 to 5 m short). Not
+  // for cylinders (no axis), and not when a settled length would jump by
+  // more than dim_lower_bound_jump: that is a neighbour merged in for a
+  // frame (a queued car's roof line), not the far end coming into view
+  // (the project's addition to the paper's grid).
+  bool dim_lower_bound_growth = true;
+  double dim_lower_bound_jump = 2.0;  // [m]
 
   // --- Existence (paper, section "Existence probability estimation").
   // Weights of f_N f_A f_AR f_V f_v f_ω. The paper gives none. Chosen so that
@@ -274,6 +287,8 @@ struct TrackingConfig {
     v.field("dim_p_min", dim_p_min, {.min = 0.001, .max = 0.5, .doc = "P_min of the inverse sensor model", .live = true});
     v.field("dim_meas_std", dim_meas_std, {.unit = "m", .min = 0.01, .max = 5.0, .doc = "std of a measured box side", .live = true});
     v.field("dim_settled_std", dim_settled_std, {.unit = "m", .min = 0.0, .max = 10.0, .doc = "std below which a dimension estimate is settled", .live = true});
+    v.field("dim_lower_bound_growth", dim_lower_bound_growth, {.doc = "a length that is a lower bound (end-on while moving, or cut by the view) and longer than the estimate clears the grid's evidence against it", .live = true});
+    v.field("dim_lower_bound_jump", dim_lower_bound_jump, {.unit = "m", .min = 0.0, .max = 20.0, .doc = "... except when a settled length would jump by more than this (a neighbour merged in)", .live = true});
     v.field("existence_weights", existence_weights, {.doc = "weights of f_N f_A f_AR f_V f_v f_w (sum 1)", .live = true});
     v.field("k_age", k_age, {.min = 0.0, .max = 10.0, .doc = "slope of the age factor", .live = true});
     v.field("n_offset", n_offset, {.unit = "frames", .min = 0.0, .max = 1000.0, .doc = "offset of the age factor", .live = true});

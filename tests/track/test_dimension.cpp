@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <utility>
 
 #include <cmath>
@@ -102,4 +103,52 @@ TEST_CASE("A width held at its grid's end becomes a length of that size when swa
   const auto [l, w] = swapped(2.0, 7.8, 8);
   CHECK(l.mean() == Approx(5.0).margin(0.2));
   CHECK(w.mean() == Approx(2.0).margin(0.15));
+}
+
+namespace {
+// A side coming into view: measured 0.5 m, then 0.7 m longer every frame up
+// to 10 m (a truck entering at 7 m/s), then 10 m. Returns the largest
+// shortfall of the estimate behind the measurement over the growth.
+double growth_lag(bool lower_bound) {
+  rt::DimensionModel m;
+  rt::DimensionGrid g;
+  g.reset(m);
+  double worst = 0.0;
+  for (int k = 0; k < 30; ++k) {
+    const double meas = std::min(10.0, 0.5 + 0.7 * k);
+    if (lower_bound && meas > g.mean()) {
+      g.update_lower_bound(meas, 0.25, m);
+    } else {
+      g.update(meas, 0.25, m);
+    }
+    if (k >= 3) worst = std::max(worst, meas - g.mean());
+  }
+  CHECK(g.mean() == Approx(10.0).margin(0.3));
+  return worst;
+}
+}  // namespace
+
+TEST_CASE("A lower-bound side coming into view is followed without the forgetting lag", "[track][dim]") {
+  const double lag = growth_lag(true);
+  INFO("largest shortfall with the lower-bound update: " << lag << " m");
+  CHECK(lag < 0.6);
+  // Control: the plain update lags the forgetting factor's ~8 frames behind.
+  const double control = growth_lag(false);
+  INFO("control: " << control << " m");
+  CHECK(control > 3.0);
+}
+
+TEST_CASE("A lower-bound update below the estimate clears nothing", "[track][dim]") {
+  rt::DimensionModel m;
+  rt::DimensionGrid a, b;
+  a.reset(m);
+  b.reset(m);
+  for (int k = 0; k < 20; ++k) {
+    a.update(4.5, 0.25, m);
+    b.update(4.5, 0.25, m);
+  }
+  a.update_lower_bound(2.0, 0.25, m);
+  b.update(2.0, 0.25, m);
+  CHECK(a.mean() == Approx(b.mean()).margin(1e-9));
+  CHECK(a.stddev() == Approx(b.stddev()).margin(1e-9));
 }

@@ -214,3 +214,77 @@ TEST_CASE("Tracker: a track whose box has left the view is deleted at once", "[t
   INFO("control: published " << coasted << " frames after it left");
   CHECK(coasted >= 5);
 }
+
+namespace {
+// A 10 m truck drives into view across the 30 m range limit (7 m/s toward
+// the pole, 1.8 m to the side); only the points the sensor sees are kept.
+// Returns the mean shortfall of the published length behind the visible
+// part's length over the frames in which its rear is still out of range.
+double truck_into_range(bool lower_bound_growth) {
+  rt::TrackingConfig tc;
+  tc.dim_lower_bound_growth = lower_bound_growth;
+  PoleRig rig(tc, 54);
+  double sum = 0.0;
+  int n = 0;
+  for (int k = 0; k < 30; ++k) {
+    const std::size_t hidden = rig.step({36.0 - 0.7 * k, 1.8, kPi, 10.0, 2.5, 3.6}, k);
+    if (hidden == 0 || k < 12 || rig.out.objects.size() != 1) continue;  // from 1.2 s on: ~7 m of it in view
+    float x0 = 1e9F, x1 = -1e9F;
+    for (std::size_t i = 0; i < rig.pc.size(); ++i) {
+      x0 = std::min(x0, rig.pc.x[i]);
+      x1 = std::max(x1, rig.pc.x[i]);
+    }
+    sum += static_cast<double>(x1 - x0) - rig.out.objects[0].dims[0];
+    ++n;
+  }
+  REQUIRE(n >= 5);
+  return sum / n;
+}
+}  // namespace
+
+TEST_CASE("Tracker: a truck coming into range grows with its visible part", "[track][motion][dim]") {
+  const double lag = truck_into_range(true);
+  INFO("mean shortfall behind the visible length: " << lag << " m");
+  CHECK(lag < 0.6);
+  // Control: the plain grid update lags ~8 frames behind the growth.
+  const double control = truck_into_range(false);
+  INFO("control: " << control << " m");
+  CHECK(control > 2.0);
+}
+
+namespace {
+// A car drives away along the line of sight (its side seen end-on), and in
+// one frame a 3 m longer cluster (a neighbour's roof line merged in) is
+// measured. Returns the longest length published from that frame on.
+double length_after_merge(double jump) {
+  rt::TrackingConfig tc;
+  tc.dim_lower_bound_jump = jump;
+  rt::test::TrackerRig rig(55, tc);
+  auto& [tracker, rng, pc, out, st] = rig;
+  double longest = 0.0;
+  for (int k = 0; k < 40; ++k) {
+    const double x = 10.0 + 0.8 * k;  // 8 m/s, 4 m to the side: within 15 deg of the line of sight
+    pc.clear();
+    if (k == 25) {
+      rt::test::add_box(pc, {x + 1.5, 4.0, 0.0, 7.5, 1.8, 1.5}, rng);
+    } else {
+      rt::test::add_box(pc, {x, 4.0, 0.0, 4.5, 1.8, 1.5}, rng);
+    }
+    tracker.step(pc, 6'000'000'000LL + k * kFrameNs, out, st);
+    REQUIRE(out.objects.size() == 1);
+    if (k >= 25) longest = std::max(longest, static_cast<double>(out.objects[0].dims[0]));
+  }
+  return longest;
+}
+}  // namespace
+
+TEST_CASE("Tracker: a settled length does not jump to a neighbour merged in for a frame", "[track][motion][dim]") {
+  const double held = length_after_merge(2.0);
+  INFO("longest length after the merge: " << held << " m");
+  CHECK(held < 5.0);
+  // Control: without the jump limit the lower bound takes the 7.5 m box at
+  // once (and the car is published 2 m too long for three frames).
+  const double control = length_after_merge(20.0);
+  INFO("control: " << control << " m");
+  CHECK(control > 6.0);
+}

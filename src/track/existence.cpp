@@ -45,7 +45,11 @@ ExistenceFactors existence(const TrackingConfig& cfg, std::size_t age_frames, co
   // linear rate cannot hold a track seen in 1 frame of 3 below 0.35 with any
   // weights; the square keeps a steady track at 1 and makes intermittent
   // detection the decisive evidence (1/3 -> 0.11, 0.8 -> 0.64).
-  const double rate = n > 0 ? static_cast<double>(assoc) / static_cast<double>(n) : 0.0;
+  // Over at least existence_min_frames (capped by the history window): the
+  // frames before the track's birth had no association.
+  const auto min_frames = static_cast<std::size_t>(std::clamp(cfg.existence_min_frames, 1, std::max(2, cfg.history_frames)));
+  const std::size_t window = std::max(n, min_frames);
+  const double rate = static_cast<double>(assoc) / static_cast<double>(window);
   out.f[1] = rate * rate;
   const auto measured = [](const HistorySample& s) { return s.associated; };
   out.f[2] = stability(h, n, cfg.t_aspect, [](const HistorySample& s) { return s.aspect; }, measured);

@@ -161,6 +161,14 @@ struct TrackingConfig {
   double t_velocity = 2.0;     // [m/s] t_v, paper: 2.0
   double t_yaw_rate = 1.0;     // [rad/s] t_ω, paper: 1.0
   int history_frames = 20;     // [frames] window of f_A and of the standard deviations (2 s at 10 Hz)
+  // f_A of a track younger than this is taken over this many frames, the
+  // frames before its birth counting as frames without an association
+  // (nothing was detected there): two associations are 2 of 10, not 2 of 2.
+  // A cluster seen for a few frames (a fragment, a far object's last face
+  // leaving the view) no longer starts at p_e 0.8, and a steady track still
+  // crosses 0.5 in its 5th frame; 1 = the paper's fraction of the track's
+  // own history (the project's choice).
+  int existence_min_frames = 10;  // [frames] (1 s at 10 Hz)
 
   // --- Classification (paper, section "Classification"). Length priors from
   // the figure "length_classification"; widths are the project's choice:
@@ -290,6 +298,7 @@ struct TrackingConfig {
     v.field("dim_lower_bound_growth", dim_lower_bound_growth, {.doc = "a length that is a lower bound (end-on while moving, or cut by the view) and longer than the estimate clears the grid's evidence against it", .live = true});
     v.field("dim_lower_bound_jump", dim_lower_bound_jump, {.unit = "m", .min = 0.0, .max = 20.0, .doc = "... except when a settled length would jump by more than this (a neighbour merged in)", .live = true});
     v.field("existence_weights", existence_weights, {.doc = "weights of f_N f_A f_AR f_V f_v f_w (sum 1)", .live = true});
+    v.field("existence_min_frames", existence_min_frames, {.unit = "frames", .min = 1, .max = 100, .doc = "f_A of a younger track is taken over this many frames, those before its birth without an association", .live = true});
     v.field("k_age", k_age, {.min = 0.0, .max = 10.0, .doc = "slope of the age factor", .live = true});
     v.field("n_offset", n_offset, {.unit = "frames", .min = 0.0, .max = 1000.0, .doc = "offset of the age factor", .live = true});
     v.field("t_aspect", t_aspect, {.min = 1e-3, .max = 100.0, .doc = "threshold t_AR of the aspect ratio factor", .live = true});

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <random>
 
 #include "track/existence.hpp"
@@ -71,4 +72,39 @@ TEST_CASE("Existence: steady track > 0.5 within ten frames, flickering one < 0.3
   CHECK(p_steady_10 > 0.5);
   CHECK(mean_flicker < 0.35);
   CHECK(max_flicker_late < 0.42);
+}
+
+namespace {
+// A fragment: a steady box associated in its first three frames, then
+// coasting for three. The highest p_e over those six frames.
+double fragment_peak(int min_frames) {
+  rt::TrackingConfig cfg;
+  cfg.existence_min_frames = min_frames;
+  rt::TrackHistory h;
+  double peak = 0.0;
+  for (int n = 1; n <= 6; ++n) {
+    rt::HistorySample s;
+    s.associated = n <= 3;
+    s.aspect = 1.2;
+    s.volume = 0.6;
+    s.vx = 1.0;
+    h.push(s);
+    peak = std::max(peak, rt::existence(cfg, static_cast<std::size_t>(n), h).p);
+  }
+  return peak;
+}
+}  // namespace
+
+TEST_CASE("Existence: a cluster seen for three frames is never a sure object", "[track][existence]") {
+  // The default: the association rate of a young track is over 10 frames,
+  // the ones before its birth without an association.
+  const double p = fragment_peak(rt::TrackingConfig{}.existence_min_frames);
+  INFO("highest p_e of the fragment " << p);
+  CHECK(rt::TrackingConfig{}.existence_min_frames == 10);
+  CHECK(p < 0.5);
+  // Control: the fraction of its own history (the paper's reading) makes it
+  // sure from its second frame.
+  const double control = fragment_peak(1);
+  INFO("control " << control);
+  CHECK(control > 0.75);
 }

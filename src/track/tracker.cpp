@@ -245,7 +245,8 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
       held = true;
     }
     // A partly visible box is short on its far side: once the size is
-    // settled, keep the edge nearest the sensor and grow the box away from it.
+    // settled, keep the edge nearest the sensor and grow the box away from
+    // it (moving fast: the end that agrees with the prediction, below).
     if (!held && t.assoc_frames >= 3) {
       const double c = std::cos(b.yaw), s = std::sin(b.yaw);
       // Only a settled estimate is trusted to grow the box (a young grid is
@@ -255,7 +256,14 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
       const double along = b.x * c + b.y * s;    // the sensor is at the origin
       const double across = -b.x * s + b.y * c;
       if (l_est > b.l) {
-        const double g = 0.5 * (l_est - b.l) * (along >= 0.0 ? 1.0 : -1.0);
+        double g = 0.5 * (l_est - b.l) * (along >= 0.0 ? 1.0 : -1.0);
+        // Fast enough, the end that agrees with the prediction stays
+        // (tracking.end_by_prediction_speed: an object passing in front
+        // hides the near end).
+        if (moving && tracking_.end_by_prediction_speed > 0.0 && speed > tracking_.end_by_prediction_speed) {
+          const double pred = (t.x(0) - b.x) * c + (t.x(1) - b.y) * s;  // predicted centre along the axis
+          if (std::abs(pred + g) < std::abs(pred - g)) g = -g;
+        }
         b.x += g * c;
         b.y += g * s;
       }

@@ -131,6 +131,18 @@ struct TrackingConfig {
   double dim_p_min = 0.1;      // P_min of p_d
   double dim_meas_std = 0.25;  // [m] σ of a measured box side (the width of p_d's step)
   double dim_settled_std = 0.4;  // [m] a dimension with σ below this is settled: it grows partial boxes and resists end-on shrinking
+  // A box shorter than a moving track's settled length, cut by nothing in
+  // the view, grows from one of its ends to that length: the far one is
+  // usually short (a sparsely sampled top, its own side hiding it), so the
+  // edge nearest the sensor stays. But an object passing in front hides the
+  // near end (a truck overtaking a car in the next lane), and the box then
+  // ran ahead of the car, faster each frame. Above end_by_prediction_speed
+  // the end kept is the one that agrees with the prediction instead: the
+  // prediction tells the ends apart once the track moves well more per
+  // frame than the box is noisy (cars manoeuvring in a parking lot, at up
+  // to ~3.5 m/s, keep the near edge: with 3 m/s a manoeuvring car's box
+  // jumped to its parked neighbour's end). 0 = always the near edge.
+  double end_by_prediction_speed = 5.0;  // [m/s]
   // A length that is a lower bound (its far end hidden: seen end-on while
   // moving, or cut by the view) and longer than the estimate is evidence
   // that the object is at least that long: the grid's cells below it, less
@@ -294,6 +306,7 @@ struct TrackingConfig {
     v.field("dim_p_max", dim_p_max, {.min = 0.5, .max = 0.999, .doc = "P_max of the inverse sensor model", .live = true});
     v.field("dim_p_min", dim_p_min, {.min = 0.001, .max = 0.5, .doc = "P_min of the inverse sensor model", .live = true});
     v.field("dim_meas_std", dim_meas_std, {.unit = "m", .min = 0.01, .max = 5.0, .doc = "std of a measured box side", .live = true});
+    v.field("end_by_prediction_speed", end_by_prediction_speed, {.unit = "m/s", .min = 0.0, .max = 100.0, .doc = "above this speed a short box grows from its end that agrees with the prediction, not from its edge nearest the sensor (0 = always the near edge)", .live = true});
     v.field("dim_settled_std", dim_settled_std, {.unit = "m", .min = 0.0, .max = 10.0, .doc = "std below which a dimension estimate is settled", .live = true});
     v.field("dim_lower_bound_growth", dim_lower_bound_growth, {.doc = "a length that is a lower bound (end-on while moving, or cut by the view) and longer than the estimate clears the grid's evidence against it", .live = true});
     v.field("dim_lower_bound_jump", dim_lower_bound_jump, {.unit = "m", .min = 0.0, .max = 20.0, .doc = "... except when a settled length would jump by more than this (a neighbour merged in)", .live = true});

@@ -288,3 +288,43 @@ TEST_CASE("Tracker: a settled length does not jump to a neighbour merged in for 
   INFO("control: " << control << " m");
   CHECK(control > 6.0);
 }
+
+namespace {
+// A car drives along y = 5 at 6 m/s; from its 20th frame an object passing
+// in front (a truck overtaking it in the nearer lane) hides its rear, the
+// end nearest the sensor, 0.3 m more each frame up to 3 m. Returns the worst
+// error of the centre along its way while it is partly hidden.
+double car_hidden_from_behind(double end_by_prediction_speed) {
+  rt::TrackingConfig tc;
+  tc.end_by_prediction_speed = end_by_prediction_speed;
+  rt::test::TrackerRig rig(56, tc);
+  auto& [tracker, rng, pc, out, st] = rig;
+  double worst = 0.0;
+  PointCloud all;
+  for (int k = 0; k < 32; ++k) {
+    const double x = 2.0 + 0.6 * k;
+    const double hidden = std::clamp(0.3 * (k - 19), 0.0, 3.0);
+    all.clear();
+    pc.clear();
+    rt::test::add_box(all, {x, 5.0, 0.0, 4.5, 1.8, 1.5}, rng);
+    for (std::size_t i = 0; i < all.size(); ++i) {
+      if (all.x[i] >= x - 2.25 + hidden) pc.push_back(all.x[i], all.y[i], all.z[i]);
+    }
+    tracker.step(pc, 7'000'000'000LL + k * kFrameNs, out, st);
+    REQUIRE(out.objects.size() == 1);
+    if (hidden > 0.0) worst = std::max(worst, std::abs(out.objects[0].state[0] - x));
+  }
+  return worst;
+}
+}  // namespace
+
+TEST_CASE("Tracker: a car whose near end is hidden by an object passing in front keeps its centre", "[track][motion]") {
+  const double held = car_hidden_from_behind(rt::TrackingConfig{}.end_by_prediction_speed);
+  INFO("worst error along its way " << held << " m");
+  CHECK(held < 0.3);
+  // Control: the edge nearest the sensor kept, the box runs ahead with the
+  // occluder's edge.
+  const double control = car_hidden_from_behind(0.0);
+  INFO("control: " << control << " m");
+  CHECK(control > 1.0);
+}

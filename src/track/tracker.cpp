@@ -29,6 +29,22 @@ int quadrant_to(double angle, double ref) noexcept {
   }
   return best;
 }
+
+// A side of box `b` is measured from one of its ends: the centre moves by
+// +half or -half along (ux, uy). Of the two, the shift that puts the centre
+// nearest the predicted centre (px, py) -- the end the prediction agrees
+// with -- and how far from the prediction it leaves the centre.
+struct EndShift {
+  bool plus = false;  // +half chosen
+  double shift = 0.0;
+  double error = 0.0;
+};
+EndShift shift_toward_prediction(double px, double py, const Box2& b, double ux, double uy, double half) noexcept {
+  const double along = (px - b.x) * ux + (py - b.y) * uy;  // predicted centre, from the box's
+  const bool plus = std::abs(along - half) < std::abs(along + half);
+  const double shift = plus ? half : -half;
+  return {plus, shift, std::abs(along - shift)};
+}
 }  // namespace
 
 Tracker::Tracker(const DetectionConfig& detection, const TrackingConfig& tracking, std::size_t max_points,
@@ -229,10 +245,9 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
         // beyond the real rear is in the blind zone too). The end that lies
         // where the prediction puts it (within tracking.end_agreement) is the
         // real one; with neither, the box is measured as it is.
-        const double along = (t.x(0) - b.x) * ux + (t.x(1) - b.y) * uy;  // predicted centre, from the box's
-        const double e_pos = std::abs(along + 0.5 * known - 0.5 * side), e_neg = std::abs(along - 0.5 * known + 0.5 * side);
-        if (std::min(e_pos, e_neg) > tracking_.end_agreement) continue;
-        (e_pos <= e_neg ? cut_pos : cut_neg) = false;
+        const EndShift e = shift_toward_prediction(t.x(0), t.x(1), b, ux, uy, 0.5 * (known - side));
+        if (e.error > tracking_.end_agreement) continue;
+        (e.plus ? cut_neg : cut_pos) = false;  // +half (dir +1 below): the + end is the cut one
       }
       const double dir = cut_pos ? 1.0 : -1.0;
       const double g = 0.5 * (known - side) * dir;  // observed end + known/2
@@ -261,8 +276,7 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
         // (tracking.end_by_prediction_speed: an object passing in front
         // hides the near end).
         if (moving && tracking_.end_by_prediction_speed > 0.0 && speed > tracking_.end_by_prediction_speed) {
-          const double pred = (t.x(0) - b.x) * c + (t.x(1) - b.y) * s;  // predicted centre along the axis
-          if (std::abs(pred + g) < std::abs(pred - g)) g = -g;
+          g = shift_toward_prediction(t.x(0), t.x(1), b, c, s, g).shift;
         }
         b.x += g * c;
         b.y += g * s;

@@ -13,6 +13,24 @@ using rt::PointCloud;
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr std::int64_t kFrameNs = 100'000'000;
+
+// Appends the points of `b` that `seen(x, y, z)` lets through (the view's
+// edge, or an object passing in front, hides the rest); `scratch` holds the
+// whole box. Returns how many points were hidden.
+template <class Seen>
+std::size_t add_box_seen(PointCloud& pc, PointCloud& scratch, const rt::test::SceneBox& b, std::mt19937& rng, Seen seen) {
+  scratch.clear();
+  rt::test::add_box(scratch, b, rng);
+  std::size_t hidden = 0;
+  for (std::size_t i = 0; i < scratch.size(); ++i) {
+    if (seen(scratch.x[i], scratch.y[i], scratch.z[i])) {
+      pc.push_back(scratch.x[i], scratch.y[i], scratch.z[i]);
+    } else {
+      ++hidden;
+    }
+  }
+  return hidden;
+}
 }  // namespace
 
 TEST_CASE("Tracker: the rolling shutter offset is compensated with the track's velocity", "[track][motion]") {
@@ -43,10 +61,7 @@ TEST_CASE("Tracker: a car leaving the field of view keeps its size and a centre 
     // Fully visible for 2 s, then its front half is cut off (the FOV edge, or
     // an occluder): the side shows half its length, the rear stays whole.
     PointCloud all;
-    rt::test::add_box(all, {x, 6.0, 0.0, 4.5, 1.8, 1.5}, rng);
-    for (std::size_t i = 0; i < all.size(); ++i) {
-      if (k < 20 || all.x[i] <= x) pc.push_back(all.x[i], all.y[i], all.z[i]);
-    }
+    add_box_seen(pc, all, {x, 6.0, 0.0, 4.5, 1.8, 1.5}, rng, [&](float px, float, float) { return k < 20 || px <= x; });
     tracker.step(pc, 3'000'000'000LL + k * kFrameNs, out, st);
     REQUIRE(out.objects.size() == 1);
     if (k >= 22) {
@@ -97,17 +112,9 @@ struct PoleRig {
   PoleRig(const rt::TrackingConfig& tc, unsigned seed) : tracker({}, rt::test::from_birth(tc), 20000, view), rng(seed) {}
   // One frame of `b`; returns how many of its points the sensor does not see.
   std::size_t step(const rt::test::SceneBox& b, int k) {
-    all.clear();
     pc.clear();
-    rt::test::add_box(all, b, rng);
-    std::size_t hidden = 0;
-    for (std::size_t i = 0; i < all.size(); ++i) {
-      if (view.visible(all.x[i], all.y[i], all.z[i])) {
-        pc.push_back(all.x[i], all.y[i], all.z[i]);
-      } else {
-        ++hidden;
-      }
-    }
+    const std::size_t hidden =
+        add_box_seen(pc, all, b, rng, [this](float x, float y, float z) { return view.visible(x, y, z); });
     tracker.step(pc, 5'000'000'000LL + k * kFrameNs, out, st);
     return hidden;
   }
@@ -304,12 +311,8 @@ double car_hidden_from_behind(double end_by_prediction_speed) {
   for (int k = 0; k < 32; ++k) {
     const double x = 2.0 + 0.6 * k;
     const double hidden = std::clamp(0.3 * (k - 19), 0.0, 3.0);
-    all.clear();
     pc.clear();
-    rt::test::add_box(all, {x, 5.0, 0.0, 4.5, 1.8, 1.5}, rng);
-    for (std::size_t i = 0; i < all.size(); ++i) {
-      if (all.x[i] >= x - 2.25 + hidden) pc.push_back(all.x[i], all.y[i], all.z[i]);
-    }
+    add_box_seen(pc, all, {x, 5.0, 0.0, 4.5, 1.8, 1.5}, rng, [&](float px, float, float) { return px >= x - 2.25 + hidden; });
     tracker.step(pc, 7'000'000'000LL + k * kFrameNs, out, st);
     REQUIRE(out.objects.size() == 1);
     if (hidden > 0.0) worst = std::max(worst, std::abs(out.objects[0].state[0] - x));

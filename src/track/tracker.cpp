@@ -56,6 +56,7 @@ Tracker::Tracker(const DetectionConfig& detection, const TrackingConfig& trackin
   const auto max_tracks = static_cast<std::size_t>(std::max(1, tracking_.max_tracks));
   const std::size_t max_det = max_tracks * 4;
   tracks_.reserve(max_tracks);
+  lost_.reserve(max_tracks);
   hints_.reserve(max_tracks);
   detections_.reserve(max_det);
   det_track_.reserve(max_det);
@@ -126,6 +127,7 @@ bool Tracker::out_of_view(const Track& t) const noexcept {
 
 void Tracker::reset() noexcept {
   tracks_.clear();
+  lost_.clear();
   have_stamp_ = false;
 }
 
@@ -150,7 +152,8 @@ void Tracker::predict(Track& t, double dt, double now) const noexcept {
   Eigen::Vector3d u = Eigen::Vector3d::Zero();
   const TrackHistory& h = t.history;
   const double vel_std = std::sqrt(0.5 * (t.P(2, 2) + t.P(3, 3)));
-  if (tracking_.t_history > 0.0 && h.size() >= 4 && vel_std < tracking_.input_min_vel_std) {
+  const bool coasting = tracking_.coast_constant_velocity && !t.associated;
+  if (!coasting && tracking_.t_history > 0.0 && h.size() >= 4 && vel_std < tracking_.input_min_vel_std) {
     double st = 0, sx = 0, sy = 0, sw = 0, stt = 0, stx = 0, sty = 0, stw = 0;
     std::size_t n = 0;
     for (std::size_t i = 0; i < h.size(); ++i) {
@@ -201,6 +204,7 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
   double r_yaw = tracking_.r_yaw_deg * kDeg;
   double yaw_meas = b.yaw;
   std::array<bool, 2> cut{false, false};  // l and w axis: an end cut by the edge of the view
+  bool merged = false;                     // the length has a neighbour merged in (seen_l keeps it out)
   double grow_x = 0.0, grow_y = 0.0;       // [m] growth of a cut box into its cut side
   if (d.cylinder) {
     // A cylinder carries no heading; a moving one takes it from the velocity.
@@ -224,6 +228,19 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
     // known side, the state is moved into the cut side by half the growth
     // after the update: the box grows there instead of the centre lagging.
     const double settled = tracking_.dim_settled_std;
+    // Far longer than the settled length: a neighbour merged in (two cars one
+    // behind the other, one cluster). The end that agrees with the prediction
+    // is the object's; the box is taken as that end and the settled length
+    // (tracking.merged_box_by_prediction).
+    if (tracking_.merged_box_by_prediction && t.dims[0].stddev() < settled &&
+        b.l > t.dims[0].mean() + tracking_.dim_lower_bound_jump) {
+      const double c = std::cos(b.yaw), s = std::sin(b.yaw);
+      const double g = shift_toward_prediction(t.x(0), t.x(1), b, c, s, 0.5 * (b.l - t.dims[0].mean())).shift;
+      b.x += g * c;
+      b.y += g * s;
+      b.l = t.dims[0].mean();
+      merged = true;
+    }
     bool held = false;
     for (int axis = 0; axis < 2; ++axis) {
       bool cut_pos = end_cut(b, d.height, axis, +1, moving), cut_neg = end_cut(b, d.height, axis, -1, moving);
@@ -298,7 +315,7 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
   t.meas_aspect = w > 1e-3 ? l / w : 0.0;
   t.meas_l = l;
   t.meas_w = w;
-  t.seen_l = std::max(t.seen_l, l);
+  if (!merged) t.seen_l = std::max(t.seen_l, l);
   t.seen_w = std::max(t.seen_w, w);
   t.meas_volume = l * w * d.height;
   // A side that points at the sensor is seen end-on: its far end hides
@@ -605,6 +622,59 @@ void Tracker::mark_duplicates() noexcept {
   }
 }
 
+void Tracker::remember(const Track& t, double now) noexcept {
+  if (tracking_.reid_max_gap <= 0.0 || t.assoc_frames < static_cast<std::uint32_t>(tracking_.reid_min_associations)) return;
+  if (lost_.capacity() == 0) return;
+  LostTrack l{t, now};
+  if (lost_.size() < lost_.capacity()) {
+    lost_.push_back(l);
+    return;
+  }
+  // Full: the one lost longest gives way.
+  auto oldest = std::min_element(lost_.begin(), lost_.end(), [](const LostTrack& a, const LostTrack& b) {
+    return a.track.last_update_t < b.track.last_update_t;
+  });
+  *oldest = l;
+}
+
+bool Tracker::revive(const Detection& d, double now, TrackerStats& stats) noexcept {
+  // The box's sides (the fit's l >= w, cylinders l = w = diameter) against
+  // the lost track's, and its centre inside the lost track's box predicted at
+  // constant velocity, grown with the time it has been unseen.
+  const double d_long = std::max(d.box.l, d.box.w), d_short = std::min(d.box.l, d.box.w);
+  std::size_t best = lost_.size();
+  double best_dist = 0.0;
+  for (std::size_t k = 0; k < lost_.size(); ++k) {
+    const Track& t = lost_[k].track;
+    const double unseen = now - t.last_update_t;
+    const double dt = now - lost_[k].state_t;
+    const double l = t.dims[0].mean(), w = t.dims[1].mean();
+    if (d_long > std::max(l, w) + tracking_.reid_size_margin || d_short > std::min(l, w) + tracking_.reid_size_margin) continue;
+    const double dx = d.box.x - (t.x(0) + t.x(2) * dt), dy = d.box.y - (t.x(1) + t.x(3) * dt);
+    const double c = std::cos(t.x(4)), s = std::sin(t.x(4));
+    const double m = tracking_.reid_margin + tracking_.reid_margin_rate * unseen;
+    const double m_along = m + tracking_.reid_speed_fraction * std::hypot(t.x(2), t.x(3)) * unseen;
+    if (std::abs(dx * c + dy * s) > 0.5 * l + m_along || std::abs(-dx * s + dy * c) > 0.5 * w + m) continue;
+    const double dist = std::hypot(dx, dy);
+    if (best == lost_.size() || dist < best_dist) {
+      best = k;
+      best_dist = dist;
+    }
+  }
+  if (best == lost_.size()) return false;
+  Track t = lost_[best].track;
+  const double dt = now - lost_[best].state_t;
+  lost_[best] = lost_.back();
+  lost_.pop_back();
+  predict(t, dt, now);
+  update(t, d, stats);
+  t.last_update_t = now;
+  refresh(t, now);
+  tracks_.push_back(t);
+  ++stats.reidentified;
+  return true;
+}
+
 bool Tracker::overlaps_track(const Box2& b) const noexcept {
   // Tracks born earlier in this frame are in tracks_ too: of several
   // overlapping unassociated boxes only the first in the detector's order
@@ -763,10 +833,12 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
   for (std::size_t i = 0; i < nt; ++i) {
     Track& t = tracks_[i];
     double t_del = delete_time(tracking_, map_zone(tracking_.areas, t.x(0), t.x(1)));
-    if (tracking_.delete_out_of_view && !t.associated && out_of_view(t)) t_del = 0.0;
+    const bool left_view = tracking_.delete_out_of_view && !t.associated && out_of_view(t);
+    if (left_view) t_del = 0.0;
     if (now - t.last_update_t > t_del + 1e-9 || duplicate_[i] != 0) {
       ++stats.deletions;
       stats.duplicates += duplicate_[i];
+      if (duplicate_[i] == 0 && !left_view) remember(t, now);
       continue;
     }
     if (kept != i) tracks_[kept] = t;
@@ -774,7 +846,15 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
   }
   tracks_.resize(kept);  // shrinking only: no allocation
 
-  // --- Initiate tracks from unassociated detections, except in occluded areas.
+  // --- Initiate tracks from unassociated detections, except in occluded
+  // areas; a box where a lost track is predicted takes that track back.
+  std::size_t lost_kept = 0;
+  for (std::size_t k = 0; k < lost_.size(); ++k) {
+    if (now - lost_[k].track.last_update_t > tracking_.reid_max_gap + 1e-9) continue;
+    if (lost_kept != k) lost_[lost_kept] = lost_[k];
+    ++lost_kept;
+  }
+  lost_.resize(lost_kept);  // shrinking only
   for (std::size_t j = 0; j < nd; ++j) {
     if (det_track_[j] >= 0) continue;
     const Detection& d = detections_[j];
@@ -790,6 +870,7 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
       ++stats.births_suppressed;
       continue;
     }
+    if (revive(d, now, stats)) continue;
     birth(d, now);
     ++stats.births;
   }

@@ -37,6 +37,7 @@ struct TrackerStats {
   std::uint32_t detections = 0;
   std::uint32_t tracks = 0;
   std::uint32_t births = 0;
+  std::uint32_t reidentified = 0;          // boxes that took back a lost track (tracking.reid_*), not births
   std::uint32_t deletions = 0;
   std::uint32_t associated_box = 0;        // by box intersection (A_a)
   std::uint32_t associated_hungarian = 0;  // by the gated optimal assignment (A_b)
@@ -107,6 +108,11 @@ class Tracker {
   bool end_cut(const Box2& b, double height, int axis, int sign, bool sparse_counts) const noexcept;
   void refresh(Track& t, double now) noexcept;
   void birth(const Detection& d, double now) noexcept;
+  // Keeps a deleted track for re-identification (tracking.reid_*).
+  void remember(const Track& t, double now) noexcept;
+  // A lost track whose predicted box holds `d` takes it back: predicted,
+  // updated and returned to tracks_. False if none does.
+  bool revive(const Detection& d, double now, TrackerStats& stats) noexcept;
   bool overlaps_track(const Box2& b) const noexcept;
   Box2 box_of(const Track& t) const noexcept;
   bool standing(const Track& t) const noexcept;  // velocity trusted, below tracking.heading_align_speed
@@ -120,6 +126,11 @@ class Tracker {
   ViewLimits view_;
   Detector detector_;
   std::vector<Track> tracks_;
+  struct LostTrack {
+    Track track;
+    double state_t = 0.0;  // [s] the time its state was predicted to (its deletion)
+  };
+  std::vector<LostTrack> lost_;  // deleted tracks that may be re-identified (capacity max_tracks)
   std::vector<TrackHint> hints_;
   std::vector<Detection> detections_;
   std::vector<std::int32_t> det_track_;  // detection -> track index, -1 = none

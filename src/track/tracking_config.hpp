@@ -91,6 +91,11 @@ struct TrackingConfig {
   double max_input_acc = 5.0;  // [m/s^2] |a| of the estimated input is clamped (a noisy history must not launch a track)
   double max_input_yaw_acc = 2.0;  // [rad/s^2] |ω̇| clamp
   double input_min_vel_std = 0.5;  // [m/s] u is estimated only once the velocity's σ is below this
+  // A track not associated in the last frame (coasting) is predicted at
+  // constant velocity: the history's slope is then made of predictions, and
+  // the input would feed itself (a car hidden behind a truck for 2.4 s sped
+  // up from 6.7 to 7.3 m/s in its track while it kept 6.0).
+  bool coast_constant_velocity = true;
   double input_deadband_acc = 1.0;      // [m/s^2] slopes below this are noise (u = 0); larger ones enter less this
   double input_deadband_yaw_acc = 0.5;  // [rad/s^2]
   double init_pos_std = 0.5;   // [m] initial covariance (paper gives none)
@@ -156,6 +161,13 @@ struct TrackingConfig {
   // (the project's addition to the paper's grid).
   bool dim_lower_bound_growth = true;
   double dim_lower_bound_jump = 2.0;  // [m]
+  // A box whose length (or width) exceeds the settled estimate by more than
+  // dim_lower_bound_jump has a neighbour merged in (two cars one behind the
+  // other, one cluster for a frame): its centre is taken from the end that
+  // agrees with the prediction plus half the estimate, not from the middle
+  // of both (the project's rule; a car's track was pulled 1.8 m onto the car
+  // ahead and stayed there).
+  bool merged_box_by_prediction = true;
 
   // --- Existence (paper, section "Existence probability estimation").
   // Weights of f_N f_A f_AR f_V f_v f_ω. The paper gives none. Chosen so that
@@ -228,6 +240,23 @@ struct TrackingConfig {
   // where no object can be seen (the project's generalisation of the
   // paper's 0 s outside the map to the view the mounting gives).
   bool delete_out_of_view = true;
+  // Re-identification (the project's addition): a track deleted after
+  // t_delete (not one that left the view, not a duplicate) and associated in
+  // at least reid_min_associations frames keeps its identity for
+  // reid_max_gap after its last association. A box that would start a track,
+  // whose centre lies in that track's box predicted at constant velocity and
+  // grown by reid_margin + reid_margin_rate * (time since its last
+  // association), and whose sides exceed the track's by no more than
+  // reid_size_margin, takes back the track: its id, state, dimensions and
+  // classes. An object hidden longer than t_delete (a car behind a truck, a
+  // person behind a parked van) comes out under the id it went in with. The
+  // deletion itself is the paper's: the track is not published while lost.
+  double reid_max_gap = 4.0;          // [s] 0 = off
+  int reid_min_associations = 10;     // [frames]
+  double reid_margin = 1.0;           // [m]
+  double reid_margin_rate = 0.5;      // [m/s]
+  double reid_speed_fraction = 0.15;  // ... and along the heading by this fraction of the speed times that time (the speed's error)
+  double reid_size_margin = 1.0;      // [m]
   std::vector<MapArea> areas;      // static map; empty = everywhere visible
   // Lanes with their direction of travel (empty = none). Outside every lane
   // a box that has not moved takes the direction of the nearest lane within
@@ -283,6 +312,7 @@ struct TrackingConfig {
     v.field("t_history", t_history, {.unit = "s", .min = 0.0, .max = 10.0, .doc = "history window of the acceleration input estimate", .live = true});
     v.field("max_input_acc", max_input_acc, {.unit = "m/s^2", .min = 0.0, .max = 20.0, .doc = "clamp of the estimated acceleration input", .live = true});
     v.field("max_input_yaw_acc", max_input_yaw_acc, {.unit = "rad/s^2", .min = 0.0, .max = 20.0, .doc = "clamp of the estimated yaw acceleration input", .live = true});
+    v.field("coast_constant_velocity", coast_constant_velocity, {.doc = "a track not associated in the last frame is predicted without the acceleration input", .live = true});
     v.field("input_min_vel_std", input_min_vel_std, {.unit = "m/s", .min = 0.0, .max = 10.0, .doc = "velocity std below which the acceleration input is estimated", .live = true});
     v.field("input_deadband_acc", input_deadband_acc, {.unit = "m/s^2", .min = 0.0, .max = 10.0, .doc = "dead band of the acceleration input", .live = true});
     v.field("input_deadband_yaw_acc", input_deadband_yaw_acc, {.unit = "rad/s^2", .min = 0.0, .max = 10.0, .doc = "dead band of the yaw acceleration input", .live = true});
@@ -310,6 +340,7 @@ struct TrackingConfig {
     v.field("dim_settled_std", dim_settled_std, {.unit = "m", .min = 0.0, .max = 10.0, .doc = "std below which a dimension estimate is settled", .live = true});
     v.field("dim_lower_bound_growth", dim_lower_bound_growth, {.doc = "a length that is a lower bound (end-on while moving, or cut by the view) and longer than the estimate clears the grid's evidence against it", .live = true});
     v.field("dim_lower_bound_jump", dim_lower_bound_jump, {.unit = "m", .min = 0.0, .max = 20.0, .doc = "... except when a settled length would jump by more than this (a neighbour merged in)", .live = true});
+    v.field("merged_box_by_prediction", merged_box_by_prediction, {.doc = "a box longer (wider) than the settled estimate by more than dim_lower_bound_jump is measured from its end that agrees with the prediction", .live = true});
     v.field("existence_weights", existence_weights, {.doc = "weights of f_N f_A f_AR f_V f_v f_w (sum 1)", .live = true});
     v.field("existence_min_frames", existence_min_frames, {.unit = "frames", .min = 1, .max = 100, .doc = "f_A of a younger track is taken over this many frames, those before its birth without an association", .live = true});
     v.field("k_age", k_age, {.min = 0.0, .max = 10.0, .doc = "slope of the age factor", .live = true});
@@ -332,6 +363,12 @@ struct TrackingConfig {
     v.field("t_delete_visible", t_delete_visible, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "deletion time in visible areas", .live = true});
     v.field("t_delete_occluded", t_delete_occluded, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "deletion time in occluded areas", .live = true});
     v.field("delete_out_of_view", delete_out_of_view, {.doc = "an unassociated track whose whole box is out of the sensor's view is deleted at once", .live = true});
+    v.field("reid_max_gap", reid_max_gap, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "a deleted track keeps its identity this long after its last association: a new box at its predicted place takes it back (0 = off)", .live = true});
+    v.field("reid_min_associations", reid_min_associations, {.unit = "frames", .min = 1, .max = 1000, .doc = "only tracks associated in at least this many frames are kept for re-identification", .live = true});
+    v.field("reid_margin", reid_margin, {.unit = "m", .min = 0.0, .max = 20.0, .doc = "the lost track's predicted box is grown by this ...", .live = true});
+    v.field("reid_margin_rate", reid_margin_rate, {.unit = "m/s", .min = 0.0, .max = 20.0, .doc = "... plus this times the time since its last association", .live = true});
+    v.field("reid_speed_fraction", reid_speed_fraction, {.min = 0.0, .max = 2.0, .doc = "... and along the heading by this fraction of its speed times that time more (the speed's error)", .live = true});
+    v.field("reid_size_margin", reid_size_margin, {.unit = "m", .min = 0.0, .max = 20.0, .doc = "a box whose sides exceed the lost track's by more than this does not take it back", .live = true});
     v.field("t_delete_outside", t_delete_outside, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "deletion time outside the map", .live = true});
     v.list("areas", areas, "static map of visible and occluded polygons");
     v.field("birth_away_from_sensor", birth_away_from_sensor, {.doc = "a box born outside every lane's reach points away from the sensor (false: the fit's [0, 180) deg)", .live = true});

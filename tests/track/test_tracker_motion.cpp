@@ -331,3 +331,40 @@ TEST_CASE("Tracker: a car whose near end is hidden by an object passing in front
   INFO("control: " << control << " m");
   CHECK(control > 1.0);
 }
+
+namespace {
+// A car drives along y = 5 at 7 m/s; in one frame the car ahead, right
+// behind which it drives, is one cluster with it (an 8.1 m box reaching
+// 3.6 m ahead). Returns the worst error of the published centre along its
+// way in that frame and the three after it.
+double centre_after_merge(bool merged_box_by_prediction) {
+  rt::TrackingConfig tc;
+  tc.merged_box_by_prediction = merged_box_by_prediction;
+  rt::test::TrackerRig rig(57, tc);
+  auto& [tracker, rng, pc, out, st] = rig;
+  double worst = 0.0;
+  for (int k = 0; k < 30; ++k) {
+    const double x = 2.0 + 0.7 * k;
+    pc.clear();
+    if (k == 25) {
+      rt::test::add_box(pc, {x + 1.8, 5.0, 0.0, 8.1, 1.8, 1.5}, rng);
+    } else {
+      rt::test::add_box(pc, {x, 5.0, 0.0, 4.5, 1.8, 1.5}, rng);
+    }
+    tracker.step(pc, 8'000'000'000LL + k * kFrameNs, out, st);
+    REQUIRE(out.objects.size() == 1);
+    if (k >= 25) worst = std::max(worst, std::abs(out.objects[0].state[0] - x));
+  }
+  return worst;
+}
+}  // namespace
+
+TEST_CASE("Tracker: a box with the car ahead merged in is measured by the end the prediction agrees with", "[track][motion]") {
+  const double held = centre_after_merge(true);
+  INFO("worst error along its way " << held << " m");
+  CHECK(held < 0.3);
+  // Control: the centre of both cars is fed to the filter.
+  const double control = centre_after_merge(false);
+  INFO("control: " << control << " m");
+  CHECK(control > 0.5);
+}

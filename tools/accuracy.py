@@ -34,8 +34,7 @@ TARGETS = {  # the observer issue's targets over the whole library
 # Targets the observer does not meet yet: --check reports them as MISSED but
 # does not fail on them (every other target is asserted). Each entry names
 # the figure it had when it was listed; remove it as soon as the target is met.
-OPEN = {  # figures of 2026-12-21 (session 8: lost tracks re-identified, coasting at constant velocity, merged boxes by their end), one seed
-    "id_switches_per_50_gt_tracks": "1.1",
+OPEN = {  # empty since 2026-12-21 (session 8): every target is met with one seed
 }
 
 

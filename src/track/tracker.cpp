@@ -228,12 +228,16 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
     // known side, the state is moved into the cut side by half the growth
     // after the update: the box grows there instead of the centre lagging.
     const double settled = tracking_.dim_settled_std;
-    // Far longer than the settled length: a neighbour merged in (two cars one
-    // behind the other, one cluster). The end that agrees with the prediction
-    // is the object's; the box is taken as that end and the settled length
+    // A length above its settled estimate by more than a limit has a
+    // neighbour merged in: moving, dim_lower_bound_jump (two cars one behind
+    // the other, one cluster); standing, standing_growth_margin (a standing
+    // object does not grow: a cyclist crossing 0.4 m in front of a car
+    // waiting to turn). The end that agrees with the prediction is the
+    // object's; the box is taken as that end and the settled length
     // (tracking.merged_box_by_prediction).
-    if (tracking_.merged_box_by_prediction && t.dims[0].stddev() < settled &&
-        b.l > t.dims[0].mean() + tracking_.dim_lower_bound_jump) {
+    const double merge_limit = moving ? tracking_.dim_lower_bound_jump : tracking_.standing_growth_margin;
+    if (tracking_.merged_box_by_prediction && merge_limit > 0.0 && t.dims[0].stddev() < settled &&
+        b.l > t.dims[0].mean() + merge_limit) {
       const double c = std::cos(b.yaw), s = std::sin(b.yaw);
       const double g = shift_toward_prediction(t.x(0), t.x(1), b, c, s, 0.5 * (b.l - t.dims[0].mean())).shift;
       b.x += g * c;
@@ -312,6 +316,11 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
   // Dimensions (measured sides, not the grown box).
   double l = d.box.l, w = d.box.w;
   if (!d.cylinder && quadrant_to(d.box.yaw, t.x(4)) % 2 == 1) std::swap(l, w);
+  // Standing, a length with a neighbour merged in is not measured: the grid
+  // taking it would grow the box toward the neighbour until the rule above
+  // no longer holds it (moving, the grid takes it as below: a moving object
+  // may show more of itself).
+  const bool l_merged_standing = merged && !moving;
   t.meas_aspect = w > 1e-3 ? l / w : 0.0;
   t.meas_l = l;
   t.meas_w = w;
@@ -342,7 +351,7 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
                        (t.dims[0].stddev() >= settled || l - l_est <= tracking_.dim_lower_bound_jump);
   if (l_grows) {
     t.dims[0].update_lower_bound(l, sd, dim_model(0));
-  } else if (!(l_end_on && l < l_est && t.dims[0].stddev() < settled)) {
+  } else if (!l_merged_standing && !(l_end_on && l < l_est && t.dims[0].stddev() < settled)) {
     t.dims[0].update(l, sd, dim_model(0));
   }
   if (!(w_end_on && w < t.dims[1].mean() && t.dims[1].stddev() < settled)) t.dims[1].update(w, sd, dim_model(1));

@@ -183,10 +183,11 @@ TEST_CASE("Tracker: a pedestrian passing a parked truck closer than the clusteri
   CHECK(carved.ped_frames_missed == 0);
   CHECK(carved.ped_ids.size() == 1);
   // Without carving the truck swallows the walker: the control shows the
-  // scene is the hard case.
+  // scene is the hard case. Its length is held even so: a standing track
+  // does not grow by more than tracking.standing_growth_margin.
   const PassBy merged = walk_past_parked_truck(0.0);
   CHECK(merged.ped_frames_missed > 5);
-  CHECK(merged.max_truck_length > 7.0);
+  CHECK(merged.max_truck_length < 7.0);
 }
 
 namespace {

@@ -368,3 +368,39 @@ TEST_CASE("Tracker: a box with the car ahead merged in is measured by the end th
   INFO("control: " << control << " m");
   CHECK(control > 0.5);
 }
+
+namespace {
+// A car waits at (12, 5) for 3 s; then for 10 frames a person stands 0.1 m
+// in front of it, one cluster with it. The detector's carving is off
+// (detection.carve_margin 0), so the tracker gets the 5.2 m box. Returns
+// the worst error of the published centre along the car while the person
+// is there.
+double standing_centre_with_person(double standing_growth_margin) {
+  rt::TrackingConfig tc;
+  tc.standing_growth_margin = standing_growth_margin;
+  rt::DetectionConfig dc;
+  dc.carve_margin = 0.0;
+  rt::test::TrackerRig rig(58, tc, dc);
+  auto& [tracker, rng, pc, out, st] = rig;
+  double worst = 0.0;
+  for (int k = 0; k < 40; ++k) {
+    pc.clear();
+    rt::test::add_box(pc, {12.0, 5.0, 0.0, 4.5, 1.8, 1.5}, rng);
+    if (k >= 30) rt::test::add_box(pc, {14.65, 5.0, 0.0, 0.6, 0.6, 1.7}, rng);
+    tracker.step(pc, 9'000'000'000LL + k * kFrameNs, out, st);
+    REQUIRE(!out.objects.empty());
+    if (k >= 30) worst = std::max(worst, std::abs(out.objects[0].state[0] - 12.0));
+  }
+  return worst;
+}
+}  // namespace
+
+TEST_CASE("Tracker: a standing car does not grow toward a person in front of it", "[track][motion]") {
+  const double held = standing_centre_with_person(rt::TrackingConfig{}.standing_growth_margin);
+  INFO("worst error along the car " << held << " m");
+  CHECK(held < 0.1);
+  // Control: the centre of car and person together is fed to the filter.
+  const double control = standing_centre_with_person(0.0);
+  INFO("control: " << control << " m");
+  CHECK(control > 0.25);
+}

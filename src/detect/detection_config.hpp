@@ -55,6 +55,13 @@ struct DetectionConfig {
   // one behind the other along their motion are one body (a cyclist tracked
   // twice): no sharing, the group goes to one track as usual.
   double split_same_motion = 0.5;     // [m/s]
+  // Sharing between boxes (the project's addition): a group with at least
+  // share_min_points inside each of two or more settled tracks' predicted
+  // boxes (grown by merge_margin), boxes that do not overlap each other, is
+  // shared out point by point, each point to the box it lies deepest in (a
+  // cyclist crossing 0.4 m in front of a turning car: one cluster, whose
+  // centroid gave it all to the cyclist's track). 0 = off.
+  int share_min_points = 10;
   // Fragment joining (the project's addition; the paper has none). Seen from
   // a pole, a far vehicle's roof is hit by beams metres apart on the ground
   // (a truck roof at 25 m, e1r: ~3 m), so ground-plane clustering gives one
@@ -132,6 +139,7 @@ struct DetectionConfig {
     v.field("in_line_max_points_ratio", in_line_max_points_ratio, {.min = 0.0, .max = 100.0, .doc = "a group in line with a moving track joins it only with at most this many times the track's last points", .live = true});
     v.field("merge_margin", merge_margin, {.unit = "m", .min = 0.0, .max = 3.0, .doc = "margin around a predicted box inside which clusters are merged", .live = true});
     v.field("split_min_separation", split_min_separation, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "a group holding the predicted centres of several pedestrian tracks this far apart is shared out among them, point by point (0 = off)", .live = true});
+    v.field("share_min_points", share_min_points, {.unit = "points", .min = 0, .max = 100000, .doc = "a group with this many points inside each of two or more settled, non-overlapping predicted boxes is shared out among them, each point to the box it lies deepest in (0 = off)", .live = true});
     v.field("split_same_motion", split_same_motion, {.unit = "m/s", .min = 0.0, .max = 10.0, .doc = "claimants moving alike within this, one behind the other, are one body and do not share", .live = true});
     v.field("fragment_min_z", fragment_min_z, {.unit = "m", .min = 0.0, .max = 10.0, .doc = "a cluster whose lowest point is this high is an elevated fragment (roof line) and joins the cluster in front of it; 0 = off", .live = true});
     v.field("fragment_z_tolerance", fragment_z_tolerance, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "the cluster in front must reach up to the fragment's bottom less this", .live = true});

@@ -42,6 +42,7 @@ Detector::Detector(const DetectionConfig& config, std::size_t max_points, std::s
   held_head_.reserve(max_detections);
   holders_.reserve(max_detections);
   claim_.reserve(max_detections);
+  claim_box_.reserve(max_detections);
   claims_.reserve(max_points);
   rivals_.reserve(max_detections);
   gx_.reserve(max_points);
@@ -241,6 +242,7 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
   const std::size_t nh = std::min(hints.size(), head_.capacity());
   head_.assign(nh, -1);
   claim_shared_groups(hints);
+  claim_by_boxes(pts, hints);
   for (std::size_t r = 0; r < nc; ++r) {
     if (parent_[r] != r || owner_[r] < -1) continue;  // no box, or shared out by claims
     const ClusterInfo& g = info_[r];
@@ -468,6 +470,7 @@ void Detector::claim_shared_groups(const std::vector<TrackHint>& hints) noexcept
   // person (a duplicate track), not two: the one with more points claims.
   const std::size_t nc = info_.size(), nh = head_.size();
   claim_.assign(nh, -1);
+  claim_box_.assign(nh, 0);
   claims_.assign(nc, 0);
   if (config_.split_min_separation <= 0.0) return;
   for (std::size_t h = 0; h < nh; ++h) {
@@ -508,6 +511,66 @@ void Detector::claim_shared_groups(const std::vector<TrackHint>& hints) noexcept
   }
 }
 
+namespace {
+// How deep (x, y) lies in box b grown by m: below 1 inside, the largest of
+// its two coordinates in the box frame over the half side.
+double depth_in(const Box2& b, double m, double x, double y) noexcept {
+  const double c = std::cos(b.yaw), s = std::sin(b.yaw);
+  const double dx = x - b.x, dy = y - b.y;
+  return std::max(std::abs(dx * c + dy * s) / (0.5 * b.l + m), std::abs(-dx * s + dy * c) / (0.5 * b.w + m));
+}
+}  // namespace
+
+void Detector::claim_by_boxes(const PointCloud& pts, const std::vector<TrackHint>& hints) noexcept {
+  // A group reaching into the predicted boxes of two or more tracks of known
+  // size, with share_min_points in each: two objects closer than the
+  // clustering tolerance. Boxes that overlap each other are one object
+  // tracked twice (a fragment's track inside a vehicle's), and tracks moving
+  // alike one behind the other are one body: those do not share.
+  if (config_.share_min_points <= 0) return;
+  const std::size_t nc = info_.size(), nh = head_.size();
+  const double m = config_.merge_margin;
+  const auto& clusters = clusterer_.clusters();
+  const auto& idx = clusterer_.indices();
+  const auto min_points = static_cast<std::uint32_t>(config_.share_min_points);
+  for (std::size_t r = 0; r < nc; ++r) {
+    if (parent_[r] != r || owner_[r] < -1) continue;  // no box, or shared already
+    const ClusterInfo& g = info_[r];
+    if (g.n < 2 * min_points) continue;
+    const Box2 extent = extent_of(g.x0, g.x1, g.y0, g.y1);
+    rivals_.clear();
+    for (std::size_t h = 0; h < nh; ++h) {
+      const TrackHint& th = hints[h];
+      if (claim_[h] >= 0 || !th.settled || th.num_points == 0 || !boxes_overlap(th.box, extent, m)) continue;
+      std::uint32_t inside = 0;
+      for (std::int32_t c = group_head_[r]; c >= 0 && inside < min_points; c = next_[static_cast<std::size_t>(c)]) {
+        const ClusterRange& cr = clusters[static_cast<std::size_t>(c)];
+        for (std::uint32_t k = cr.begin; k < cr.end && inside < min_points; ++k) {
+          const std::uint32_t p = idx[k];
+          if (depth_in(th.box, m, pts.x[p], pts.y[p]) <= 1.0) ++inside;
+        }
+      }
+      if (inside >= min_points) rivals_.push_back(static_cast<std::uint32_t>(h));
+    }
+    if (rivals_.size() < 2) continue;
+    bool apart = true;
+    for (std::size_t a = 0; a < rivals_.size() && apart; ++a) {
+      for (std::size_t b = 0; b < a && apart; ++b) {
+        const TrackHint& ha = hints[rivals_[a]];
+        const TrackHint& hb = hints[rivals_[b]];
+        apart = !boxes_overlap(ha.box, hb.box, 0.0) && !one_body(ha, hb);
+      }
+    }
+    if (!apart) continue;
+    for (const std::uint32_t h : rivals_) {
+      claim_[h] = static_cast<std::int32_t>(r);
+      claim_box_[h] = 1;
+    }
+    claims_[r] = static_cast<std::uint32_t>(rivals_.size());
+    owner_[r] = -3;
+  }
+}
+
 void Detector::add_claimed_share(const PointCloud& pts, const std::vector<TrackHint>& hints, std::size_t h) noexcept {
   const auto r = static_cast<std::uint32_t>(claim_[h]);
   rivals_.clear();
@@ -517,10 +580,23 @@ void Detector::add_claimed_share(const PointCloud& pts, const std::vector<TrackH
   const auto& clusters = clusterer_.clusters();
   const auto& idx = clusterer_.indices();
   const double hx = hints[h].box.x, hy = hints[h].box.y;
+  const double m = config_.merge_margin;
   for (std::int32_t c = group_head_[r]; c >= 0; c = next_[static_cast<std::size_t>(c)]) {
     const ClusterRange& cr = clusters[static_cast<std::size_t>(c)];
     for (std::uint32_t k = cr.begin; k < cr.end; ++k) {
       const std::uint32_t p = idx[k];
+      if (claim_box_[h] != 0) {  // by boxes: the box it lies deepest in
+        const double mine_depth = depth_in(hints[h].box, m, pts.x[p], pts.y[p]);
+        bool mine = true;
+        for (const std::uint32_t o : rivals_) {
+          if (depth_in(hints[o].box, m, pts.x[p], pts.y[p]) < mine_depth) {
+            mine = false;
+            break;
+          }
+        }
+        if (mine) points_.push_back(p);
+        continue;
+      }
       const double d = (pts.x[p] - hx) * (pts.x[p] - hx) + (pts.y[p] - hy) * (pts.y[p] - hy);
       bool mine = true;
       for (const std::uint32_t o : rivals_) {

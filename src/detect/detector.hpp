@@ -94,6 +94,7 @@ class Detector {
   std::uint32_t root(std::uint32_t c) noexcept;
   bool one_body(const TrackHint& a, const TrackHint& b) const noexcept;
   void claim_shared_groups(const std::vector<TrackHint>& hints) noexcept;
+  void claim_by_boxes(const PointCloud& pts, const std::vector<TrackHint>& hints) noexcept;
   void carve(const PointCloud& pts, const TrackHint& hint, const ClusterInfo& group, std::size_t start) noexcept;
   bool carves(const TrackHint& hint) const noexcept;  // keeps only what its box covers
   bool holds(const TrackHint& hint) const noexcept;   // ... and takes what its box covers from other groups
@@ -118,6 +119,7 @@ class Detector {
   std::vector<std::int32_t> held_head_, held_next_;  // per hint / per point: linked list of held points
   std::vector<std::uint32_t> holders_;  // hints whose boxes hold their points
   std::vector<std::int32_t> claim_;     // per hint: the group it shares out with other claimants, -1 = none
+  std::vector<std::uint8_t> claim_box_; // per hint: 1 = its claim is shared by boxes (claim_by_boxes), 0 = by centres
   std::vector<std::uint32_t> claims_;   // per group root: how many hints claim it
   std::vector<std::uint32_t> rivals_;   // the other claimants of the group being shared
   std::vector<float> gx_, gy_, sx_, sy_;

@@ -458,6 +458,63 @@ TEST_CASE("Two people clustered together are shared out between their tracks, on
   }
 }
 
+TEST_CASE("A cyclist crossing just in front of a car is shared out between their two boxes", "[detect][share]") {
+  std::mt19937 rng(23);
+  PointCloud pc;
+  // A car heading -x, its front at x = 19.25, and a cyclist riding +y 0.45 m
+  // in front of it: one cluster at the 0.5 m tolerance.
+  const rt::test::SceneBox car{21.5, 2.0, 3.14159265358979323846, 4.5, 1.8, 1.5};
+  const rt::test::SceneBox bike{18.5, 2.6, 0.5 * 3.14159265358979323846, 1.8, 0.6, 1.7};
+  rt::test::add_box(pc, car, rng);
+  const std::size_t car_points = pc.size();
+  rt::test::add_box(pc, bike, rng);
+  const std::size_t bike_points = pc.size() - car_points;
+  rt::DetectionConfig cfg;
+  rt::Detector det(cfg, pc.size(), 16);
+  std::vector<rt::Detection> out;
+  rt::DetectorStats st;
+  det.detect(pc, {}, out, st);
+  REQUIRE(out.size() == 1);  // one cluster without tracks
+  std::vector<rt::TrackHint> hints(2);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const rt::test::SceneBox& b = k == 0 ? car : bike;
+    hints[k].box = {b.x, b.y, b.yaw, b.l, b.w};
+    hints[k].num_points = static_cast<std::uint32_t>(k == 0 ? car_points : bike_points);
+    hints[k].settled = true;
+    hints[k].moving = true;
+  }
+  hints[0].vx = -3.0;
+  hints[1].vy = 5.0;
+  det.detect(pc, hints, out, st);
+  REQUIRE(out.size() == 2);
+  CHECK(st.shared == 2);
+  for (const auto& d : out) {
+    REQUIRE(d.track >= 0);
+    const rt::test::SceneBox& b = d.track == 0 ? car : bike;
+    CHECK(std::hypot(d.box.x - b.x, d.box.y - b.y) < 0.3);
+    const double expected = static_cast<double>(d.track == 0 ? car_points : bike_points);
+    CHECK(std::abs(static_cast<double>(d.num_points) - expected) <= 0.05 * expected);
+  }
+  SECTION("off: the box holding the group's centroid takes both") {
+    cfg.share_min_points = 0;
+    det.reconfigure(cfg);
+    det.detect(pc, hints, out, st);
+    REQUIRE(out.size() == 1);
+    CHECK(st.shared == 0);
+    CHECK(out[0].num_points == pc.size());
+  }
+  SECTION("boxes that overlap are one object tracked twice: no sharing") {
+    hints[1].box = {19.6, 2.2, 0.5 * 3.14159265358979323846, 1.8, 0.6};  // reaching into the car's box
+    det.detect(pc, hints, out, st);
+    CHECK(st.shared == 0);
+  }
+  SECTION("a track of unknown size does not share") {
+    hints[1].settled = false;
+    det.detect(pc, hints, out, st);
+    CHECK(st.shared == 0);
+  }
+}
+
 TEST_CASE("A group in line with a moving track merges within in_line_merge_margin of its reach", "[detect][merge]") {
   std::mt19937 rng(17);
   PointCloud pc;

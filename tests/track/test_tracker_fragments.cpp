@@ -149,9 +149,10 @@ struct PassBy {
 
 // A pedestrian walks past the rear of a parked 6.5 m truck, 0.35 m from it:
 // closer than the clustering tolerance, so for 2 s the two are one cluster.
-PassBy walk_past_parked_truck(double carve_margin) {
+PassBy walk_past_parked_truck(double carve_margin, int share_min_points) {
   rt::DetectionConfig dc;
   dc.carve_margin = carve_margin;
+  dc.share_min_points = share_min_points;
   rt::test::TrackerRig rig(31, {}, dc);
   const rt::test::SceneBox truck{18.5, 5.0, 0.0, 6.5, 2.2, 2.8};
   PassBy r;
@@ -178,14 +179,20 @@ PassBy walk_past_parked_truck(double carve_margin) {
 TEST_CASE("Tracker: a pedestrian passing a parked truck closer than the clustering tolerance keeps its track", "[track][tracker][fragments]") {
   // The truck stands and its size is settled: the walker's points beyond its
   // box are carved off its detection and update the walker's own track.
-  const PassBy carved = walk_past_parked_truck(0.25);
+  const int share = rt::DetectionConfig{}.share_min_points;
+  const PassBy carved = walk_past_parked_truck(0.25, share);
   CHECK(carved.max_truck_length < 7.0);
   CHECK(carved.ped_frames_missed == 0);
   CHECK(carved.ped_ids.size() == 1);
-  // Without carving the truck swallows the walker: the control shows the
+  // Without carving, sharing between the two boxes (detection.share_min_points)
+  // keeps the walker too.
+  const PassBy shared = walk_past_parked_truck(0.0, share);
+  CHECK(shared.ped_frames_missed == 0);
+  CHECK(shared.ped_ids.size() == 1);
+  // Without either the truck swallows the walker: the control shows the
   // scene is the hard case. Its length is held even so: a standing track
   // does not grow by more than tracking.standing_growth_margin.
-  const PassBy merged = walk_past_parked_truck(0.0);
+  const PassBy merged = walk_past_parked_truck(0.0, 0);
   CHECK(merged.ped_frames_missed > 5);
   CHECK(merged.max_truck_length < 7.0);
 }
@@ -199,9 +206,10 @@ struct DriveBy {
 
 // A car drives past a parked car, side by side 0.35 m apart (closer than the
 // clustering tolerance: one cluster while they overlap along the road).
-DriveBy drive_past_parked_car(double carve_margin) {
+DriveBy drive_past_parked_car(double carve_margin, int share_min_points) {
   rt::DetectionConfig dc;
   dc.carve_margin = carve_margin;
+  dc.share_min_points = share_min_points;
   rt::test::TrackerRig rig(41, {}, dc);
   const rt::test::SceneBox parked{18.0, -4.0, 0.0, 4.5, 1.8, 1.5};
   DriveBy r;
@@ -231,11 +239,18 @@ TEST_CASE("Tracker: a car driving past a parked one closer than the clustering t
   // The parked car holds the points inside its settled box: the mover does
   // not take them, its box does not grow over both, and the parked car is
   // not deleted as its fragment.
-  const DriveBy held = drive_past_parked_car(0.25);
+  const int share = rt::DetectionConfig{}.share_min_points;
+  const DriveBy held = drive_past_parked_car(0.25, share);
   CHECK(held.parked_frames_missed == 0);
   CHECK(held.parked_ids.size() == 1);
   CHECK(held.mover_ids.size() == 1);
   CHECK(held.max_parked_length < 5.0);
-  const DriveBy merged = drive_past_parked_car(0.0);  // control: without holding and carving
+  // Without holding and carving, sharing between the two boxes
+  // (detection.share_min_points) leaves it as it was too.
+  const DriveBy shared = drive_past_parked_car(0.0, share);
+  CHECK(shared.parked_frames_missed == 0);
+  CHECK(shared.parked_ids.size() == 1);
+  CHECK(shared.mover_ids.size() == 1);
+  const DriveBy merged = drive_past_parked_car(0.0, 0);  // control: without holding, carving and sharing
   CHECK(merged.parked_frames_missed > 10);  // the mover took it
 }

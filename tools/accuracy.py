@@ -77,6 +77,46 @@ def apply_overrides(config, overrides):
         node[leaf] = yaml.safe_load(value)
 
 
+def actor_end(a):
+    """When a moving actor leaves its last waypoint, at the latest: its path at
+    the slowest speed it is given, its stops, and a start and a stop at each
+    (a generous bound: the cycles of a long version must not meet)."""
+    wps = [w if isinstance(w, dict) else {"x": w[0], "y": w[1]} for w in a.get("waypoints") or []]
+    if len(wps) < 2:
+        return 0.0
+    speeds = [float(a.get("speed", 10))] + [float(w["speed"]) for w in wps if "speed" in w]
+    v = max(0.3, min(s for s in speeds if s > 0))
+    path = sum(math.hypot(wps[i + 1]["x"] - wps[i]["x"], wps[i + 1]["y"] - wps[i]["y"]) for i in range(len(wps) - 1))
+    stops = sum(float(w.get("stop_s", 0)) for w in wps)
+    ramps = 2.0 * max(speeds) / min(float(a.get("accel", 1.5)), float(a.get("decel", 2.5))) * (1 + len(wps))
+    return float(a.get("start_s", 0.0)) + path / v + stops + ramps
+
+
+def long_version(sc, cycles):
+    """The scenario `cycles` times over: its moving actors (two or more
+    waypoints) enter again every period, with ids offset by 1000 per cycle and
+    the start times shifted; parked actors (one waypoint) stay once. The period
+    is duration_s, or longer where an actor is still on its way then
+    (actor_end). The simulator still refuses any overlap of footprints."""
+    sc = dict(sc)
+    period = float(sc.get("duration_s", 10))
+    for a in sc.get("actors") or []:
+        period = max(period, actor_end(a) + 1.0)
+    period = float(math.ceil(period))  # whole seconds: each cycle sampled as the first one is
+    actors = []
+    for i, a in enumerate(sc.get("actors") or []):
+        base = int(a.get("id", i + 1))
+        actors.append(dict(a, id=base))
+        if len(a.get("waypoints") or []) < 2:
+            continue
+        for k in range(1, cycles):
+            actors.append(dict(a, id=base + 1000 * k, start_s=float(a.get("start_s", 0.0)) + k * period))
+    sc["actors"] = actors
+    sc["duration_s"] = period * cycles
+    sc["name"] = f"{sc.get('name', 'scenario')}_x{cycles}"
+    return sc
+
+
 def run_one(build, path, out, domain, min_hits, overrides=None):
     name = os.path.splitext(os.path.basename(path))[0]
     d = os.path.join(out, name)
@@ -158,6 +198,9 @@ def main():
     ap.add_argument("--seeds", type=int, default=1,
                     help="run each scenario with this many seeds (its own, then +1, +2, ...): the noise, dropouts "
                          "and shake drawn anew, the scene the same; pooled, to tell a change from chance")
+    ap.add_argument("--long", type=int, default=1, metavar="CYCLES",
+                    help="the long versions: each scenario's moving actors CYCLES times over, one cycle every "
+                         "duration_s (the run CYCLES times as long; see long_version)")
     ap.add_argument("--set", action="append", metavar="KEY=VALUE",
                     help="override a daemon config key, e.g. tracking.publish_min_existence=0.4 (repeatable)")
     a = ap.parse_args()
@@ -169,6 +212,16 @@ def main():
     out = a.out or scratch.name
     domain = 171 + os.getpid() % 30  # tests use 1-170, tools/soak.sh 201-230
     runs = []
+    if a.long > 1:
+        os.makedirs(os.path.join(out, "long"), exist_ok=True)
+        longs = []
+        for path in scenarios:
+            sc = long_version(yaml.safe_load(open(path)), a.long)
+            copy = os.path.join(out, "long", os.path.splitext(os.path.basename(path))[0] + f"_x{a.long}.yaml")
+            with open(copy, "w") as f:
+                yaml.safe_dump(sc, f)
+            longs.append(copy)
+        scenarios = longs
     for path in scenarios:
         runs.append(path)
         for k in range(1, max(1, a.seeds)):

@@ -168,6 +168,10 @@ struct TrackingConfig {
   // of both (the project's rule; a car's track was pulled 1.8 m onto the car
   // ahead and stayed there).
   bool merged_box_by_prediction = true;
+  // A moving track's width cut by the view is completed with the widest box
+  // seen, but not beyond the settled width by more than this (the widest
+  // box may be a diagonal fit at the edge of the view).
+  double cut_width_seen_margin = 0.5;  // [m]
   // Standing (velocity trusted and slow), a settled length above its
   // estimate by more than this has a neighbour merged in: a standing object
   // does not grow (0 = off). The same across the width was tried: cars
@@ -347,6 +351,7 @@ struct TrackingConfig {
     v.field("dim_lower_bound_jump", dim_lower_bound_jump, {.unit = "m", .min = 0.0, .max = 20.0, .doc = "... except when a settled length would jump by more than this (a neighbour merged in)", .live = true});
     v.field("merged_box_by_prediction", merged_box_by_prediction, {.doc = "a box longer than the settled length by more than dim_lower_bound_jump (standing: standing_growth_margin) is measured from its end that agrees with the prediction", .live = true});
     v.field("standing_growth_margin", standing_growth_margin, {.unit = "m", .min = 0.0, .max = 10.0, .doc = "standing, a settled length above its estimate by more than this has a neighbour merged in (0 = off)", .live = true});
+    v.field("cut_width_seen_margin", cut_width_seen_margin, {.unit = "m", .min = 0.0, .max = 20.0, .doc = "a moving track's width cut by the view is completed with the widest box seen, but not beyond the settled width by more than this", .live = true});
     v.field("existence_weights", existence_weights, {.doc = "weights of f_N f_A f_AR f_V f_v f_w (sum 1)", .live = true});
     v.field("existence_min_frames", existence_min_frames, {.unit = "frames", .min = 1, .max = 100, .doc = "f_A of a younger track is taken over this many frames, those before its birth without an association", .live = true});
     v.field("k_age", k_age, {.min = 0.0, .max = 10.0, .doc = "slope of the age factor", .live = true});

@@ -404,3 +404,33 @@ TEST_CASE("Tracker: a standing car does not grow toward a person in front of it"
   INFO("control: " << control << " m");
   CHECK(control > 0.25);
 }
+
+namespace {
+// A car drives toward the pole (5 m/s along -x, 3 m to the side). Its first
+// five boxes are 3.4 m wide (the fit of a car entering at the edge of the
+// view, diagonal), then 1.9 m; near the pole its near side goes into the
+// blind zone, a width cut by the view. Returns the worst error of the
+// published centre across the road while the near side is hidden.
+double width_cut_under_pole(double cut_width_seen_margin) {
+  rt::TrackingConfig tc;
+  tc.cut_width_seen_margin = cut_width_seen_margin;
+  PoleRig rig(tc, 61);
+  double worst = 0.0;
+  for (int k = 0; k < 40; ++k) {
+    const std::size_t hidden = rig.step({22.0 - 0.5 * k, 3.0, kPi, 4.6, k < 5 ? 3.4 : 1.9, 1.5}, k);
+    REQUIRE(rig.out.objects.size() == 1);
+    if (k >= 25 && hidden > 0) worst = std::max(worst, std::abs(rig.out.objects[0].state[1] - 3.0));
+  }
+  return worst;
+}
+}  // namespace
+
+TEST_CASE("Tracker: a width cut by the view is completed with the settled width, not a wide fit seen once", "[track][motion]") {
+  const double held = width_cut_under_pole(rt::TrackingConfig{}.cut_width_seen_margin);
+  INFO("worst error across the road " << held << " m");
+  CHECK(held < 0.45);
+  // Control: the 3.4 m seen once completes the cut side.
+  const double control = width_cut_under_pole(20.0);
+  INFO("control: " << control << " m");
+  CHECK(control > 0.8);
+}

@@ -14,6 +14,7 @@ MOTA over all ground-truth object-frames).
   tools/accuracy.py --check --strict tests/scenarios/pedestrian_group_split.yaml
                                              # every target asserted, OPEN ignored
   tools/accuracy.py --seeds 4                # each scenario with 4 seeds, pooled (to compare changes)
+  tools/accuracy.py --long 6                 # the long versions: each scenario 6 times over (see long_version)
 """
 import argparse, json, math, os, subprocess, sys, tempfile
 
@@ -200,7 +201,7 @@ def main():
                          "and shake drawn anew, the scene the same; pooled, to tell a change from chance")
     ap.add_argument("--long", type=int, default=1, metavar="CYCLES",
                     help="the long versions: each scenario's moving actors CYCLES times over, one cycle every "
-                         "duration_s (the run CYCLES times as long; see long_version)")
+                         "period (duration_s, or longer while an actor is still on its way; see long_version)")
     ap.add_argument("--set", action="append", metavar="KEY=VALUE",
                     help="override a daemon config key, e.g. tracking.publish_min_existence=0.4 (repeatable)")
     a = ap.parse_args()

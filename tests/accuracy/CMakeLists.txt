@@ -3,17 +3,18 @@
 # evaluator scores it, and tools/accuracy.py pools the figures and asserts the
 # observer's targets (--check: exit 1 when an asserted target is missed).
 # Seeds are fixed in the scenario files, so the run is deterministic. The
-# library scenarios are already short (10-15 s each); the whole run takes
-# about 10 s here. Targets not met yet are listed in OPEN in tools/accuracy.py
-# (reported as MISSED, not asserted); every other target is asserted.
+# library scenarios are the short versions (10-15 s each); the whole run takes
+# about 10 s here. Every target is asserted (OPEN in tools/accuracy.py, the
+# targets not met yet, is empty since session 8). The long versions
+# (tools/accuracy.py --long 6, 90 s) are run by hand for the closing notes.
 if(TARGET roadside-sim AND TARGET roadside-tracker AND TARGET roadside-eval)
   add_test(NAME accuracy.library COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/accuracy.py --check --build ${PROJECT_BINARY_DIR})
   set_tests_properties(accuracy.library PROPERTIES LABELS accuracy TIMEOUT 400)
   # The scenario issue's end-to-end test: one short scenario (five people
   # walking together who split at a corner, and a car), simulator -> daemon
   # -> evaluator, with EVERY target of the observer issue asserted (--strict:
-  # nothing excused by OPEN). It is the library scenario the tracker meets all
-  # targets on; the library as a whole does not yet (see OPEN).
+  # nothing excused by OPEN). It was the first library scenario on which the
+  # tracker met every target.
   add_test(NAME accuracy.short_strict COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/accuracy.py --check --strict
            --build ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/tests/scenarios/pedestrian_group_split.yaml)
   set_tests_properties(accuracy.short_strict PROPERTIES LABELS accuracy TIMEOUT 200)

@@ -45,6 +45,7 @@ Detector::Detector(const DetectionConfig& config, std::size_t max_points, std::s
   claim_box_.reserve(max_detections);
   claims_.reserve(max_points);
   rivals_.reserve(max_detections);
+  rival_frames_.reserve(max_detections);
   gx_.reserve(max_points);
   gy_.reserve(max_points);
   sx_.reserve(max_points);
@@ -511,15 +512,13 @@ void Detector::claim_shared_groups(const std::vector<TrackHint>& hints) noexcept
   }
 }
 
-namespace {
-// How deep (x, y) lies in box b grown by m: below 1 inside, the largest of
-// its two coordinates in the box frame over the half side.
-double depth_in(const Box2& b, double m, double x, double y) noexcept {
-  const double c = std::cos(b.yaw), s = std::sin(b.yaw);
-  const double dx = x - b.x, dy = y - b.y;
-  return std::max(std::abs(dx * c + dy * s) / (0.5 * b.l + m), std::abs(-dx * s + dy * c) / (0.5 * b.w + m));
+Detector::BoxFrame::BoxFrame(const Box2& b, double m) noexcept
+    : x(b.x), y(b.y), c(std::cos(b.yaw)), s(std::sin(b.yaw)), inv_hl(1.0 / (0.5 * b.l + m)), inv_hw(1.0 / (0.5 * b.w + m)) {}
+
+double Detector::BoxFrame::depth(double px, double py) const noexcept {
+  const double dx = px - x, dy = py - y;
+  return std::max(std::abs(dx * c + dy * s) * inv_hl, std::abs(-dx * s + dy * c) * inv_hw);
 }
-}  // namespace
 
 void Detector::claim_by_boxes(const PointCloud& pts, const std::vector<TrackHint>& hints) noexcept {
   // A group reaching into the predicted boxes of two or more tracks of known
@@ -538,16 +537,21 @@ void Detector::claim_by_boxes(const PointCloud& pts, const std::vector<TrackHint
     const ClusterInfo& g = info_[r];
     if (g.n < 2 * min_points) continue;
     const Box2 extent = extent_of(g.x0, g.x1, g.y0, g.y1);
+    const double g_radius = 0.5 * std::hypot(extent.l, extent.w) + 1.5 * m;  // with the hint's 1.5 m below: > 2 sqrt(2) m
     rivals_.clear();
     for (std::size_t h = 0; h < nh; ++h) {
       const TrackHint& th = hints[h];
-      if (claim_[h] >= 0 || !th.settled || th.num_points == 0 || !boxes_overlap(th.box, extent, m)) continue;
+      if (claim_[h] >= 0 || !th.settled || th.num_points == 0) continue;
+      const double reach = 0.5 * std::hypot(th.box.l, th.box.w) + 1.5 * m + g_radius;  // beyond: no overlap (the cheap test first)
+      const double dcx = th.box.x - extent.x, dcy = th.box.y - extent.y;
+      if (dcx * dcx + dcy * dcy > reach * reach || !boxes_overlap(th.box, extent, m)) continue;
+      const BoxFrame f(th.box, m);
       std::uint32_t inside = 0;
       for (std::int32_t c = group_head_[r]; c >= 0 && inside < min_points; c = next_[static_cast<std::size_t>(c)]) {
         const ClusterRange& cr = clusters[static_cast<std::size_t>(c)];
         for (std::uint32_t k = cr.begin; k < cr.end && inside < min_points; ++k) {
           const std::uint32_t p = idx[k];
-          if (depth_in(th.box, m, pts.x[p], pts.y[p]) <= 1.0) ++inside;
+          if (f.depth(pts.x[p], pts.y[p]) <= 1.0) ++inside;
         }
       }
       if (inside >= min_points) rivals_.push_back(static_cast<std::uint32_t>(h));
@@ -580,16 +584,20 @@ void Detector::add_claimed_share(const PointCloud& pts, const std::vector<TrackH
   const auto& clusters = clusterer_.clusters();
   const auto& idx = clusterer_.indices();
   const double hx = hints[h].box.x, hy = hints[h].box.y;
-  const double m = config_.merge_margin;
+  const BoxFrame mine_frame(hints[h].box, config_.merge_margin);
+  rival_frames_.clear();
+  if (claim_box_[h] != 0) {
+    for (const std::uint32_t o : rivals_) rival_frames_.emplace_back(hints[o].box, config_.merge_margin);
+  }
   for (std::int32_t c = group_head_[r]; c >= 0; c = next_[static_cast<std::size_t>(c)]) {
     const ClusterRange& cr = clusters[static_cast<std::size_t>(c)];
     for (std::uint32_t k = cr.begin; k < cr.end; ++k) {
       const std::uint32_t p = idx[k];
       if (claim_box_[h] != 0) {  // by boxes: the box it lies deepest in
-        const double mine_depth = depth_in(hints[h].box, m, pts.x[p], pts.y[p]);
+        const double mine_depth = mine_frame.depth(pts.x[p], pts.y[p]);
         bool mine = true;
-        for (const std::uint32_t o : rivals_) {
-          if (depth_in(hints[o].box, m, pts.x[p], pts.y[p]) < mine_depth) {
+        for (const BoxFrame& o : rival_frames_) {
+          if (o.depth(pts.x[p], pts.y[p]) < mine_depth) {
             mine = false;
             break;
           }

@@ -122,6 +122,14 @@ class Detector {
   std::vector<std::uint8_t> claim_box_; // per hint: 1 = its claim is shared by boxes (claim_by_boxes), 0 = by centres
   std::vector<std::uint32_t> claims_;   // per group root: how many hints claim it
   std::vector<std::uint32_t> rivals_;   // the other claimants of the group being shared
+  // A box grown by a margin, ready to tell how deep a point lies in it:
+  // below 1 inside, the larger of its two box-frame coordinates over the half side.
+  struct BoxFrame {
+    BoxFrame(const Box2& b, double m) noexcept;
+    double depth(double px, double py) const noexcept;
+    double x, y, c, s, inv_hl, inv_hw;
+  };
+  std::vector<BoxFrame> rival_frames_;  // the rivals' boxes, when a group is shared by boxes
   std::vector<float> gx_, gy_, sx_, sy_;
 };
 

@@ -255,11 +255,11 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
       const double side = axis == 0 ? b.l : b.w;
       // The longest side seen or the settled estimate; standing, the settled
       // estimate alone (the maximum of what a neighbour merged in for a frame
-      // would hold for good).
-      // A width, moving, not beyond the settled estimate by more than
-      // tracking.cut_width_seen_margin: the widest box seen may be a diagonal
-      // fit of a car entering at the edge of the view (3.4 m for a 1.9 m car,
-      // which later moved its centre 0.8 m sideways whenever a side was cut).
+      // would hold for good). A width seen is held to the settled estimate
+      // plus tracking.cut_width_seen_margin: the widest box seen may be a
+      // diagonal fit of a car entering at the edge of the view (3.4 m for a
+      // 1.9 m car, which later moved its centre 0.8 m sideways whenever a
+      // side was cut).
       const double est = grid.stddev() < settled ? grid.mean() : 0.0;
       const double seen_held = axis == 1 && est > 0.0 ? std::min(seen, est + tracking_.cut_width_seen_margin) : seen;
       const double known = moving || est <= 0.0 ? std::max(seen_held, est) : est;

@@ -520,6 +520,11 @@ double Detector::BoxFrame::depth(double px, double py) const noexcept {
   return std::max(std::abs(dx * c + dy * s) * inv_hl, std::abs(-dx * s + dy * c) * inv_hw);
 }
 
+double Detector::BoxFrame::distance2(double px, double py) const noexcept {
+  const double dx = px - x, dy = py - y;
+  return dx * dx + dy * dy;
+}
+
 void Detector::claim_by_boxes(const PointCloud& pts, const std::vector<TrackHint>& hints) noexcept {
   // A group reaching into the predicted boxes of two or more tracks of known
   // size, with share_min_points in each: two objects closer than the
@@ -576,45 +581,28 @@ void Detector::claim_by_boxes(const PointCloud& pts, const std::vector<TrackHint
 }
 
 void Detector::add_claimed_share(const PointCloud& pts, const std::vector<TrackHint>& hints, std::size_t h) noexcept {
+  // Each point of the group goes to the claimant that scores it lowest: by
+  // boxes (claim_by_boxes) how deep it lies in each box, by centres
+  // (pedestrians side by side, claim_shared_groups) its squared distance to
+  // each predicted centre. This claimant's frame first, then its rivals'.
   const auto r = static_cast<std::uint32_t>(claim_[h]);
-  rivals_.clear();
+  const bool by_boxes = claim_box_[h] != 0;
+  rival_frames_.clear();
+  rival_frames_.emplace_back(hints[h].box, config_.merge_margin);
   for (std::size_t o = 0; o < claim_.size(); ++o) {
-    if (o != h && claim_[o] == claim_[h]) rivals_.push_back(static_cast<std::uint32_t>(o));
+    if (o != h && claim_[o] == claim_[h]) rival_frames_.emplace_back(hints[o].box, config_.merge_margin);
   }
+  const auto score = [by_boxes](const BoxFrame& f, double x, double y) { return by_boxes ? f.depth(x, y) : f.distance2(x, y); };
   const auto& clusters = clusterer_.clusters();
   const auto& idx = clusterer_.indices();
-  const double hx = hints[h].box.x, hy = hints[h].box.y;
-  const BoxFrame mine_frame(hints[h].box, config_.merge_margin);
-  rival_frames_.clear();
-  if (claim_box_[h] != 0) {
-    for (const std::uint32_t o : rivals_) rival_frames_.emplace_back(hints[o].box, config_.merge_margin);
-  }
   for (std::int32_t c = group_head_[r]; c >= 0; c = next_[static_cast<std::size_t>(c)]) {
     const ClusterRange& cr = clusters[static_cast<std::size_t>(c)];
     for (std::uint32_t k = cr.begin; k < cr.end; ++k) {
       const std::uint32_t p = idx[k];
-      if (claim_box_[h] != 0) {  // by boxes: the box it lies deepest in
-        const double mine_depth = mine_frame.depth(pts.x[p], pts.y[p]);
-        bool mine = true;
-        for (const BoxFrame& o : rival_frames_) {
-          if (o.depth(pts.x[p], pts.y[p]) < mine_depth) {
-            mine = false;
-            break;
-          }
-        }
-        if (mine) points_.push_back(p);
-        continue;
-      }
-      const double d = (pts.x[p] - hx) * (pts.x[p] - hx) + (pts.y[p] - hy) * (pts.y[p] - hy);
-      bool mine = true;
-      for (const std::uint32_t o : rivals_) {
-        const double ox = pts.x[p] - hints[o].box.x, oy = pts.y[p] - hints[o].box.y;
-        if (ox * ox + oy * oy < d) {
-          mine = false;
-          break;
-        }
-      }
-      if (mine) points_.push_back(p);
+      const double mine = score(rival_frames_[0], pts.x[p], pts.y[p]);
+      bool keep = true;
+      for (std::size_t i = 1; i < rival_frames_.size() && keep; ++i) keep = !(score(rival_frames_[i], pts.x[p], pts.y[p]) < mine);
+      if (keep) points_.push_back(p);
     }
   }
 }

@@ -121,15 +121,17 @@ class Detector {
   std::vector<std::int32_t> claim_;     // per hint: the group it shares out with other claimants, -1 = none
   std::vector<std::uint8_t> claim_box_; // per hint: 1 = its claim is shared by boxes (claim_by_boxes), 0 = by centres
   std::vector<std::uint32_t> claims_;   // per group root: how many hints claim it
-  std::vector<std::uint32_t> rivals_;   // the other claimants of the group being shared
-  // A box grown by a margin, ready to tell how deep a point lies in it:
-  // below 1 inside, the larger of its two box-frame coordinates over the half side.
+  std::vector<std::uint32_t> rivals_;   // the boxes claim_by_boxes finds a group reaching into
+  // A predicted box grown by a margin, ready to score a point against it.
   struct BoxFrame {
     BoxFrame(const Box2& b, double m) noexcept;
+    // How deep the point lies in the box: below 1 inside, the larger of its
+    // two box-frame coordinates over the half side.
     double depth(double px, double py) const noexcept;
+    double distance2(double px, double py) const noexcept;  // squared, to the centre
     double x, y, c, s, inv_hl, inv_hw;
   };
-  std::vector<BoxFrame> rival_frames_;  // the rivals' boxes, when a group is shared by boxes
+  std::vector<BoxFrame> rival_frames_;  // the claimants' boxes of the group being shared, this one's first
   std::vector<float> gx_, gy_, sx_, sy_;
 };
 

@@ -638,7 +638,6 @@ void Tracker::mark_duplicates() noexcept {
 
 void Tracker::remember(const Track& t, double now) noexcept {
   if (tracking_.reid_max_gap <= 0.0 || t.assoc_frames < static_cast<std::uint32_t>(tracking_.reid_min_associations)) return;
-  if (lost_.capacity() == 0) return;
   LostTrack l{t, now};
   if (lost_.size() < lost_.capacity()) {
     lost_.push_back(l);

@@ -171,6 +171,17 @@ HesaiDecoder::HesaiDecoder(HesaiModel model, HesaiCalibration calibration, SpinO
   acc_.set_capacity(max_points_, std::min(max_points_, max_points_ * span / static_cast<std::size_t>(kFull) + 2U * static_cast<std::size_t>(lay_.lasers) * 16U));
 }
 
+void HesaiDecoder::restart(const SpinOptions& options) noexcept {
+  opt_ = options;
+  spin_.restart(options);
+  acc_.reset();
+  last_az0_ = -1;
+  last_stamp_ = 0;
+  ignored_ = 0;
+  next_frame_id_ = 0;
+  frame_t0_ns_ = next_t0_ns_ = 0;
+}
+
 std::string HesaiDecoder::describe() const {
   return std::string("Hesai ") + hesai_model_name(model_) + " (" + cal_.origin + "), cut at " +
          std::to_string(opt_.cut_azimuth_deg) + " deg";

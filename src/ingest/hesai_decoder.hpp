@@ -46,6 +46,10 @@ class HesaiDecoder final : public ScanDecoder {
   std::uint64_t packets_lost() const noexcept override { return spin_.lost(); }
   std::uint64_t packets_ignored() const noexcept override { return ignored_; }
   std::size_t max_points_per_frame() const noexcept override { return max_points_; }
+  std::size_t memory_bytes() const noexcept override { return acc_.memory_bytes(); }
+  // A new stream, with other options (cut azimuth, gates): the decoder
+  // behaves as one just constructed with them, its buffers and tables kept.
+  void restart(const SpinOptions& options) noexcept;
   std::string describe() const override;
   std::int64_t frame_due_host_ns() const noexcept override { return spin_.frame_due_host_ns(); }
 

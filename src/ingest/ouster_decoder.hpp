@@ -33,6 +33,7 @@ class OusterDecoder final : public ScanDecoder {
   std::uint64_t packets_lost() const noexcept override { return lost_; }
   std::uint64_t packets_ignored() const noexcept override { return ignored_; }
   std::size_t max_points_per_frame() const noexcept override { return max_points_; }
+  std::size_t memory_bytes() const noexcept override { return acc_.memory_bytes(); }
   std::string describe() const override;
   // After the last column taken, the window's columns still to come at the
   // metadata's column rate (90 % of the time: a lower bound).

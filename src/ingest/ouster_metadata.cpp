@@ -1,6 +1,7 @@
 #include "ingest/ouster_metadata.hpp"
 
 #include <cmath>
+#include <limits>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -58,6 +59,15 @@ OusterProfile profile_from(const std::string& s, const std::string& origin) {
 int int_of(const json& v, const std::string& origin, const char* key) {
   if (!v.is_number_integer()) fail(origin, std::string(key) + " is not an integer");
   return v.get<int>();
+}
+
+// An element of a number list that must be an integer in int's range.
+int int_element(double d, const std::string& origin, const char* key) {
+  if (!(d >= static_cast<double>(std::numeric_limits<int>::min()) && d <= static_cast<double>(std::numeric_limits<int>::max())) ||
+      d != std::floor(d)) {
+    fail(origin, std::string(key) + " holds " + std::to_string(d) + ", not an integer");
+  }
+  return static_cast<int>(d);
 }
 
 }  // namespace
@@ -136,10 +146,10 @@ OusterMetadata parse_ouster_metadata(const std::string& json_text, const std::st
     if (const json* v = find(root, fmt, "column_window")) {
       const auto l = number_list(*v, origin, "column_window");
       if (l.size() != 2) fail(origin, "column_window must hold two column indices");
-      m.column_window = {static_cast<int>(l[0]), static_cast<int>(l[1])};
+      m.column_window = {int_element(l[0], origin, "column_window"), int_element(l[1], origin, "column_window")};
     }
     if (const json* v = find(root, fmt, "pixel_shift_by_row")) {
-      for (double d : number_list(*v, origin, "pixel_shift_by_row")) m.pixel_shift_by_row.push_back(static_cast<int>(d));
+      for (double d : number_list(*v, origin, "pixel_shift_by_row")) m.pixel_shift_by_row.push_back(int_element(d, origin, "pixel_shift_by_row"));
     }
     // Absent profile = LEGACY (firmware before 2.2 has no udp_profile_lidar).
     if (const json* v = find(root, {"data_format", "lidar_data_format", "config_params"}, "udp_profile_lidar")) {

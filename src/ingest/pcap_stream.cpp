@@ -164,7 +164,12 @@ bool PcapPacketStream::read_next() noexcept {
     if (v.size > 0) std::memcpy(buf_.data(), v.payload, v.size);
     pending_size_ = v.size;
     pending_port_ = v.dst_port;
-    pending_rec_ns_ = static_cast<std::int64_t>(hdr->ts.tv_sec) * 1000000000LL + static_cast<std::int64_t>(hdr->ts.tv_usec);
+    // A damaged record's time may lie before 1970 or beyond what the record
+    // clock holds: it is clamped to [1970, 2100), and the packet is still decoded.
+    constexpr std::int64_t kMaxSec = 4102444800LL;  // 2100-01-01
+    const std::int64_t sec = std::clamp<std::int64_t>(static_cast<std::int64_t>(hdr->ts.tv_sec), 0, kMaxSec - 1);
+    const std::int64_t sub = std::clamp<std::int64_t>(static_cast<std::int64_t>(hdr->ts.tv_usec), 0, 999999999LL);
+    pending_rec_ns_ = sec * 1000000000LL + sub;
     return true;
   }
 }

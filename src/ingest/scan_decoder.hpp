@@ -36,6 +36,9 @@ class ScanDecoder {
   // Packets accepted but ignored by assembly (duplicates, late packets of a frame already published).
   virtual std::uint64_t packets_ignored() const noexcept = 0;
   virtual std::size_t max_points_per_frame() const noexcept = 0;
+  // Bytes of frame buffers the decoder holds now. Right after construction
+  // (what it preallocates) it is at most two frames of max_points_per_frame().
+  virtual std::size_t memory_bytes() const noexcept = 0;
   virtual std::string describe() const = 0;
   // A host time [ns, the clock of feed()'s host_ns] before which the frame
   // under assembly (when none is, the next one) cannot be complete: the last
@@ -63,11 +66,13 @@ class FrameAccumulator {
  public:
   explicit FrameAccumulator(std::size_t max_points = 0) { set_capacity(max_points); }
 
+  // The frame buffer is sized (and its pages touched) here, once, so frame
+  // assembly neither zero-fills nor page-faults while packets arrive. The
+  // finished frame's buffer is not preallocated: it is the consumer's, which
+  // pop() swaps in (a warm consumer's buffers already hold max_points).
   void set_capacity(std::size_t max_points, std::size_t pending_points = 0) {
     max_points_ = max_points;
     max_pending_ = pending_points;
-    // Both buffers are sized (and their pages touched) here, once, so frame
-    // assembly neither zero-fills nor page-faults while packets arrive.
     cur_.reserve(max_points);
     cur_.truncate(0);
     cur_.x.resize(max_points);
@@ -76,11 +81,33 @@ class FrameAccumulator {
     cur_.intensity.resize(max_points);
     cur_.ring.resize(max_points);
     cur_.t_offset_ns.resize(max_points);
-    ready_.points = cur_;
     next_.reserve(pending_points);
+    reset();
+  }
+
+  // Back to the state after set_capacity(): no frame under assembly, begun or
+  // waiting; the buffers are kept.
+  void reset() noexcept {
     n_ = 0;
     bind();
+    next_.clear();
+    pending_ = false;
+    next_id_ = 0;
+    next_sensor_ns_ = next_host_ns_ = 0;
+    has_ready_ = false;
+    active_ = false;
+    frame_id_ = 0;
+    stamp_ns_ = 0;
+    time_source_ = TimeSource::kHost;
+    last_host_ns_ = 0;
   }
+
+  // Bytes the buffers hold now (capacities): after set_capacity() one frame
+  // of max_points and the pending buffer; while a finished frame waits to
+  // be popped, its buffer too.
+  std::size_t memory_bytes() const noexcept { return bytes_of(cur_) + bytes_of(next_) + bytes_of(ready_.points); }
+  // Bytes of one frame of max_points points.
+  static constexpr std::size_t kBytesPerPoint = 4 * sizeof(float) + sizeof(std::uint16_t) + sizeof(std::uint32_t);
 
   bool active() const noexcept { return active_; }
   std::uint32_t frame_id() const noexcept { return frame_id_; }
@@ -199,7 +226,11 @@ class FrameAccumulator {
   }
 
  private:
-  static constexpr std::size_t kGrowPoints = 8192;
+  static constexpr std::size_t kGrowPoints = 512;
+  static std::size_t bytes_of(const PointCloud& c) noexcept {
+    return (c.x.capacity() + c.y.capacity() + c.z.capacity() + c.intensity.capacity()) * sizeof(float) +
+           c.ring.capacity() * sizeof(std::uint16_t) + c.t_offset_ns.capacity() * sizeof(std::uint32_t);
+  }
   // The column pointers and writable room of cur_ (its size).
   void bind() noexcept {
     room_ = cur_.size();
@@ -211,10 +242,13 @@ class FrameAccumulator {
     pt_ = cur_.t_offset_ns.data();
   }
   // More room, within the reserved capacity (no allocation); false when full.
+  // The columns grow by half their size (at least kGrowPoints), so a frame
+  // zero-fills at most half its points again however it grows, and a small
+  // frame does not zero-fill much more than itself.
   bool grow() noexcept { return grow_to(room_ + 1); }
   bool grow_to(std::size_t need) noexcept {
     if (need > max_points_) return false;
-    const std::size_t n = std::min(max_points_, std::max(need, room_ + kGrowPoints));
+    const std::size_t n = std::min(max_points_, std::max(need, room_ + std::max(kGrowPoints, room_ / 2)));
     cur_.x.resize(n);
     cur_.y.resize(n);
     cur_.z.resize(n);

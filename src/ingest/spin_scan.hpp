@@ -54,6 +54,34 @@ class SpinScan {
   }
 
   explicit SpinScan(const SpinOptions& o) {
+    set_gates(o);
+    trig_.resize(kFull);
+    for (int i = 0; i < kFull; ++i) {
+      const double a = i * 3.14159265358979323846 / 18000.0;
+      trig_[static_cast<std::size_t>(i)] = {static_cast<float>(std::cos(a)), static_cast<float>(std::sin(a))};
+    }
+  }
+
+  // A new stream with options o: the state of a scan just constructed with
+  // them, the trig table and the channel offsets kept (no allocation).
+  void restart(const SpinOptions& o) noexcept {
+    set_gates(o);
+    bins_.fill(0);
+    next_bins_.fill(0);
+    lead_ = {};
+    trail_ = {};
+    pending_ = false;
+    prev_packet_az_ = -1;
+    span_ = 0;
+    gap_open_ = 0;
+    gap_from_ = gap_to_ = 0;
+    lost_ = 0;
+    last_end_ns_ = period_ns_ = last_host_ns_ = 0;
+    dt_ns_ = {};
+  }
+
+ private:
+  void set_gates(const SpinOptions& o) noexcept {
     cut_ = wrap(static_cast<int>(std::lround(o.cut_azimuth_deg * 100.0)));
     fov_min_ = wrap(static_cast<int>(std::lround(o.fov_min_deg * 100.0)));
     fov_max_ = o.fov_max_deg >= 360.0 ? kFull : wrap(static_cast<int>(std::lround(o.fov_max_deg * 100.0)));
@@ -70,13 +98,11 @@ class SpinScan {
       fov_len_ = static_cast<unsigned>(fov_min_ - fov_max_ - 1);
       fov_out_ = 1;
     }
+    fov_bins_ = 0;
     for (int b = 0; b < 360; ++b) fov_bins_ += in_fov(b * 100 + 50) ? 1 : 0;
-    trig_.resize(kFull);
-    for (int i = 0; i < kFull; ++i) {
-      const double a = i * 3.14159265358979323846 / 18000.0;
-      trig_[static_cast<std::size_t>(i)] = {static_cast<float>(std::cos(a)), static_cast<float>(std::sin(a))};
-    }
   }
+
+ public:
 
   // 1 when a in [0, 36000) lies in the field of view: an int throughout, so
   // that loops over arrays of azimuths vectorise at the width of an int.

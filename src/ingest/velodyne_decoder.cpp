@@ -227,6 +227,20 @@ VelodyneDecoder::VelodyneDecoder(VelodyneModel model, VelodyneCalibration calibr
   }
 }
 
+void VelodyneDecoder::restart(const SpinOptions& options) noexcept {
+  opt_ = options;
+  ros_rot_ = opt_.ros_compatible_azimuth && model_ == VelodyneModel::kVLS128;
+  spin_.restart(options);
+  acc_.reset();
+  last_az0_ = -1;
+  last_ts_us_ = 0;
+  ignored_ = 0;
+  next_frame_id_ = 0;
+  last_diff_ = 0;
+  frame_t0_us_ = next_t0_us_ = 0;
+  last_fire_az_ = -1;
+}
+
 std::string VelodyneDecoder::describe() const {
   return std::string("Velodyne ") + velodyne_model_name(model_) + " (" + cal_.origin + "), cut at " +
          std::to_string(opt_.cut_azimuth_deg) + " deg";

@@ -121,6 +121,13 @@ TEST_CASE("ouster metadata: bad input names the file and the problem", "[ingest]
     bad.replace(k, 24, "\"FUSA_RNG15_RFL8_NIR8_DUAL\"");
   }
   CHECK_THROWS_WITH(parse_ouster_metadata(bad, "p.json"), Contains("udp_profile_lidar"));
+  // Integers in number lists: out of int's range or fractional is an error, not an undefined conversion.
+  std::string shift = rt::test::small_ouster_metadata();
+  shift.replace(shift.find("\"column_window\""), 0, "\"pixel_shift_by_row\": [0, 6e11, 0, 0], ");
+  CHECK_THROWS_WITH(parse_ouster_metadata(shift, "s.json"), Contains("s.json") && Contains("pixel_shift_by_row"));
+  std::string window = rt::test::small_ouster_metadata();
+  window.replace(window.find("\"column_window\": [0, "), 21, "\"column_window\": [0.5, ");
+  CHECK_THROWS_WITH(parse_ouster_metadata(window, "c.json"), Contains("c.json") && Contains("column_window"));
 }
 
 TEST_CASE("ouster captures: every frame complete, one point per valid pixel, geometry per metadata", "[ingest][ouster]") {

@@ -178,6 +178,7 @@ class NoFrames final : public ScanDecoder {
   std::uint64_t packets_lost() const noexcept override { return 0; }
   std::uint64_t packets_ignored() const noexcept override { return 0; }
   std::size_t max_points_per_frame() const noexcept override { return 0; }
+  std::size_t memory_bytes() const noexcept override { return 0; }
   std::string describe() const override { return "none"; }
 };
 }  // namespace

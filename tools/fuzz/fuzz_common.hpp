@@ -21,9 +21,12 @@ inline void check_frame(const Frame& f, std::size_t max_points) {
 }
 
 // Splits the input into packets of the decoder's size (and one odd tail), so
-// frame assembly sees sequences of packets, not only single ones.
+// frame assembly sees sequences of packets, not only single ones. The popped
+// frame is kept across inputs (one frame buffer, of the largest decoder that
+// filled it), so buffers circulate between it and the decoder as they do in
+// the daemon instead of being allocated anew for every input.
 inline void feed_split(ScanDecoder& d, const std::uint8_t* data, std::size_t size, std::size_t packet) {
-  Frame f;
+  static Frame f;
   std::size_t off = 0;
   std::int64_t t = 0;
   while (off < size) {

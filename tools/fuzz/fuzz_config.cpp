@@ -1,6 +1,8 @@
 // libFuzzer target: the configuration parser. Any byte sequence is either a
 // valid configuration or a ConfigError with a message; nothing else escapes,
 // and nothing crashes.
+//
+// Kept across inputs: nothing; every object is built and freed per input.
 #include <cstddef>
 #include <cstdint>
 #include <string>

@@ -1,5 +1,7 @@
 // Metadata and calibration parsers (start-up path): any text is parsed or
 // refused with std::runtime_error, nothing else. The first byte picks the parser.
+//
+// Kept across inputs: nothing; every object is built and freed per input.
 #include <cstdlib>
 #include <stdexcept>
 #include <string>

@@ -1,5 +1,11 @@
 // Ouster decoder, every profile: the first byte picks the profile, the rest
 // is a stream of packets of that profile's size.
+//
+// Kept across inputs: four decoders (one per profile) whose metadata each
+// input's decoder copies; each holds one frame of its window, 113 columns x
+// 16 pixels x at most 2 returns (22 B a point: 80 kB). Each input builds and
+// frees its own decoder, so under 1 MB is kept: far under half of the 1 GB
+// limit.
 #include <memory>
 
 #include "fuzz_common.hpp"

@@ -1,6 +1,10 @@
 // The pcap path: any bytes as a pcap/pcapng file through libpcap and our
 // link-layer/IP/UDP parsing, the payloads into the Velodyne decoder; also the
 // link-layer parser alone on the raw bytes for every link type we handle.
+//
+// Kept across inputs: one VLP-16 decoder, restarted before each input (two
+// frame buffers of 140,800 points x 22 B at most: 6.2 MB) and its
+// calibration. Under 10 MB: far under half of the 1 GB limit.
 #include "fuzz_common.hpp"
 #include "ingest/pcap_stream.hpp"
 #include "ingest/velodyne_decoder.hpp"
@@ -20,6 +24,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return c;
   }();
   static rt::VelodyneDecoder d(rt::VelodyneModel::kVLP16, cal);
+  d.restart(rt::SpinOptions{});
   rt::PcapPacketStream s(data, size);
   rt::Packet p;
   rt::Frame f;

@@ -62,6 +62,7 @@ struct DiagnosticsSnapshot {
   std::uint32_t points_after_voxel = 0;
   std::uint32_t clusters = 0;
   std::uint32_t tracks = 0;
+  std::uint32_t tracks_confirmed = 0;  // of tracks: confirmed, the others tentative
   double cpu_percent = 0.0;
   std::uint64_t rss_bytes = 0;
   double uptime_s = 0.0;

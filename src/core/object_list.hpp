@@ -43,6 +43,7 @@ struct TrackedObject {
   std::array<double, 3> dims{};         // l w h [m]
   std::array<double, 3> dims_std{};     // [m]
   double existence = 0.0;               // [0, 1]
+  bool confirmed = false;               // tracking.confirm_existence reached (else tentative)
   std::array<double, kNumClasses> class_probs{};  // instantaneous, indexed by ObjectClass
   std::array<double, kNumClasses> class_smoothed{};  // temporally smoothed
   ObjectClass object_class = ObjectClass::kOther;    // argmax of class_smoothed

@@ -40,6 +40,7 @@ void to_dds(const TrackedObject& o, roadside_TrackedObject& d) noexcept {
   d.map_yaw = o.map_yaw;
   d.latitude_deg = o.lat;
   d.longitude_deg = o.lon;
+  d.confirmed = o.confirmed;
 }
 
 roadside_LatencyStats to_dds(const LatencySummary& l) noexcept { return {l.last_ms, l.mean_ms, l.p99_ms}; }
@@ -165,6 +166,8 @@ bool DdsPublisher::publish_diagnostics(const DiagnosticsSnapshot& d) noexcept {
   msg.points_after_voxel = d.points_after_voxel;
   msg.clusters = d.clusters;
   msg.tracks = d.tracks;
+  msg.tracks_confirmed = d.tracks_confirmed;
+  msg.tracks_tentative = d.tracks >= d.tracks_confirmed ? d.tracks - d.tracks_confirmed : 0;
   msg.cpu_percent = d.cpu_percent;
   msg.rss_bytes = d.rss_bytes;
   msg.uptime_s = d.uptime_s;

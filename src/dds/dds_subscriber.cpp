@@ -52,6 +52,7 @@ void object_list_from_dds(const roadside_ObjectList& msg, ObjectList& out) {
     o.map_yaw = d.map_yaw;
     o.lat = d.latitude_deg;
     o.lon = d.longitude_deg;
+    o.confirmed = d.confirmed;
   }
 }
 

@@ -365,7 +365,13 @@ Deviations deviations(const std::vector<EvalFrame>& frames, const FrameMatches& 
       const double dx = t.x - g.x, dy = t.y - g.y, c = std::cos(g.yaw), s = std::sin(g.yaw);
       d.forward.push_back(dx * c + dy * s);
       d.lateral.push_back(-dx * s + dy * c);
-      if (g.cls != ObjectClass::kPedestrian) d.orientation_deg.push_back(wrap(t.yaw - g.yaw) * 180.0 / kPi);
+      const double yaw_err = wrap(t.yaw - g.yaw) * 180.0 / kPi;
+      if (g.cls != ObjectClass::kPedestrian) d.orientation_deg.push_back(yaw_err);
+      if (g.cls == ObjectClass::kCar || g.cls == ObjectClass::kTruck || g.cls == ObjectClass::kMotorcycle) {
+        d.orientation_vehicle_deg.push_back(yaw_err);
+      } else if ((g.cls == ObjectClass::kPedestrian || g.cls == ObjectClass::kCyclist) && std::hypot(g.vx, g.vy) > 0.5) {
+        d.orientation_vru_deg.push_back(yaw_err);
+      }
       d.dl.push_back(t.l - g.l);
       d.dw.push_back(t.w - g.w);
       d.dh.push_back(t.h - g.h);
@@ -381,6 +387,8 @@ Deviations deviations(const std::vector<EvalFrame>& frames, const FrameMatches& 
   d.width_rmse = rms(d.dw);
   d.height_rmse = rms(d.dh);
   d.orientation_rmse_deg = rms(d.orientation_deg);
+  d.orientation_vehicle_rmse_deg = rms(d.orientation_vehicle_deg);
+  d.orientation_vru_rmse_deg = rms(d.orientation_vru_deg);
   d.velocity_rmse = rms(vel);
   return d;
 }
@@ -452,6 +460,36 @@ ExistenceStats existence(const std::vector<EvalFrame>& frames, const FrameMatche
   return e;
 }
 
+ConfirmationStats confirmation(const std::vector<EvalFrame>& frames, const FrameMatches& m, const EvalOptions& opt) {
+  ConfirmationStats c;
+  std::map<std::int64_t, std::size_t> first_seen;  // truth id -> first frame with visible_hits returns
+  std::map<std::int64_t, std::size_t> first_confirmed;
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    for (const auto& g : frames[f].gt)
+      if (g.hits >= opt.visible_hits) first_seen.emplace(g.id, f);
+    if (f >= m.size()) continue;
+    for (const auto& mm : m[f]) {
+      const auto id = frames[f].gt[static_cast<std::size_t>(mm.gt)].id;
+      const auto seen = first_seen.find(id);
+      if (seen != first_seen.end() && confirmed(frames[f].trk[static_cast<std::size_t>(mm.trk)], opt))
+        first_confirmed.emplace(id, f);
+    }
+  }
+  c.objects = static_cast<int>(first_seen.size());
+  for (const auto& [id, f1] : first_confirmed) c.frames.push_back(static_cast<double>(f1 - first_seen[id] + 1));
+  c.confirmed = static_cast<int>(c.frames.size());
+  c.median = percentile(c.frames, 0.5);
+  c.p90 = percentile(c.frames, 0.9);
+  return c;
+}
+
+std::vector<EvalFrame> confirmed_only(std::vector<EvalFrame> frames, const EvalOptions& opt) {
+  for (auto& f : frames)
+    f.trk.erase(std::remove_if(f.trk.begin(), f.trk.end(), [&](const TrackObject& o) { return !confirmed(o, opt); }),
+                f.trk.end());
+  return frames;
+}
+
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return kNaN;
   std::sort(v.begin(), v.end());
@@ -519,6 +557,8 @@ EvalResult evaluate(const std::vector<TruthFrame>& truth, const std::vector<Trac
   for (const auto& f : frames) r.frames_without_tracks += f.has_tracks ? 0 : 1;
   FrameMatches m;
   r.clear = clear_mot(frames, opt, &m);
+  r.clear_confirmed = clear_mot(confirmed_only(frames, opt), opt);
+  r.confirm = confirmation(frames, m, opt);
   r.hota = hota(frames, opt);
   r.dev = deviations(frames, m);
   r.cls = classes(frames, m);

@@ -54,6 +54,7 @@ struct TrackObject {
   ObjectClass cls = ObjectClass::kOther;
   std::array<double, kNumClasses> class_probs{};
   double existence = 0;
+  int confirmed = -1;  // the recording's flag: 1 confirmed, 0 tentative, -1 not recorded (existence decides)
   double x = 0, y = 0, z = 0, l = 0, w = 0, h = 0, yaw = 0, vx = 0, vy = 0, yaw_rate = 0;
 };
 struct TrackFrame {
@@ -71,7 +72,13 @@ struct EvalOptions {
   double mostly_tracked = 0.8;  // MT threshold (fraction of frames matched)
   double mostly_lost = 0.2;     // ML threshold
   double true_track_ratio = 0.5;  // a track matched in >= this fraction of its frames is "true"
+  double confirmed_existence = 0.5;  // a track without a recorded flag is confirmed at this existence
 };
+
+// A track is confirmed by its recorded flag, or else by its existence.
+inline bool confirmed(const TrackObject& o, const EvalOptions& opt) noexcept {
+  return o.confirmed >= 0 ? o.confirmed == 1 : o.existence >= opt.confirmed_existence;
+}
 
 // One evaluated frame: the ground truth and the tracks at the same time.
 struct EvalFrame {
@@ -123,6 +130,10 @@ struct Deviations {
   double dimension_rmse = kNaN;    // [m] over l, w, h together
   double length_rmse = kNaN, width_rmse = kNaN, height_rmse = kNaN;
   double orientation_rmse_deg = kNaN;
+  // Orientation by kind: vehicles (car, truck, motorcycle), moving or not;
+  // pedestrians and cyclists while they move faster than 0.5 m/s (truth).
+  std::vector<double> orientation_vehicle_deg, orientation_vru_deg;
+  double orientation_vehicle_rmse_deg = kNaN, orientation_vru_rmse_deg = kNaN;
   double velocity_rmse = kNaN;     // [m/s] |v_track - v_truth|
 };
 Deviations deviations(const std::vector<EvalFrame>& frames, const FrameMatches& m);
@@ -141,6 +152,22 @@ struct ExistenceStats {
   std::vector<double> per_track_true, per_track_false;
 };
 ExistenceStats existence(const std::vector<EvalFrame>& frames, const FrameMatches& m, const EvalOptions& opt);
+
+// How soon objects are confirmed: per ground-truth object first seen with
+// at least visible_hits returns, the frames from that frame to the first in
+// which it is matched to a confirmed track, both counted (1: confirmed in
+// its first such frame). Objects never matched to a confirmed track count
+// in `objects`, not in `frames`.
+struct ConfirmationStats {
+  int objects = 0, confirmed = 0;
+  std::vector<double> frames;
+  double median = kNaN, p90 = kNaN;
+};
+ConfirmationStats confirmation(const std::vector<EvalFrame>& frames, const FrameMatches& m, const EvalOptions& opt);
+
+// The frames with the tentative tracks removed (what a consumer that keeps
+// only confirmed objects sees).
+std::vector<EvalFrame> confirmed_only(std::vector<EvalFrame> frames, const EvalOptions& opt);
 
 struct LatencyStats {
   int frames = 0;
@@ -164,6 +191,8 @@ struct EvalResult {
   int frames = 0, frames_without_tracks = 0;
   double period_s = 0;
   ClearMot clear;
+  ClearMot clear_confirmed;  // over the confirmed tracks only
+  ConfirmationStats confirm;
   Hota hota;
   Deviations dev;
   ClassStats cls;

@@ -92,6 +92,7 @@ std::vector<TrackFrame> read_tracks_jsonl(const std::string& path) {
         for (std::size_t c = 0; c < it->size() && c < o.class_probs.size(); ++c) o.class_probs[c] = (*it)[c].get<double>();
       }
       o.existence = num(a, "existence");
+      if (const auto it = a.find("confirmed"); it != a.end() && it->is_boolean()) o.confirmed = it->get<bool>() ? 1 : 0;
       o.yaw_rate = num(a, "yaw_rate");
       f.objects.push_back(o);
     }
@@ -110,6 +111,12 @@ std::string result_json(const EvalResult& r) {
                     {"fp", c.fp}, {"fn", c.fn}, {"id_switches", c.idsw}, {"fragmentations", c.frag},
                     {"gt_objects", c.gt_ids}, {"tracks", c.track_ids}, {"mostly_tracked", c.mostly_tracked},
                     {"partially_tracked", c.partially_tracked}, {"mostly_lost", c.mostly_lost}};
+  const auto& cc = r.clear_confirmed;
+  j["clear_mot_confirmed"] = {{"mota", nan_null(cc.mota)}, {"gt", cc.gt}, {"tp", cc.tp}, {"fp", cc.fp},
+                              {"fn", cc.fn}, {"id_switches", cc.idsw}, {"tracks", cc.track_ids}};
+  j["confirmation"] = {{"objects", r.confirm.objects}, {"confirmed", r.confirm.confirmed},
+                       {"frames", r.confirm.frames}, {"median_frames", nan_null(r.confirm.median)},
+                       {"p90_frames", nan_null(r.confirm.p90)}};
   const auto& h = r.hota;
   j["hota"] = {{"hota", nan_null(h.hota)}, {"deta", nan_null(h.deta)}, {"assa", nan_null(h.assa)},
                {"loca", nan_null(h.loca)}, {"alpha", h.alpha}, {"hota_alpha", h.hota_a}};
@@ -121,6 +128,10 @@ std::string result_json(const EvalResult& r) {
   j["errors"] = {{"pose_rmse_m", nan_null(d.pose_rmse)}, {"dimension_rmse_m", nan_null(d.dimension_rmse)},
                  {"length_rmse_m", nan_null(d.length_rmse)}, {"width_rmse_m", nan_null(d.width_rmse)},
                  {"height_rmse_m", nan_null(d.height_rmse)}, {"orientation_rmse_deg", nan_null(d.orientation_rmse_deg)},
+                 {"orientation_vehicle_rmse_deg", nan_null(d.orientation_vehicle_rmse_deg)},
+                 {"orientation_vru_moving_rmse_deg", nan_null(d.orientation_vru_rmse_deg)},
+                 {"orientation_vehicle_deg", stats(d.orientation_vehicle_deg)},
+                 {"orientation_vru_moving_deg", stats(d.orientation_vru_deg)},
                  {"velocity_rmse_mps", nan_null(d.velocity_rmse)},
                  {"forward_m", stats(d.forward)}, {"lateral_m", stats(d.lateral)},
                  {"orientation_deg", stats(d.orientation_deg)}, {"length_m", stats(d.dl)}, {"width_m", stats(d.dw)},
@@ -168,6 +179,15 @@ std::string result_table(const EvalResult& r) {
   line("mostly tracked", "%.0f", c.mostly_tracked);
   line("partially tracked", "%.0f", c.partially_tracked);
   line("mostly lost", "%.0f", c.mostly_lost);
+  s << "CLEAR-MOT over the confirmed tracks\n";
+  line("MOTA", "%.4f", r.clear_confirmed.mota);
+  line("FP", "%.0f", static_cast<double>(r.clear_confirmed.fp));
+  line("FN", "%.0f", static_cast<double>(r.clear_confirmed.fn));
+  s << "Confirmation (frames from the first with enough returns, both counted)\n";
+  line("objects", "%.0f", r.confirm.objects);
+  line("confirmed", "%.0f", r.confirm.confirmed);
+  line("median frames", "%.1f", r.confirm.median);
+  line("p90 frames", "%.1f", r.confirm.p90);
   s << "HOTA (similarity max(0, 1 - d / 2 m), mean over alpha 0.05..0.95)\n";
   line("HOTA", "%.4f", r.hota.hota);
   line("DetA", "%.4f", r.hota.deta);
@@ -180,6 +200,8 @@ std::string result_table(const EvalResult& r) {
   line("  width RMSE [m]", "%.3f", r.dev.width_rmse);
   line("  height RMSE [m]", "%.3f", r.dev.height_rmse);
   line("orientation RMSE [deg]", "%.2f", r.dev.orientation_rmse_deg);
+  line("  vehicles [deg]", "%.2f", r.dev.orientation_vehicle_rmse_deg);
+  line("  on foot, bike > 0.5 m/s", "%.2f", r.dev.orientation_vru_rmse_deg);
   line("velocity RMSE [m/s]", "%.3f", r.dev.velocity_rmse);
   line("forward median [m]", "%.3f", percentile(r.dev.forward, 0.5));
   line("lateral median [m]", "%.3f", percentile(r.dev.lateral, 0.5));

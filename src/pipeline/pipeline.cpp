@@ -369,6 +369,7 @@ void Pipeline::publish_diagnostics(std::int64_t now_ns, SensorState state, const
   d.points_after_voxel = ts.last_pre.after_voxel;
   d.clusters = ts.last_track.clusters;
   d.tracks = ts.last_track.tracks;
+  d.tracks_confirmed = ts.last_track.confirmed;
   const ProcessUsage u = read_process_usage();
   if (ts.prev_diag_ns != 0 && now_ns > ts.prev_diag_ns) {
     const double wall = static_cast<double>(now_ns - ts.prev_diag_ns) * 1e-9;

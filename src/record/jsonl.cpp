@@ -65,6 +65,7 @@ void append_json_line(const ObjectList& list, const std::string& sensor_id, doub
     }
     out += "],\"existence\":";
     append_number(out, o.existence);
+    out += o.confirmed ? ",\"confirmed\":true" : ",\"confirmed\":false";
     const struct {
       const char* key;
       double value;

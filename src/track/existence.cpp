@@ -66,4 +66,17 @@ ExistenceFactors existence(const TrackingConfig& cfg, std::size_t age_frames, co
   return out;
 }
 
+double detection_evidence(const TrackingConfig& cfg, std::uint32_t num_points, double size_fit) noexcept {
+  const double lo = cfg.evidence_min_points, hi = std::max<double>(cfg.evidence_full_points, lo + 1.0);
+  const double returns = std::clamp((static_cast<double>(num_points) - lo) / (hi - lo), 0.0, 1.0);
+  return cfg.evidence_gain * returns * std::clamp(size_fit, 0.0, 1.0);
+}
+
+double logit(double p) noexcept {
+  const double q = std::clamp(p, 1e-9, 1.0 - 1e-9);
+  return std::log(q / (1.0 - q));
+}
+
+double logistic(double l) noexcept { return 1.0 / (1.0 + std::exp(-l)); }
+
 }  // namespace rt

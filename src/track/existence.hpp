@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 
 #include "track/tracking_config.hpp"
 
@@ -48,5 +49,13 @@ struct ExistenceFactors {
 // would only repeat the prediction and fake a stable motion. With fewer than 3 samples a
 // standard deviation means nothing: such a factor is 0.5 (undecided).
 ExistenceFactors existence(const TrackingConfig& cfg, std::size_t age_frames, const TrackHistory& h) noexcept;
+
+// Existence from evidence (TrackingConfig::evidence_existence): the log-odds
+// one detection adds, from its returns and `size_fit`, the probability that
+// its box is a road user's by its size (1 - P(other | l, w, h)).
+double detection_evidence(const TrackingConfig& cfg, std::uint32_t num_points, double size_fit) noexcept;
+// Log-odds and probability.
+double logit(double p) noexcept;
+double logistic(double l) noexcept;
 
 }  // namespace rt

@@ -365,7 +365,20 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
   t.num_points = d.num_points;
   t.associated = true;
   ++t.assoc_frames;
+  t.evidence = std::min(t.evidence + evidence_of(l, w, d.height, d.num_points), tracking_.evidence_max);
   align_heading(t, d.cylinder, stats);
+}
+
+double Tracker::evidence_of(double l, double w, double h, std::uint32_t num_points) const noexcept {
+  const double sd = tracking_.dim_meas_std;
+  const ClassVector c = classify(tracking_, l, sd, w, sd, -1.0, h, sd);
+  return detection_evidence(tracking_, num_points, 1.0 - c[static_cast<std::size_t>(ObjectClass::kOther)]);
+}
+
+void Tracker::confirm(Track& t) const noexcept {
+  if (t.existence >= tracking_.confirm_existence &&
+      t.assoc_frames >= static_cast<std::uint32_t>(tracking_.publish_min_associations))
+    t.confirmed = true;
 }
 
 void Tracker::align_heading(Track& t, bool cylinder, TrackerStats& stats) const noexcept {
@@ -474,6 +487,11 @@ void Tracker::refresh(Track& t, double now) noexcept {
   s.yaw_rate = t.x(5);
   t.history.push(s);
   t.existence = existence(tracking_, t.age_frames, t.history).p;
+  if (tracking_.evidence_existence) {
+    if (!t.associated && !out_of_view(t)) t.evidence = std::max(t.evidence - tracking_.evidence_miss, -tracking_.evidence_max);
+    t.existence = std::max(t.existence, logistic(t.evidence));
+  }
+  confirm(t);
   const bool speed_known = t.assoc_frames >= static_cast<std::uint32_t>(tracking_.heading_align_frames);
   const double speed = std::hypot(t.x(2), t.x(3));
   // The length is a lower bound when only the front or the back is seen:
@@ -544,6 +562,9 @@ void Tracker::birth(const Detection& d, double now) noexcept {
   // memory there would publish "other" for the first second of every track.
   t.cls_smoothed.fill(1.0 / static_cast<double>(t.cls_smoothed.size()));
   t.existence = 0.5;  // paper: undecided
+  t.evidence = std::clamp(logit(tracking_.evidence_prior) + evidence_of(b.l, b.w, d.height, d.num_points),
+                          -tracking_.evidence_max, tracking_.evidence_max);
+  if (tracking_.evidence_existence) t.existence = std::max(t.existence, logistic(t.evidence));
   t.birth_t = now;
   t.last_update_t = now;
   t.age_frames = 1;
@@ -557,6 +578,7 @@ void Tracker::birth(const Detection& d, double now) noexcept {
   t.meas_l = t.seen_l = b.l;
   t.meas_w = t.seen_w = b.w;
   t.meas_volume = b.l * b.w * d.height;
+  confirm(t);
   s.aspect = t.meas_aspect;
   s.volume = t.meas_volume;
   t.history.push(s);
@@ -711,6 +733,7 @@ void Tracker::write(const Track& t, double now, TrackedObject& o) const noexcept
     o.dims_std[i] = t.dims[i].stddev();
   }
   o.existence = t.existence;
+  o.confirmed = t.confirmed;
   o.class_probs = t.cls;
   o.class_smoothed = t.cls_smoothed;
   o.object_class = argmax_class(t.cls_smoothed);
@@ -891,8 +914,10 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
   // --- Output.
   if (out.objects.capacity() < tracks_.capacity()) out.objects.reserve(tracks_.capacity());  // first call only
   for (const Track& t : tracks_) {
+    stats.confirmed += t.confirmed ? 1U : 0U;
     if (t.existence < tracking_.publish_min_existence) continue;  // hidden, kept internally
-    if (t.assoc_frames < static_cast<std::uint32_t>(tracking_.publish_min_associations)) continue;  // not confirmed yet
+    if (t.assoc_frames < static_cast<std::uint32_t>(tracking_.publish_min_associations)) continue;  // too young
+    if (!t.confirmed && !tracking_.publish_tentative) continue;  // tentative, kept internally
     out.objects.emplace_back();
     write(t, now, out.objects.back());
   }

@@ -36,6 +36,7 @@ struct TrackerStats {
   std::uint32_t clusters = 0;
   std::uint32_t detections = 0;
   std::uint32_t tracks = 0;
+  std::uint32_t confirmed = 0;             // tracks confirmed (tracking.confirm_existence), within tracks
   std::uint32_t births = 0;
   std::uint32_t reidentified = 0;          // boxes that took back a lost track (tracking.reid_*), not births
   std::uint32_t deletions = 0;
@@ -84,6 +85,8 @@ class Tracker {
     ClassVector cls{};
     ClassVector cls_smoothed{};
     double existence = 0.5;
+    double evidence = 0.0;  // [log-odds] existence from evidence (tracking.evidence_*)
+    bool confirmed = false;  // tracking.confirm_existence reached once
     double birth_t = 0.0;
     double last_update_t = 0.0;
     std::uint32_t age_frames = 0;
@@ -107,6 +110,9 @@ class Tracker {
   const Lane* lane_near(double x, double y, double axis) const noexcept;
   bool end_cut(const Box2& b, double height, int axis, int sign, bool sparse_counts) const noexcept;
   void refresh(Track& t, double now) noexcept;
+  // The log-odds a detection with these box sides [m] and returns adds (tracking.evidence_*).
+  double evidence_of(double l, double w, double h, std::uint32_t num_points) const noexcept;
+  void confirm(Track& t) const noexcept;
   void birth(const Detection& d, double now) noexcept;
   // Keeps a deleted track for re-identification (tracking.reid_*).
   void remember(const Track& t, double now) noexcept;

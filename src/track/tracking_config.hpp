@@ -202,6 +202,31 @@ struct TrackingConfig {
   // crosses 0.5 in its 5th frame; 1 = the paper's fraction of the track's
   // own history (the project's choice).
   int existence_min_frames = 10;  // [frames] (1 s at 10 Hz)
+  // Existence from evidence (the project's addition; existence.hpp). The
+  // factors above need a history: a car seen with 200 returns is still
+  // undecided in its 4th frame. Each detection adds log-odds by what it
+  // shows: its returns (nothing below evidence_min_points, all of
+  // evidence_gain from evidence_full_points) times how well its box fits a
+  // road user's size (1 - P(other | l, w, h), the classifier's priors); a
+  // frame without one while the track is in the view takes evidence_miss.
+  // From evidence_prior before the first detection. The existence is the
+  // larger of the two estimates, so a long consistent history still
+  // confirms a sparse object, and a box that fits no road user (a tree
+  // crown, a fence, a fragment) gains nothing from its returns.
+  bool evidence_existence = true;
+  double evidence_prior = 0.1;      // [1]
+  int evidence_min_points = 20;     // [points]
+  int evidence_full_points = 100;   // [points]
+  double evidence_gain = 1.5;       // [log-odds per frame]
+  double evidence_miss = 1.0;       // [log-odds per frame]
+  double evidence_max = 4.0;        // [log-odds] bound either way
+  // Confirmation (the project's addition): a track is confirmed once its
+  // existence reaches confirm_existence, from its publish_min_associations-th
+  // association on, and stays confirmed until it is deleted. The object list
+  // marks each object; tentative tracks are published only with
+  // publish_tentative.
+  double confirm_existence = 0.5;   // [1]
+  bool publish_tentative = false;
 
   // --- Classification (paper, section "Classification"). Length priors from
   // the figure "length_classification"; widths are the project's choice:
@@ -354,6 +379,15 @@ struct TrackingConfig {
     v.field("cut_width_seen_margin", cut_width_seen_margin, {.unit = "m", .min = 0.0, .max = 20.0, .doc = "a moving track's width cut by the view is completed with the widest box seen, but not beyond the settled width by more than this", .live = true});
     v.field("existence_weights", existence_weights, {.doc = "weights of f_N f_A f_AR f_V f_v f_w (sum 1)", .live = true});
     v.field("existence_min_frames", existence_min_frames, {.unit = "frames", .min = 1, .max = 100, .doc = "f_A of a younger track is taken over this many frames, those before its birth without an association", .live = true});
+    v.field("evidence_existence", evidence_existence, {.doc = "existence is also taken from the evidence of each detection (returns and a road user's size) and of each visible miss; the larger of the two estimates", .live = true});
+    v.field("evidence_prior", evidence_prior, {.min = 0.001, .max = 0.999, .doc = "existence from evidence before the first detection", .live = true});
+    v.field("evidence_min_points", evidence_min_points, {.unit = "points", .min = 0, .max = 100000, .doc = "a detection with fewer returns adds no evidence", .live = true});
+    v.field("evidence_full_points", evidence_full_points, {.unit = "points", .min = 1, .max = 100000, .doc = "a detection with this many returns adds all of evidence_gain (scaled by its size's fit)", .live = true});
+    v.field("evidence_gain", evidence_gain, {.unit = "log-odds", .min = 0.0, .max = 20.0, .doc = "evidence of one detection with full returns and a road user's size", .live = true});
+    v.field("evidence_miss", evidence_miss, {.unit = "log-odds", .min = 0.0, .max = 20.0, .doc = "evidence lost per frame without a detection while the track is in the view", .live = true});
+    v.field("evidence_max", evidence_max, {.unit = "log-odds", .min = 0.1, .max = 50.0, .doc = "bound of the evidence either way", .live = true});
+    v.field("confirm_existence", confirm_existence, {.min = 0.0, .max = 1.0, .doc = "a track is confirmed once its existence reaches this (from its publish_min_associations-th association), until it is deleted", .live = true});
+    v.field("publish_tentative", publish_tentative, {.doc = "also publish tracks not confirmed yet (marked tentative); false: only confirmed tracks", .live = true});
     v.field("k_age", k_age, {.min = 0.0, .max = 10.0, .doc = "slope of the age factor", .live = true});
     v.field("n_offset", n_offset, {.unit = "frames", .min = 0.0, .max = 1000.0, .doc = "offset of the age factor", .live = true});
     v.field("t_aspect", t_aspect, {.min = 1e-3, .max = 100.0, .doc = "threshold t_AR of the aspect ratio factor", .live = true});

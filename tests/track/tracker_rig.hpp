@@ -9,10 +9,12 @@
 namespace rt::test {
 
 // The tracker's tests follow a track from its birth frame: every track is
-// published (tracking.publish_min_associations 1; the default, 2, is tested
-// on its own in test_tracker_fragments.cpp).
+// published, confirmed or not (tracking.publish_min_associations 1 and
+// publish_tentative; the defaults, 2 and false, are tested on their own in
+// test_tracker_fragments.cpp and test_existence.cpp).
 inline TrackingConfig from_birth(TrackingConfig tc) {
   tc.publish_min_associations = 1;
+  tc.publish_tentative = true;
   return tc;
 }
 

@@ -54,7 +54,7 @@ std::string diagnostics_json(const roadside_Diagnostics& d) {
                 "\"deadline_misses\":%llu,\"deadline_ms\":%.1f,\"stages\":{%s},"
                 "\"end_to_end\":{\"last_ms\":%.3f,\"mean_ms\":%.3f,\"p99_ms\":%.3f},"
                 "\"points\":{\"input\":%u,\"after_range\":%u,\"after_ground\":%u,\"after_static\":%u,\"after_voxel\":%u},"
-                "\"clusters\":%u,\"tracks\":%u,\"cpu_percent\":%.2f,\"rss_bytes\":%llu,\"uptime_s\":%.1f,"
+                "\"clusters\":%u,\"tracks\":%u,\"tracks_confirmed\":%u,\"tracks_tentative\":%u,\"cpu_percent\":%.2f,\"rss_bytes\":%llu,\"uptime_s\":%.1f,"
                 "\"version\":\"%s\",\"config_hash\":\"%s\",\"recording_error\":\"%s\"}}",
                 d.sensor_id, static_cast<double>(d.stamp_ns) * 1e-9, state_name(d.sensor_state), d.sensor_detail,
                 static_cast<unsigned long long>(d.packets_received), static_cast<unsigned long long>(d.packets_dropped),
@@ -64,7 +64,7 @@ std::string diagnostics_json(const roadside_Diagnostics& d) {
                 static_cast<unsigned long long>(d.deadline_misses), d.deadline_ms, stages.c_str(), d.end_to_end.last_ms,
                 d.end_to_end.mean_ms, d.end_to_end.p99_ms, d.points_input, d.points_after_range,
                 d.points_after_ground, d.points_after_static, d.points_after_voxel, d.clusters, d.tracks,
-                d.cpu_percent, static_cast<unsigned long long>(d.rss_bytes), d.uptime_s, d.version, d.config_hash,
+                d.tracks_confirmed, d.tracks_tentative, d.cpu_percent, static_cast<unsigned long long>(d.rss_bytes), d.uptime_s, d.version, d.config_hash,
                 d.recording_error);
   return buf;
 }

@@ -22,7 +22,12 @@ enum class UdpProfile : std::uint8_t {
 };
 
 struct SensorSpec {
-  std::string preset = "e1r";  // "e1r" (120 x 90 deg directional) or "os1-128" (120 deg window)
+  // "e1r" (120 x 90 deg directional), or an Ouster: "os1-32", "os1-64",
+  // "os1-128" (45 deg vertical), "os0-32", "os0-64", "os0-128" (90 deg vertical).
+  std::string preset = "e1r";
+  double window_deg = 120.0;   // [deg] Ouster presets: 120 (column window centred on +x) or 360 (every column)
+  int columns = 0;             // Ouster presets: columns a turn, 512, 1024 or 2048 (the lidar mode);
+                               // 0 = 1024 at 10 Hz, 512 at 20 Hz
   double max_range_m = 30.0;   // [m] returns beyond are dropped (no return)
   double min_range_m = 0.5;    // [m] returns closer are dropped
   double frame_rate_hz = 10.0; // [Hz] 10 or 20

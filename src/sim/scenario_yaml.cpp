@@ -10,6 +10,7 @@
 
 #include "sim/scenario.hpp"
 #include "sim/collisions.hpp"
+#include "sim/sensor_model.hpp"
 
 namespace rt::sim {
 namespace {
@@ -174,9 +175,16 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
     sc.start_epoch_ns = static_cast<std::int64_t>(e * 1e9);
   }
   if (const auto s = root["sensor"]) {
-    r.only_keys(s, "sensor", {"preset", "max_range_m", "min_range_m", "frame_rate_hz", "profile", "serial", "init_id"});
+    r.only_keys(s, "sensor", {"preset", "window_deg", "columns", "max_range_m", "min_range_m", "frame_rate_hz", "profile",
+                              "serial", "init_id"});
     r.get(s, "sensor", "preset", sc.sensor.preset);
-    if (sc.sensor.preset != "e1r" && sc.sensor.preset != "os1-128") r.fail("sensor.preset", "expected e1r or os1-128");
+    if (!is_sensor_preset(sc.sensor.preset)) r.fail("sensor.preset", "expected one of " + sensor_preset_names());
+    r.get(s, "sensor", "window_deg", sc.sensor.window_deg, 120.0, 360.0);
+    if (sc.sensor.window_deg != 120.0 && sc.sensor.window_deg != 360.0) r.fail("sensor.window_deg", "expected 120 or 360");
+    double columns = 0;
+    r.get(s, "sensor", "columns", columns, 512.0, 2048.0);
+    if (columns != 0 && columns != 512 && columns != 1024 && columns != 2048) r.fail("sensor.columns", "expected 512, 1024 or 2048");
+    sc.sensor.columns = static_cast<int>(columns);
     r.get(s, "sensor", "max_range_m", sc.sensor.max_range_m, 1.0, 300.0);
     r.get(s, "sensor", "min_range_m", sc.sensor.min_range_m, 0.0, 10.0);
     r.get(s, "sensor", "frame_rate_hz", sc.sensor.frame_rate_hz, 5.0, 20.0);
@@ -193,6 +201,11 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
     std::uint64_t init = sc.sensor.init_id;
     r.get_u64(s, "sensor", "init_id", init);
     sc.sensor.init_id = static_cast<std::uint32_t>(init & 0xFFFFFFU);
+    try {
+      (void)make_sensor_model(sc.sensor);  // the preset's window, columns and rate together
+    } catch (const std::runtime_error& e) {
+      r.fail("sensor", e.what());
+    }
   }
   if (const auto m = root["mounting"]) {
     r.only_keys(m, "mounting", {"height", "roll_deg", "pitch_deg", "yaw_deg"});

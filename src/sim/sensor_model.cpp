@@ -10,11 +10,51 @@ constexpr double kPi = 3.14159265358979323846;
 
 // The window: 120 deg of encoder angle centred on the sensor's +x axis. With the
 // Ouster default lidar_to_sensor_transform (180 deg about z) sensor +x is lidar -x,
-// encoder angle pi, i.e. measurement id N/2; +-60 deg is N/2 -+ N/6.
-void set_window(SensorModel& m) {
+// encoder angle pi, i.e. measurement id N/2; +-60 deg is N/2 -+ N/6. 360 deg:
+// every column, 0 to N - 1.
+void set_window(SensorModel& m, double window_deg) {
+  if (window_deg >= 360.0) {
+    m.window_first = 0;
+    m.window_last = m.columns_per_frame - 1;
+    return;
+  }
   const double n = m.columns_per_frame;
   m.window_first = static_cast<int>(std::floor(n / 2.0 - n / 6.0 + 1e-9));
   m.window_last = static_cast<int>(std::floor(n / 2.0 + n / 6.0 + 1e-9));
+}
+
+struct OusterPreset {
+  const char* name;
+  const char* prod_line;
+  int beams;
+  double vertical_fov_deg;   // uniform beams from +fov/2 down to -fov/2
+  double origin_to_beam_mm;
+};
+constexpr std::array<OusterPreset, 6> kOusterPresets{{
+    {"os1-32", "OS-1-32", 32, 45.0, 15.806},
+    {"os1-64", "OS-1-64", 64, 45.0, 15.806},
+    {"os1-128", "OS-1-128", 128, 45.0, 15.806},
+    {"os0-32", "OS-0-32", 32, 90.0, 27.67},
+    {"os0-64", "OS-0-64", 64, 90.0, 27.67},
+    {"os0-128", "OS-0-128", 128, 90.0, 27.67},
+}};
+
+const OusterPreset* find_ouster(const std::string& name) noexcept {
+  for (const auto& p : kOusterPresets) {
+    if (name == p.name) return &p;
+  }
+  return nullptr;
+}
+
+// Ouster lidar modes: 512x10, 512x20, 1024x10, 1024x20, 2048x10.
+int ouster_columns(const SensorSpec& spec) {
+  const bool fast = spec.frame_rate_hz > 15.0;
+  if (spec.columns == 0) return fast ? 512 : 1024;
+  if (spec.columns != 512 && spec.columns != 1024 && spec.columns != 2048) {
+    throw std::runtime_error("sensor columns " + std::to_string(spec.columns) + ": expected 512, 1024 or 2048");
+  }
+  if (spec.columns == 2048 && fast) throw std::runtime_error("sensor columns 2048: Ouster's 2048 mode runs at 10 Hz only");
+  return spec.columns;
 }
 }  // namespace
 
@@ -30,19 +70,31 @@ double SensorModel::encoder_angle(int measurement_id) const noexcept {
   return 2.0 * kPi * (1.0 - static_cast<double>(measurement_id) / columns_per_frame);
 }
 
+bool is_sensor_preset(const std::string& name) noexcept { return name == "e1r" || find_ouster(name) != nullptr; }
+
+std::string sensor_preset_names() {
+  std::string names = "e1r";
+  for (const auto& p : kOusterPresets) names += std::string(", ") + p.name;
+  return names;
+}
+
 SensorModel make_sensor_model(const SensorSpec& spec) {
   SensorModel m;
   m.preset = spec.preset;
-  m.pixels_per_column = 128;
-  if (spec.preset == "os1-128") {
-    // OS1-128: 45 deg vertical field of view, uniform beams, the staggered
-    // azimuth offsets of a spinning sensor (four offsets repeating).
-    m.prod_line = "OS-1-128";
-    m.columns_per_frame = spec.frame_rate_hz > 15.0 ? 512 : 1024;
-    m.origin_to_beam_mm = 15.806;
+  if (const OusterPreset* o = find_ouster(spec.preset)) {
+    // A spinning Ouster: uniform beams over its vertical field of view, the
+    // staggered azimuth offsets of the beams (four offsets repeating).
+    if (spec.window_deg != 120.0 && spec.window_deg != 360.0) {
+      throw std::runtime_error("sensor window_deg " + std::to_string(spec.window_deg) + ": expected 120 or 360");
+    }
+    m.prod_line = o->prod_line;
+    m.pixels_per_column = o->beams;
+    m.columns_per_frame = ouster_columns(spec);
+    m.origin_to_beam_mm = o->origin_to_beam_mm;
     constexpr std::array<double, 4> kAz{4.2, 1.4, -1.4, -4.2};
+    const double half = o->vertical_fov_deg / 2.0;
     for (int b = 0; b < m.pixels_per_column; ++b) {
-      m.altitude_deg.push_back(22.5 - 45.0 * b / (m.pixels_per_column - 1));
+      m.altitude_deg.push_back(half - o->vertical_fov_deg * b / (m.pixels_per_column - 1));
       m.azimuth_deg.push_back(kAz[static_cast<std::size_t>(b % 4)]);
       // Destagger shift: the column offset of the beam's azimuth relative to the smallest one.
       m.pixel_shift_by_row.push_back(static_cast<int>(std::lround((kAz[static_cast<std::size_t>(b % 4)] - kAz[3]) * m.columns_per_frame / 360.0)));
@@ -51,7 +103,10 @@ SensorModel make_sensor_model(const SensorSpec& spec) {
     // RoboSense E1R class: 120 x 90 deg, about 26k points a frame. Expressed as
     // an Ouster stream: 128 beams from +45 to -45 deg, 624 columns a turn of which
     // the 120 deg window holds 209 (26,752 pixels), no azimuth stagger.
+    if (spec.window_deg != 120.0) throw std::runtime_error("sensor preset e1r: a 120 deg directional sensor (window_deg 120 only)");
+    if (spec.columns != 0) throw std::runtime_error("sensor preset e1r: its columns are fixed (no columns key)");
     m.prod_line = "E1R-SIM";
+    m.pixels_per_column = 128;
     m.columns_per_frame = 624;
     m.origin_to_beam_mm = 0.0;
     for (int b = 0; b < m.pixels_per_column; ++b) {
@@ -60,7 +115,7 @@ SensorModel make_sensor_model(const SensorSpec& spec) {
       m.pixel_shift_by_row.push_back(0);
     }
   } else {
-    throw std::runtime_error("unknown sensor preset '" + spec.preset + "' (expected e1r or os1-128)");
+    throw std::runtime_error("unknown sensor preset '" + spec.preset + "' (expected one of " + sensor_preset_names() + ")");
   }
   m.frame_rate_hz = spec.frame_rate_hz;
   m.lidar_mode = std::to_string(m.columns_per_frame) + "x" + std::to_string(static_cast<int>(std::lround(spec.frame_rate_hz)));
@@ -69,7 +124,7 @@ SensorModel make_sensor_model(const SensorSpec& spec) {
   m.profile = spec.profile;
   m.serial = spec.serial & 0xFFFFFFFFFFULL;
   m.init_id = spec.init_id & 0xFFFFFFU;
-  set_window(m);
+  set_window(m, spec.window_deg);
   return m;
 }
 

@@ -1,5 +1,6 @@
 // The simulated lidar expressed as an Ouster sensor: beam table, columns, the
-// 120 deg column window, and the ray of every (column, beam) pixel.
+// column window (120 deg centred on the sensor's +x, or the full 360 deg), and
+// the ray of every (column, beam) pixel.
 //
 // Rays follow Ouster's published range -> xyz formula (firmware user manual,
 // "Lidar Range to XYZ"), so that a decoder applying it to our ranges lands on
@@ -27,13 +28,13 @@ namespace rt::sim {
 
 struct SensorModel {
   std::string preset;
-  std::string prod_line;          // "OS-1-128" or "E1R-SIM"
+  std::string prod_line;          // "OS-1-128", "OS-0-32", ... or "E1R-SIM"
   std::string lidar_mode;         // "1024x10"
   int columns_per_frame = 1024;
   int columns_per_packet = 16;
   int pixels_per_column = 128;
   int window_first = 341;         // first measurement id of the column window (inclusive)
-  int window_last = 682;          // last (inclusive); no wrap-around
+  int window_last = 682;          // last (inclusive); no wrap-around (360 deg: 0 to columns_per_frame - 1)
   std::vector<double> altitude_deg;  // per beam, top beam first
   std::vector<double> azimuth_deg;   // per beam offset
   std::vector<int> pixel_shift_by_row;
@@ -57,9 +58,12 @@ struct SensorModel {
   double encoder_angle(int measurement_id) const noexcept;
 };
 
-// The preset named in the scenario, with the scenario's range/rate/profile/serial.
-// Throws std::runtime_error on an unknown preset.
+// The preset named in the scenario, with the scenario's window, columns and
+// range/rate/profile/serial. Throws std::runtime_error on an unknown preset or
+// a window or column count the preset does not have.
 SensorModel make_sensor_model(const SensorSpec& spec);
+bool is_sensor_preset(const std::string& name) noexcept;
+std::string sensor_preset_names();  // "e1r, os1-32, ..." for messages
 
 // The metadata JSON ("current" nested format: sensor_info, beam_intrinsics,
 // lidar_intrinsics, lidar_data_format, config_params) a real Ouster parser reads.

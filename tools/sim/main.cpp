@@ -1,8 +1,11 @@
 // roadside-sim SCENARIO.yaml OUTDIR: ray-casts a scenario into an Ouster
 // capture (OUTDIR/capture.pcap, OUTDIR/metadata.json) and its ground truth
 // (OUTDIR/ground_truth.jsonl). SCENARIO "builtin" is the embedded intersection.
+// roadside-sim --check SCENARIO.yaml: loads it (keys, sensor, overlapping
+// actors) and exits 0, or 1 with the loader's message; writes nothing.
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <stdexcept>
 
 #include "sim/capture_writer.hpp"
 #include "sim/simulator.hpp"
@@ -11,14 +14,21 @@ int main(int argc, char** argv) {
   CLI::App app{"roadside-sim: scenario -> Ouster capture + ground truth"};
   std::string scenario_path, outdir;
   double duration = -1.0;
+  bool check_only = false;
   std::vector<std::int64_t> pcd_frames;
   app.add_option("scenario", scenario_path, "scenario YAML file, or 'builtin' for the embedded intersection")->required();
-  app.add_option("outdir", outdir, "output folder (created)")->required();
+  app.add_option("outdir", outdir, "output folder (created); not with --check");
+  app.add_flag("--check", check_only, "only load the scenario (keys, sensor, overlaps): exit 0 when it loads, 1 with the reason");
   app.add_option("--duration", duration, "override the scenario duration [s]");
   app.add_option("--pcd-frame", pcd_frames, "also write OUTDIR/frame_N.pcd: the returns of frame N in the base frame");
   CLI11_PARSE(app, argc, argv);
   try {
     rt::sim::Scenario sc = scenario_path == "builtin" ? rt::sim::default_scenario() : rt::sim::load_scenario(scenario_path);
+    if (check_only) {
+      std::printf("roadside-sim: %s loads (%zu actors)\n", sc.name.c_str(), sc.actors.size());
+      return 0;
+    }
+    if (outdir.empty()) throw std::runtime_error("an OUTDIR is needed (or --check)");
     if (duration > 0) sc.duration_s = duration;
     const auto sensor = rt::sim::make_sensor_model(sc.sensor);
     const auto st = rt::sim::write_capture(sc, outdir, pcd_frames);

@@ -1,24 +1,40 @@
 #!/usr/bin/env python3
-"""Accuracy over the scenario library: simulator -> daemon (capture replay) -> evaluator.
+"""Accuracy over a set of scenes: simulator -> daemon (capture replay) -> evaluator.
 
 For each scenario: roadside-sim writes a capture and ground truth; the daemon
-replays the capture as fast as possible with no frame shed and records its
-object lists; roadside-eval scores them. The static scene (poles, walls, tree
-trunks and crowns) becomes the site's crop boxes, as a site engineer would
-configure them. Figures are pooled over the library (RMSEs by matched pairs,
-MOTA over all ground-truth object-frames).
+replays it as fast as possible with no frame shed and records its object
+lists; roadside-eval scores them. The static scene (poles, walls, tree trunks
+and crowns) becomes the site's crop boxes, as a site engineer would configure
+them. Each scene's figures are printed, then the figures pooled over the set
+(RMSEs by matched pairs, MOTA over all ground-truth object-frames).
+
+The sets (--scenes): library, the hand-written scenarios in tests/scenarios;
+train and test, the random scenes of tools/scenegen.py (train = seeds 1-12,
+the scenes to tune on; test = seeds 101-112, never used for tuning: a change
+that helps train and hurts test is not kept; docs/accuracy.md).
+
+--check asserts the pooled TARGETS (those in OPEN excepted) and, for each
+scene, the PER_SCENE targets (those in PER_SCENE_OPEN excepted). The per-scene
+targets are looser than the pooled ones where one scene's figure rests on few
+objects (a scene's RMSE on two or three cars): MOTA >= 0.90, no object missed
+(every ground-truth track scored is tracked at some time), classes >= 0.95,
+pose RMSE <= 0.40 m, dimension RMSE <= 0.45 m, orientation RMSE <= 8 deg.
 
   tools/accuracy.py                          # every scenario in tests/scenarios
   tools/accuracy.py --check                  # exit 1 if a target of the observer issue is missed
+  tools/accuracy.py --scenes train           # the random training scenes (generated into --out or a temporary folder)
+  tools/accuracy.py --scenes test --out /tmp/acc-test   # the test scenes, outputs kept
   tools/accuracy.py --json out.json tests/scenarios/straight_road.yaml
   tools/accuracy.py --check --strict tests/scenarios/pedestrian_group_split.yaml
-                                             # every target asserted, OPEN ignored
+                                             # every target asserted, OPEN and PER_SCENE_OPEN ignored
   tools/accuracy.py --seeds 4                # each scenario with 4 seeds, pooled (to compare changes)
   tools/accuracy.py --long 6                 # the long versions: each scenario 6 times over (see long_version)
 """
-import argparse, json, math, os, subprocess, sys, tempfile
+import argparse, json, math, os, re, subprocess, sys, tempfile
 
 import yaml
+
+import scenegen
 
 TARGETS = {  # the observer issue's targets over the whole library
     "pose_rmse_m": ("<=", 0.30),
@@ -35,7 +51,28 @@ TARGETS = {  # the observer issue's targets over the whole library
 # Targets the observer does not meet yet: --check reports them as MISSED but
 # does not fail on them (every other target is asserted). Each entry names
 # the figure it had when it was listed; remove it as soon as the target is met.
-OPEN = {  # empty since 2026-12-21 (session 8): every target is met with one seed
+OPEN = {  # empty: every pooled target is met by the library with one seed
+}
+
+PER_SCENE = {  # every scene of the set (see the docstring)
+    "mota": (">=", 0.90),
+    "missed_objects": ("<=", 0),
+    "class_accuracy": (">=", 0.95),
+    "pose_rmse_m": ("<=", 0.40),
+    "dimension_rmse_m": ("<=", 0.45),
+    "orientation_rmse_deg": ("<=", 8.0),
+}
+
+# Per-scene targets a library scene does not meet yet: (scene, figure) ->
+# the figure it had when it was listed. --check prints them as MISSED but does
+# not fail on them; remove an entry as soon as its target is met.
+PER_SCENE_OPEN = {
+    ("straight_road", "mota"): "0.790 on 2026-12-21",
+    ("straight_road", "pose_rmse_m"): "0.476 on 2026-12-21",
+    ("straight_road", "dimension_rmse_m"): "0.539 on 2026-12-21",
+    ("truck_hides_car", "mota"): "0.742 on 2026-12-21",
+    ("truck_hides_car", "pose_rmse_m"): "0.510 on 2026-12-21",
+    ("truck_hides_car", "dimension_rmse_m"): "0.726 on 2026-12-21",
 }
 
 
@@ -182,20 +219,34 @@ def pooled(results):
     }
 
 
+def meets(v, op, target):
+    """A figure against its target; NaN (nothing to score: no false track, no matched pair) meets it."""
+    return math.isnan(v) or {"<=": v <= target, ">=": v >= target, "<": v < target, ">": v > target}[op]
+
+
+def library_name(name):
+    """The scenario a run's name comes from: without its '@seed' (--seeds) and '_xN' (--long)."""
+    return re.sub(r"(_x\d+)?(@\d+)?$", "", name)
+
+
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
     root = os.path.dirname(here)
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("scenarios", nargs="*")
+    ap.add_argument("scenarios", nargs="*", help="scenario files (instead of a set)")
+    ap.add_argument("--scenes", choices=["library", "train", "test"], default="library",
+                    help="library: tests/scenarios; train, test: the random scenes of tools/scenegen.py, generated "
+                         "into OUT/scenes/SET")
     ap.add_argument("--build", default=os.path.join(root, "build/release"))
     ap.add_argument("--out", default=None,
                     help="keep the outputs (captures, tracks, evaluations) here; by default they go to a temporary "
                          "folder that is removed at the end (a 4-seed run writes about 1.4 GB)")
     ap.add_argument("--json", default=None, help="write the per-scenario and pooled figures here")
     ap.add_argument("--min-hits", type=int, default=10, help="ground truth with fewer lidar returns is not scored")
-    ap.add_argument("--check", action="store_true", help="exit 1 if a pooled figure misses its target")
+    ap.add_argument("--check", action="store_true",
+                    help="exit 1 if a pooled figure misses its target or a scene's figure its per-scene target")
     ap.add_argument("--strict", action="store_true",
-                    help="with --check: assert every target, including those listed in OPEN")
+                    help="with --check: assert every target, including those listed in OPEN and PER_SCENE_OPEN")
     ap.add_argument("--seeds", type=int, default=1,
                     help="run each scenario with this many seeds (its own, then +1, +2, ...): the noise, dropouts "
                          "and shake drawn anew, the scene the same; pooled, to tell a change from chance")
@@ -206,11 +257,18 @@ def main():
                     help="override a daemon config key, e.g. tracking.publish_min_existence=0.4 (repeatable)")
     a = ap.parse_args()
     open_targets = {} if a.strict else OPEN
-    scenarios = a.scenarios or sorted(
-        os.path.join(root, "tests/scenarios", f) for f in os.listdir(os.path.join(root, "tests/scenarios"))
-        if f.endswith(".yaml"))
+    scene_open = {} if a.strict else PER_SCENE_OPEN
     scratch = None if a.out else tempfile.TemporaryDirectory(prefix="rt-accuracy-")
     out = a.out or scratch.name
+    set_name = "the given scenarios" if a.scenarios else f"the {a.scenes} set"
+    if a.scenarios:
+        scenarios = a.scenarios
+    elif a.scenes == "library":
+        scenarios = sorted(os.path.join(root, "tests/scenarios", f) for f in os.listdir(os.path.join(root, "tests/scenarios"))
+                           if f.endswith(".yaml"))
+    else:
+        scenarios = scenegen.write_scenes(scenegen.SETS[a.scenes], os.path.join(out, "scenes", a.scenes),
+                                          os.path.join(a.build, "tools/sim/roadside-sim"))
     domain = 171 + os.getpid() % 30  # tests use 1-170, tools/soak.sh 201-230
     runs = []
     if a.long > 1:
@@ -240,31 +298,45 @@ def main():
     cols = ["pose_rmse_m", "dimension_rmse_m", "orientation_rmse_deg", "mota", "id_switches", "class_accuracy",
             "missed", "ex_true", "ex_false"]
     print(f"{'scenario':24s} " + " ".join(f"{c:>12s}" for c in cols))
+    scene_failed, scene_open_missed, per_scene = [], [], {}
     for name, r in results:
         p = pooled([(name, r)])
         vals = [p["pose_rmse_m"], p["dimension_rmse_m"], p["orientation_rmse_deg"], p["mota"],
                 r["clear_mot"]["id_switches"], p["class_accuracy"], p["missed_objects"], p["existence_true_mean"],
                 p["existence_false_mean"]]
-        print(f"{name:24s} " + " ".join(f"{v:12.3f}" for v in vals))
+        missed = []
+        for k, (op, target) in PER_SCENE.items():
+            if not meets(p[k], op, target):
+                missed.append(k)
+                if (library_name(name), k) in scene_open:
+                    scene_open_missed.append(f"{name} {k} {p[k]:.3f} (listed at {scene_open[(library_name(name), k)]})")
+                else:
+                    scene_failed.append(f"{name} {k} {p[k]:.3f}")
+        per_scene[name] = dict(p, per_scene_missed=missed)
+        print(f"{name:24s} " + " ".join(f"{v:12.3f}" for v in vals) + ("   MISSED: " + ", ".join(missed) if missed else ""))
     total = pooled(results)
-    print("\npooled over the library:")
+    print(f"\npooled over {set_name} ({len(results)} scenes):")
     failed = []
     for k, (op, target) in TARGETS.items():
         v = total[k]
-        ok = {"<=": v <= target, ">=": v >= target, "<": v < target, ">": v > target}[op]
         vacuous = k == "existence_false_mean" and math.isnan(v)  # no false track at all
-        ok = ok or vacuous
+        ok = vacuous or (not math.isnan(v) and meets(v, op, target))
         failed += [] if ok or k in open_targets else [k]
         status = ("ok (no false track)" if vacuous else "ok") if ok else ("MISSED (open, not asserted: " + OPEN[k] + ")" if k in open_targets else "MISSED")
         print(f"  {k:32s} {v:10.3f}   target {op} {target}   {status}")
+    print("per-scene targets: " + ", ".join(f"{k} {op} {t}" for k, (op, t) in PER_SCENE.items()) +
+          f"; met by {sum(1 for v in per_scene.values() if not v['per_scene_missed'])} of {len(per_scene)} scenes")
     if a.json:
-        json.dump({"scenarios": dict(results), "pooled": total}, open(a.json, "w"), indent=1)
+        json.dump({"scenarios": dict(results), "per_scene": per_scene, "pooled": total}, open(a.json, "w"), indent=1)
     print(f"outputs in {out}" if a.out else "outputs removed (--out DIR keeps them)")
     open_missed = [k for k in open_targets if k in total and k not in failed]
     if a.check and open_missed:
         print("accuracy: NOT asserted (open, see OPEN in tools/accuracy.py): " + ", ".join(open_missed))
-    if a.check and failed:
-        print("accuracy: targets missed: " + ", ".join(failed))
+    if a.check and scene_open_missed:
+        print("accuracy: per-scene targets NOT asserted (open, see PER_SCENE_OPEN in tools/accuracy.py): " +
+              "; ".join(scene_open_missed))
+    if a.check and (failed or scene_failed):
+        print("accuracy: targets missed: " + ", ".join(failed + scene_failed))
         sys.exit(1)
 
 

@@ -4,9 +4,11 @@
 # observer's targets (--check: exit 1 when an asserted target is missed).
 # Seeds are fixed in the scenario files, so the run is deterministic. The
 # library scenarios are the short versions (10-15 s each); the whole run takes
-# about 10 s here. Every target is asserted (OPEN in tools/accuracy.py, the
-# targets not met yet, is empty since session 8). The long versions
-# (tools/accuracy.py --long 6, 90 s) are run by hand for the closing notes.
+# about 10 s here. Every pooled target is asserted (OPEN in tools/accuracy.py,
+# the targets not met yet, is empty), and every per-scene target (PER_SCENE)
+# except those PER_SCENE_OPEN lists with the figure they have. The long
+# versions (tools/accuracy.py --long 6, 90 s) and the random train and test
+# scenes (--scenes train, --scenes test; docs/accuracy.md) are run by hand.
 if(TARGET roadside-sim AND TARGET roadside-tracker AND TARGET roadside-eval)
   add_test(NAME accuracy.library COMMAND python3 ${PROJECT_SOURCE_DIR}/tools/accuracy.py --check --build ${PROJECT_BINARY_DIR})
   set_tests_properties(accuracy.library PROPERTIES LABELS accuracy TIMEOUT 400)

@@ -7,9 +7,10 @@ seed gives the same file on any machine. A scene is drawn in this order:
   sensor    os1-32, os1-64, os1-128 (45 deg vertical), os0-128 (90 deg) with a
             120 deg window or the full 360 deg at 1024 or 2048 columns; or e1r
             (120 x 90 deg). 10 Hz, 30 m.
-  mounting  height 3-10 m, pitch 0-30 deg, roll 0 or 180 deg, yaw -40..40 deg;
-            on a pole beside the road (its foot beyond the sidewalk) or on a
-            gantry over it (its foot between the outer lanes).
+  mounting  on a pole beside the road (its foot beyond the sidewalk, height
+            3-10 m) or, in a third of the scenes, on a gantry over it (its foot
+            between the outer lanes, 5.5-10 m: the trucks pass below); pitch
+            0-30 deg, roll 0 or 180 deg, yaw -40..40 deg.
   layout    straight: one road at a random angle and offset, 1 or 2 lanes each
             way, driving on the right; junction: a second road (one lane each
             way) crossing it at right angles; parking: a row of parked cars
@@ -34,7 +35,9 @@ dropped. The simulator's own loader then checks the file (roadside-sim
 --check); when it still finds two actors overlapping it names them, the later
 of the first pair named is dropped and the file checked again. A scene whose
 traffic is seen for TRACK_MIN_SEEN_S by fewer than MIN_TRACKS actors is drawn
-anew from its next traffic draw.
+anew: its traffic up to five times, then its sensor, mounting and layout (a
+view too thin for traffic: a 9.7 m pole pitched 2 deg with a 45 deg sensor
+sees a ring 21-29 m away).
 
 The site section holds what an operator configures for the sensor and the
 road: preprocess (horizontal field of view, elevation limits, beam spacing,
@@ -56,6 +59,7 @@ PRESETS = {  # beams, vertical field of view [deg]
     "os1-32": (32, 45.0), "os1-64": (64, 45.0), "os1-128": (128, 45.0), "os0-128": (128, 90.0), "e1r": (128, 90.0),
 }
 RANGE_M = 30.0
+GANTRY_MIN_HEIGHT_M = 5.5  # a gantry clears the trucks (3.8 m) below it
 LANE_W, BIKE_W, SIDEWALK_W, VERGE_W = 3.5, 1.5, 2.5, 1.2
 PARALLEL_W, PERPENDICULAR_W = 2.4, 5.4
 MIN_LANE_SEEN_M = 12.0  # each lane runs at least this far through the view
@@ -243,8 +247,10 @@ def draw_sensor(rng):
 
 
 def draw_mounting(rng):
-    return {"height": round(rng.uniform(3.0, 10.0), 1), "pitch_deg": round(rng.uniform(0.0, 30.0), 1),
-            "roll_deg": rng.choice([0, 180]), "yaw_deg": round(rng.uniform(-40.0, 40.0), 1)}, rng.choice(["pole", "pole", "gantry"])
+    mount = rng.choice(["pole", "pole", "gantry"])
+    low = GANTRY_MIN_HEIGHT_M if mount == "gantry" else 3.0
+    return {"height": round(rng.uniform(low, 10.0), 1), "pitch_deg": round(rng.uniform(0.0, 30.0), 1),
+            "roll_deg": rng.choice([0, 180]), "yaw_deg": round(rng.uniform(-40.0, 40.0), 1)}, mount
 
 
 def place_road(rng, view, per_dir, mount, parking_side=None, parking_w=0.0):
@@ -542,9 +548,11 @@ def rotate(doc, yaw_deg):
         lane["heading_deg"] = round((lane["heading_deg"] + yaw_deg + 180.0) % 360.0 - 180.0, 1)
 
 
-def draw(seed, attempt=0):
-    """The scene of a seed (before the simulator's check): the YAML document."""
-    rng = random.Random(f"roadside-scene-{seed}")
+def draw(seed, layout_try=0, attempt=0):
+    """The scene of a seed (before the simulator's check): the YAML document
+    and a summary. layout_try > 0
+    draws the sensor, mounting and layout anew, attempt > 0 the traffic."""
+    rng = random.Random(f"roadside-scene-{seed}" + (f"-layout-{layout_try}" if layout_try else ""))
     while True:
         sensor, window = draw_sensor(rng)
         mounting, mount = draw_mounting(rng)
@@ -567,7 +575,7 @@ def draw(seed, attempt=0):
         break
     duration = rng.randint(15, 30)
     shake = 2.0 if rng.random() < 0.25 else 0.0
-    trng = random.Random(f"roadside-scene-{seed}-traffic-{attempt}")
+    trng = random.Random(f"roadside-scene-{seed}-traffic-{attempt}" + (f"-layout-{layout_try}" if layout_try else ""))
     scene = Scene(duration, view)
     static = {}
     if parking:
@@ -582,7 +590,6 @@ def draw(seed, attempt=0):
         add_pedestrians(trng, scene, r)
     for r in roads:
         add_props(trng, static, scene, r)
-    seen = sum(1 for p in scene.placed if seen_seconds(p, view, scene.n) >= TRACK_MIN_SEEN_S)
     lanes = [l for r in roads for l in lanes_site(r)]
     doc = {
         "name": f"seed{seed:03d}_{layout}",
@@ -603,22 +610,31 @@ def draw(seed, attempt=0):
     rotate(doc, mounting["yaw_deg"])
     summary = (f"{sensor['preset']} {window} deg{' x ' + str(sensor['columns']) if 'columns' in sensor else ''}, "
                f"{mount} {mounting['height']} m pitch {mounting['pitch_deg']} roll {mounting['roll_deg']} "
-               f"yaw {mounting['yaw_deg']}, {per_dir} lane(s) each way, {len(doc['actors'])} actors "
-               f"({seen} seen >= {TRACK_MIN_SEEN_S:.0f} s), {duration} s, shake {shake}")
-    return doc, seen, summary
+               f"yaw {mounting['yaw_deg']}, {per_dir} lane(s) each way, {duration} s, shake {shake}")
+    return doc, summary
 
 
 OVERLAP = re.compile(r"actors (\d+) \(\w+\) and (\d+) \(\w+\) overlap")
 
 
-def generate(seed, sim):
-    """The checked scene of a seed: (YAML document, summary). Raises if the simulator refuses it for another reason."""
-    for attempt in range(10):
-        doc, seen, summary = draw(seed, attempt)
-        if seen >= MIN_TRACKS:
-            break
-    else:
-        raise RuntimeError(f"seed {seed}: fewer than {MIN_TRACKS} actors seen in every traffic draw")
+def tracks_seen(doc):
+    """Actors of a scene document that the sensor sees for TRACK_MIN_SEEN_S or more (by View, at half their height)."""
+    m, sensor = doc["mounting"], doc["sensor"]
+    view = View(m["height"], m["pitch_deg"], m["roll_deg"], sensor.get("window_deg", 120), PRESETS[sensor["preset"]][1])
+    c, s = math.cos(math.radians(m["yaw_deg"])), math.sin(math.radians(m["yaw_deg"]))
+    n = int(doc["duration_s"] / DT) + 1
+    count = 0
+    for a in doc["actors"]:
+        a = dict(a, waypoints=[(c * x + s * y, -s * x + c * y) for x, y in a["waypoints"]])  # base -> view frame
+        if "yaw_deg" in a:
+            a["yaw_deg"] -= m["yaw_deg"]
+        count += seen_seconds(make_placed(a), view, n) >= TRACK_MIN_SEEN_S
+    return count
+
+
+def checked(doc, sim, seed):
+    """The document as the simulator's loader accepts it: an actor it names as
+    overlapping another is dropped (the later of the first pair) until it loads."""
     with tempfile.TemporaryDirectory(prefix="rt-scenegen-") as tmp:
         path = os.path.join(tmp, "scene.yaml")
         for _ in range(30):
@@ -626,14 +642,31 @@ def generate(seed, sim):
                 yaml.safe_dump(doc, f, sort_keys=False, default_flow_style=None, width=200)
             r = subprocess.run([sim, "--check", path], capture_output=True, text=True)
             if r.returncode == 0:
-                return doc, summary
+                return doc
             m = OVERLAP.search(r.stderr)
             if not m:
                 raise RuntimeError(f"seed {seed}: the simulator refuses the scene: {r.stderr.strip()}")
             drop = max(int(m.group(1)), int(m.group(2)))
             doc["actors"] = [a for a in doc["actors"] if a["id"] != drop]
-            summary += f"; actor {drop} dropped (overlap)"
     raise RuntimeError(f"seed {seed}: still overlapping after 30 actors dropped")
+
+
+def generate(seed, sim):
+    """The checked scene of a seed: (YAML document, summary). Raises if the
+    simulator refuses it for another reason than an overlap, or if no draw
+    has MIN_TRACKS actors seen."""
+    for k in range(50):
+        doc, summary = draw(seed, k // 5, k % 5)
+        if tracks_seen(doc) < MIN_TRACKS:
+            continue
+        actors = len(doc["actors"])
+        doc = checked(doc, sim, seed)
+        seen = tracks_seen(doc)
+        if seen >= MIN_TRACKS:
+            dropped = actors - len(doc["actors"])
+            return doc, summary + f", {len(doc['actors'])} actors ({seen} seen >= {TRACK_MIN_SEEN_S:.0f} s" + \
+                (f"; {dropped} dropped: overlap)" if dropped else ")")
+    raise RuntimeError(f"seed {seed}: fewer than {MIN_TRACKS} actors seen in every draw")
 
 
 def write_scenes(seeds, out, sim):
@@ -661,7 +694,8 @@ def main():
     a = ap.parse_args()
     sim = os.path.join(a.build, "tools/sim/roadside-sim")
     for p in write_scenes(SETS[a.set] if a.set else a.seed, a.out, sim):
-        print(open(p).readline().strip()[2:], "->", p)
+        with open(p) as f:
+            print(f.readline().strip()[2:], "->", p)
 
 
 if __name__ == "__main__":

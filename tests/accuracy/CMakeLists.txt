@@ -21,3 +21,9 @@ if(TARGET roadside-sim AND TARGET roadside-tracker AND TARGET roadside-eval)
            --build ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}/tests/scenarios/pedestrian_group_split.yaml)
   set_tests_properties(accuracy.short_strict PROPERTIES LABELS accuracy TIMEOUT 200)
 endif()
+# The random scenes' generator (tools/scenegen.py): fixed, disjoint train and
+# test sets, every scene loads in the simulator and holds the protocol.
+if(TARGET roadside-sim)
+  add_test(NAME accuracy.scenegen COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/accuracy/test_scenegen.py --build ${PROJECT_BINARY_DIR})
+  set_tests_properties(accuracy.scenegen PROPERTIES LABELS sim TIMEOUT 120)
+endif()

@@ -1,0 +1,94 @@
+#!/usr/bin/env python3
+"""tools/scenegen.py: the fixed train and test sets are disjoint and the same
+on every run; every scene loads in the simulator and holds what the protocol
+asks (15-30 s, the mounting's ranges, at least MIN_TRACKS actors seen, the
+sensor's view and the lanes in its site section); the sets draw both windows,
+both mounts and every layout.
+
+  python3 tests/accuracy/test_scenegen.py --build build/release
+"""
+import argparse, os, subprocess, sys, tempfile, unittest
+
+import yaml
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+import scenegen  # noqa: E402
+
+BUILD = os.path.join(ROOT, "build/release")
+
+
+def read(path):
+    with open(path) as f:
+        return f.read()
+
+
+class SceneSets(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.sim = os.path.join(BUILD, "tools/sim/roadside-sim")
+        cls.tmp = tempfile.TemporaryDirectory(prefix="rt-test-scenegen-")
+        cls.paths = {s: scenegen.write_scenes(scenegen.SETS[s], os.path.join(cls.tmp.name, s), cls.sim)
+                     for s in ("train", "test")}
+        cls.docs = {s: [yaml.safe_load(read(p)) for p in ps] for s, ps in cls.paths.items()}
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_sets_are_fixed_and_disjoint(self):
+        self.assertEqual(scenegen.SETS["train"], list(range(1, 13)))
+        self.assertEqual(scenegen.SETS["test"], list(range(101, 113)))
+        self.assertFalse(set(scenegen.SETS["train"]) & set(scenegen.SETS["test"]))
+
+    def test_same_seed_same_file(self):
+        again = scenegen.write_scenes([3, 104], os.path.join(self.tmp.name, "again"), self.sim)
+        for path in again:
+            first = os.path.join(self.tmp.name, "train" if "seed003" in path else "test", os.path.basename(path))
+            self.assertEqual(read(path), read(first), path)
+
+    def test_every_scene_loads_in_the_simulator(self):
+        for s, paths in self.paths.items():
+            for p in paths:
+                r = subprocess.run([self.sim, "--check", p], capture_output=True, text=True)
+                self.assertEqual(r.returncode, 0, f"{p}: {r.stderr}")
+
+    def test_every_scene_holds_the_protocol(self):
+        for s, docs in self.docs.items():
+            for seed, d in zip(scenegen.SETS[s], docs):
+                with self.subTest(scene=d["name"]):
+                    self.assertRegex(d["name"], rf"^seed{seed:03d}_(straight|junction|parking)$")
+                    self.assertEqual(d["seed"], seed)
+                    self.assertTrue(15 <= d["duration_s"] <= 30)
+                    m = d["mounting"]
+                    self.assertTrue(3.0 <= m["height"] <= 10.0)
+                    self.assertTrue(0.0 <= m["pitch_deg"] <= 30.0)
+                    self.assertIn(m["roll_deg"], (0, 180))
+                    self.assertIn(d["sensor"]["preset"], scenegen.PRESETS)
+                    self.assertGreaterEqual(scenegen.tracks_seen(d), scenegen.MIN_TRACKS)
+                    pre = d["site"]["preprocess"]
+                    self.assertEqual(pre["fov_deg"], float(d["sensor"].get("window_deg", 120)))
+                    vfov = scenegen.PRESETS[d["sensor"]["preset"]][1]
+                    self.assertEqual((pre["min_elevation_deg"], pre["max_elevation_deg"]), (-vfov / 2, vfov / 2))
+                    self.assertGreaterEqual(len(d["site"]["tracking"]["lanes"]), 2)
+                    shake = d["effects"]["shake"]["peak_accel"]
+                    self.assertIn(shake, (0.0, 2.0))
+
+    def test_the_sets_draw_every_kind(self):
+        for s, docs in self.docs.items():
+            with self.subTest(set=s):
+                self.assertEqual({d["sensor"].get("window_deg", 120) for d in docs}, {120, 360})
+                self.assertEqual({d["name"].split("_")[1] for d in docs}, {"straight", "junction", "parking"})
+                self.assertIn(2.0, {d["effects"]["shake"]["peak_accel"] for d in docs})
+                self.assertGreater(len({d["sensor"]["preset"] for d in docs}), 2)
+                # the mount is told in the file's first line: "... deg x 2048, pole 5.7 m pitch ..."
+                mounts = {read(p).split("\n")[0].split(": ", 1)[1].split(", ")[1].split()[0] for p in self.paths[s]}
+                self.assertEqual(mounts, {"pole", "gantry"})
+
+
+if __name__ == "__main__":
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--build", default=BUILD)
+    a, rest = ap.parse_known_args()
+    BUILD = a.build
+    unittest.main(argv=[sys.argv[0]] + rest, verbosity=2)

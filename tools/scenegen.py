@@ -17,14 +17,18 @@ seed gives the same file on any machine. A scene is drawn in this order:
             (parallel or perpendicular) between the bike lane and the sidewalk
             of one side. Every road has a bike lane and a sidewalk each side.
             The offset is chosen so that each lane runs 12 m or more through
-            the view (view_of); where no offset does, the mounting is drawn anew.
-  traffic   cars, trucks, motorcycles in the lanes; cyclists in the bike lanes;
-            pedestrians on the sidewalks; with probability 0.6 a group of 3-5
-            walking together whose 1-2 inner members turn and cross the road;
-            where a road has two lanes a truck in the near lane passes a car in
-            the far one in the middle of the view (the truck hides it).
-  props     0-3 poles and 0-3 trees on the verges and 0-1 wall behind a
-            sidewalk, each where the sensor sees its foot.
+            the view (View, Road.seen_span); where no offset does, the mounting is
+            drawn anew.
+  traffic   2-4 vehicles a lane (one more in scenes over 22 s): cars, trucks
+            and motorcycles (7 : 1.5 : 1.5) at 6-15 m/s; 0-2 cyclists in each
+            bike lane; 2-5 pedestrians on the sidewalks of each road; with
+            probability 0.6 a group of 3-5 walking together whose 1-2 inner
+            members turn and cross the road; where the road has two lanes each
+            way, and in half of the other scenes, a truck in the lane nearest
+            the sensor passes a car in a farther lane (of its direction where
+            there is one) in the middle of the view: the truck hides it.
+  props     0-3 poles and 0-3 trees on the verges and, in half of the scenes,
+            a wall behind a sidewalk, each where the sensor sees its foot.
   shake     2 m/s^2 pole shake in a quarter of the scenes, none in the others.
   duration  15-30 s.
 

@@ -107,12 +107,12 @@ class Road:
         self.c, self.angle = c, angle
         self.d = (math.cos(angle), math.sin(angle))
         self.n = (-self.d[1], self.d[0])
-        self.per_dir = per_dir
         # (offset, direction): +1 along d on the right, -1 on the left
         self.lanes = [(-(k + 0.5) * LANE_W, 1) for k in range(per_dir)] + [((k + 0.5) * LANE_W, -1) for k in range(per_dir)]
         self.half = per_dir * LANE_W
         self.parking = {1: 0.0, -1: 0.0}  # width of the parking strip on each side (side +1 = left)
-        self.extent = (-40.0, 40.0)
+        self.seen = (0.0, 0.0)     # first and last t the sensor sees on any lane (set by place_road / cross_road)
+        self.extent = (-40.0, 40.0)  # t where the traffic enters and leaves
         self.gap = None  # (t0, t1) of a junction box on this road
 
     def at(self, t, off):
@@ -146,11 +146,9 @@ class Road:
 # ---------------------------------------------------------------- motion model
 
 def poses(wps, speed, start):
-    """Sampled poses (k0, [(x, y, yaw)]) of an actor along straight legs at
-    constant speed, from its start to its last waypoint; one waypoint: parked
-    (k0 = 0, one pose, valid all along)."""
-    if len(wps) == 1:
-        return 0, None
+    """Sampled poses (k0, [(x, y, yaw)]) of a moving actor along straight legs
+    at constant speed, from its start to its last waypoint: pose i at time
+    (k0 + i) DT."""
     out = []
     k0 = int(math.ceil(start / DT - 1e-9))
     legs = []
@@ -303,7 +301,6 @@ def cross_road(rng, view, main):
             road.extent = (min(road.seen[0], -main.half - 4) - ENTRY_M, max(road.seen[1], main.half + 4) + ENTRY_M)
             main.gap = (tx - road.half - BIKE_W, tx + road.half + BIKE_W)
             road.gap = (-main.half - BIKE_W, main.half + BIKE_W)
-            road.tx = tx
             return road
     return None
 
@@ -363,9 +360,9 @@ def actor(cls, wps, speed, size=None, **extra):
     return a
 
 
-def vehicle_starts(rng, duration, path_t0, seen_mid, speed, tries=12):
-    """Start times at which a vehicle entering at path_t0 reaches the middle of the view before the end."""
-    latest = max(0.0, duration - (seen_mid - path_t0) / speed - 1.0)
+def vehicle_starts(rng, duration, to_mid, speed, tries=12):
+    """Start times at which a vehicle that enters to_mid metres before the middle of the view reaches it before the end."""
+    latest = max(0.0, duration - to_mid / speed - 1.0)
     s0 = rng.uniform(0.0, latest)
     step = max(0.8, 6.0 / speed)
     return [(s0 + k * step) % (latest + 1e-9) if latest > 0 else 0.0 for k in range(tries)]
@@ -385,7 +382,7 @@ def add_lane_traffic(rng, scene, road):
             speed = {"car": rng.uniform(7.0, 14.0), "truck": rng.uniform(6.0, 10.0), "motorcycle": rng.uniform(9.0, 15.0)}[cls]
             t0, t1 = road.extent if direction > 0 else road.extent[::-1]
             wps = [road.at(t0, off), road.at(t1, off)]
-            starts = vehicle_starts(rng, scene.duration, 0.0, abs(mid - t0), speed)
+            starts = vehicle_starts(rng, scene.duration, abs(mid - t0), speed)
             scene.try_add(actor(cls, wps, speed, size), starts)
 
 
@@ -422,7 +419,7 @@ def add_cyclists(rng, scene, road):
             direction = -1 if side > 0 else 1
             t0, t1 = road.extent if direction > 0 else road.extent[::-1]
             off = road.bike(side)
-            starts = vehicle_starts(rng, scene.duration, 0.0, abs(mid - t0), v)
+            starts = vehicle_starts(rng, scene.duration, abs(mid - t0), v)
             scene.try_add(actor("cyclist", [road.at(t0, off), road.at(t1, off)], v), starts)
 
 
@@ -557,7 +554,7 @@ def draw(seed, layout_try=0, attempt=0):
     and a summary. layout_try > 0
     draws the sensor, mounting and layout anew, attempt > 0 the traffic."""
     rng = random.Random(f"roadside-scene-{seed}" + (f"-layout-{layout_try}" if layout_try else ""))
-    while True:
+    for _ in range(100):
         sensor, window = draw_sensor(rng)
         mounting, mount = draw_mounting(rng)
         beams, vfov = PRESETS[sensor["preset"]]
@@ -577,6 +574,8 @@ def draw(seed, layout_try=0, attempt=0):
             else:
                 roads.append(second)
         break
+    else:
+        raise RuntimeError(f"seed {seed}: no road fits the view in 100 mountings")
     duration = rng.randint(15, 30)
     shake = 2.0 if rng.random() < 0.25 else 0.0
     trng = random.Random(f"roadside-scene-{seed}-traffic-{attempt}" + (f"-layout-{layout_try}" if layout_try else ""))

@@ -36,7 +36,7 @@ import yaml
 
 import scenegen
 
-TARGETS = {  # the observer issue's targets over the whole library
+TARGETS = {  # the observer issue's targets, pooled over a set
     "pose_rmse_m": ("<=", 0.30),
     "dimension_rmse_m": ("<=", 0.30),
     "orientation_rmse_deg": ("<=", 5.0),

@@ -3,7 +3,8 @@
 on every run; every scene loads in the simulator and holds what the protocol
 asks (15-30 s, the mounting's ranges, at least MIN_TRACKS actors seen, the
 sensor's view and the lanes in its site section); the sets draw both windows,
-both mounts and every layout.
+both mounts and every layout; an actor the simulator names as overlapping is
+the one dropped.
 
   python3 tests/accuracy/test_scenegen.py --build build/release
 """
@@ -73,6 +74,20 @@ class SceneSets(unittest.TestCase):
                     self.assertGreaterEqual(len(d["site"]["tracking"]["lanes"]), 2)
                     shake = d["effects"]["shake"]["peak_accel"]
                     self.assertIn(shake, (0.0, 2.0))
+
+    def test_an_actor_the_simulator_names_as_overlapping_is_dropped(self):
+        car = {"class": "car", "speed": 8.0, "waypoints": [[-10.0, -1.75], [40.0, -1.75]]}
+        doc = {"name": "overlap", "seed": 1, "duration_s": 5, "actors": [
+            dict(car, id=1), dict(car, id=2, start_s=0.2),  # the second drives into the first
+            {"id": 3, "class": "pedestrian", "speed": 1.2, "waypoints": [[5.0, 8.0], [15.0, 8.0]]}]}
+        path = os.path.join(self.tmp.name, "overlap.yaml")
+        with open(path, "w") as f:
+            yaml.safe_dump(doc, f)
+        r = subprocess.run([self.sim, "--check", path], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 1)
+        self.assertRegex(r.stderr, scenegen.OVERLAP)
+        kept = scenegen.checked(doc, self.sim, 1)
+        self.assertEqual([a["id"] for a in kept["actors"]], [1, 3])
 
     def test_the_sets_draw_every_kind(self):
         for s, docs in self.docs.items():

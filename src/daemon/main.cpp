@@ -131,6 +131,7 @@ int main(int argc, char** argv) {
         for (const auto& k : restart_keys) spdlog::warn("reload: {} changed but needs a restart; keeping the running value", k);
         config = rt::merge_live_changes(config, next);
         pipeline->apply_config(config, rt::config_hash(config));
+        output->set_log_period(config.log.rate_limit_s);
         rt::set_log_level(config.log.level);
         spdlog::info("reloaded {} (hash {}); tracks kept", config_name, rt::config_hash(config));
       } catch (const std::exception& e) {

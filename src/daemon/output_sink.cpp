@@ -5,7 +5,7 @@
 namespace rt {
 
 DaemonOutput::DaemonOutput(const DaemonConfig& config)
-    : node_id_(config.node.id), publish_points_(config.dds.publish_points), dds_(config.dds, config.node.id, 1024) {
+    : node_id_(config.node.id), publish_points_(config.dds.publish_points), dds_(config.dds, config.node.id, 1024, config.log.rate_limit_s) {
   if (!config.output.jsonl.empty()) {
     recorder_ = std::make_unique<JsonlRecorder>(config.output.jsonl);
     spdlog::info("recording object lists to {}", config.output.jsonl);

@@ -22,6 +22,8 @@ class DaemonOutput final : public OutputSink {
                        const FrameTiming& timing) noexcept override;
   void publish_diagnostics(const DiagnosticsSnapshot& diagnostics) noexcept override;
   std::string recording_error() const override;
+  // log.rate_limit_s, a live key: how often a refused DDS reader is logged per topic.
+  void set_log_period(double seconds) noexcept { dds_.set_log_period(seconds); }
 
  private:
   std::string node_id_;

@@ -66,6 +66,8 @@ dds_qos_t* base_qos(dds_reliability_kind_t reliability, dds_durability_kind_t du
   dds_qset_reliability(q, reliability, DDS_MSECS(10));
   dds_qset_durability(q, durability);
   dds_qset_history(q, DDS_HISTORY_KEEP_LAST, 1);
+  const dds_data_representation_id_t xcdr2 = DDS_DATA_REPRESENTATION_XCDR2;
+  dds_qset_data_representation(q, 1, &xcdr2);
   return q;
 }
 }  // namespace
@@ -73,5 +75,37 @@ dds_qos_t* base_qos(dds_reliability_kind_t reliability, dds_durability_kind_t du
 dds_qos_t* objects_qos() { return base_qos(DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_VOLATILE); }
 dds_qos_t* diagnostics_qos() { return base_qos(DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_TRANSIENT_LOCAL); }
 dds_qos_t* points_qos() { return base_qos(DDS_RELIABILITY_BEST_EFFORT, DDS_DURABILITY_VOLATILE); }
+
+const char* qos_policy_name(std::uint32_t id) noexcept {
+  switch (id) {
+    case DDS_INVALID_QOS_POLICY_ID: return "INVALID";
+    case DDS_USERDATA_QOS_POLICY_ID: return "USER_DATA";
+    case DDS_DURABILITY_QOS_POLICY_ID: return "DURABILITY";
+    case DDS_PRESENTATION_QOS_POLICY_ID: return "PRESENTATION";
+    case DDS_DEADLINE_QOS_POLICY_ID: return "DEADLINE";
+    case DDS_LATENCYBUDGET_QOS_POLICY_ID: return "LATENCY_BUDGET";
+    case DDS_OWNERSHIP_QOS_POLICY_ID: return "OWNERSHIP";
+    case DDS_OWNERSHIPSTRENGTH_QOS_POLICY_ID: return "OWNERSHIP_STRENGTH";
+    case DDS_LIVELINESS_QOS_POLICY_ID: return "LIVELINESS";
+    case DDS_TIMEBASEDFILTER_QOS_POLICY_ID: return "TIME_BASED_FILTER";
+    case DDS_PARTITION_QOS_POLICY_ID: return "PARTITION";
+    case DDS_RELIABILITY_QOS_POLICY_ID: return "RELIABILITY";
+    case DDS_DESTINATIONORDER_QOS_POLICY_ID: return "DESTINATION_ORDER";
+    case DDS_HISTORY_QOS_POLICY_ID: return "HISTORY";
+    case DDS_RESOURCELIMITS_QOS_POLICY_ID: return "RESOURCE_LIMITS";
+    case DDS_ENTITYFACTORY_QOS_POLICY_ID: return "ENTITY_FACTORY";
+    case DDS_WRITERDATALIFECYCLE_QOS_POLICY_ID: return "WRITER_DATA_LIFECYCLE";
+    case DDS_READERDATALIFECYCLE_QOS_POLICY_ID: return "READER_DATA_LIFECYCLE";
+    case DDS_TOPICDATA_QOS_POLICY_ID: return "TOPIC_DATA";
+    case DDS_GROUPDATA_QOS_POLICY_ID: return "GROUP_DATA";
+    case DDS_TRANSPORTPRIORITY_QOS_POLICY_ID: return "TRANSPORT_PRIORITY";
+    case DDS_LIFESPAN_QOS_POLICY_ID: return "LIFESPAN";
+    case DDS_DURABILITYSERVICE_QOS_POLICY_ID: return "DURABILITY_SERVICE";
+    case DDS_PROPERTY_QOS_POLICY_ID: return "PROPERTY";
+    case DDS_TYPE_CONSISTENCY_ENFORCEMENT_QOS_POLICY_ID: return "TYPE_CONSISTENCY_ENFORCEMENT";
+    case DDS_DATA_REPRESENTATION_QOS_POLICY_ID: return "DATA_REPRESENTATION";
+  }
+  return "UNKNOWN";
+}
 
 }  // namespace rt

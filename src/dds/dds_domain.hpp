@@ -3,6 +3,7 @@
 
 #include <dds/dds.h>
 
+#include <cstdint>
 #include <string>
 
 #include "config/daemon_config.hpp"
@@ -25,10 +26,17 @@ dds_entity_t create_participant(int domain_id, const DdsSecurityConfig& security
 // handlers pull the crypto state from under them (a segfault at exit).
 void delete_participant(dds_entity_t participant) noexcept;
 
-// QoS of the topics, shared by the publisher and the subscribers (README: "DDS interface").
+// QoS of the topics, shared by the publisher and the subscribers (README: "DDS
+// interface"). Every one has the data representation XCDR2 (the encoding of
+// appendable types).
 dds_qos_t* objects_qos();      // reliable, keep last 1, volatile
 dds_qos_t* diagnostics_qos();  // reliable, keep last 1, transient local
 dds_qos_t* points_qos();       // best effort, keep last 1, volatile
+
+// The DDS name of a QoS policy (a dds_qos_policy_id_t), as an incompatible-QoS
+// status reports it in last_policy_id: e.g. "RELIABILITY", or
+// "TYPE_CONSISTENCY_ENFORCEMENT" (the reader's type cannot take the writer's).
+const char* qos_policy_name(std::uint32_t id) noexcept;
 
 // Throws std::runtime_error("what: <cyclone error>") when rc < 0.
 dds_entity_t dds_check(dds_entity_t rc, const std::string& what);

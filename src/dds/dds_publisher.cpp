@@ -1,7 +1,9 @@
 #include "dds/dds_publisher.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cstring>
+#include <mutex>
 
 #include <spdlog/spdlog.h>
 
@@ -44,17 +46,68 @@ void to_dds(const TrackedObject& o, roadside_TrackedObject& d) noexcept {
 
 roadside_LatencyStats to_dds(const LatencySummary& l) noexcept { return {l.last_ms, l.mean_ms, l.p99_ms}; }
 
+std::int64_t steady_ns() noexcept {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+std::int64_t period_ns(double seconds) noexcept { return static_cast<std::int64_t>(seconds * 1e9); }
+
 }  // namespace
 
-DdsPublisher::DdsPublisher(const DdsConfig& config, const std::string& node_id, std::size_t max_objects)
-    : node_id_(node_id), objects_buf_(max_objects) {
+// The refusals of one writer, for its listener (a Cyclone thread).
+struct DdsPublisher::RefusalLog {
+  DdsPublisher* owner = nullptr;
+  std::string topic;
+  std::mutex mutex;
+  bool logged = false;
+  std::int64_t last_log_ns = 0;  // steady clock
+  std::uint64_t unreported = 0;  // refused since the last line
+  std::uint64_t total = 0;       // refused since start
+};
+
+void DdsPublisher::on_reader_refused(dds_entity_t, dds_offered_incompatible_qos_status_t status, void* arg) {
+  RefusalLog& log = *static_cast<RefusalLog*>(arg);
+  const std::uint64_t refused = status.total_count_change;
+  if (refused == 0 || status.last_policy_id == DDS_PARTITION_QOS_POLICY_ID) return;
+  log.owner->reader_refusals_.fetch_add(refused, std::memory_order_relaxed);
+  std::lock_guard<std::mutex> lock(log.mutex);
+  log.unreported += refused;
+  log.total += refused;
+  const std::int64_t now = steady_ns();
+  if (log.logged && now - log.last_log_ns < log.owner->log_period_ns_.load(std::memory_order_relaxed)) return;
+  const bool type = status.last_policy_id == DDS_TYPE_CONSISTENCY_ENFORCEMENT_QOS_POLICY_ID;
+  spdlog::warn("dds: refused a reader of {}: incompatible QoS policy {}{} ({} refusals since the last report, {} "
+               "since start; README: \"The DDS interface\")",
+               log.topic, qos_policy_name(status.last_policy_id),
+               type ? ", its type is not the one of idl/roadside.idl" : "", log.unreported, log.total);
+  log.logged = true;
+  log.last_log_ns = now;
+  log.unreported = 0;
+}
+
+void DdsPublisher::set_log_period(double seconds) noexcept {
+  log_period_ns_.store(period_ns(seconds), std::memory_order_relaxed);
+}
+
+DdsPublisher::DdsPublisher(const DdsConfig& config, const std::string& node_id, std::size_t max_objects,
+                           double log_period_s)
+    : log_period_ns_(period_ns(log_period_s)), node_id_(node_id), objects_buf_(max_objects) {
   participant_ = create_participant(config.domain_id, config.security);
   dds_entity_t objects_topic = 0;
   const auto make_writer = [&](const dds_topic_descriptor_t* desc, const std::string& name, dds_qos_t* qos,
                                dds_entity_t* topic_out = nullptr) {
     const dds_entity_t topic =
         dds_check(dds_create_topic(participant_, desc, name.c_str(), qos, nullptr), "creating topic " + name);
-    const dds_entity_t w = dds_check(dds_create_writer(participant_, topic, qos, nullptr), "creating writer " + name);
+    auto log = std::make_unique<RefusalLog>();
+    log->owner = this;
+    log->topic = name;
+    dds_listener_t* listener = dds_create_listener(log.get());
+    dds_lset_offered_incompatible_qos(listener, &DdsPublisher::on_reader_refused);
+    const dds_entity_t w = dds_create_writer(participant_, topic, qos, listener);
+    dds_delete_listener(listener);
+    dds_check(w, "creating writer " + name);
+    refusal_logs_.push_back(std::move(log));
     dds_delete_qos(qos);
     if (topic_out != nullptr) *topic_out = topic;
     return w;
@@ -171,6 +224,7 @@ bool DdsPublisher::publish_diagnostics(const DiagnosticsSnapshot& d) noexcept {
   copy_string(msg.version, d.version);
   copy_string(msg.config_hash, d.config_hash);
   copy_string(msg.recording_error, d.recording_error);
+  msg.reader_refusals = reader_refusals();
   const bool ok = dds_write(diagnostics_writer_, &msg) >= 0;
   if (!ok) ++write_errors_;
   return ok;

@@ -4,6 +4,7 @@
 
 #include <dds/dds.h>
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -24,7 +25,9 @@ class SerdataPool;
 class DdsPublisher {
  public:
   // max_objects: the object-list buffer is sized once; longer lists are cut and counted.
-  DdsPublisher(const DdsConfig& config, const std::string& node_id, std::size_t max_objects);
+  // log_period_s: a refused reader (below) is logged at most once per period and topic.
+  DdsPublisher(const DdsConfig& config, const std::string& node_id, std::size_t max_objects,
+               double log_period_s = 5.0);
   ~DdsPublisher();
   DdsPublisher(const DdsPublisher&) = delete;
   DdsPublisher& operator=(const DdsPublisher&) = delete;
@@ -39,6 +42,16 @@ class DdsPublisher {
   std::uint64_t objects_truncated() const noexcept { return objects_truncated_; }
   std::uint64_t write_errors() const noexcept { return write_errors_; }
 
+  // Refusals of a reader by a writer of the node for an incompatible QoS or
+  // type (DDS_OFFERED_INCOMPATIBLE_QOS_STATUS), since start. Cyclone reports a
+  // refused reader at each check of the match (several times). Each is logged
+  // as a warning naming the topic and the policy, at most once per log period
+  // and topic (the count of those not logged goes with the next line), and
+  // the diagnostics carry the count (reader_refusals). A reader in another
+  // partition is not refused (partitions separate on purpose): not counted.
+  std::uint64_t reader_refusals() const noexcept { return reader_refusals_.load(std::memory_order_relaxed); }
+  void set_log_period(double seconds) noexcept;
+
   // Object lists are written from a pool of reused serdatas (serdata_pool.hpp):
   // no heap allocation per write once warm. Writes that took plain dds_write
   // instead (the pool is off, or Cyclone still held all of its serdatas):
@@ -52,7 +65,14 @@ class DdsPublisher {
   static constexpr std::size_t kObjectsPoolMax = 8;
 
  private:
+  struct RefusalLog;
+  static void on_reader_refused(dds_entity_t writer, dds_offered_incompatible_qos_status_t status, void* arg);
+
   dds_entity_t participant_ = 0;
+  // One per writer, the listener's argument; outlives the writers (deleted with the participant).
+  std::vector<std::unique_ptr<RefusalLog>> refusal_logs_;
+  std::atomic<std::uint64_t> reader_refusals_{0};
+  std::atomic<std::int64_t> log_period_ns_;
   dds_entity_t objects_writer_ = 0;
   dds_entity_t diagnostics_writer_ = 0;
   dds_entity_t points_writer_ = 0;

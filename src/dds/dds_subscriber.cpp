@@ -65,6 +65,7 @@ DdsSubscriber::DdsSubscriber(const DdsConfig& config, bool best_effort, bool wit
     dds_delete_qos(qos);
     const dds_entity_t cond = dds_check(dds_create_readcondition(r, DDS_ANY_STATE), "creating read condition");
     dds_check(dds_waitset_attach(waitset_, cond, r), "attaching read condition");
+    readers_.push_back({r, name});
     return r;
   };
   dds_qos_t* oq = objects_qos();
@@ -98,6 +99,22 @@ void DdsSubscriber::poll(std::chrono::milliseconds timeout, const ObjectsHandler
   take_all<roadside_ObjectList>(objects_reader_, on_objects);
   take_all<roadside_Diagnostics>(diagnostics_reader_, on_diagnostics);
   if (points_reader_ > 0) take_all<roadside_PointCloudDebug>(points_reader_, on_points);
+}
+
+std::vector<std::string> DdsSubscriber::new_refusals() const {
+  std::vector<std::string> out;
+  for (const Reader& r : readers_) {
+    dds_requested_incompatible_qos_status_t st{};
+    if (dds_get_requested_incompatible_qos_status(r.entity, &st) < 0 || st.total_count_change <= 0 ||
+        st.last_policy_id == DDS_PARTITION_QOS_POLICY_ID) {
+      continue;
+    }
+    const bool type = st.last_policy_id == DDS_TYPE_CONSISTENCY_ENFORCEMENT_QOS_POLICY_ID;
+    out.push_back("a writer of " + r.topic + " refused this reader: incompatible QoS policy " +
+                  qos_policy_name(st.last_policy_id) +
+                  (type ? ", its type is not the one of idl/roadside.idl" : ""));
+  }
+  return out;
 }
 
 int DdsSubscriber::matched_object_writers() const {

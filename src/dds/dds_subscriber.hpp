@@ -8,6 +8,7 @@
 #include <functional>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "config/daemon_config.hpp"
 #include "core/object_list.hpp"
@@ -42,13 +43,25 @@ class DdsSubscriber {
   // Number of matched writers of the object list topic.
   int matched_object_writers() const;
 
+  // Writers that refused one of these readers for an incompatible QoS or type
+  // (DDS_REQUESTED_INCOMPATIBLE_QOS_STATUS) since the last call: one message
+  // per topic with new refusals, naming the topic and the policy. A writer in
+  // another partition is not a refusal (partitions separate on purpose).
+  std::vector<std::string> new_refusals() const;
+
  private:
   template <class T, class H> void take_all(dds_entity_t reader, const H& handler);
+
+  struct Reader {
+    dds_entity_t entity = 0;
+    std::string topic;
+  };
 
   dds_entity_t participant_ = 0;
   dds_entity_t objects_reader_ = 0;
   dds_entity_t diagnostics_reader_ = 0;
   dds_entity_t points_reader_ = 0;
+  std::vector<Reader> readers_;
   dds_entity_t waitset_ = 0;
 };
 

@@ -3,3 +3,4 @@
 rt_test(test_dds_publish SOURCES test_publish_no_alloc.cpp ${PROJECT_SOURCE_DIR}/tools/bench/alloc_counter.cpp
         LIBS rt_dds rt_config LABELS unit)
 target_include_directories(test_dds_publish PRIVATE ${PROJECT_SOURCE_DIR}/tools/bench)
+rt_test(test_dds_refusals SOURCES test_reader_refusals.cpp LIBS rt_dds rt_config LABELS unit)

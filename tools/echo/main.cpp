@@ -55,7 +55,7 @@ std::string diagnostics_json(const roadside_Diagnostics& d) {
                 "\"end_to_end\":{\"last_ms\":%.3f,\"mean_ms\":%.3f,\"p99_ms\":%.3f},"
                 "\"points\":{\"input\":%u,\"after_range\":%u,\"after_ground\":%u,\"after_static\":%u,\"after_voxel\":%u},"
                 "\"clusters\":%u,\"tracks\":%u,\"cpu_percent\":%.2f,\"rss_bytes\":%llu,\"uptime_s\":%.1f,"
-                "\"version\":\"%s\",\"config_hash\":\"%s\",\"recording_error\":\"%s\"}}",
+                "\"version\":\"%s\",\"config_hash\":\"%s\",\"recording_error\":\"%s\",\"reader_refusals\":%llu}}",
                 d.sensor_id, static_cast<double>(d.stamp_ns) * 1e-9, state_name(d.sensor_state), d.sensor_detail,
                 static_cast<unsigned long long>(d.packets_received), static_cast<unsigned long long>(d.packets_dropped),
                 static_cast<unsigned long long>(d.packets_refused), refusals.c_str(),
@@ -65,7 +65,7 @@ std::string diagnostics_json(const roadside_Diagnostics& d) {
                 d.end_to_end.mean_ms, d.end_to_end.p99_ms, d.points_input, d.points_after_range,
                 d.points_after_ground, d.points_after_static, d.points_after_voxel, d.clusters, d.tracks,
                 d.cpu_percent, static_cast<unsigned long long>(d.rss_bytes), d.uptime_s, d.version, d.config_hash,
-                d.recording_error);
+                d.recording_error, static_cast<unsigned long long>(d.reader_refusals));
   return buf;
 }
 
@@ -170,6 +170,7 @@ int main(int argc, char** argv) {
                         static_cast<unsigned long long>(p.frame_seq), p.xyz._length / 3);
             std::fflush(stdout);
           });
+      for (const auto& refusal : sub.new_refusals()) std::cerr << "roadside-echo: " << refusal << std::endl;
     }
   } catch (const std::exception& e) {
     std::cerr << "roadside-echo: " << e.what() << "\n";

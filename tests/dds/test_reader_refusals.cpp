@@ -1,0 +1,107 @@
+// DdsPublisher counts the readers its writers refuse (incompatible QoS), a
+// real Cyclone domain on loopback; a matching reader and a reader in another
+// partition are not refusals. DdsSubscriber reports its own refused readers.
+#include <catch2/catch.hpp>
+#include <dds/dds.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "dds/dds_domain.hpp"
+#include "dds/dds_publisher.hpp"
+#include "dds/dds_subscriber.hpp"
+#include "process.hpp"
+#include "roadside.h"
+
+namespace {
+
+rt::DdsConfig loopback_config(int salt) {
+  for (const auto& [k, v] : rt::test::loopback_dds_env()) setenv(k.c_str(), v.c_str(), 1);
+  rt::DdsConfig c;
+  c.domain_id = rt::test::unique_domain(salt);
+  return c;
+}
+
+template <class F> bool eventually(F f, int ms = 10000) {
+  for (int i = 0; i < ms / 10; ++i) {
+    if (f()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+// A reader of the object lists with the topic's QoS, changed by `tweak`, in `partition` ("" = default).
+struct Reader {
+  dds_entity_t participant = 0;
+  dds_entity_t reader = 0;
+  template <class F> Reader(const rt::DdsConfig& cfg, F tweak, const char* partition = "") {
+    participant = dds_create_participant(static_cast<dds_domainid_t>(cfg.domain_id), nullptr, nullptr);
+    const dds_entity_t topic =
+        dds_create_topic(participant, &roadside_ObjectList_desc, cfg.objects_topic.c_str(), nullptr, nullptr);
+    dds_qos_t* sq = dds_create_qos();
+    if (*partition != '\0') dds_qset_partition1(sq, partition);
+    const dds_entity_t subscriber = dds_create_subscriber(participant, sq, nullptr);
+    dds_delete_qos(sq);
+    dds_qos_t* q = rt::objects_qos();
+    tweak(q);
+    reader = dds_create_reader(subscriber, topic, q, nullptr);
+    dds_delete_qos(q);
+  }
+  ~Reader() { dds_delete(participant); }
+  bool matched() const {
+    dds_subscription_matched_status_t st{};
+    return dds_get_subscription_matched_status(reader, &st) >= 0 && st.current_count > 0;
+  }
+  std::uint32_t refused() const {
+    dds_requested_incompatible_qos_status_t st{};
+    return dds_get_requested_incompatible_qos_status(reader, &st) >= 0 ? st.total_count : 0;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("dds: a reader asking for more than the writer offers is a counted refusal, a matching one is not",
+          "[dds][refusals]") {
+  const rt::DdsConfig cfg = loopback_config(41);
+  rt::DdsPublisher pub(cfg, "refusal-node", 4);
+  {
+    const Reader ok(cfg, [](dds_qos_t*) {});
+    REQUIRE(ok.reader > 0);
+    REQUIRE(eventually([&] { return ok.matched(); }));
+    const Reader other_partition(cfg, [](dds_qos_t*) {}, "elsewhere");
+    REQUIRE(other_partition.reader > 0);
+    // A transient-local reader of the volatile object lists asks for more than the writer offers.
+    const Reader durable(cfg, [](dds_qos_t* q) { dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL); });
+    REQUIRE(eventually([&] { return pub.reader_refusals() > 0; }));
+    CHECK(durable.refused() > 0);
+    CHECK_FALSE(durable.matched());
+    // The other partition's reader met the writer too (its own status says so), and is not counted.
+    REQUIRE(eventually([&] { return other_partition.refused() > 0; }));
+    CHECK(pub.reader_refusals() == durable.refused());
+  }
+}
+
+TEST_CASE("dds: DdsSubscriber names the topic and the policy when a writer refuses its reader", "[dds][refusals]") {
+  const rt::DdsConfig cfg = loopback_config(42);
+  rt::DdsSubscriber sub(cfg);
+  CHECK(sub.new_refusals().empty());
+  // A best-effort writer of the object lists: the subscriber's reliable reader is refused.
+  const dds_entity_t pp = dds_create_participant(static_cast<dds_domainid_t>(cfg.domain_id), nullptr, nullptr);
+  const dds_entity_t topic = dds_create_topic(pp, &roadside_ObjectList_desc, cfg.objects_topic.c_str(), nullptr, nullptr);
+  dds_qos_t* q = rt::objects_qos();
+  dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
+  REQUIRE(dds_create_writer(pp, topic, q, nullptr) > 0);
+  dds_delete_qos(q);
+  std::vector<std::string> refusals;
+  REQUIRE(eventually([&] {
+    refusals = sub.new_refusals();
+    return !refusals.empty();
+  }));
+  REQUIRE(refusals.size() == 1);
+  CHECK(refusals[0] == "a writer of roadside_objects refused this reader: incompatible QoS policy RELIABILITY");
+  CHECK(sub.new_refusals().empty());  // reported once
+  dds_delete(pp);
+}

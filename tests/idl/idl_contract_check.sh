@@ -123,18 +123,26 @@ fi
 frames=$(sed -n 's/^objects contract-node frame=\([0-9]*\) .*/\1/p' "$tmp/early.out")
 printf '%s\n' "$frames" | sort -n -c 2>/dev/null || fail "frames out of order: $frames"
 wait_for "$tmp/early.out" '^diagnostics contract-node .*state=0 ' 10 || fail "the daemon's sensor state never got to ok"
-joined=$(date +%s%N)
-start late "$sub" $dom_run 30
-if wait_for "$tmp/late.out" '^diagnostics contract-node ' 5; then
+# The late joiner's first diagnostics must be stamped before it started. A
+# change of sensor state in between (shed frames on a loaded machine) sends a
+# newer one, which proves nothing: then it joins again, up to 3 times.
+late_ok=0
+for attempt in 1 2 3; do
+  joined=$(date +%s%N)
+  start late "$sub" $dom_run 30
+  pid_late=$!
+  if ! wait_for "$tmp/late.out" '^diagnostics contract-node ' 5; then
+    fail "the late joiner got no diagnostics within 5 s"; break
+  fi
   stamp=$(sed -n 's/^diagnostics contract-node stamp_ns=\([0-9]*\) .*/\1/p' "$tmp/late.out" | head -1)
   if [ "$stamp" -lt "$joined" ]; then
     pass "the late joiner got the last diagnostics at once ($(( ($(date +%s%N) - joined) / 1000000 )) ms, stamped $(( (joined - stamp) / 1000000 )) ms before it started)"
-  else
-    fail "the late joiner's first diagnostics is stamped after it started: not the stored one"
+    late_ok=1; break
   fi
-else
-  fail "the late joiner got no diagnostics within 5 s"
-fi
+  echo "the late joiner's first diagnostics is newer than its start (attempt $attempt): the sensor state changed meanwhile"
+  [ "$attempt" = 3 ] || stop $pid_late
+done
+[ $late_ok = 1 ] || [ $status != 0 ] || fail "three late joiners got only diagnostics newer than their start"
 wait_for "$tmp/late.out" '^objects contract-node ' 5 && pass "the late joiner receives object lists" \
   || fail "the late joiner received no object list"
 if wait_for "$tmp/next_sub.out" '^objects contract-node .*objects=[1-9].*next_object_value=0 next_list_value=0$' 10 &&

@@ -54,6 +54,24 @@ TARGETS = {  # the observer issue's targets, pooled over a set
 OPEN = {  # empty: every pooled target is met by the library with one seed
 }
 
+# The targets of the observer's generalisation (on the test set; reported
+# for every set, asserted by none yet): MOTA over everything published and
+# over the confirmed tracks, frames from an object's first frame with >= 20
+# returns to confirmed (median, both counted), orientation of vehicles and of
+# pedestrians and cyclists moving > 0.5 m/s.
+GENERALISATION = {
+    "mota": (">=", 0.95),
+    "mota_confirmed": (">=", 0.95),
+    "confirm_frames_median": ("<=", 2),
+    "pose_rmse_m": ("<=", 0.25),
+    "dimension_rmse_m": ("<=", 0.25),
+    "orientation_vehicle_rmse_deg": ("<=", 3.0),
+    "orientation_vru_moving_rmse_deg": ("<=", 8.0),
+    "id_switches_per_50_gt_tracks": ("<=", 1.0),
+    "class_accuracy": (">=", 0.98),
+    "false_tracks_confirmed": ("<=", 0),
+}
+
 PER_SCENE = {  # every scene of the set (see the docstring)
     "mota": (">=", 0.90),
     "missed_objects": ("<=", 0),
@@ -171,6 +189,9 @@ def run_one(build, path, out, domain, min_hits, overrides=None):
         "mounting": {"height": m.get("height", 5.9), "pitch_deg": m.get("pitch_deg", 20.0),
                      "roll_deg": m.get("roll_deg", 180.0), "yaw_deg": m.get("yaw_deg", 0.0)},
         "preprocess": {"static_boxes": crop_boxes(scenario)},
+        # Tentative tracks are recorded too (marked): the figures are over
+        # everything published, the *_confirmed ones over the confirmed tracks.
+        "tracking": {"publish_tentative": True},
         "pipeline": {"shedding": "none"},
         "output": {"jsonl": tracks},
         "dds": {"domain_id": domain},
@@ -189,16 +210,28 @@ def run_one(build, path, out, domain, min_hits, overrides=None):
     return name, json.load(open(ev))
 
 
+def median(v):
+    """The median of a sorted list (NaN when empty)."""
+    if not v:
+        return float("nan")
+    k = len(v) // 2
+    return float(v[k]) if len(v) % 2 else 0.5 * (v[k - 1] + v[k])
+
+
 def pooled(results):
     def rmse(key, nkey):
         num = den = 0.0
         for _, r in results:
             n = r["errors"][nkey]["n"]
+            if n == 0 or r["errors"][key] is None:
+                continue
             num += r["errors"][key] ** 2 * n
             den += n
         return math.sqrt(num / den) if den else float("nan")
 
     cm = [r["clear_mot"] for _, r in results]
+    cc = [r["clear_mot_confirmed"] for _, r in results]
+    confirm_frames = sorted(f for _, r in results for f in r["confirmation"]["frames"])
     gt = sum(c["gt"] for c in cm)
     gt_objects = sum(c["gt_objects"] for c in cm)
     cls = [r["classification"] for _, r in results]
@@ -211,11 +244,16 @@ def pooled(results):
         "dimension_rmse_m": rmse("dimension_rmse_m", "length_m"),
         "orientation_rmse_deg": rmse("orientation_rmse_deg", "orientation_deg"),
         "mota": 1.0 - sum(c["fn"] + c["fp"] + c["id_switches"] for c in cm) / gt if gt else float("nan"),
+        "mota_confirmed": 1.0 - sum(c["fn"] + c["fp"] + c["id_switches"] for c in cc) / gt if gt else float("nan"),
+        "confirm_frames_median": median(confirm_frames),
+        "orientation_vehicle_rmse_deg": rmse("orientation_vehicle_rmse_deg", "orientation_vehicle_deg"),
+        "orientation_vru_moving_rmse_deg": rmse("orientation_vru_moving_rmse_deg", "orientation_vru_moving_deg"),
         "id_switches_per_50_gt_tracks": 50.0 * sum(c["id_switches"] for c in cm) / gt_objects if gt_objects else 0,
         "class_accuracy": sum(c["correct"] for c in cls) / max(1, sum(c["tracks"] for c in cls)),
         "missed_objects": sum(r["objects"]["missed"] for _, r in results),
         "existence_true_mean": wmean("mean_true", "true_tracks"),
         "existence_false_mean": wmean("mean_false", "false_tracks"),
+        "false_tracks_confirmed": sum(e.get("false_confirmed", 0) for e in ex),
     }
 
 
@@ -296,14 +334,14 @@ def main():
     results = [run_one(a.build, s, out, domain, a.min_hits, a.set) for s in runs]
 
     cols = ["pose_rmse_m", "dimension_rmse_m", "orientation_rmse_deg", "mota", "id_switches", "class_accuracy",
-            "missed", "ex_true", "ex_false"]
+            "missed", "ex_true", "ex_false", "mota_conf", "confirm_fr"]
     print(f"{'scenario':24s} " + " ".join(f"{c:>12s}" for c in cols))
     scene_failed, scene_open_missed, per_scene = [], [], {}
     for name, r in results:
         p = pooled([(name, r)])
         vals = [p["pose_rmse_m"], p["dimension_rmse_m"], p["orientation_rmse_deg"], p["mota"],
                 r["clear_mot"]["id_switches"], p["class_accuracy"], p["missed_objects"], p["existence_true_mean"],
-                p["existence_false_mean"]]
+                p["existence_false_mean"], p["mota_confirmed"], p["confirm_frames_median"]]
         missed = []
         for k, (op, target) in PER_SCENE.items():
             if not meets(p[k], op, target):
@@ -324,6 +362,10 @@ def main():
         failed += [] if ok or k in open_targets else [k]
         status = ("ok (no false track)" if vacuous else "ok") if ok else ("MISSED (open, not asserted: " + OPEN[k] + ")" if k in open_targets else "MISSED")
         print(f"  {k:32s} {v:10.3f}   target {op} {target}   {status}")
+    print("the observer's generalisation targets (reported, not asserted):")
+    for k, (op, target) in GENERALISATION.items():
+        v = total[k]
+        print(f"  {k:32s} {v:10.3f}   target {op} {target}   {'ok' if not math.isnan(v) and meets(v, op, target) else 'MISSED'}")
     print("per-scene targets: " + ", ".join(f"{k} {op} {t}" for k, (op, t) in PER_SCENE.items()) +
           f"; met by {sum(1 for v in per_scene.values() if not v['per_scene_missed'])} of {len(per_scene)} scenes")
     if a.json:

@@ -429,6 +429,7 @@ ExistenceStats existence(const std::vector<EvalFrame>& frames, const FrameMatche
   struct Acc {
     double sum = 0;
     int frames = 0, matched = 0;
+    bool confirmed = false;
   };
   std::map<std::int64_t, Acc> acc;
   for (std::size_t f = 0; f < frames.size(); ++f) {
@@ -440,6 +441,7 @@ ExistenceStats existence(const std::vector<EvalFrame>& frames, const FrameMatche
       a.sum += frames[f].trk[j].existence;
       ++a.frames;
       a.matched += matched[j];
+      a.confirmed = a.confirmed || confirmed(frames[f].trk[j], opt);
     }
   }
   double st = 0, sf = 0;
@@ -451,6 +453,7 @@ ExistenceStats existence(const std::vector<EvalFrame>& frames, const FrameMatche
     } else {
       e.per_track_false.push_back(mean);
       sf += mean;
+      e.false_confirmed += a.confirmed ? 1 : 0;
     }
   }
   e.true_tracks = static_cast<int>(e.per_track_true.size());

@@ -148,6 +148,7 @@ ClassStats classes(const std::vector<EvalFrame>& frames, const FrameMatches& m);
 
 struct ExistenceStats {
   int true_tracks = 0, false_tracks = 0;
+  int false_confirmed = 0;  // false tracks confirmed (EvalOptions::confirmed_existence) in some frame
   double mean_true = kNaN, mean_false = kNaN;      // mean over tracks of their mean existence
   std::vector<double> per_track_true, per_track_false;
 };

@@ -145,6 +145,7 @@ std::string result_json(const EvalResult& r) {
   j["classification"] = {{"tracks", r.cls.tracks}, {"correct", r.cls.correct}, {"track_accuracy", nan_null(r.cls.accuracy)},
                          {"frame_accuracy", nan_null(r.cls.frame_accuracy)}, {"confusion_true_by_predicted", conf}};
   j["existence"] = {{"true_tracks", r.ex.true_tracks}, {"false_tracks", r.ex.false_tracks},
+                    {"false_confirmed", r.ex.false_confirmed},
                     {"mean_true", nan_null(r.ex.mean_true)}, {"mean_false", nan_null(r.ex.mean_false)}};
   j["latency_ms"] = {{"frames", r.lat.frames}, {"mean", nan_null(r.lat.mean)}, {"p50", nan_null(r.lat.p50)},
                      {"p90", nan_null(r.lat.p90)}, {"p95", nan_null(r.lat.p95)}, {"p99", nan_null(r.lat.p99)},
@@ -221,6 +222,7 @@ std::string result_table(const EvalResult& r) {
   s << "Existence\n";
   line("true tracks", "%.0f", r.ex.true_tracks);
   line("false tracks", "%.0f", r.ex.false_tracks);
+  line("  confirmed", "%.0f", r.ex.false_confirmed);
   line("mean existence, true", "%.3f", r.ex.mean_true);
   line("mean existence, false", "%.3f", r.ex.mean_false);
   s << "Objects\n";

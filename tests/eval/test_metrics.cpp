@@ -259,3 +259,35 @@ TEST_CASE("align_frames: nearest stamp within half a period, recording span, ign
   CHECK(c.fn == 2);
   CHECK(c.tp == 2);
 }
+
+TEST_CASE("confirmation: frames to the first confirmed match, MOTA over confirmed tracks, confirmed false tracks", "[eval][existence]") {
+  using C = rt::ObjectClass;
+  std::vector<EvalFrame> f;
+  // Car 1 (50 returns from frame 0) is tracked by 10, confirmed from frame 2:
+  // 3 frames, both counted. Car 2 has 5 returns in frame 0 and 30 from frame 1;
+  // track 20 is confirmed by its recorded flag in frame 1 although its
+  // existence is 0.3: 1 frame. Track 99 matches nothing and reaches 0.6 in frame 3.
+  for (int k = 0; k < 4; ++k) {
+    auto t10 = tr(10, k, 0, C::kCar, k >= 2 ? 0.7 : 0.3);
+    auto t20 = tr(20, 10 + k, 0, C::kCar, 0.3);
+    t20.confirmed = k >= 1 ? 1 : 0;
+    f.push_back(frame(0.1 * k, {gt(1, k, 0), gt(2, 10 + k, 0, C::kCar, k == 0 ? 5 : 30)},
+                      {t10, t20, tr(99, 40, 40, C::kOther, k == 3 ? 0.6 : 0.2)}));
+  }
+  const EvalOptions o;
+  FrameMatches m;
+  const auto all = clear_mot(f, o, &m);
+  const auto c = confirmation(f, m, o);
+  CHECK(c.objects == 2);
+  CHECK(c.confirmed == 2);
+  REQUIRE(c.frames.size() == 2);
+  CHECK(c.frames == std::vector<double>{3, 1});
+  CHECK(c.median == Approx(2.0));
+  const auto conf = clear_mot(confirmed_only(f, o), o);
+  CHECK(all.fp == 4);   // track 99 in every frame
+  CHECK(conf.fp == 1);  // track 99 in frame 3 only
+  CHECK(conf.fn == 3);  // car 1 in frames 0 and 1, car 2 in frame 0
+  const auto e = existence(f, m, o);
+  CHECK(e.false_tracks == 1);
+  CHECK(e.false_confirmed == 1);
+}

@@ -216,7 +216,7 @@ struct TrackingConfig {
   bool evidence_existence = true;
   double evidence_prior = 0.1;      // [1]
   int evidence_min_points = 20;     // [points]
-  int evidence_full_points = 100;   // [points]
+  int evidence_full_points = 50;    // [points]
   double evidence_gain = 1.5;       // [log-odds per frame]
   double evidence_miss = 1.0;       // [log-odds per frame]
   double evidence_max = 4.0;        // [log-odds] bound either way

@@ -64,8 +64,8 @@ TEST_CASE("Existence from evidence: returns and a road user's size, nothing belo
   const rt::TrackingConfig cfg;
   CHECK(rt::detection_evidence(cfg, 10, 1.0) == 0.0);
   CHECK(rt::detection_evidence(cfg, 20, 1.0) == 0.0);
-  CHECK(rt::detection_evidence(cfg, 60, 1.0) == Approx(0.5 * cfg.evidence_gain));
-  CHECK(rt::detection_evidence(cfg, 100, 1.0) == Approx(cfg.evidence_gain));
+  CHECK(rt::detection_evidence(cfg, 35, 1.0) == Approx(0.5 * cfg.evidence_gain));
+  CHECK(rt::detection_evidence(cfg, 50, 1.0) == Approx(cfg.evidence_gain));
   CHECK(rt::detection_evidence(cfg, 5000, 1.0) == Approx(cfg.evidence_gain));
   CHECK(rt::detection_evidence(cfg, 5000, 0.0) == 0.0);
   CHECK(rt::logistic(rt::logit(0.3)) == Approx(0.3));

@@ -26,8 +26,8 @@ dds_entity_t create_participant(int domain_id, const DdsSecurityConfig& security
 // handlers pull the crypto state from under them (a segfault at exit).
 void delete_participant(dds_entity_t participant) noexcept;
 
-// QoS of the topics, shared by the publisher and the subscribers (README: "DDS
-// interface"). Every one has the data representation XCDR2 (the encoding of
+// QoS of the topics, shared by the publisher and the subscribers (docs/dds-interface.md).
+// Every one has the data representation XCDR2 (the encoding of
 // appendable types).
 dds_qos_t* objects_qos();      // reliable, keep last 1, volatile
 dds_qos_t* diagnostics_qos();  // reliable, keep last 1, transient local

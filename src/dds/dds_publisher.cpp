@@ -79,7 +79,7 @@ void DdsPublisher::on_reader_refused(dds_entity_t, dds_offered_incompatible_qos_
   if (log.logged && now - log.last_log_ns < log.owner->log_period_ns_.load(std::memory_order_relaxed)) return;
   const bool type = status.last_policy_id == DDS_TYPE_CONSISTENCY_ENFORCEMENT_QOS_POLICY_ID;
   spdlog::warn("dds: refused a reader of {}: incompatible QoS policy {}{} (refusals: {} since the last report, {} "
-               "since start; README: \"The DDS interface\")",
+               "since start; docs/dds-interface.md)",
                log.topic, qos_policy_name(status.last_policy_id),
                type ? ", its type is not the one of idl/roadside.idl" : "", log.unreported, log.total);
   log.logged = true;

@@ -174,8 +174,8 @@ struct TrackingConfig {
   double cut_width_seen_margin = 0.5;  // [m]
   // Standing (velocity trusted and slow), a settled length above its
   // estimate by more than this has a neighbour merged in: a standing object
-  // does not grow (0 = off). The same across the width was tried: cars
-  // manoeuvring in the parking lot, orientation 1.6 -> 13 deg (4 seeds).
+  // does not grow (0 = off). Not across the width: cars manoeuvring in the
+  // parking lot would turn (orientation 1.6 against 13 deg, 4 seeds).
   double standing_growth_margin = 0.3;  // [m]
 
   // --- Existence (paper, section "Existence probability estimation").
@@ -297,7 +297,7 @@ struct TrackingConfig {
   // lane_reach that runs along its axis (within 30°: a car crossing a
   // junction, between the lanes it comes from and goes to); with none it
   // keeps the heading it was born with (the fit gives the axis, not the
-  // direction: birth_away_from_sensor below; README "Lanes").
+  // direction: birth_away_from_sensor below; docs/site.md, "Lanes").
   std::vector<Lane> lanes;
   double lane_reach = 5.0;         // [m] 0 = only inside lanes
   // A box born with no lane to give it a direction (and not a cylinder)

@@ -7,8 +7,8 @@
 #include "config/config_loader.hpp"
 #include "process.hpp"
 
-TEST_CASE("README's configuration reference is the one the schema generates", "[config][docs]") {
-  std::ifstream in(rt::test::source("README.md"));
+TEST_CASE("docs/configuration.md's reference is the one the schema generates", "[config][docs]") {
+  std::ifstream in(rt::test::source("docs/configuration.md"));
   REQUIRE(in);
   std::stringstream buf;
   buf << in.rdbuf();
@@ -17,7 +17,7 @@ TEST_CASE("README's configuration reference is the one the schema generates", "[
   const auto i = readme.find(begin), j = readme.find(end);
   REQUIRE(i != std::string::npos);
   REQUIRE(j != std::string::npos);
-  INFO("run tools/update-readme-config.sh after changing a config struct");
+  INFO("run tools/update-config-reference.sh after changing a config struct");
   CHECK(readme.substr(i + begin.size(), j - i - begin.size()) == rt::config_reference_markdown());
 }
 

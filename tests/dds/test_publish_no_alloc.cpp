@@ -17,17 +17,14 @@
 #include "alloc_counter.hpp"
 #include "dds/dds_publisher.hpp"
 #include "dds/dds_subscriber.hpp"
+#include "dds_test_support.hpp"
 #include "process.hpp"
 #include "roadside.h"
 
 namespace {
 
-rt::DdsConfig loopback_config(int salt) {
-  for (const auto& [k, v] : rt::test::loopback_dds_env()) setenv(k.c_str(), v.c_str(), 1);
-  rt::DdsConfig c;
-  c.domain_id = rt::test::unique_domain(salt);
-  return c;
-}
+using rt::test::eventually;
+using rt::test::loopback_config;
 
 // A list whose every field depends on (seq, object index).
 rt::ObjectList make_list(std::uint64_t seq, std::size_t n) {
@@ -80,14 +77,6 @@ void check_same(const rt::ObjectList& got, const rt::ObjectList& want) {
     CHECK(a.map_y == b.map_y);
     CHECK(a.lon == b.lon);
   }
-}
-
-template <class F> bool eventually(F f, int ms = 5000) {
-  for (int i = 0; i < ms / 5; ++i) {
-    if (f()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return false;
 }
 
 constexpr std::size_t kMaxObjects = 64;

@@ -13,25 +13,14 @@
 #include "dds/dds_domain.hpp"
 #include "dds/dds_publisher.hpp"
 #include "dds/dds_subscriber.hpp"
+#include "dds_test_support.hpp"
 #include "process.hpp"
 #include "roadside.h"
 
 namespace {
 
-rt::DdsConfig loopback_config(int salt) {
-  for (const auto& [k, v] : rt::test::loopback_dds_env()) setenv(k.c_str(), v.c_str(), 1);
-  rt::DdsConfig c;
-  c.domain_id = rt::test::unique_domain(salt);
-  return c;
-}
-
-template <class F> bool eventually(F f, int ms = 10000) {
-  for (int i = 0; i < ms / 10; ++i) {
-    if (f()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return false;
-}
+using rt::test::eventually;
+using rt::test::loopback_config;
 
 // A reader of the object lists with the topic's QoS, changed by `tweak`, in `partition` ("" = default).
 struct Reader {

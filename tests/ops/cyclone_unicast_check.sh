@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # cyclone_unicast_check.sh PROBE
 #
-# The README's unicast-peers Cyclone configurations (tools/packaging/examples)
+# The unicast-peers Cyclone configurations of docs/operations.md (tools/packaging/examples)
 # work: with their example addresses replaced by loopback, a node publishing
 # roadside_objects and a traffic-centre subscriber find each other with
 # multicast off; and, in a second domain at the same time, a node and a

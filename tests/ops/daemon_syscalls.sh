@@ -19,7 +19,7 @@ sub=""
 cleanup() { [ -n "$sub" ] && kill "$sub" 2>/dev/null; wait 2>/dev/null; rm -rf "$tmp"; }
 trap cleanup EXIT
 
-# A private DDS domain so parallel tests and other agents do not interfere.
+# A private DDS domain so parallel tests and other runs do not interfere.
 export CYCLONEDDS_URI="<CycloneDDS><Domain><General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces><AllowMulticast>spdp</AllowMulticast></General></Domain></CycloneDDS>"
 if [ -n "$echo_tool" ] && [ -x "$echo_tool" ]; then
   "$echo_tool" > "$tmp/echo.out" 2>&1 &

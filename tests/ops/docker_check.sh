@@ -45,7 +45,7 @@ target=$(sed -nE 's/^\s+target: ([a-z]+)$/\1/p' "$compose")
 grep -q " AS $target\$" "$df" || fail "compose target '$target' is not a stage"
 
 if command -v docker >/dev/null && docker info >/dev/null 2>&1; then
-  echo "a Docker engine is reachable: build with the README's docker buildx commands"
+  echo "a Docker engine is reachable: build with the docker buildx commands of docs/operations.md"
 else
   echo "no Docker engine here: the image was not built (checked statically)"
 fi

@@ -4,7 +4,7 @@
 # Rates the unit with `systemd-analyze security --offline=true`, prints the
 # overall exposure and every remaining exposure, and fails when the exposure
 # reaches MAX (default 2.0) or when an exposure appears that is not in the
-# accepted list below. Each accepted item is justified in the README
+# accepted list below. Each accepted item is justified in docs/operations.md
 # ("Service hardening"); a new one needs a reason there and here.
 set -euo pipefail
 unit=${1:?unit file}
@@ -37,7 +37,7 @@ while IFS= read -r line; do
   if [ $ok -eq 1 ]; then
     echo "  accepted  $weight  $setting"
   else
-    echo "  NEW       $weight  $setting  (justify it in the README and in $0, or fix the unit)"
+    echo "  NEW       $weight  $setting  (justify it in docs/operations.md and in $0, or fix the unit)"
     status=1
   fi
 done < <(printf '%s\n' "$out" | grep '^✗')

@@ -21,7 +21,7 @@
 #
 # Every private key here is unencrypted and every CA key lies next to its
 # certificate: for tests and trials only. A deployment keeps the CA keys
-# offline and enrols each subscriber as the README ("DDS Security") describes.
+# offline and enrols each subscriber as docs/operations.md ("DDS Security") describes.
 #
 # Env: DAYS (validity of the identities and grants, default 365),
 #      DOMAIN_MAX (highest domain id of the governance and grants, default 230).

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates the configuration reference in README.md from the config schema
+# Regenerates the configuration reference in docs/configuration.md from the config schema
 # (roadside-tracker --config-reference). A test checks that they agree.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -9,10 +9,10 @@ table=$(mktemp)
 python3 - "$table" <<'PY'
 import sys, re
 table = open(sys.argv[1]).read()
-readme = open("README.md").read()
+readme = open("docs/configuration.md").read()
 begin, end = "<!-- config-reference:begin -->\n", "<!-- config-reference:end -->"
 i, j = readme.index(begin) + len(begin), readme.index(end)
-open("README.md", "w").write(readme[:i] + table + readme[j:])
+open("docs/configuration.md", "w").write(readme[:i] + table + readme[j:])
 PY
 rm -f "$table"
-echo "README.md: configuration reference updated"
+echo "docs/configuration.md: configuration reference updated"

@@ -1,0 +1,31 @@
+// Shared by the DDS tests: a config on a private loopback domain, and a
+// condition polled until a deadline.
+#pragma once
+
+#include <chrono>
+#include <cstdlib>
+#include <thread>
+
+#include "config/daemon_config.hpp"
+#include "process.hpp"
+
+namespace rt::test {
+
+// Cyclone on loopback (tests/cyclonedds-loopback.xml) in a domain of this test's own.
+inline DdsConfig loopback_config(int salt) {
+  for (const auto& [k, v] : loopback_dds_env()) setenv(k.c_str(), v.c_str(), 1);
+  DdsConfig c;
+  c.domain_id = unique_domain(salt);
+  return c;
+}
+
+// Polls f every 10 ms until it holds or `ms` have passed.
+template <class F> bool eventually(F f, int ms = 10000) {
+  for (int i = 0; i < ms / 10; ++i) {
+    if (f()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+}  // namespace rt::test

@@ -142,10 +142,12 @@ struct DaemonConfig {
 };
 
 // What the sensor sees, from the mounting and the preprocessing limits.
-inline ViewLimits view_limits(const DaemonConfig& c) noexcept {
+inline ViewLimits view_limits(const DaemonConfig& c) {
   const PreprocessConfig& p = c.preprocess;
-  return make_view_limits(c.mounting, p.min_range, p.max_range, p.fov_deg, p.min_elevation_deg, p.max_elevation_deg,
-                          p.beam_spacing_deg);
+  ViewLimits v = make_view_limits(c.mounting, p.min_range, p.max_range, p.fov_deg, p.min_elevation_deg,
+                                  p.max_elevation_deg, p.beam_spacing_deg);
+  for (const CropBox& b : p.static_boxes) v.occluders.push_back({b.min[0], b.min[1], b.max[0], b.max[1]});
+  return v;
 }
 
 }  // namespace rt

@@ -22,6 +22,18 @@ inline const char* sensor_state_name(SensorState s) noexcept {
   return "unknown";
 }
 
+// The named cases of the observer's measurement model (docs/observer.md):
+// each is counted, since start, in the diagnostics' measurement_cases.
+enum class MeasurementCase : std::uint8_t { kPersonGroup = 0, kCount };
+inline constexpr std::size_t kNumMeasurementCases = static_cast<std::size_t>(MeasurementCase::kCount);
+inline const char* measurement_case_name(MeasurementCase c) noexcept {
+  switch (c) {
+    case MeasurementCase::kPersonGroup: return "person_group";
+    case MeasurementCase::kCount: break;
+  }
+  return "unknown";
+}
+
 struct LatencySummary {
   double last_ms = 0.0;
   double mean_ms = 0.0;
@@ -69,6 +81,7 @@ struct DiagnosticsSnapshot {
   std::string version;
   std::string config_hash;
   std::string recording_error;
+  std::array<std::uint64_t, kNumMeasurementCases> measurement_cases{};  // since start
 
   std::uint64_t refused_total() const noexcept {
     std::uint64_t n = 0;

@@ -7,7 +7,10 @@
 // and the box is held by its other end.
 #pragma once
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <vector>
 
 #include "core/mounting.hpp"
 
@@ -21,6 +24,9 @@ struct ViewLimits {
   double half_fov = 0.0;           // [rad] horizontal half field of view about the sensor's x axis
   double min_elevation = 0.0, max_elevation = 0.0;  // [rad] vertical field of view
   double beam_spacing = 0.0;       // [rad] vertical angle between adjacent beams; 0 = unknown
+  // Footprints of the static objects the preprocessor removes (x0, y0, x1,
+  // y1 in the base frame): they still hide what lies behind them.
+  std::vector<std::array<double, 4>> occluders;
 
   // Ground distance between two adjacent beams' hits on a horizontal surface
   // at height z, seen at ground range rho (0 when unknown or not below the sensor).
@@ -28,6 +34,30 @@ struct ViewLimits {
     const double dh = height - z;
     if (!known || beam_spacing <= 0.0 || dh <= 0.2) return 0.0;
     return (rho * rho + dh * dh) / dh * beam_spacing;
+  }
+
+  // Whether the ground-plane ray from below the sensor to (x, y) passes
+  // through a static occluder's footprint before it gets there.
+  bool shadowed(double x, double y) const noexcept {
+    for (const auto& o : occluders) {
+      // Slab test of the segment (0, 0) -> (x, y) against the box.
+      double t0 = 0.0, t1 = 1.0;
+      bool hit = true;
+      for (int a = 0; a < 2 && hit; ++a) {
+        const double d = a == 0 ? x : y, lo = o[static_cast<std::size_t>(a)], hi = o[static_cast<std::size_t>(a) + 2];
+        if (std::abs(d) < 1e-12) {
+          hit = lo <= 0.0 && 0.0 <= hi;
+          continue;
+        }
+        double ta = lo / d, tb = hi / d;
+        if (ta > tb) std::swap(ta, tb);
+        t0 = std::max(t0, ta);
+        t1 = std::min(t1, tb);
+        hit = t0 <= t1;
+      }
+      if (hit && t0 < 1.0) return true;
+    }
+    return false;
   }
 
   bool visible(double x, double y, double z) const noexcept {

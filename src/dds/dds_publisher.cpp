@@ -228,6 +228,12 @@ bool DdsPublisher::publish_diagnostics(const DiagnosticsSnapshot& d) noexcept {
   copy_string(msg.config_hash, d.config_hash);
   copy_string(msg.recording_error, d.recording_error);
   msg.reader_refusals = reader_refusals();
+  roadside_CaseCount cases[kNumMeasurementCases]{};
+  for (std::size_t i = 0; i < kNumMeasurementCases; ++i) {
+    copy_string(cases[i].name, measurement_case_name(static_cast<MeasurementCase>(i)));
+    cases[i].count = d.measurement_cases[i];
+  }
+  msg.measurement_cases = {kNumMeasurementCases, kNumMeasurementCases, cases, false};
   const bool ok = dds_write(diagnostics_writer_, &msg) >= 0;
   if (!ok) ++write_errors_;
   return ok;

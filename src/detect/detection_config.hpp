@@ -126,6 +126,20 @@ struct DetectionConfig {
   // 0.7 m: a pedestrian's xy bounding box (<= 0.63 m square at any yaw) is
   // below it, a cyclist seen from the side (1.7 x 0.5 m) is above it.
   double d_min = 0.7;               // [m] square-equivalent circle diameter below which a cylinder is fitted
+  // People walking together (the measurement model's "group of people"
+  // case, detect/person_split.hpp): a cluster as tall as a person and wider
+  // than one, not merged into a vehicle's box, whose points fall apart at
+  // this finer ground-plane gap into parts that are each one person (at most
+  // person_max_width wide and person_min_across across the line of sight, top between person_min_height and
+  // person_max_height, bottom below person_max_bottom) is one detection per
+  // person. 0.25 m: half the clustering tolerance, more than the 0.1 m voxel
+  // grid's spacing on one body.
+  double person_split_tolerance = 0.25;  // [m] 0 = off
+  double person_max_width = 1.0;         // [m]
+  double person_min_across = 0.2;        // [m] narrower across the line of sight: a column of a side, not a person
+  double person_min_height = 1.2;        // [m]
+  double person_max_height = 2.2;        // [m]
+  double person_max_bottom = 0.5;        // [m]
 
   template <class V> void visit(V& v) {
     v.field("cluster_tolerance", cluster_tolerance, {.unit = "m", .min = 0.05, .max = 5.0, .doc = "Euclidean clustering tolerance (in the ground plane unless cluster_z_weight > 0)", .live = true});
@@ -156,6 +170,12 @@ struct DetectionConfig {
     v.field("lshape_coarse_factor", lshape_coarse_factor, {.min = 1, .max = 30, .doc = "coarse-to-fine factor of the L-shape search (1 = exhaustive)", .live = true});
     v.field("delta_theta_deg", delta_theta_deg, {.unit = "deg", .min = 0.0, .max = 44.0, .doc = "L-shape search half-window around the track's heading", .live = true});
     v.field("closeness_d0", closeness_d0, {.unit = "m", .min = 1e-4, .max = 1.0, .doc = "minimum distance d0 of the closeness criterion", .live = true});
+    v.field("person_split_tolerance", person_split_tolerance, {.unit = "m", .min = 0.0, .max = 2.0, .doc = "a person-tall cluster that falls apart at this ground-plane gap into parts that are each one person is one detection per person (0 = off)", .live = true});
+    v.field("person_max_width", person_max_width, {.unit = "m", .min = 0.1, .max = 5.0, .doc = "widest footprint side of one person", .live = true});
+    v.field("person_min_across", person_min_across, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "a person is at least this wide across the line of sight (a side's column is narrower)", .live = true});
+    v.field("person_min_height", person_min_height, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "lowest top of one person above the ground", .live = true});
+    v.field("person_max_height", person_max_height, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "highest top of one person above the ground", .live = true});
+    v.field("person_max_bottom", person_max_bottom, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "a person's lowest point is at most this high", .live = true});
     v.field("d_min", d_min, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "square-equivalent diameter below which a cylinder is fitted", .live = true});
   }
 };

@@ -50,6 +50,21 @@ Detector::Detector(const DetectionConfig& config, std::size_t max_points, std::s
   gy_.reserve(max_points);
   sx_.reserve(max_points);
   sy_.reserve(max_points);
+  group_points_.reserve(max_points);
+  reconfigure(config);
+}
+
+void Detector::reconfigure(const DetectionConfig& config) {
+  config_ = config;
+  PersonSplitParams p;
+  p.tolerance = config.person_split_tolerance;
+  p.max_width = config.person_max_width;
+  p.min_across = config.person_min_across;
+  p.min_height = config.person_min_height;
+  p.max_height = config.person_max_height;
+  p.max_bottom = config.person_max_bottom;
+  p.min_points = static_cast<std::uint32_t>(std::max(1, config.min_cluster_points));
+  splitter_.configure(p);
 }
 
 void Detector::summarise(const PointCloud& pts) noexcept {
@@ -298,10 +313,7 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
       ++stats.shared;
     }
     if (points_.empty()) continue;
-    Detection det;
-    det.track = static_cast<std::int32_t>(h);
-    fit(pts, &hints[h], members, det);
-    out.push_back(det);
+    emit(pts, &hints[h], static_cast<std::int32_t>(h), members, out, stats);
     ++stats.merged;
     if (carved_.size() >= static_cast<std::size_t>(std::max(1, config_.min_cluster_points)) && out.size() < max_detections_) {
       points_.swap(carved_);
@@ -320,9 +332,7 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
       add_unheld_points(static_cast<std::uint32_t>(c));
     }
     if (points_.size() < static_cast<std::size_t>(std::max(1, config_.min_cluster_points))) continue;  // held by standing vehicles
-    Detection det;
-    fit(pts, nullptr, members, det);
-    out.push_back(det);
+    emit(pts, nullptr, -1, members, out, stats);
   }
   stats.detections = static_cast<std::uint32_t>(out.size());
 }
@@ -605,6 +615,55 @@ void Detector::add_claimed_share(const PointCloud& pts, const std::vector<TrackH
       if (keep) points_.push_back(p);
     }
   }
+}
+
+std::size_t Detector::emit(const PointCloud& pts, const TrackHint* hint, std::int32_t track, std::uint32_t members,
+                           std::vector<Detection>& out, DetectorStats& stats) noexcept {
+  const std::size_t people = hint != nullptr && hint->vehicle ? 0 : splitter_.split(pts, points_, view_);
+  if (people < 2) {
+    Detection det;
+    det.track = track;
+    fit(pts, hint, members, det);
+    out.push_back(det);
+    return 1;
+  }
+  ++stats.person_groups;
+  group_points_.swap(points_);
+  // The part nearest the predicted centre keeps the track.
+  std::size_t keeper = people;
+  if (hint != nullptr) {
+    double best = 1e300;
+    for (std::size_t q = 0; q < people; ++q) {
+      double sx = 0.0, sy = 0.0;
+      std::size_t n = 0;
+      for (std::size_t k = 0; k < group_points_.size(); ++k) {
+        if (splitter_.part_of(k) != q) continue;
+        sx += pts.x[group_points_[k]];
+        sy += pts.y[group_points_[k]];
+        ++n;
+      }
+      const double dx = sx / static_cast<double>(n) - hint->box.x, dy = sy / static_cast<double>(n) - hint->box.y;
+      if (dx * dx + dy * dy < best) {
+        best = dx * dx + dy * dy;
+        keeper = q;
+      }
+    }
+  }
+  std::size_t added = 0;
+  for (std::size_t q = 0; q < people && out.size() < max_detections_; ++q) {
+    points_.clear();
+    for (std::size_t k = 0; k < group_points_.size(); ++k) {
+      if (splitter_.part_of(k) == q) points_.push_back(group_points_[k]);
+    }
+    Detection det;
+    const bool keeps = q == keeper;
+    det.track = keeps ? track : -1;
+    fit(pts, keeps && hint != nullptr && hint->cylinder ? hint : nullptr, 1, det);
+    out.push_back(det);
+    ++added;
+  }
+  points_.swap(group_points_);
+  return added;
 }
 
 void Detector::fit(const PointCloud& pts, const TrackHint* hint, std::uint32_t num_clusters, Detection& det) noexcept {

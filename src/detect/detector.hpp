@@ -12,6 +12,7 @@
 #include "detect/box_fitting.hpp"
 #include "detect/detection_config.hpp"
 #include "detect/euclidean_clusterer.hpp"
+#include "detect/person_split.hpp"
 
 namespace rt {
 
@@ -55,6 +56,7 @@ struct DetectorStats {
   std::uint32_t merged = 0;     // detections made by merging into a predicted box
   std::uint32_t shared = 0;     // detections with a share of a group claimed by several pedestrian tracks
   std::uint32_t detections = 0;
+  std::uint32_t person_groups = 0;  // clusters split into one detection per person (detect/person_split.hpp)
 };
 
 class Detector {
@@ -63,7 +65,7 @@ class Detector {
   // elevated fragment joins the cluster in front of it; default: unknown.
   Detector(const DetectionConfig& config, std::size_t max_points, std::size_t max_detections,
            const ViewLimits& view = {});
-  void reconfigure(const DetectionConfig& config) { config_ = config; }
+  void reconfigure(const DetectionConfig& config);
   void set_view(const ViewLimits& view) noexcept { view_ = view; }
   // `out` is cleared and filled; it holds at most max_detections (capacity reserved here).
   void detect(const PointCloud& pts, const std::vector<TrackHint>& hints, std::vector<Detection>& out,
@@ -103,6 +105,11 @@ class Detector {
   void add_claimed_share(const PointCloud& pts, const std::vector<TrackHint>& hints, std::size_t h) noexcept;
   // Fits a box to points_ (num_clusters: how many clusters they came from).
   void fit(const PointCloud& pts, const TrackHint* hint, std::uint32_t num_clusters, Detection& det) noexcept;
+  // Appends points_ as one detection for `track` (-1: none), or one per
+  // person when they are a group of people (the part nearest the hint's
+  // predicted centre keeps the track). Returns the detections appended.
+  std::size_t emit(const PointCloud& pts, const TrackHint* hint, std::int32_t track, std::uint32_t members,
+                   std::vector<Detection>& out, DetectorStats& stats) noexcept;
 
   DetectionConfig config_;
   EuclideanClusterer clusterer_;
@@ -133,6 +140,8 @@ class Detector {
   };
   std::vector<BoxFrame> rival_frames_;  // the claimants' boxes of the group being shared, this one's first
   std::vector<float> gx_, gy_, sx_, sy_;
+  PersonSplitter splitter_;
+  std::vector<std::uint32_t> group_points_;  // the group being split into people
 };
 
 }  // namespace rt

@@ -81,6 +81,7 @@ struct Pipeline::TrackState {
   LatencyWindow end_to_end;
   PreprocessStats last_pre;
   TrackerStats last_track;
+  std::array<std::uint64_t, kNumMeasurementCases> measurement_cases{};  // since start
   std::int64_t last_stamp_ns = 0;
   std::int64_t next_diag_ns = 0;
   std::int64_t last_deadline_log_ns = 0;
@@ -370,6 +371,7 @@ void Pipeline::publish_diagnostics(std::int64_t now_ns, SensorState state, const
   d.clusters = ts.last_track.clusters;
   d.tracks = ts.last_track.tracks;
   d.tracks_confirmed = ts.last_track.confirmed;
+  d.measurement_cases = ts.measurement_cases;
   const ProcessUsage u = read_process_usage();
   if (ts.prev_diag_ns != 0 && now_ns > ts.prev_diag_ns) {
     const double wall = static_cast<double>(now_ns - ts.prev_diag_ns) * 1e-9;
@@ -450,6 +452,7 @@ void Pipeline::track_loop() {
     t.track_start_ns = realtime_ns();
     ts.list.frame_seq = in->seq;
     ts.tracker.step(in->points, in->stamp_ns, ts.list, ts.last_track);
+    for (std::size_t i = 0; i < kNumMeasurementCases; ++i) ts.measurement_cases[i] += ts.last_track.cases[i];
     if (ts.last_track.time_resets != 0) {
       spdlog::warn("sensor time stepped by {:.3f} s: tracks reset",
                    static_cast<double>(in->stamp_ns - ts.last_stamp_ns) * 1e-9);

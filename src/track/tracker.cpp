@@ -798,6 +798,7 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
   stats.clusters = ds.clusters;
   stats.detections = ds.detections;
   stats.huge_clusters = ds.huge_clusters;
+  stats.cases[static_cast<std::size_t>(MeasurementCase::kPersonGroup)] = ds.person_groups;
 
   // --- Associate: A_a from the merging, then a gated Hungarian on the rest (A_b).
   const std::size_t nt = tracks_.size(), nd = detections_.size();

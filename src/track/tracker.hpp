@@ -14,10 +14,12 @@
 // valid at stamp_ns.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
+#include "core/diagnostics.hpp"
 #include "core/object_list.hpp"
 #include "core/point_cloud.hpp"
 #include "core/view_limits.hpp"
@@ -48,6 +50,7 @@ struct TrackerStats {
   std::uint32_t duplicates = 0;            // tracks deleted as fragments of another track (within deletions)
   std::uint32_t time_resets = 0;           // time went backwards or jumped beyond max_dt
   std::uint32_t heading_corrections = 0;   // heading snapped to the velocity's quadrant
+  std::array<std::uint32_t, kNumMeasurementCases> cases{};  // the measurement model's named cases this frame
 };
 
 class Tracker {

@@ -53,6 +53,10 @@ TEST_CASE("object lists and diagnostics reach a subscriber in another process", 
   CHECK(d["version"].get<std::string>().size() > 0);
   CHECK(d["config_hash"].get<std::string>().size() == 16);
   CHECK(d["rss_bytes"].get<long long>() > 0);
+  // Every named case of the measurement model is counted (docs/observer.md).
+  REQUIRE(d.contains("measurement_cases"));
+  CHECK(d["measurement_cases"].contains("person_group"));
+  CHECK(d["measurement_cases"]["person_group"].get<long long>() >= 0);
 
   daemon.signal(SIGTERM);
   CHECK(daemon.wait_exit(std::chrono::seconds(10)) == 0);

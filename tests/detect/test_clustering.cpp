@@ -420,6 +420,7 @@ TEST_CASE("Two people clustered together are shared out between their tracks, on
   rt::test::add_person(pc, 10.0, -6.0, rng);
   rt::test::add_person(pc, 10.0, -6.7, rng);
   rt::DetectionConfig cfg;
+  cfg.person_split_tolerance = 0.0;  // sharing alone (the split by shape: test_person_split.cpp)
   rt::Detector det(cfg, pc.size(), 16);
   std::vector<rt::Detection> out;
   rt::DetectorStats st;

@@ -31,7 +31,7 @@ const char* state_name(roadside_SensorState s) {
 }
 
 std::string diagnostics_json(const roadside_Diagnostics& d) {
-  char buf[2048];
+  char buf[4096];
   std::string refusals;
   for (std::uint32_t i = 0; i < d.refusals._length; ++i) {
     char r[96];
@@ -47,6 +47,13 @@ std::string diagnostics_json(const roadside_Diagnostics& d) {
                   s.latency.last_ms, s.latency.mean_ms, s.latency.p99_ms);
     stages += r;
   }
+  std::string cases;
+  for (std::uint32_t i = 0; i < d.measurement_cases._length; ++i) {
+    const auto& c = d.measurement_cases._buffer[i];
+    char r[80];
+    std::snprintf(r, sizeof r, "%s\"%s\":%llu", i ? "," : "", c.name, static_cast<unsigned long long>(c.count));
+    cases += r;
+  }
   std::snprintf(buf, sizeof buf,
                 "{\"diagnostics\":{\"sensor_id\":\"%s\",\"stamp\":%.6f,\"sensor_state\":\"%s\",\"sensor_detail\":\"%s\","
                 "\"packets_received\":%llu,\"packets_dropped\":%llu,\"packets_refused\":%llu,\"refusals\":{%s},"
@@ -55,7 +62,7 @@ std::string diagnostics_json(const roadside_Diagnostics& d) {
                 "\"end_to_end\":{\"last_ms\":%.3f,\"mean_ms\":%.3f,\"p99_ms\":%.3f},"
                 "\"points\":{\"input\":%u,\"after_range\":%u,\"after_ground\":%u,\"after_static\":%u,\"after_voxel\":%u},"
                 "\"clusters\":%u,\"tracks\":%u,\"tracks_confirmed\":%u,\"tracks_tentative\":%u,\"cpu_percent\":%.2f,\"rss_bytes\":%llu,\"uptime_s\":%.1f,"
-                "\"version\":\"%s\",\"config_hash\":\"%s\",\"recording_error\":\"%s\",\"reader_refusals\":%llu}}",
+                "\"version\":\"%s\",\"config_hash\":\"%s\",\"recording_error\":\"%s\",\"reader_refusals\":%llu,\"measurement_cases\":{%s}}}",
                 d.sensor_id, static_cast<double>(d.stamp_ns) * 1e-9, state_name(d.sensor_state), d.sensor_detail,
                 static_cast<unsigned long long>(d.packets_received), static_cast<unsigned long long>(d.packets_dropped),
                 static_cast<unsigned long long>(d.packets_refused), refusals.c_str(),
@@ -65,7 +72,7 @@ std::string diagnostics_json(const roadside_Diagnostics& d) {
                 d.end_to_end.mean_ms, d.end_to_end.p99_ms, d.points_input, d.points_after_range,
                 d.points_after_ground, d.points_after_static, d.points_after_voxel, d.clusters, d.tracks,
                 d.tracks_confirmed, d.tracks_tentative, d.cpu_percent, static_cast<unsigned long long>(d.rss_bytes), d.uptime_s,
-                d.version, d.config_hash, d.recording_error, static_cast<unsigned long long>(d.reader_refusals));
+                d.version, d.config_hash, d.recording_error, static_cast<unsigned long long>(d.reader_refusals), cases.c_str());
   return buf;
 }
 

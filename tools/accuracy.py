@@ -173,7 +173,24 @@ def long_version(sc, cycles):
     return sc
 
 
-def run_one(build, path, out, domain, min_hits, overrides=None):
+def learned_site(site):
+    """The scenario's site section for --site learned: its sensor settings
+    (preprocess) only, without lanes and areas."""
+    site = json.loads(json.dumps(site or {}))
+    tracking = site.get("tracking") or {}
+    for k in ("lanes", "areas"):
+        tracking.pop(k, None)
+    if not tracking:
+        site.pop("tracking", None)
+    return site
+
+
+def run_one(build, path, out, domain, min_hits, overrides=None, mode="boxes"):
+    """mode: boxes, the scene's static objects as crop boxes (the background
+    model off); learned, no crop boxes, areas or lanes and the learned
+    background on: a learning run first (the same scene with other noise,
+    dropout and shake draws: seed + 1000; traffic passes during it) saves the
+    model to the scene's state folder, and the scored run starts from it."""
     name = os.path.splitext(os.path.basename(path))[0]
     d = os.path.join(out, name)
     os.makedirs(d, exist_ok=True)
@@ -182,23 +199,24 @@ def run_one(build, path, out, domain, min_hits, overrides=None):
     tracks = os.path.join(d, "tracks.jsonl")
     if os.path.exists(tracks):
         os.remove(tracks)
-    m = scenario.get("mounting", {}) or {}
-    config = {
-        "source": {"type": "pcap", "family": "ouster", "metadata": os.path.join(d, "metadata.json"),
-                   "pcap": os.path.join(d, "capture.pcap"), "replay_speed": 0},
-        "mounting": {"height": m.get("height", 5.9), "pitch_deg": m.get("pitch_deg", 20.0),
-                     "roll_deg": m.get("roll_deg", 180.0), "yaw_deg": m.get("yaw_deg", 0.0)},
-        "preprocess": {"static_boxes": crop_boxes(scenario)},
-        # Tentative tracks are recorded too (marked): the figures are over
-        # everything published, the *_confirmed ones over the confirmed tracks.
-        "tracking": {"publish_tentative": True},
-        "pipeline": {"shedding": "none"},
-        "output": {"jsonl": tracks},
-        "dds": {"domain_id": domain},
-        "log": {"level": "warn"},
-    }
-    merge(config, scenario.get("site"))
-    apply_overrides(config, overrides)
+    config = replay_config(scenario, d, tracks, domain, mode, overrides)
+    if mode == "learned":
+        state = os.path.join(d, "state")
+        os.makedirs(state, exist_ok=True)
+        for f in os.listdir(state):
+            os.remove(os.path.join(state, f))
+        learn = dict(scenario, seed=int(scenario.get("seed", 0)) + 1000)
+        ld = os.path.join(d, "learn")
+        os.makedirs(ld, exist_ok=True)
+        lpath = os.path.join(ld, "scenario.yaml")
+        with open(lpath, "w") as f:
+            yaml.safe_dump(learn, f)
+        subprocess.run([f"{build}/tools/sim/roadside-sim", lpath, ld], check=True, stdout=subprocess.DEVNULL)
+        lconfig = replay_config(learn, ld, os.path.join(ld, "tracks.jsonl"), domain, mode, overrides)
+        lcfg = os.path.join(ld, "replay.yaml")
+        with open(lcfg, "w") as f:
+            yaml.safe_dump(lconfig, f)
+        subprocess.run([f"{build}/src/daemon/roadside-tracker", "--config", lcfg], check=True)
     cfg = os.path.join(d, "replay.yaml")
     with open(cfg, "w") as f:
         yaml.safe_dump(config, f)
@@ -208,6 +226,30 @@ def run_one(build, path, out, domain, min_hits, overrides=None):
                     os.path.join(d, "ground_truth.jsonl"), "--json", ev, "--min-hits", str(min_hits)],
                    check=True, stdout=subprocess.DEVNULL)
     return name, json.load(open(ev))
+
+
+def replay_config(scenario, d, tracks, domain, mode, overrides):
+    """The daemon's config replaying the capture in d (see run_one for the modes)."""
+    m = scenario.get("mounting", {}) or {}
+    config = {
+        "source": {"type": "pcap", "family": "ouster", "metadata": os.path.join(d, "metadata.json"),
+                   "pcap": os.path.join(d, "capture.pcap"), "replay_speed": 0},
+        "mounting": {"height": m.get("height", 5.9), "pitch_deg": m.get("pitch_deg", 20.0),
+                     "roll_deg": m.get("roll_deg", 180.0), "yaw_deg": m.get("yaw_deg", 0.0)},
+        "preprocess": ({"static_boxes": crop_boxes(scenario), "background": {"enabled": False}} if mode == "boxes" else
+                       {"static_boxes": [], "background": {"enabled": True, "state_dir": os.path.join(d, "..", "state")
+                                                           if os.path.basename(d) == "learn" else os.path.join(d, "state")}}),
+        # Tentative tracks are recorded too (marked): the figures are over
+        # everything published, the *_confirmed ones over the confirmed tracks.
+        "tracking": {"publish_tentative": True},
+        "pipeline": {"shedding": "none"},
+        "output": {"jsonl": tracks},
+        "dds": {"domain_id": domain},
+        "log": {"level": "warn"},
+    }
+    merge(config, scenario.get("site") if mode == "boxes" else learned_site(scenario.get("site")))
+    apply_overrides(config, overrides)
+    return config
 
 
 def median(v):
@@ -291,6 +333,10 @@ def main():
     ap.add_argument("--long", type=int, default=1, metavar="CYCLES",
                     help="the long versions: each scenario's moving actors CYCLES times over, one cycle every "
                          "period (duration_s, or longer while an actor is still on its way; see long_version)")
+    ap.add_argument("--site", choices=["boxes", "learned"], default="boxes",
+                    help="boxes: the scene's static objects as crop boxes, its lanes, the background model off; "
+                         "learned: no crop boxes, areas or lanes, the learned background on, learned first on a "
+                         "run of the same scene with other noise draws (see run_one)")
     ap.add_argument("--set", action="append", metavar="KEY=VALUE",
                     help="override a daemon config key, e.g. tracking.publish_min_existence=0.4 (repeatable)")
     a = ap.parse_args()
@@ -331,7 +377,7 @@ def main():
             with open(copy, "w") as f:
                 yaml.safe_dump(sc, f)
             runs.append(copy)
-    results = [run_one(a.build, s, out, domain, a.min_hits, a.set) for s in runs]
+    results = [run_one(a.build, s, out, domain, a.min_hits, a.set, a.site) for s in runs]
 
     cols = ["pose_rmse_m", "dimension_rmse_m", "orientation_rmse_deg", "mota", "id_switches", "class_accuracy",
             "missed", "ex_true", "ex_false", "mota_conf", "confirm_fr"]

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/ingest_types.hpp"
+#include "core/background_status.hpp"
 
 namespace rt {
 
@@ -60,6 +61,7 @@ struct DiagnosticsSnapshot {
   std::uint32_t points_after_ground = 0;
   std::uint32_t points_after_static = 0;
   std::uint32_t points_after_voxel = 0;
+  BackgroundStatus background;  // the learned static background
   std::uint32_t clusters = 0;
   std::uint32_t tracks = 0;
   std::uint32_t tracks_confirmed = 0;  // of tracks: confirmed, the others tentative

@@ -65,6 +65,7 @@ struct Pipeline::TrackInput {
   float completeness = 1.0F;
   PointCloud points;  // base frame, object points
   PreprocessStats stats;
+  BackgroundStatus background;
   FrameTiming timing;
 };
 
@@ -80,6 +81,8 @@ struct Pipeline::TrackState {
   std::array<LatencyWindow, kNumStages> stages;
   LatencyWindow end_to_end;
   PreprocessStats last_pre;
+  BackgroundStatus last_background;
+  std::int64_t last_background_ns = 0;  // host time of last_background
   TrackerStats last_track;
   std::int64_t last_stamp_ns = 0;
   std::int64_t next_diag_ns = 0;
@@ -125,6 +128,9 @@ Pipeline::Pipeline(const DaemonConfig& config, std::unique_ptr<FrameSource> sour
   max_points_ = max_points;
   track_ = std::make_unique<TrackState>(config, max_points);
   track_->config_hash = std::move(config_hash);
+  // Before the first frame: learning (or loaded; the first frame says which).
+  track_->last_background.state =
+      config.preprocess.background.enabled ? BackgroundState::kLearning : BackgroundState::kOff;
   track_->list.objects.reserve(1024);
 }
 
@@ -243,6 +249,9 @@ void Pipeline::preprocess_loop() {
   name_thread("rt-preprocess");
   set_realtime("rt-preprocess", config_.pipeline.realtime_priority);
   Preprocessor pre(config_.mounting, config_.preprocess, max_points_);
+  load_background(pre.background());
+  std::int64_t last_save_ns = 0;
+  bool save_failed = false;
   std::uint64_t generation = 0;
   TrackInput* out = nullptr;
   for (;;) {
@@ -292,8 +301,17 @@ void Pipeline::preprocess_loop() {
     out->timing.ready_ns = frame->ready_host_ns;
     out->timing.popped_ns = popped;
     out->timing.preprocess_start_ns = start;
-    pre.process(frame->points, out->points, out->stats);
+    pre.process(frame->points, out->points, out->stats, frame->stamp_ns);
+    out->background = pre.background().status();
     out->timing.preprocess_end_ns = realtime_ns();
+    const double save_period = config_.preprocess.background.save_period_s;
+    if (pre.background().enabled() && save_period > 0.0) {
+      if (last_save_ns == 0) last_save_ns = out->timing.preprocess_end_ns;
+      if (static_cast<double>(out->timing.preprocess_end_ns - last_save_ns) * 1e-9 >= save_period) {
+        save_background(pre.background(), save_failed);  // a few ms, once in save_period_s
+        last_save_ns = realtime_ns();
+      }
+    }
     a_free_.push(frame);
     a_free_wakeup_.notify();
 
@@ -301,10 +319,42 @@ void Pipeline::preprocess_loop() {
     out = nullptr;
     b_wakeup_.notify();
   }
+  if (pre.background().enabled() && pre.background().frames_seen() > 0) save_background(pre.background(), save_failed);
   // A buffer still held stays unused: only the tracking stage may push to b_free_.
   preprocess_done_.store(true, std::memory_order_release);
   b_wakeup_.notify();
   finished_threads_.fetch_add(1, std::memory_order_acq_rel);
+}
+
+void Pipeline::load_background(BackgroundModel& model) {
+  const std::string& dir = config_.preprocess.background.state_dir;
+  if (!model.enabled()) return;
+  if (dir.empty()) {
+    spdlog::info("background model: learning; not saved (preprocess.background.state_dir is empty)");
+    return;
+  }
+  std::string message;
+  if (model.load(dir, message)) {
+    spdlog::info("background model: loaded {} ({} cells learned, {} frames)", BackgroundModel::file_path(dir),
+                 model.learned_cells(), model.frames_seen());
+  } else if (!message.empty()) {
+    spdlog::warn("background model: {}", message);
+  } else {
+    spdlog::info("background model: learning (no saved model in {})", dir);
+  }
+}
+
+void Pipeline::save_background(const BackgroundModel& model, bool& failed_before) {
+  const std::string& dir = config_.preprocess.background.state_dir;
+  if (dir.empty()) return;
+  std::string error;
+  if (model.save(dir, error)) {
+    if (failed_before) spdlog::info("background model: saved to {} again", BackgroundModel::file_path(dir));
+    failed_before = false;
+  } else if (!failed_before) {
+    spdlog::warn("background model: not saved: {}", error);
+    failed_before = true;
+  }
 }
 
 // -------------------------------------------------------------- tracking ---
@@ -367,6 +417,11 @@ void Pipeline::publish_diagnostics(std::int64_t now_ns, SensorState state, const
   d.points_after_ground = ts.last_pre.after_ground;
   d.points_after_static = ts.last_pre.after_static;
   d.points_after_voxel = ts.last_pre.after_voxel;
+  d.background = ts.last_background;
+  if (d.background.state != BackgroundState::kOff && ts.last_background_ns != 0 &&
+      static_cast<double>(now_ns - ts.last_background_ns) * 1e-9 > ts.config.preprocess.background.stale_s) {
+    d.background.state = BackgroundState::kStale;  // no frame for stale_s
+  }
   d.clusters = ts.last_track.clusters;
   d.tracks = ts.last_track.tracks;
   d.tracks_confirmed = ts.last_track.confirmed;
@@ -461,6 +516,8 @@ void Pipeline::track_loop() {
     sink_.publish_objects(ts.list, in->points, t);
     t.publish_end_ns = realtime_ns();
     ts.last_pre = in->stats;
+    ts.last_background = in->background;
+    ts.last_background_ns = t.publish_end_ns;
 
     ts.stages[static_cast<std::size_t>(Stage::kPreprocess)].add(ms_between(t.preprocess_start_ns, t.preprocess_end_ns));
     ts.stages[static_cast<std::size_t>(Stage::kTrack)].add(ms_between(t.track_start_ns, t.track_end_ns));

@@ -115,6 +115,9 @@ class Pipeline {
 
   void ingest_loop();
   void preprocess_loop();
+  // The background model's file in preprocess.background.state_dir (preprocess thread).
+  void load_background(BackgroundModel& model);
+  void save_background(const BackgroundModel& model, bool& failed_before);
   void track_loop();
   void beat(Thread t) noexcept { heartbeats_[static_cast<std::size_t>(t)].fetch_add(1, std::memory_order_relaxed); }
   bool stalled(Thread t) noexcept;

@@ -1,1 +1,1 @@
-rt_library(rt_preprocess SOURCES preprocessor.cpp voxel_grid.cpp DEPS rt_core)
+rt_library(rt_preprocess SOURCES preprocessor.cpp voxel_grid.cpp background_model.cpp DEPS rt_core)

@@ -7,6 +7,7 @@
 
 #include "core/config_fields.hpp"
 #include "core/mounting.hpp"
+#include "preprocess/background_config.hpp"
 
 namespace rt {
 
@@ -48,6 +49,9 @@ struct PreprocessConfig {
   double max_z = 4.5;             // [m] points above are dropped (canopies, wires)
   std::vector<CropBox> static_boxes;
   double voxel_leaf = 0.1;        // [m] paper: 0.1 m
+  // The learned static background (preprocess/background_model.hpp): on by
+  // default; static_boxes, where given, are removed as well.
+  BackgroundConfig background;
 
   template <class V> void visit(V& v) {
     v.field("min_range", min_range, {.unit = "m", .min = 0.0, .max = 100.0, .doc = "minimum range from the sensor", .live = true});
@@ -62,6 +66,7 @@ struct PreprocessConfig {
     v.field("max_z", max_z, {.unit = "m", .min = 0.0, .max = 50.0, .doc = "points above this height are dropped", .live = true});
     v.list("static_boxes", static_boxes, "static objects removed by a crop box (base frame)");
     v.field("voxel_leaf", voxel_leaf, {.unit = "m", .min = 0.01, .max = 2.0, .doc = "voxel grid leaf size", .live = true});
+    v.section("background", background, "the learned static background, per beam and azimuth cell");
   }
 };
 

@@ -43,6 +43,7 @@ Preprocessor::Preprocessor(const MountingConfig& mounting, const PreprocessConfi
                            std::size_t max_points)
     : mounting_(mounting), config_(config), tf_(sensor_to_base(mounting)) {
   prepare_boxes();
+  background_.configure(config_.background, mounting_);
   reserve(max_points);
 }
 
@@ -51,6 +52,7 @@ void Preprocessor::reconfigure(const MountingConfig& mounting, const PreprocessC
   config_ = config;
   tf_ = sensor_to_base(mounting);
   prepare_boxes();
+  background_.configure(config_.background, mounting_);
 }
 
 void Preprocessor::prepare_boxes() {
@@ -75,7 +77,7 @@ void Preprocessor::reserve(std::size_t max_points) {
   gz_.assign(fit_cap, 0.0);
 }
 
-void Preprocessor::process(const PointCloud& in, PointCloud& out, PreprocessStats& stats) noexcept {
+void Preprocessor::process(const PointCloud& in, PointCloud& out, PreprocessStats& stats, std::int64_t stamp_ns) noexcept {
   out.clear();
   stats = {};
   stats.input = static_cast<std::uint32_t>(in.size());
@@ -86,6 +88,8 @@ void Preprocessor::process(const PointCloud& in, PointCloud& out, PreprocessStat
   }
   fit_ground(in, n);
   voxel_.begin(config_.voxel_leaf, n);
+  const bool model = background_.enabled();
+  if (model) background_.begin_frame(stamp_ns);
   if (config_.fov_deg >= 360.0) {
     filter_points<kFovFull>(in, n, stats);
   } else if (config_.fov_deg * 0.5 * 3.14159265358979323846 / 180.0 > 0.5 * 3.14159265358979323846) {
@@ -93,6 +97,7 @@ void Preprocessor::process(const PointCloud& in, PointCloud& out, PreprocessStat
   } else {
     filter_points<kFovNarrow>(in, n, stats);
   }
+  if (model) background_.end_frame();
   voxel_.finish(out);
   stats.dropped_capacity += static_cast<std::uint32_t>(voxel_.dropped());
   stats.after_voxel = static_cast<std::uint32_t>(out.size());
@@ -121,10 +126,11 @@ void Preprocessor::filter_points(const PointCloud& in, std::size_t n, Preprocess
 
   // Block scratch (on the stack: 7 KB, stays in L1).
   alignas(16) float px[kBlock], py[kBlock], pz[kBlock];  // the tail block's padded input
-  alignas(16) float bx[kBlock], by[kBlock], bz[kBlock], hz[kBlock];
+  alignas(16) float bx[kBlock], by[kBlock], bz[kBlock], hz[kBlock], rr[kBlock];
   alignas(16) std::int32_t keep_ground[kBlock];
   std::uint16_t sel[kBlock];
-  std::uint32_t after_range = 0, after_ground = 0, after_static = 0;
+  std::uint32_t after_range = 0, after_ground = 0, after_static = 0, after_background = 0;
+  const bool model = background_.enabled();
 
   for (std::size_t i0 = 0; i0 < n; i0 += kBlock) {
     const float* xs = in.x.data() + i0;
@@ -169,6 +175,7 @@ void Preprocessor::filter_points(const PointCloud& in, std::size_t n, Preprocess
       const std::int32_t above = static_cast<std::int32_t>(!(h <= ground)) & static_cast<std::int32_t>(!(z > ceiling));
       bx[j] = x;
       by[j] = y;
+      rr[j] = d2;
       hz[j] = h;
       bz[j] = z;
       keep_ground[j] = ok & above;
@@ -202,6 +209,20 @@ void Preprocessor::filter_points(const PointCloud& in, std::size_t n, Preprocess
     after_range += static_cast<std::uint32_t>(nr);
     after_ground += static_cast<std::uint32_t>(ng);
     after_static += static_cast<std::uint32_t>(m);
+    // Step 3b: the learned static background (sensor frame: its cell is the
+    // return's beam and azimuth).
+    if (model) {
+      std::size_t kept = 0;
+      for (std::size_t k = 0; k < m; ++k) {
+        const std::size_t j = sel[k];
+        const std::size_t i = i0 + j;
+        const bool bg = background_.classify(xs[j], ys[j], std::sqrt(rr[j]), has_r ? in.ring[i] : std::uint16_t{0});
+        sel[kept] = static_cast<std::uint16_t>(j);
+        kept += bg ? 0U : 1U;
+      }
+      m = kept;
+    }
+    after_background += static_cast<std::uint32_t>(m);
     // Step 4: voxel grid (centroid per voxel, leaf 0.1 m by default).
     constexpr std::size_t kAhead = 8;  // table slots requested this many points ahead
     for (std::size_t k = 0; k < m && k < kAhead; ++k) voxel_.prefetch(bx[sel[k]], by[sel[k]], hz[sel[k]]);
@@ -219,6 +240,7 @@ void Preprocessor::filter_points(const PointCloud& in, std::size_t n, Preprocess
   stats.after_range = after_range;
   stats.after_ground = after_ground;
   stats.after_static = after_static;
+  stats.after_background = after_background;
 }
 
 template void Preprocessor::filter_points<kFovFull>(const PointCloud&, std::size_t, PreprocessStats&) noexcept;

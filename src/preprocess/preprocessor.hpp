@@ -10,6 +10,7 @@
 
 #include "core/mounting.hpp"
 #include "core/point_cloud.hpp"
+#include "preprocess/background_model.hpp"
 #include "preprocess/preprocess_config.hpp"
 #include "preprocess/voxel_grid.hpp"
 
@@ -20,7 +21,8 @@ struct PreprocessStats {
   std::uint32_t input = 0;
   std::uint32_t after_range = 0;   // range and field-of-view limits
   std::uint32_t after_ground = 0;  // also after the max_z ceiling
-  std::uint32_t after_static = 0;
+  std::uint32_t after_static = 0;      // after the crop boxes
+  std::uint32_t after_background = 0;  // after the learned background
   std::uint32_t after_voxel = 0;
   std::uint32_t dropped_capacity = 0;  // points ignored because a frame exceeded the reserved capacity
 };
@@ -41,7 +43,11 @@ class Preprocessor {
   void reserve(std::size_t max_points);
   // `in` is in the sensor frame; `out` receives object points in the base frame.
   // `out` must have capacity reserved by the caller; it is never grown here.
-  void process(const PointCloud& in, PointCloud& out, PreprocessStats& stats) noexcept;
+  // `stamp_ns`: the frame's sensor time, for the background model's clocks (0: 10 Hz assumed).
+  void process(const PointCloud& in, PointCloud& out, PreprocessStats& stats, std::int64_t stamp_ns = 0) noexcept;
+
+  BackgroundModel& background() noexcept { return background_; }
+  const BackgroundModel& background() const noexcept { return background_; }
 
   const RigidTransform& sensor_to_base_transform() const noexcept { return tf_; }
   // The ground plane z = a x + b y + c of the last frame (base frame; {0, 0, 0} = flat).
@@ -52,6 +58,7 @@ class Preprocessor {
   PreprocessConfig config_;
   RigidTransform tf_;
   VoxelGrid voxel_;
+  BackgroundModel background_;
   std::size_t max_points_ = 0;
   std::array<double, 3> ground_{0.0, 0.0, 0.0};  // a, b [1], c [m]
 

@@ -1,0 +1,117 @@
+// The learned static background: a model per beam x azimuth cell of the
+// sensor's range image, learned continuously from the frames themselves.
+//
+// Each cell keeps two range modes, each with a net evidence count: a return
+// within the match tolerance of a mode adds to it; a return farther than a
+// mode sees through it and takes from it (a vehicle that has left, the
+// porous part of a crown); a return that matches neither mode takes from
+// both and replaces one whose count has run out (a frequent-items count: a
+// mode present in more than a third of the cell's returns cannot be pushed
+// out by passing traffic). A mode whose count reaches learn_s worth of
+// updates becomes background; one that appeared nearer than the cell's
+// learned background (a vehicle that parks) needs park_s. A return is
+// foreground when it is nearer than the nearest background of its cell and
+// of its neighbour cells in azimuth by more than the margin (max of the base
+// margin, margin_rel of its range and spread_factor times the learned spread
+// of that background mode): swaying crowns and flags learn their spread, and
+// a crown's edge that sways across cells is covered by its neighbours.
+//
+// Cost: every return is classified with one load and one compare against a
+// per-cell threshold; a cell learns from one frame in update_every, so the
+// update is amortised. The tables are allocated once (configure()); nothing
+// is allocated per frame.
+//
+// The model is saved to state_dir/background.bin (save()) and loaded at
+// start (load()); the file names the mounting and the cell layout it was
+// learned with, and a file of another mounting or layout is discarded with a
+// log line (the model relearns).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/background_status.hpp"
+#include "core/mounting.hpp"
+#include "preprocess/background_config.hpp"
+
+namespace rt {
+
+class BackgroundModel {
+ public:
+  BackgroundModel() = default;
+  // (Re)allocates the tables for `c` and forgets what was learned when the
+  // layout or the mounting changed (not per frame).
+  void configure(const BackgroundConfig& c, const MountingConfig& mounting);
+  // Applies the live fields of `c` (thresholds, times) without forgetting.
+  void set_thresholds(const BackgroundConfig& c);
+  bool enabled() const noexcept { return config_.enabled; }
+
+  // Starts a frame stamped `stamp_ns` (sensor time; 0 = unknown: 10 Hz assumed).
+  void begin_frame(std::int64_t stamp_ns) noexcept;
+  // Classifies one return (sensor frame x, y; its range) of beam `ring` and
+  // learns from it when its cell's turn has come: true = background.
+  bool classify(float sx, float sy, float range, std::uint16_t ring) noexcept;
+  // Ends the frame: updates the state and the share of background.
+  void end_frame() noexcept;
+
+  BackgroundStatus status() const noexcept;
+  // The status at host time now (stale when no frame came for stale_s).
+  BackgroundStatus status_at(std::int64_t stamp_ns) const noexcept;
+
+  // Saves to dir/background.bin (written to a temporary file, then renamed).
+  // False, with `error` set, on failure.
+  bool save(const std::string& dir, std::string& error) const;
+  // Loads dir/background.bin. False when absent or discarded; `message` then
+  // says why (empty when there was no file).
+  bool load(const std::string& dir, std::string& message);
+  static std::string file_path(const std::string& dir);
+
+  // Forgets everything (a moved sensor).
+  void reset() noexcept;
+  std::size_t cells() const noexcept { return fg_.size(); }
+  std::size_t learned_cells() const noexcept;
+  std::int64_t frames_seen() const noexcept { return frames_; }
+
+ private:
+  struct Cell {
+    float range[2];            // the two modes [m]; 0 = empty slot
+    float spread[2];           // mean absolute deviation of the mode's returns [m]
+    std::int16_t count[2];     // net evidence [updates]
+    std::uint8_t flags;        // kBg0, kBg1 (mode is background), kPark0, kPark1 (appeared nearer than the background)
+    std::uint8_t pad;
+    std::uint16_t pad2;
+  };
+  static constexpr std::uint8_t kBg[2] = {1, 2};
+  static constexpr std::uint8_t kPark[2] = {4, 8};
+
+  BackgroundConfig config_;
+  MountingConfig mounting_;
+  std::vector<Cell> cells_;
+  std::vector<float> bg_;   // per cell: the nearest background range minus its margin (own cell), +inf none
+  std::vector<float> fg_;   // per cell: min of bg_ over the cell and its azimuth neighbours: a return nearer is foreground
+  int cols_ = 0, rings_ = 0, col_shift_ = 0;
+  float col_scale_ = 0.0F;
+  std::int64_t frames_ = 0;          // frames learned from (kept across restarts)
+  std::int64_t created_ns_ = 0;      // stamp of the first frame learned from
+  std::int64_t last_stamp_ns_ = 0;
+  std::int64_t synthetic_ns_ = 0;
+  double frame_dt_s_ = 0.1;
+  std::uint32_t phase_ = 0;
+  std::uint32_t update_mask_ = 0;
+  std::int16_t learn_updates_ = 0, park_updates_ = 0, count_cap_ = 0;
+  float margin_ = 0.3F, margin_rel_ = 0.01F, spread_factor_ = 3.0F;
+  // Counts of the current frame.
+  std::uint64_t n_returns_ = 0, n_background_ = 0, n_learned_ = 0;
+  double share_ = 0.0, learned_share_ = 0.0;
+  bool ready_ = false;
+
+  void update_cell(std::size_t c, float r) noexcept;
+  void refresh_threshold(std::size_t c) noexcept;
+  void refresh_neighbours(std::size_t c) noexcept;
+  void rebuild_thresholds() noexcept;
+  std::uint32_t column_of(float sx, float sy) const noexcept;
+};
+
+}  // namespace rt

@@ -7,6 +7,8 @@
 
 namespace rt {
 
+// learning: for less than twice learn_s; ready: learned longer (a loaded model
+// counts from when it began); stale: no frame for stale_s.
 enum class BackgroundState : std::uint8_t { kOff = 0, kLearning, kReady, kStale };
 
 inline const char* background_state_name(BackgroundState s) noexcept {

@@ -60,6 +60,7 @@ struct DiagnosticsSnapshot {
   std::uint32_t points_after_range = 0;
   std::uint32_t points_after_ground = 0;
   std::uint32_t points_after_static = 0;
+  std::uint32_t points_after_background = 0;
   std::uint32_t points_after_voxel = 0;
   BackgroundStatus background;  // the learned static background
   std::uint32_t clusters = 0;

@@ -228,6 +228,10 @@ bool DdsPublisher::publish_diagnostics(const DiagnosticsSnapshot& d) noexcept {
   copy_string(msg.config_hash, d.config_hash);
   copy_string(msg.recording_error, d.recording_error);
   msg.reader_refusals = reader_refusals();
+  copy_string(msg.background_state, background_state_name(d.background.state));
+  msg.background_age_s = d.background.age_s;
+  msg.background_share = d.background.share;
+  msg.points_after_background = d.points_after_background;
   const bool ok = dds_write(diagnostics_writer_, &msg) >= 0;
   if (!ok) ++write_errors_;
   return ok;

@@ -417,6 +417,7 @@ void Pipeline::publish_diagnostics(std::int64_t now_ns, SensorState state, const
   d.points_after_ground = ts.last_pre.after_ground;
   d.points_after_static = ts.last_pre.after_static;
   d.points_after_voxel = ts.last_pre.after_voxel;
+  d.points_after_background = ts.last_pre.after_background;
   d.background = ts.last_background;
   if (d.background.state != BackgroundState::kOff && ts.last_background_ns != 0 &&
       static_cast<double>(now_ns - ts.last_background_ns) * 1e-9 > ts.config.preprocess.background.stale_s) {

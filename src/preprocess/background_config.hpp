@@ -18,7 +18,6 @@ struct BackgroundConfig {
   double margin_rel = 0.01;       // [1] and by more than this fraction of its range
   double spread_factor = 3.0;     // [1] and by more than this many times the cell's learned spread
   int update_every = 1;           // [frames] each cell learns from one frame in this many (classification: every frame)
-  double ready_share = 0.8;       // [1] the model is ready when this share of a frame's returns falls in learned cells
   double stale_s = 5.0;           // [s] no frame for this long: the model is stale
   std::string state_dir = "/var/lib/roadside-tracker";  // the model is saved here (systemd StateDirectory=); "" = not saved
   double save_period_s = 600.0;   // [s] saved this often (and at shutdown); 0 = at shutdown only
@@ -34,7 +33,6 @@ struct BackgroundConfig {
     v.field("margin_rel", margin_rel, {.min = 0.0, .max = 0.5, .doc = "and by more than this fraction of its range", .live = true});
     v.field("spread_factor", spread_factor, {.min = 0.0, .max = 20.0, .doc = "and by more than this many times the cell's learned spread (swaying crowns, flags)", .live = true});
     v.field("update_every", update_every, {.unit = "frames", .min = 1, .max = 16, .doc = "each cell learns from one frame in this many; every frame is classified", .live = true});
-    v.field("ready_share", ready_share, {.min = 0.0, .max = 1.0, .doc = "the model is ready when this share of a frame's returns falls in learned cells", .live = true});
     v.field("stale_s", stale_s, {.unit = "s", .min = 0.1, .max = 3600.0, .doc = "no frame for this long: the model is reported stale", .live = true});
     v.field("state_dir", state_dir, {.doc = "directory the model is saved to and loaded from (empty: not saved)"});
     v.field("save_period_s", save_period_s, {.unit = "s", .min = 0.0, .max = 86400.0, .doc = "the model is saved this often and at shutdown (0: at shutdown only)", .live = true});
@@ -42,3 +40,4 @@ struct BackgroundConfig {
 };
 
 }  // namespace rt
+

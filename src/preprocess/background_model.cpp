@@ -72,7 +72,6 @@ void BackgroundModel::configure(const BackgroundConfig& c, const MountingConfig&
     fg_.assign(n, kInf);
     frames_ = 0;
     created_ns_ = 0;
-    ready_ = false;
   }
   set_thresholds(c);
   rebuild_thresholds();
@@ -91,7 +90,6 @@ void BackgroundModel::set_thresholds(const BackgroundConfig& c) {
   while (every < c.update_every) every <<= 1;  // a power of two (a mask per return, no division)
   config_.update_every = every;
   update_mask_ = static_cast<std::uint32_t>(every - 1);
-  config_.ready_share = c.ready_share;
   config_.stale_s = c.stale_s;
   config_.save_period_s = c.save_period_s;
   margin_ = static_cast<float>(c.margin);
@@ -114,7 +112,6 @@ void BackgroundModel::reset() noexcept {
   std::fill(fg_.begin(), fg_.end(), kInf);
   frames_ = 0;
   created_ns_ = 0;
-  ready_ = false;
   share_ = learned_share_ = 0.0;
 }
 
@@ -150,6 +147,12 @@ bool BackgroundModel::classify(float sx, float sy, float range, std::uint16_t ri
   n_learned_ += bg_[c] < kInf ? 1U : 0U;
   if (((col + phase_) & update_mask_) == 0) update_cell(c, range);
   return background;
+}
+
+void BackgroundModel::learn(float sx, float sy, float range, std::uint16_t ring) noexcept {
+  if (ring >= rings_ || !(range > 0.0F)) return;
+  const std::uint32_t col = column_of(sx, sy);
+  if (((col + phase_) & update_mask_) == 0) update_cell(static_cast<std::size_t>(col) * static_cast<std::size_t>(rings_) + ring, range);
 }
 
 void BackgroundModel::update_cell(std::size_t c, float r) noexcept {
@@ -278,7 +281,6 @@ void BackgroundModel::end_frame() noexcept {
   } else {
     share_ = learned_share_ = 0.0;
   }
-  ready_ = n_returns_ > 0 && learned_share_ >= config_.ready_share;
 }
 
 std::size_t BackgroundModel::learned_cells() const noexcept {
@@ -297,7 +299,8 @@ BackgroundStatus BackgroundModel::status_at(std::int64_t stamp_ns) const noexcep
   if (last_stamp_ns_ == 0 || static_cast<double>(stamp_ns - last_stamp_ns_) * 1e-9 > config_.stale_s) {
     s.state = frames_ > 0 ? BackgroundState::kStale : BackgroundState::kLearning;
   } else {
-    s.state = ready_ ? BackgroundState::kReady : BackgroundState::kLearning;
+    // Ready once it has learned for twice learn_s (a loaded model: since it began).
+    s.state = s.age_s >= 2.0 * config_.learn_s ? BackgroundState::kReady : BackgroundState::kLearning;
   }
   return s;
 }

@@ -53,6 +53,9 @@ class BackgroundModel {
   // Classifies one return (sensor frame x, y; its range) of beam `ring` and
   // learns from it when its cell's turn has come: true = background.
   bool classify(float sx, float sy, float range, std::uint16_t ring) noexcept;
+  // Learns from a return that is not classified (the ground: a vehicle that
+  // stops on the road is nearer than the road's background, so it needs park_s).
+  void learn(float sx, float sy, float range, std::uint16_t ring) noexcept;
   // Ends the frame: updates the state and the share of background.
   void end_frame() noexcept;
 
@@ -105,7 +108,6 @@ class BackgroundModel {
   // Counts of the current frame.
   std::uint64_t n_returns_ = 0, n_background_ = 0, n_learned_ = 0;
   double share_ = 0.0, learned_share_ = 0.0;
-  bool ready_ = false;
 
   void update_cell(std::size_t c, float r) noexcept;
   void refresh_threshold(std::size_t c) noexcept;

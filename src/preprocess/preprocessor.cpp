@@ -128,6 +128,7 @@ void Preprocessor::filter_points(const PointCloud& in, std::size_t n, Preprocess
   alignas(16) float px[kBlock], py[kBlock], pz[kBlock];  // the tail block's padded input
   alignas(16) float bx[kBlock], by[kBlock], bz[kBlock], hz[kBlock], rr[kBlock];
   alignas(16) std::int32_t keep_ground[kBlock];
+  alignas(16) std::int32_t in_view[kBlock];  // within the range and field-of-view limits
   std::uint16_t sel[kBlock];
   std::uint32_t after_range = 0, after_ground = 0, after_static = 0, after_background = 0;
   const bool model = background_.enabled();
@@ -179,8 +180,18 @@ void Preprocessor::filter_points(const PointCloud& in, std::size_t n, Preprocess
       hz[j] = h;
       bz[j] = z;
       keep_ground[j] = ok & above;
+      in_view[j] = ok;
       nr += ok;
       ng += ok & above;
+    }
+    // The ground's returns within range teach the background model (a vehicle
+    // that stops on the road is then nearer than the road's background).
+    if (model) {
+      for (std::size_t j = 0; j < len; ++j) {
+        if (keep_ground[j] != 0 || in_view[j] == 0) continue;
+        const std::size_t i = i0 + j;
+        background_.learn(xs[j], ys[j], std::sqrt(rr[j]), has_r ? in.ring[i] : std::uint16_t{0});
+      }
     }
     // The points above the ground, in input order (branch-free compaction).
     std::size_t m = 0;

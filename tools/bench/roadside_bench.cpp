@@ -452,6 +452,75 @@ Json comparison_json(const Comparison& c) {
              {{"match_radius_m", kMatchRadius}, {"box_centre_m", kCentreTol}, {"box_dims_m", kDimTol}, {"cylinder_centre_m", kCylinderTol}}}}}};
 }
 
+// --- the learned background's cost ---------------------------------------------
+
+// Preprocess with the background model on and off, on the same frames (the
+// stream's sensor time going on), one after the other: the difference is the
+// model's per-frame cost. Allocations counted on the model-on loop after the
+// warm-up; the model's tables are its memory.
+Json measure_background(const rt::DaemonConfig& config, const FrameStore& store, const Options& opt) {
+  const std::size_t max_points = std::max<std::size_t>(store.max_points, 1024);
+  rt::PreprocessConfig on = config.preprocess, off = config.preprocess;
+  on.background.enabled = true;
+  on.background.state_dir.clear();
+  off.background.enabled = false;
+  rt::Preprocessor pre_on(config.mounting, on, max_points), pre_off(config.mounting, off, max_points);
+  rt::PointCloud out;
+  out.reserve(max_points);
+  rt::PreprocessStats st;
+  const std::size_t k = store.frames.size();
+  const std::int64_t t0 = store.frames.front().stamp_ns;
+  std::vector<double> ms_on, ms_off;
+  ms_on.reserve(static_cast<std::size_t>(opt.frames));
+  ms_off.reserve(static_cast<std::size_t>(opt.frames));
+  std::uint64_t allocs = 0;
+  double points = 0, share = 0;
+  for (int j = 0; j < opt.warmup + opt.frames; ++j) {
+    const rt::Frame& f = store.frames[static_cast<std::size_t>(j) % k];
+    const std::int64_t stamp = t0 + static_cast<std::int64_t>(j) * store.period_ns;
+    const auto a = std::chrono::steady_clock::now();
+    pre_off.process(f.points, out, st, stamp);
+    const auto b = std::chrono::steady_clock::now();
+    const std::uint64_t a0 = rt::bench::thread_allocations();
+    pre_on.process(f.points, out, st, stamp);
+    const std::uint64_t a1 = rt::bench::thread_allocations();
+    const auto c = std::chrono::steady_clock::now();
+    if (j < opt.warmup) continue;
+    ms_off.push_back(ms_between(a, b));
+    ms_on.push_back(ms_between(b, c));
+    allocs += a1 - a0;
+    points += static_cast<double>(f.points.size());
+    share += pre_on.background().status().share;
+  }
+  const double n = std::max(1.0, static_cast<double>(opt.frames));
+  const rt::BackgroundStatus bs = pre_on.background().status();
+  Json j;
+  j["points_in"] = points / n;
+  j["preprocess_off_ms_p50"] = percentile(ms_off, 50);
+  j["preprocess_on_ms_p50"] = percentile(ms_on, 50);
+  j["cost_ms_p50"] = percentile(ms_on, 50) - percentile(ms_off, 50);
+  j["preprocess_on_ms_p99"] = percentile(ms_on, 99);
+  j["allocs_per_frame"] = static_cast<double>(allocs) / n;
+  j["memory_bytes"] = bs.memory_bytes;
+  j["background_share_mean"] = share / n;
+  j["state"] = rt::background_state_name(bs.state);
+  return j;
+}
+
+void print_background(const std::vector<Json>& rows) {
+  std::printf("\nLearned background (preprocess.background), preprocess with the model on and off on the same frames:\n"
+              "%-5s %8s | %10s %10s %10s %10s | %9s %9s | %8s %-8s\n", "name", "points", "off p50", "on p50", "cost p50",
+              "on p99", "allocs/f", "memory MB", "bg share", "state");
+  for (const Json& r : rows) {
+    const Json& b = r["background"];
+    std::printf("%-5s %8.0f | %10.3f %10.3f %10.3f %10.3f | %9.2f %9.2f | %8.3f %-8s\n", r["name"].get<std::string>().c_str(),
+                b["points_in"].get<double>(), b["preprocess_off_ms_p50"].get<double>(), b["preprocess_on_ms_p50"].get<double>(),
+                b["cost_ms_p50"].get<double>(), b["preprocess_on_ms_p99"].get<double>(), b["allocs_per_frame"].get<double>(),
+                static_cast<double>(b["memory_bytes"].get<std::size_t>()) / 1e6, b["background_share_mean"].get<double>(),
+                b["state"].get<std::string>().c_str());
+  }
+}
+
 // --- one scenario --------------------------------------------------------------
 
 Json run_scenario(const ScenarioDef& def, const rt::DaemonConfig& config, const Options& opt, rt::DdsPublisher& pub,
@@ -477,6 +546,7 @@ Json run_scenario(const ScenarioDef& def, const rt::DaemonConfig& config, const 
   for (int r = 0; r < opt.repeat; ++r) runs.push_back(run_stages(config, store, opt, pub));
   const double rss_peak_mb = static_cast<double>(proc_status_kb("VmHWM")) / 1024.0;
   const Comparison cmp = compare_with_pcl(config, store, opt.pcl_frames);
+  const Json background = measure_background(config, store, opt);
 
   auto med = [&](auto get) {
     std::vector<double> v;
@@ -498,6 +568,7 @@ Json run_scenario(const ScenarioDef& def, const rt::DaemonConfig& config, const 
   j["points_object"] = med([](const RunResult& r) { return r.points_object; });
   j["clusters"] = med([](const RunResult& r) { return r.clusters; });
   j["detections"] = med([](const RunResult& r) { return r.detections; });
+  j["background"] = background;
   j["tracks"] = med([](const RunResult& r) { return r.tracks; });
   Json stages;
   for (std::size_t s = 0; s < kStages; ++s) {
@@ -721,9 +792,11 @@ int main(int argc, char** argv) {
     for (const Json& j : rows) (j["name"].get<std::string>()[0] == 'P' ? pts : objs).push_back(j);
     print_scaling("Cost against points per frame (20 objects):", pts);
     print_scaling("Cost against objects (one E1R-class sensor):", objs);
+    print_background(rows);
   } else {
     print_table(rows, opt.pcl_frames > 0);
     print_stage_percentiles(rows, opt.repeat);
+    print_background(rows);
   }
   if (opt.pcl_frames > 0) print_agreement(rows);
 

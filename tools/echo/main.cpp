@@ -53,9 +53,10 @@ std::string diagnostics_json(const roadside_Diagnostics& d) {
                 "\"frames_assembled\":%llu,\"frames_incomplete\":%llu,\"frames_processed\":%llu,\"frames_shed\":%llu,"
                 "\"deadline_misses\":%llu,\"deadline_ms\":%.1f,\"stages\":{%s},"
                 "\"end_to_end\":{\"last_ms\":%.3f,\"mean_ms\":%.3f,\"p99_ms\":%.3f},"
-                "\"points\":{\"input\":%u,\"after_range\":%u,\"after_ground\":%u,\"after_static\":%u,\"after_voxel\":%u},"
+                "\"points\":{\"input\":%u,\"after_range\":%u,\"after_ground\":%u,\"after_static\":%u,\"after_background\":%u,\"after_voxel\":%u},"
                 "\"clusters\":%u,\"tracks\":%u,\"tracks_confirmed\":%u,\"tracks_tentative\":%u,\"cpu_percent\":%.2f,\"rss_bytes\":%llu,\"uptime_s\":%.1f,"
-                "\"version\":\"%s\",\"config_hash\":\"%s\",\"recording_error\":\"%s\",\"reader_refusals\":%llu}}",
+                "\"version\":\"%s\",\"config_hash\":\"%s\",\"recording_error\":\"%s\",\"reader_refusals\":%llu,"
+                "\"background\":{\"state\":\"%s\",\"age_s\":%.1f,\"share\":%.4f}}}",
                 d.sensor_id, static_cast<double>(d.stamp_ns) * 1e-9, state_name(d.sensor_state), d.sensor_detail,
                 static_cast<unsigned long long>(d.packets_received), static_cast<unsigned long long>(d.packets_dropped),
                 static_cast<unsigned long long>(d.packets_refused), refusals.c_str(),
@@ -63,9 +64,10 @@ std::string diagnostics_json(const roadside_Diagnostics& d) {
                 static_cast<unsigned long long>(d.frames_processed), static_cast<unsigned long long>(d.frames_shed),
                 static_cast<unsigned long long>(d.deadline_misses), d.deadline_ms, stages.c_str(), d.end_to_end.last_ms,
                 d.end_to_end.mean_ms, d.end_to_end.p99_ms, d.points_input, d.points_after_range,
-                d.points_after_ground, d.points_after_static, d.points_after_voxel, d.clusters, d.tracks,
+                d.points_after_ground, d.points_after_static, d.points_after_background, d.points_after_voxel, d.clusters, d.tracks,
                 d.tracks_confirmed, d.tracks_tentative, d.cpu_percent, static_cast<unsigned long long>(d.rss_bytes), d.uptime_s,
-                d.version, d.config_hash, d.recording_error, static_cast<unsigned long long>(d.reader_refusals));
+                d.version, d.config_hash, d.recording_error, static_cast<unsigned long long>(d.reader_refusals),
+                d.background_state, d.background_age_s, d.background_share);
   return buf;
 }
 

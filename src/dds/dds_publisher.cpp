@@ -234,6 +234,10 @@ bool DdsPublisher::publish_diagnostics(const DiagnosticsSnapshot& d) noexcept {
     cases[i].count = d.measurement_cases[i];
   }
   msg.measurement_cases = {kNumMeasurementCases, kNumMeasurementCases, cases, false};
+  copy_string(msg.background_state, background_state_name(d.background.state));
+  msg.background_age_s = d.background.age_s;
+  msg.background_share = d.background.share;
+  msg.points_after_background = d.points_after_background;
   const bool ok = dds_write(diagnostics_writer_, &msg) >= 0;
   if (!ok) ++write_errors_;
   return ok;

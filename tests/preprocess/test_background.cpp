@@ -117,6 +117,7 @@ TEST_CASE("background: static structure is learned while traffic passes, the tra
   rt::sim::Simulator sim(sc);
   sim.set_keep_points(true);
   rt::BackgroundConfig bc;
+  bc.enabled = true;
   bc.state_dir.clear();
   rt::BackgroundModel model;
   model.configure(bc, sc.mounting);
@@ -161,6 +162,7 @@ TEST_CASE("background: a vehicle parked longer than park_s becomes background", 
   rt::sim::Simulator sim(sc);
   sim.set_keep_points(true);
   rt::BackgroundConfig bc;
+  bc.enabled = true;
   bc.learn_s = 4.0;
   bc.park_s = 10.0;
   rt::BackgroundModel model;
@@ -192,6 +194,7 @@ TEST_CASE("background: a saved model is used from the first frame, a moved senso
   const std::string dir = temp_dir();
   rt::PreprocessConfig pc;
   pc.fov_deg = 360.0;
+  pc.background.enabled = true;
   pc.background.state_dir = dir;
   rt::sim::FrameRender fr;
   SensorFrame f;

@@ -51,6 +51,7 @@ TEST_CASE("background: the real Ouster captures are background after learning", 
     rt::MountingConfig m;  // the captures' mounting is not known: the default; every return counts
     rt::PreprocessConfig pc;
     pc.fov_deg = 360.0;
+    pc.background.enabled = true;
     pc.background.state_dir.clear();
     rt::Preprocessor pre(m, pc, 300000);
     rt::PointCloud out;

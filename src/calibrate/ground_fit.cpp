@@ -27,8 +27,10 @@ void orient(Plane& p) {
   }
 }
 
-// The hemisphere the hint asks for: the sign of n_z (n_z = cos p cos r).
-bool hint_accepts(const Plane& p, const GroundFitOptions& o) {
+// Within the tilt limit of the sensor's z axis, and in the hemisphere the hint
+// asks for: the sign of n_z (n_z = cos p cos r).
+bool attitude_accepts(const Plane& p, const GroundFitOptions& o) {
+  if (std::abs(p.n[2]) < std::cos(o.max_tilt_deg * kDeg)) return false;
   if (!o.roll_hint_deg) return true;
   const bool upright = std::abs(wrap_deg(*o.roll_hint_deg)) < 90.0;
   return upright ? p.n[2] > 0.0 : p.n[2] < 0.0;
@@ -117,7 +119,7 @@ std::optional<FramePlane> fit_frame_plane(const PointCloud& pc, const GroundFitO
     h.n = {n.x(), n.y(), n.z()};
     h.d = -n.dot(pa);
     orient(h);
-    if (h.d < o.min_height_m || !hint_accepts(h, o)) continue;
+    if (h.d < o.min_height_m || !attitude_accepts(h, o)) continue;
     double cost = 0;
     std::size_t below = 0;
     for (std::size_t i : sample) {
@@ -157,80 +159,120 @@ std::optional<FramePlane> fit_frame_plane(const PointCloud& pc, const GroundFitO
     band = std::clamp(3.0 * rms, o.refine_min_band_m, o.inlier_band_m);
   }
   const double need = std::max(static_cast<double>(o.min_inliers), o.min_inlier_fraction * static_cast<double>(cand.size()));
-  if (static_cast<double>(in.size()) < need || plane.d < o.min_height_m || !hint_accepts(plane, o)) {
+  if (static_cast<double>(in.size()) < need || plane.d < o.min_height_m || !attitude_accepts(plane, o)) {
     if (rej) ++rej->no_ground;
     return std::nullopt;
   }
   return FramePlane{.plane = plane, .inliers = in.size(), .rms_m = rms};
 }
 
-GroundLeveller::GroundLeveller(GroundFitOptions options) : o_(std::move(options)) {
-  const std::size_t ranges = o_.range_edges_m.size() > 1 ? o_.range_edges_m.size() - 1 : 1;
-  sectors_.resize(static_cast<std::size_t>(std::max(o_.azimuth_sectors, 1)) * ranges);
-}
+GroundLeveller::GroundLeveller(GroundFitOptions options) : o_(std::move(options)) {}
 
 int GroundLeveller::sector_of(double xv, double yv) const {
   const int na = std::max(o_.azimuth_sectors, 1);
   const double w = 360.0 / na;
   // Sector k is centred on -180 + k w: sector na/2 is centred straight ahead.
   const double az = std::fmod(std::atan2(yv, xv) / kDeg + 180.0 + w / 2.0 + 360.0, 360.0);  // [0, 360)
-  int ka = static_cast<int>(az / w);
-  ka = std::clamp(ka, 0, na - 1);
+  const int ka = std::clamp(static_cast<int>(az / w), 0, na - 1);
   const double r = std::hypot(xv, yv);
   const auto& e = o_.range_edges_m;
-  int kr = -1;
   for (std::size_t j = 0; j + 1 < e.size(); ++j) {
-    if (r >= e[j] && r < e[j + 1]) kr = static_cast<int>(j);
+    if (r >= e[j] && r < e[j + 1]) return static_cast<int>(j) * na + ka;
   }
-  if (kr < 0) return -1;
-  return kr * na + ka;
+  return -1;
 }
 
-bool GroundLeveller::add_frame(const PointCloud& pc) {
-  ++frames_;
-  const auto fp = fit_frame_plane(pc, o_, &rejected_, o_.seed + static_cast<std::uint32_t>(frames_));
-  if (!fp) return false;
-  planes_.push_back(*fp);
+GroundLeveller::Kept GroundLeveller::keep(const PointCloud& pc, const FramePlane& fp) const {
+  Kept k;
+  k.fp = fp;
+  const std::size_t ranges = o_.range_edges_m.size() > 1 ? o_.range_edges_m.size() - 1 : 1;
+  k.sectors.resize(static_cast<std::size_t>(std::max(o_.azimuth_sectors, 1)) * ranges);
   // Residuals against this frame's own plane: the flatness of the ground, not the shake.
-  const RigidTransform view = sensor_to_base(mounting_from_plane(fp->plane, 0.0));
-  Moments mo;
-  const double band = std::clamp(3.0 * fp->rms_m, o_.refine_min_band_m, o_.inlier_band_m);
+  const RigidTransform view = sensor_to_base(mounting_from_plane(fp.plane, 0.0));
+  const double band = std::clamp(3.0 * fp.rms_m, o_.refine_min_band_m, o_.inlier_band_m);
   const double r2min = o_.min_range_m * o_.min_range_m, r2max = o_.max_range_m * o_.max_range_m;
+  std::size_t nth = 0;
   for (std::size_t i = 0; i < pc.size(); ++i) {
     const double x = pc.x[i], y = pc.y[i], z = pc.z[i];
     const double r2 = x * x + y * y + z * z;
     if (!(r2 >= r2min && r2 <= r2max)) continue;
-    const double e = fp->plane.distance(x, y, z);
+    const double e = fp.plane.distance(x, y, z);
+    if (std::abs(e) > std::max(band, o_.sector_band_m)) continue;
+    const auto pv = view.apply(x, y, z);
     if (std::abs(e) <= band) {
+      auto& mo = k.mo;
       mo.n += 1;
       mo.s[0] += x, mo.s[1] += y, mo.s[2] += z;
       mo.ss[0] += x * x, mo.ss[1] += x * y, mo.ss[2] += x * z, mo.ss[3] += y * y, mo.ss[4] += y * z, mo.ss[5] += z * z;
+      if (nth++ % 16 == 0) k.ground_r.push_back(static_cast<float>(std::hypot(pv[0], pv[1])));
+      const double az = std::atan2(pv[1], pv[0]) / kDeg + 180.0;  // [0, 360]
+      ++k.az_bins[static_cast<std::size_t>(std::clamp(static_cast<int>(az / 10.0), 0, 35))];
     }
     if (std::abs(e) > o_.sector_band_m) continue;
-    const auto pv = view.apply(x, y, z);
-    const int k = sector_of(pv[0], pv[1]);
-    if (k < 0) continue;
-    auto& s = sectors_[static_cast<std::size_t>(k)];
-    ++s.n;
-    s.sum += e;
-    s.sum2 += e * e;
+    const int s = sector_of(pv[0], pv[1]);
+    if (s < 0) continue;
+    auto& ss = k.sectors[static_cast<std::size_t>(s)];
+    ++ss.n;
+    ss.sum += e;
+    ss.sum2 += e * e;
   }
-  moments_.push_back(mo);
-  return true;
+  return k;
+}
+
+bool GroundLeveller::add_frame(const PointCloud& pc) {
+  ++frames_;
+  const auto seed = o_.seed + static_cast<std::uint32_t>(frames_);
+  bool any = false;
+  for (int h = 0; h < 2; ++h) {
+    GroundFitOptions o = o_;
+    if (o_.roll_hint_deg) {
+      // Only the hinted hemisphere.
+      if ((std::abs(wrap_deg(*o_.roll_hint_deg)) >= 90.0) != (h == 1)) continue;
+    } else {
+      o.roll_hint_deg = h == 0 ? 0.0 : 180.0;
+    }
+    const auto fp = fit_frame_plane(pc, o, &rejected_[h], seed);
+    if (!fp) continue;
+    kept_[h].push_back(keep(pc, *fp));
+    any = true;
+  }
+  return any;
 }
 
 LevelResult GroundLeveller::result() const {
   LevelResult r;
   r.frames = frames_;
-  r.rejected = rejected_;
   r.mounting.yaw_deg = o_.yaw_deg;
-  if (planes_.empty()) {
-    r.reason = frames_ == 0 ? "no frames"
-                            : "no ground plane in any of " + std::to_string(frames_) + " frames (" +
-                                  std::to_string(rejected_.too_few_points) + " with too few returns in range, " +
-                                  std::to_string(rejected_.no_ground) +
-                                  " with no plane below the sensor holding enough returns with little beyond it)";
+  // The hemisphere with the more ground points (with a hint, the hinted one).
+  std::size_t support[2] = {0, 0};
+  for (int h = 0; h < 2; ++h) {
+    for (const auto& k : kept_[h]) support[h] += k.fp.inliers;
+  }
+  const int h = support[1] > support[0] ? 1 : 0;
+  const auto& kept = kept_[h];
+  r.rejected = rejected_[h];
+  if (o_.roll_hint_deg && kept.empty()) r.rejected = rejected_[std::abs(wrap_deg(*o_.roll_hint_deg)) >= 90.0 ? 1 : 0];
+  if (kept.empty()) {
+    char buf[400];
+    std::snprintf(buf, sizeof buf,
+                  "no ground plane in any of %zu frames (%zu with fewer than %zu returns in range; %zu with no plane at least "
+                  "%.1f m below the sensor, within %.0f deg of its z axis%s, holding %.0f %% of the returns in range with at "
+                  "most %.0f %% of them beyond it)",
+                  frames_, r.rejected.too_few_points, o_.min_inliers, r.rejected.no_ground, o_.min_height_m, o_.max_tilt_deg,
+                  o_.roll_hint_deg ? (std::abs(wrap_deg(*o_.roll_hint_deg)) >= 90.0 ? " pointing down (roll hint)" : " pointing up (roll hint)") : "",
+                  100.0 * o_.min_inlier_fraction, 100.0 * o_.max_below_fraction);
+    r.reason = frames_ == 0 ? "no frames" : buf;
     return r;
+  }
+  const auto& other = kept_[1 - h];
+  if (!other.empty()) {
+    r.opposite_frames = other.size();
+    r.opposite_points = support[1 - h];
+    std::vector<double> hs;
+    for (const auto& k : other) hs.push_back(k.fp.plane.d);
+    std::nth_element(hs.begin(), hs.begin() + static_cast<std::ptrdiff_t>(hs.size() / 2), hs.end());
+    r.opposite_height_m = hs[hs.size() / 2];
+    r.ambiguous = 4 * support[1 - h] >= support[h];
   }
   // Median of each component, then drop the frames far from it.
   auto median = [](std::vector<double> v) {
@@ -238,68 +280,98 @@ LevelResult GroundLeveller::result() const {
     return v[v.size() / 2];
   };
   std::array<std::vector<double>, 4> comp;
-  for (const auto& f : planes_) {
-    for (int j = 0; j < 3; ++j) comp[static_cast<std::size_t>(j)].push_back(f.plane.n[static_cast<std::size_t>(j)]);
-    comp[3].push_back(f.plane.d);
+  for (const auto& k : kept) {
+    for (std::size_t j = 0; j < 3; ++j) comp[j].push_back(k.fp.plane.n[j]);
+    comp[3].push_back(k.fp.plane.d);
   }
   Eigen::Vector3d med_n(median(comp[0]), median(comp[1]), median(comp[2]));
   med_n.normalize();
   const double med_d = median(comp[3]);
   std::vector<double> ang, dd;
-  for (const auto& f : planes_) {
-    ang.push_back(std::acos(std::clamp(med_n.dot(Eigen::Vector3d(f.plane.n[0], f.plane.n[1], f.plane.n[2])), -1.0, 1.0)));
-    dd.push_back(std::abs(f.plane.d - med_d));
+  for (const auto& k : kept) {
+    const auto& n = k.fp.plane.n;
+    ang.push_back(std::acos(std::clamp(med_n.dot(Eigen::Vector3d(n[0], n[1], n[2])), -1.0, 1.0)));
+    dd.push_back(std::abs(k.fp.plane.d - med_d));
   }
   const double ang_lim = std::max(3.0 * 1.4826 * median(ang), 0.5 * kDeg);
   const double d_lim = std::max(3.0 * 1.4826 * median(dd), 0.05);
   Eigen::Vector3d sum_n = Eigen::Vector3d::Zero();
   double sum_d = 0;
-  std::vector<std::size_t> keep;
-  for (std::size_t i = 0; i < planes_.size(); ++i) {
+  std::vector<std::size_t> use;
+  for (std::size_t i = 0; i < kept.size(); ++i) {
     if (ang[i] > ang_lim || dd[i] > d_lim) {
       ++r.frames_outliers;
       continue;
     }
-    keep.push_back(i);
-    const auto& p = planes_[i].plane;
+    use.push_back(i);
+    const auto& p = kept[i].fp.plane;
     sum_n += Eigen::Vector3d(p.n[0], p.n[1], p.n[2]);
     sum_d += p.d;
   }
+  const std::size_t eligible = frames_ - std::min(frames_, r.rejected.too_few_points);
+  if (static_cast<double>(use.size()) < o_.min_frame_fraction * static_cast<double>(eligible)) {
+    char buf[300];
+    std::snprintf(buf, sizeof buf,
+                  "no stable ground: a plane agreeing with the others in only %zu of the %zu frames with enough returns "
+                  "(%zu without a plane, %zu far from the median plane; %.0f %% needed)",
+                  use.size(), eligible, r.rejected.no_ground, r.frames_outliers, 100.0 * o_.min_frame_fraction);
+    r.reason = buf;
+    r.frames_fitted = use.size();
+    return r;
+  }
   const Eigen::Vector3d n = sum_n.normalized();
   r.plane.n = {n.x(), n.y(), n.z()};
-  r.plane.d = sum_d / static_cast<double>(keep.size());
+  r.plane.d = sum_d / static_cast<double>(use.size());
   r.mounting = mounting_from_plane(r.plane, o_.yaw_deg);
-  r.frames_fitted = keep.size();
-  // Residuals and the spread of the kept frames.
+  r.frames_fitted = use.size();
+  // Residuals, the spread of the kept frames and the sectors.
+  const std::size_t ranges = o_.range_edges_m.size() > 1 ? o_.range_edges_m.size() - 1 : 1;
+  const int na = std::max(o_.azimuth_sectors, 1);
+  std::vector<SectorSums> sectors(static_cast<std::size_t>(na) * ranges);
+  std::vector<float> radii;
+  std::array<std::size_t, 36> az_bins{};
   double s2_own = 0, s2_comb = 0, nn = 0, vh = 0, vr = 0, vp = 0;
-  for (std::size_t i : keep) {
-    const auto& f = planes_[i];
-    const auto& mo = moments_[i];
-    const auto m = mounting_from_plane(f.plane, o_.yaw_deg);
+  for (std::size_t i : use) {
+    const auto& k = kept[i];
+    const auto m = mounting_from_plane(k.fp.plane, o_.yaw_deg);
     vh += (m.height - r.mounting.height) * (m.height - r.mounting.height);
     vr += std::pow(wrap_deg(m.roll_deg - r.mounting.roll_deg), 2);
     vp += (m.pitch_deg - r.mounting.pitch_deg) * (m.pitch_deg - r.mounting.pitch_deg);
-    r.ground_points += f.inliers;
-    s2_own += f.rms_m * f.rms_m * static_cast<double>(f.inliers);
-    // sum (n.p + d)^2 over the frame's inliers from their moments.
+    r.ground_points += k.fp.inliers;
+    s2_own += k.fp.rms_m * k.fp.rms_m * static_cast<double>(k.fp.inliers);
+    // sum (n.p + d)^2 over the frame's inliers, from their moments.
     const auto& q = r.plane.n;
+    const auto& mo = k.mo;
     const double quad = q[0] * q[0] * mo.ss[0] + 2 * q[0] * q[1] * mo.ss[1] + 2 * q[0] * q[2] * mo.ss[2] +
                         q[1] * q[1] * mo.ss[3] + 2 * q[1] * q[2] * mo.ss[4] + q[2] * q[2] * mo.ss[5];
     const double lin = q[0] * mo.s[0] + q[1] * mo.s[1] + q[2] * mo.s[2];
     s2_comb += quad + 2 * r.plane.d * lin + r.plane.d * r.plane.d * mo.n;
     nn += mo.n;
+    for (std::size_t s = 0; s < sectors.size(); ++s) {
+      sectors[s].n += k.sectors[s].n;
+      sectors[s].sum += k.sectors[s].sum;
+      sectors[s].sum2 += k.sectors[s].sum2;
+    }
+    radii.insert(radii.end(), k.ground_r.begin(), k.ground_r.end());
+    for (std::size_t b = 0; b < az_bins.size(); ++b) az_bins[b] += k.az_bins[b];
   }
-  const double k = static_cast<double>(keep.size());
-  r.height_sd_m = std::sqrt(vh / k);
-  r.roll_sd_deg = std::sqrt(vr / k);
-  r.pitch_sd_deg = std::sqrt(vp / k);
+  std::size_t az_total = 0;
+  for (auto c : az_bins) az_total += c;
+  for (auto c : az_bins) r.ground_azimuth_span_deg += (200 * c >= az_total && c > 0) ? 10.0 : 0.0;
+  const double cnt = static_cast<double>(use.size());
+  r.height_sd_m = std::sqrt(vh / cnt);
+  r.roll_sd_deg = std::sqrt(vr / cnt);
+  r.pitch_sd_deg = std::sqrt(vp / cnt);
   r.ground_rms_m = std::sqrt(s2_own / std::max<double>(static_cast<double>(r.ground_points), 1.0));
   r.ground_rms_combined_m = std::sqrt(std::max(s2_comb, 0.0) / std::max(nn, 1.0));
-  // Sectors (summed over every fitted frame, outliers included: their residual is against their own plane).
-  const int na = std::max(o_.azimuth_sectors, 1);
+  if (!radii.empty()) {
+    std::sort(radii.begin(), radii.end());
+    r.ground_r50_m = radii[radii.size() / 2];
+    r.ground_r90_m = radii[std::min(radii.size() - 1, radii.size() * 9 / 10)];
+  }
   const double w = 360.0 / na;
-  for (std::size_t s = 0; s < sectors_.size(); ++s) {
-    const auto& ss = sectors_[s];
+  for (std::size_t s = 0; s < sectors.size(); ++s) {
+    const auto& ss = sectors[s];
     if (ss.n == 0) continue;
     SectorResidual sr;
     const int ka = static_cast<int>(s) % na, kr = static_cast<int>(s) / na;
@@ -312,6 +384,16 @@ LevelResult GroundLeveller::result() const {
     sr.rms_m = std::sqrt(ss.sum2 / static_cast<double>(ss.n));
     sr.enough = ss.n >= o_.sector_min_points;
     r.sectors.push_back(sr);
+  }
+  if (r.ground_r90_m < o_.warn_extent_m) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "the plane reaches only %.1f m from the pole (90 %% of its points): a near-field scene "
+                  "(a room's floor or ceiling, a table?): check that it is the ground", r.ground_r90_m);
+    r.warnings.emplace_back(buf);
+  }
+  if (r.ambiguous) {
+    r.warnings.emplace_back("the other hemisphere holds a plane too (a ceiling over a floor, or the other way round): pass the "
+                            "configured roll (--roll-hint, --config) to choose");
   }
   r.ok = true;
   return r;
@@ -329,9 +411,15 @@ std::string level_report_yaml(const LevelResult& r, const std::string& source, c
                 r.frames, r.frames_fitted, r.frames_outliers, r.rejected.no_ground + r.rejected.too_few_points,
                 r.rejected.too_few_points);
   s << buf;
+  for (const auto& w : r.warnings) s << "# WARNING: " << w << "\n";
+  if (r.opposite_frames > 0) {
+    std::snprintf(buf, sizeof buf, "# the other hemisphere: a plane %.3f m from the sensor with %zu points in %zu frames\n",
+                  r.opposite_height_m, r.opposite_points, r.opposite_frames);
+    s << buf;
+  }
   s << "# yaw is not observable from the ground: yaw_deg is the configured value, kept\n";
   s << "mounting:\n";
-  std::snprintf(buf, sizeof buf, "  height: %.3f\n  roll_deg: %.3f\n  pitch_deg: %.3f\n  yaw_deg: %.3f\n", r.mounting.height,
+  std::snprintf(buf, sizeof buf, "  height: %.4f\n  roll_deg: %.4f\n  pitch_deg: %.4f\n  yaw_deg: %.4f\n", r.mounting.height,
                 r.mounting.roll_deg, r.mounting.pitch_deg, r.mounting.yaw_deg);
   s << buf;
   s << "# levelling:\n";
@@ -340,6 +428,12 @@ std::string level_report_yaml(const LevelResult& r, const std::string& source, c
   s << buf;
   std::snprintf(buf, sizeof buf, "#   ground_rms_combined_m: %.4f    # inliers to the combined plane (adds shake)\n",
                 r.ground_rms_combined_m);
+  s << buf;
+  std::snprintf(buf, sizeof buf, "#   ground_extent_m: {r50: %.1f, r90: %.1f}    # horizontal distance from the pole's foot of half / 90 %% of the ground points\n",
+                r.ground_r50_m, r.ground_r90_m);
+  s << buf;
+  std::snprintf(buf, sizeof buf, "#   ground_azimuth_span_deg: %.0f    # 10 deg bins of the view holding 0.5 %% of the ground points or more\n",
+                r.ground_azimuth_span_deg);
   s << buf;
   std::snprintf(buf, sizeof buf, "#   frame_spread: {height_m: %.4f, roll_deg: %.4f, pitch_deg: %.4f}    # sd of the per-frame fits\n",
                 r.height_sd_m, r.roll_sd_deg, r.pitch_sd_deg);

@@ -15,7 +15,12 @@
 // above (an upright sensor under a ceiling sees the same plane as an upside-down
 // one over a floor): a roll hint (the configured roll) picks the hemisphere,
 // |roll| < 90 (sensor's z axis up) or |roll| > 90 (upside down). Without a hint
-// the plane with the most support that has almost nothing beyond it wins.
+// both hemispheres are fitted: the one with the more support wins, and when
+// the other holds a plane too (a room: floor and ceiling) the result says so.
+//
+// A ground is a plane at least min_height below the sensor, within max_tilt of
+// the sensor's z axis (up or down), holding min_inlier_fraction of the returns
+// in range, with at most max_below_fraction of them beyond it.
 #pragma once
 
 #include <array>
@@ -37,11 +42,18 @@ struct GroundFitOptions {
   int iterations = 400;              // MSAC hypotheses a frame
   double inlier_band_m = 0.12;       // MSAC inlier distance
   double refine_min_band_m = 0.04;   // least-squares band: 3 x RMS clamped to [min, inlier_band]
-  double min_height_m = 0.3;         // a plane nearer the sensor is not the ground
+  double min_height_m = 1.0;         // a plane nearer the sensor is not the ground (a bench, a table, a roof)
+  double max_tilt_deg = 50.0;        // angle of the ground's normal from the sensor's z axis (+ or -)
   double below_margin_m = 0.5;       // returns this far beyond the plane count as "below the ground"
   double max_below_fraction = 0.05;  // a ground has at most this fraction of returns below it
   double min_inlier_fraction = 0.05; // of the sampled points, for a frame's plane to count
   std::size_t min_inliers = 200;
+  // The combined plane must agree with (be found in) this fraction of the
+  // frames that had enough returns: a ground does not come and go.
+  double min_frame_fraction = 0.5;
+  // A ground whose 90th-percentile distance from the pole is nearer than this
+  // is reported with a warning (a room's floor or ceiling, a table).
+  double warn_extent_m = 8.0;
   // none = no hint; otherwise the configured roll [deg]: |hint| < 90 wants the
   // sensor's z axis up, |hint| >= 90 upside down.
   std::optional<double> roll_hint_deg;
@@ -74,7 +86,7 @@ struct FramePlane {
 // Why a frame gave no plane, counted.
 struct FrameRejections {
   std::size_t too_few_points = 0;  // fewer candidate returns than min_inliers
-  std::size_t no_ground = 0;       // no plane below the sensor with enough support (and nothing beyond it)
+  std::size_t no_ground = 0;       // no plane that can be the ground (GroundFitOptions)
 };
 
 struct SectorResidual {
@@ -101,6 +113,19 @@ struct LevelResult {
   // Spread of the per-frame fits (standard deviation): shake, a moving sensor.
   double height_sd_m = 0, roll_sd_deg = 0, pitch_sd_deg = 0;
   std::vector<SectorResidual> sectors;
+  // Horizontal distance from the pole's foot within which half / 90 % of the
+  // ground points lie: how much of the view the plane spans.
+  double ground_r50_m = 0, ground_r90_m = 0;
+  // Azimuth span of the ground in the sensor's view: 10 deg bins holding at
+  // least 0.5 % of the ground points, times 10.
+  double ground_azimuth_span_deg = 0;
+  // No roll hint: the best plane of the other hemisphere (a ceiling for a
+  // floor), when there is one. `ambiguous` when it holds at least a quarter of
+  // the chosen plane's support: then give the hint.
+  std::size_t opposite_frames = 0, opposite_points = 0;
+  double opposite_height_m = 0;
+  bool ambiguous = false;
+  std::vector<std::string> warnings;
 };
 
 // The mounting (height, roll, pitch) of the up vector n and height h; yaw as given.
@@ -127,20 +152,26 @@ class GroundLeveller {
     std::size_t n = 0;
     double sum = 0, sum2 = 0;
   };
-  int sector_of(double xb, double yb) const;
-  GroundFitOptions o_;
-  std::size_t frames_ = 0;
-  FrameRejections rejected_;
-  std::vector<FramePlane> planes_;
-  std::vector<SectorSums> sectors_;
-  // Second-moment sums of each kept frame's inliers (sensor frame) so the
+  // Second-moment sums of a kept frame's inliers (sensor frame) so the
   // combined plane's residual can be computed without the points.
   struct Moments {
     double n = 0;
     std::array<double, 3> s{};
     std::array<double, 6> ss{};  // xx xy xz yy yz zz
   };
-  std::vector<Moments> moments_;
+  struct Kept {
+    FramePlane fp;
+    Moments mo;
+    std::vector<SectorSums> sectors;
+    std::vector<float> ground_r;  // horizontal distances of a subsample of the inliers
+    std::array<std::size_t, 36> az_bins{};  // inliers per 10 deg of view azimuth
+  };
+  int sector_of(double xv, double yv) const;
+  Kept keep(const PointCloud& pc, const FramePlane& fp) const;
+  GroundFitOptions o_;
+  std::size_t frames_ = 0;
+  FrameRejections rejected_[2];
+  std::vector<Kept> kept_[2];  // [0] sensor upright (n_z > 0), [1] upside down
 };
 
 // The config fragment: a `mounting:` section the daemon's loader accepts, the

@@ -1,0 +1,6 @@
+# Levelling (issue 20): the ground fit on roadside-sim captures of random
+# scenes with a known mounting, the tool's fragment through the config loader,
+# and the real captures of ../shared/data (skipped when absent).
+rt_test(test_calibrate SOURCES test_ground_fit.cpp LIBS rt_calibrate rt_ingest rt_config rt_sim LABELS unit)
+add_dependencies(test_calibrate roadside-sim roadside-calibrate)
+rt_test(test_calibrate_data SOURCES test_ground_fit_data.cpp LIBS rt_calibrate rt_ingest LABELS data)

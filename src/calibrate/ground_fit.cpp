@@ -456,3 +456,50 @@ std::string level_report_yaml(const LevelResult& r, const std::string& source, c
 }
 
 }  // namespace rt::calibrate
+
+namespace rt::calibrate {
+
+DriftMonitor::DriftMonitor(const MountingConfig& in_use, GroundFitOptions options, double tilt_limit_deg,
+                           double height_limit_m, std::size_t window)
+    : expected_(plane_from_mounting(in_use)),
+      o_(std::move(options)),
+      tilt_limit_deg_(tilt_limit_deg),
+      height_limit_m_(height_limit_m),
+      window_(std::max<std::size_t>(window, 1)) {
+  o_.roll_hint_deg = in_use.roll_deg;
+}
+
+DriftMonitor::Check DriftMonitor::check(const PointCloud& frame) {
+  Check c;
+  const auto fp = fit_frame_plane(frame, o_, nullptr, o_.seed + ++checks_);
+  c.drifted = drifted_;
+  if (!fp) return c;
+  c.fitted = true;
+  const auto& n = fp->plane.n;
+  const auto& e = expected_.n;
+  const double dot = std::clamp(n[0] * e[0] + n[1] * e[1] + n[2] * e[2], -1.0, 1.0);
+  c.tilt_deg = std::acos(dot) / kDeg;
+  c.height_m = fp->plane.d - expected_.d;
+  tilts_.push_back(c.tilt_deg);
+  heights_.push_back(c.height_m);
+  if (tilts_.size() > window_) {
+    tilts_.erase(tilts_.begin());
+    heights_.erase(heights_.begin());
+  }
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  c.median_tilt_deg = median(tilts_);
+  c.median_height_m = median(heights_);
+  // Decided on a full window only, so one odd frame at start does not report.
+  const bool now = tilts_.size() == window_ &&
+                   (c.median_tilt_deg > tilt_limit_deg_ || std::abs(c.median_height_m) > height_limit_m_);
+  c.changed = now != drifted_;
+  if (now && !drifted_) ++events_;
+  drifted_ = now;
+  c.drifted = now;
+  return c;
+}
+
+}  // namespace rt::calibrate

@@ -179,3 +179,38 @@ class GroundLeveller {
 std::string level_report_yaml(const LevelResult& r, const std::string& source, const GroundFitOptions& o);
 
 }  // namespace rt::calibrate
+
+namespace rt::calibrate {
+
+// Drift of the mounting while the daemon runs: one frame's ground now and
+// then against the plane of the mounting in use. The median of the last
+// `window` checks beyond a limit (tilt between the normals, or height) is a
+// drift: a knock that tilted the head, a pole that sags.
+class DriftMonitor {
+ public:
+  DriftMonitor(const MountingConfig& in_use, GroundFitOptions options, double tilt_limit_deg, double height_limit_m,
+               std::size_t window = 5);
+  struct Check {
+    bool fitted = false;   // the frame gave a ground plane
+    double tilt_deg = 0;   // this frame's ground against the mounting's
+    double height_m = 0;   // fitted minus configured height
+    bool drifted = false;  // the median of the window beyond a limit
+    bool changed = false;  // drifted differs from the previous check's
+    double median_tilt_deg = 0, median_height_m = 0;
+  };
+  Check check(const PointCloud& frame);
+  std::uint64_t events() const noexcept { return events_; }  // checks that turned drifted on
+  bool drifted() const noexcept { return drifted_; }
+
+ private:
+  Plane expected_;
+  GroundFitOptions o_;
+  double tilt_limit_deg_, height_limit_m_;
+  std::size_t window_;
+  std::vector<double> tilts_, heights_;  // the last `window` fitted checks
+  std::uint32_t checks_ = 0;
+  std::uint64_t events_ = 0;
+  bool drifted_ = false;
+};
+
+}  // namespace rt::calibrate

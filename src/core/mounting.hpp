@@ -19,12 +19,27 @@ struct MountingConfig {
   double roll_deg = 180.0;  // [deg] paper: 180 (mounted upside down)
   double pitch_deg = 20.0;  // [deg] positive = looking down; paper: 20
   double yaw_deg = 0.0;     // [deg] paper: 0
+  // Levelling (roadside-calibrate, src/calibrate): with auto_level the daemon
+  // fits height, roll and pitch from the ground over the first auto_seconds
+  // before it starts (the configured roll picks upright / upside down; yaw
+  // stays as configured), and every drift_check_s compares one frame's ground
+  // with the mounting in use.
+  bool auto_level = false;
+  double auto_seconds = 10.0;     // [s] of frames fitted at start
+  double drift_check_s = 10.0;    // [s] between drift checks; 0 = off
+  double drift_tilt_deg = 0.5;    // [deg] tilt of the ground beyond which the mounting has drifted
+  double drift_height_m = 0.1;    // [m] height change beyond which the mounting has drifted
 
   template <class V> void visit(V& v) {
     v.field("height", height, {.unit = "m", .min = 0.0, .max = 100.0, .doc = "sensor height above the ground"});
     v.field("roll_deg", roll_deg, {.unit = "deg", .min = -180.0, .max = 180.0, .doc = "roll of the sensor about its x axis"});
     v.field("pitch_deg", pitch_deg, {.unit = "deg", .min = -90.0, .max = 90.0, .doc = "pitch of the sensor; positive looks down"});
     v.field("yaw_deg", yaw_deg, {.unit = "deg", .min = -180.0, .max = 180.0, .doc = "yaw of the sensor in the base frame"});
+    v.field("auto", auto_level, {.doc = "fit height, roll and pitch from the ground over the first auto_seconds before starting (as roadside-calibrate does); the configured roll picks upright or upside down, yaw is kept; when no ground is found the configured values are used"});
+    v.field("auto_seconds", auto_seconds, {.unit = "s", .min = 0.5, .max = 600.0, .doc = "frames fitted at start by mounting.auto"});
+    v.field("drift_check_s", drift_check_s, {.unit = "s", .min = 0.0, .max = 86400.0, .doc = "interval of the drift check: one frame's ground against the mounting in use (a knock, a sagging pole); 0 = off"});
+    v.field("drift_tilt_deg", drift_tilt_deg, {.unit = "deg", .min = 0.01, .max = 90.0, .doc = "ground tilt (median of the last 5 checks) beyond which the mounting is reported drifted"});
+    v.field("drift_height_m", drift_height_m, {.unit = "m", .min = 0.001, .max = 10.0, .doc = "height change (median of the last 5 checks) beyond which the mounting is reported drifted"});
   }
 };
 

@@ -6,7 +6,9 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 
+#include "calibrate/level_source.hpp"
 #include "config/config_loader.hpp"
 #include "daemon/logging.hpp"
 #include "daemon/output_sink.hpp"
@@ -28,10 +30,55 @@ std::string status_line(const rt::Pipeline::Status& s) {
   std::snprintf(buf, sizeof buf, "%.1f fps, latency %.1f ms, %u tracks, sensor %s, %llu deadline misses", s.fps,
                 s.latency_ms, s.tracks, rt::sensor_state_name(s.sensor_state),
                 static_cast<unsigned long long>(s.deadline_misses));
-  return buf;
+  std::string line = buf;
+  if (s.mounting_drift_events > 0) {
+    std::snprintf(buf, sizeof buf, ", mounting drifted (%llu times; ground %.2f deg, %+.3f m off)",
+                  static_cast<unsigned long long>(s.mounting_drift_events), s.mounting_tilt_deg, s.mounting_height_offset_m);
+    line += buf;
+  }
+  return line;
 }
 
 const char* kThreadNames[] = {"ingest", "preprocess", "track"};
+
+// mounting.auto: height, roll and pitch from the ground of the first
+// auto_seconds of frames (as roadside-calibrate fits them; the configured roll
+// picks upright or upside down, yaw is kept). Nothing when no ground is found.
+std::optional<rt::MountingConfig> auto_level(const rt::DaemonConfig& config) {
+  rt::SourceConfig src = config.source;
+  src.replay_speed = 0.0;  // a replay or the simulator: as fast as possible
+  src.pcd_rate_hz = 0.0;
+  src.loop = false;
+  rt::calibrate::GroundFitOptions o;
+  o.roll_hint_deg = config.mounting.roll_deg;
+  o.yaw_deg = config.mounting.yaw_deg;
+  auto source = rt::make_frame_source(src);
+  const double s = config.mounting.auto_seconds;
+  const auto r = rt::calibrate::level_source(*source, o, {.sensor_seconds = s, .wall_seconds = 2 * s + 5});
+  if (!r.ok) {
+    spdlog::error("mounting.auto: not levelled ({}); using the configured mounting", r.reason);
+    return std::nullopt;
+  }
+  for (const auto& w : r.warnings) spdlog::warn("mounting.auto: {}", w);
+  const auto& m = config.mounting;
+  spdlog::info("mounting.auto: height {:.3f} m, roll {:.3f} deg, pitch {:.3f} deg from {} of {} frames (configured {:.3f} m, "
+               "{:.3f}, {:.3f}); ground rms {:.3f} m, per-frame spread roll {:.3f} pitch {:.3f} deg; yaw kept at {:.3f} deg",
+               r.mounting.height, r.mounting.roll_deg, r.mounting.pitch_deg, r.frames_fitted, r.frames, m.height, m.roll_deg,
+               m.pitch_deg, r.ground_rms_m, r.roll_sd_deg, r.pitch_sd_deg, m.yaw_deg);
+  rt::MountingConfig out = m;
+  out.height = r.mounting.height;
+  out.roll_deg = r.mounting.roll_deg;
+  out.pitch_deg = r.mounting.pitch_deg;
+  return out;
+}
+
+// The levelled values replace the file's on every (re)load.
+void apply_levelled(rt::DaemonConfig& c, const std::optional<rt::MountingConfig>& levelled) {
+  if (!levelled) return;
+  c.mounting.height = levelled->height;
+  c.mounting.roll_deg = levelled->roll_deg;
+  c.mounting.pitch_deg = levelled->pitch_deg;
+}
 
 }  // namespace
 
@@ -87,7 +134,12 @@ int main(int argc, char** argv) {
   rt::SystemdNotifier systemd;
   std::unique_ptr<rt::Pipeline> pipeline;
   std::unique_ptr<rt::DaemonOutput> output;
+  std::optional<rt::MountingConfig> levelled;
   try {
+    if (config.mounting.auto_level) {
+      levelled = auto_level(config);
+      apply_levelled(config, levelled);
+    }
     auto source = rt::make_frame_source(config.source);
     output = std::make_unique<rt::DaemonOutput>(config);
     pipeline = std::make_unique<rt::Pipeline>(config, std::move(source), *output, RT_VERSION, rt::config_hash(config));
@@ -126,7 +178,8 @@ int main(int argc, char** argv) {
     if (sig == SIGHUP) {
       systemd.reloading();
       try {
-        const auto next = rt::load_config(config_path, overrides);
+        auto next = rt::load_config(config_path, overrides);
+        apply_levelled(next, levelled);
         const auto restart_keys = rt::restart_only_changes(config, next);
         for (const auto& k : restart_keys) spdlog::warn("reload: {} changed but needs a restart; keeping the running value", k);
         config = rt::merge_live_changes(config, next);

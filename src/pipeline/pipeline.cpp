@@ -9,6 +9,7 @@
 #include <cstring>
 #include <ctime>
 
+#include "calibrate/ground_fit.hpp"
 #include "geo/georeferencer.hpp"
 #include "pipeline/latency_window.hpp"
 #include "pipeline/process_usage.hpp"
@@ -193,6 +194,9 @@ Pipeline::Status Pipeline::status() const noexcept {
   s.frames_processed = frames_processed_.load(std::memory_order_relaxed);
   s.deadline_misses = deadline_misses_.load(std::memory_order_relaxed);
   s.sensor_state = status_state_.load(std::memory_order_relaxed);
+  s.mounting_drift_events = mounting_drift_events_.load(std::memory_order_relaxed);
+  s.mounting_tilt_deg = mounting_tilt_deg_.load(std::memory_order_relaxed);
+  s.mounting_height_offset_m = mounting_height_offset_m_.load(std::memory_order_relaxed);
   return s;
 }
 
@@ -245,6 +249,11 @@ void Pipeline::preprocess_loop() {
   Preprocessor pre(config_.mounting, config_.preprocess, max_points_);
   std::uint64_t generation = 0;
   TrackInput* out = nullptr;
+  // Drift of the mounting (mounting.drift_check_s): one frame's ground now and then.
+  const auto drift_period_ns = static_cast<std::int64_t>(config_.mounting.drift_check_s * 1e9);
+  calibrate::DriftMonitor drift(config_.mounting, calibrate::GroundFitOptions{}, config_.mounting.drift_tilt_deg,
+                                config_.mounting.drift_height_m);
+  std::int64_t next_drift_ns = 0;
   for (;;) {
     beat(Thread::kPreprocess);
     stalled(Thread::kPreprocess);
@@ -292,6 +301,23 @@ void Pipeline::preprocess_loop() {
     out->timing.ready_ns = frame->ready_host_ns;
     out->timing.popped_ns = popped;
     out->timing.preprocess_start_ns = start;
+    if (drift_period_ns > 0 && frame->stamp_ns >= next_drift_ns) {
+      next_drift_ns = frame->stamp_ns + drift_period_ns;
+      const auto c = drift.check(frame->points);
+      if (c.fitted) {
+        mounting_tilt_deg_.store(c.tilt_deg, std::memory_order_relaxed);
+        mounting_height_offset_m_.store(c.height_m, std::memory_order_relaxed);
+      }
+      mounting_drift_events_.store(drift.events(), std::memory_order_relaxed);
+      if (c.changed && c.drifted) {
+        spdlog::warn("mounting drifted: the ground is tilted {:.2f} deg and {:+.3f} m off the configured mounting "
+                     "(median of the last checks): a knock or a sagging pole? level again (roadside-calibrate)",
+                     c.median_tilt_deg, c.median_height_m);
+      } else if (c.changed) {
+        spdlog::info("mounting back within the drift limits: ground tilted {:.2f} deg, {:+.3f} m", c.median_tilt_deg,
+                     c.median_height_m);
+      }
+    }
     pre.process(frame->points, out->points, out->stats);
     out->timing.preprocess_end_ns = realtime_ns();
     a_free_.push(frame);

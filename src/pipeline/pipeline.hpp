@@ -105,6 +105,11 @@ class Pipeline {
     std::uint64_t frames_processed = 0;
     std::uint64_t deadline_misses = 0;
     SensorState sensor_state = SensorState::kNoData;
+    // Mounting drift (mounting.drift_check_s): checks that found it drifted,
+    // and the last check's ground against the mounting in use.
+    std::uint64_t mounting_drift_events = 0;
+    double mounting_tilt_deg = 0.0;
+    double mounting_height_offset_m = 0.0;
   };
   Status status() const noexcept;
 
@@ -154,6 +159,9 @@ class Pipeline {
   std::atomic<std::uint64_t> frames_processed_{0};
   std::atomic<std::uint64_t> frames_too_large_{0};
   std::atomic<std::uint64_t> deadline_misses_{0};
+  std::atomic<std::uint64_t> mounting_drift_events_{0};
+  std::atomic<double> mounting_tilt_deg_{0.0};
+  std::atomic<double> mounting_height_offset_m_{0.0};
 
   // Live configuration hand-over (SIGHUP): rare, so a mutex; the per-frame
   // path reads only the generation counter.

@@ -169,3 +169,43 @@ TEST_CASE("calibrate: the tool's fragment loads in the daemon's config with the 
   CHECK(refused.find("NOT LEVELLED") != std::string::npos);
   std::filesystem::remove_all(dir);
 }
+
+TEST_CASE("calibrate: the drift monitor reports a tilted mounting, not a right one", "[calibrate][drift]") {
+  const std::string dir = temp_dir("drift");
+  const std::string scene = rt::test::source("tests/scenarios/straight_road.yaml");
+  simulate(scene, dir, 2.0);
+  const auto truth = truth_of(scene);
+  rt::MountingConfig knocked = truth;
+  knocked.pitch_deg += 1.0;  // the head knocked down by a degree
+  rt::MountingConfig sagged = truth;
+  sagged.height += 0.3;
+  rt::calibrate::DriftMonitor right(truth, {}, 0.5, 0.1), tilted(knocked, {}, 0.5, 0.1), low(sagged, {}, 0.5, 0.1);
+  rt::SourceConfig src;
+  src.type = rt::SourceType::kPcap;
+  src.pcap = dir + "/capture.pcap";
+  src.metadata = dir + "/metadata.json";
+  src.replay_speed = 0;
+  auto source = rt::make_frame_source(src);
+  rt::Frame f;
+  int frames = 0;
+  double max_tilt_right = 0;
+  for (rt::SourceStatus st; (st = source->next(f, std::chrono::milliseconds(200))) != rt::SourceStatus::kEnd;) {
+    if (st != rt::SourceStatus::kFrame) continue;
+    ++frames;
+    const auto c = right.check(f.points);
+    REQUIRE(c.fitted);
+    max_tilt_right = std::max(max_tilt_right, c.tilt_deg);
+    const auto t = tilted.check(f.points);
+    CHECK(t.tilt_deg == Approx(1.0).margin(0.1));
+    const auto h = low.check(f.points);
+    CHECK(h.height_m == Approx(-0.3).margin(0.02));
+  }
+  REQUIRE(frames >= 10);
+  CHECK(max_tilt_right < 0.1);
+  CHECK(!right.drifted());
+  CHECK(right.events() == 0);
+  CHECK(tilted.drifted());
+  CHECK(tilted.events() == 1);
+  CHECK(low.drifted());
+  std::filesystem::remove_all(dir);
+}

@@ -9,13 +9,12 @@
 //   roadside-calibrate --config /etc/roadside/site.yaml --seconds 20   # the configured source (live)
 //   roadside-calibrate --pcd-folder frames/ --roll-hint 180 -o mounting.yaml
 #include <CLI/CLI.hpp>
-#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <optional>
 
-#include "calibrate/ground_fit.hpp"
+#include "calibrate/level_source.hpp"
 #include "config/config_loader.hpp"
 #include "ingest/frame_source_factory.hpp"
 
@@ -45,7 +44,7 @@ int main(int argc, char** argv) {
   app.add_option("--max-range", max_range, "decoder: drop returns farther than this [m] (Velodyne/Hesai)");
   app.add_option("--cut-azimuth", cut_azimuth, "decoder: frame cut azimuth [deg] (Velodyne/Hesai)");
   app.add_flag("--ros-azimuth", ros_azimuth, "Velodyne: firing azimuths as the ROS driver / nebula compute them");
-  app.add_option("--seconds", seconds, "live: fit over this many seconds")->capture_default_str();
+  app.add_option("--seconds", seconds, "live sensor or simulator: fit over this many seconds of frames")->capture_default_str();
   app.add_option("--max-frames", max_frames, "stop after this many frames (0 = all of a capture)");
   app.add_option("--roll-hint", roll_hint, "configured roll [deg]: |roll| < 90 = sensor upright, else upside down (ground vs ceiling)");
   app.add_flag("--no-hint", no_hint, "ignore the configured roll: take the best-supported plane below the sensor");
@@ -104,17 +103,9 @@ int main(int argc, char** argv) {
 
     auto source = rt::make_frame_source(src);
     const std::string what = source->describe();
-    rt::calibrate::GroundLeveller lev(fit);
-    rt::Frame frame;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (;;) {
-      if (max_frames > 0 && lev.frames() >= max_frames) break;
-      if (live && std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= seconds) break;
-      const auto st = source->next(frame, std::chrono::milliseconds(200));
-      if (st == rt::SourceStatus::kEnd) break;
-      if (st == rt::SourceStatus::kFrame) lev.add_frame(frame.points);
-    }
-    const auto r = lev.result();
+    const auto r = rt::calibrate::level_source(
+        *source, fit,
+        {.sensor_seconds = live ? seconds : 0.0, .wall_seconds = live ? 2 * seconds + 5 : 0.0, .max_frames = max_frames});
     std::string hint = fit.roll_hint_deg ? "roll hint " + std::to_string(*fit.roll_hint_deg) : std::string("no roll hint");
     const std::string text = rt::calibrate::level_report_yaml(r, what + " (" + hint + ")", fit);
     std::cout << text;

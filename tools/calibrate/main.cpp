@@ -106,8 +106,9 @@ int main(int argc, char** argv) {
     const auto r = rt::calibrate::level_source(
         *source, fit,
         {.sensor_seconds = live ? seconds : 0.0, .wall_seconds = live ? 2 * seconds + 5 : 0.0, .max_frames = max_frames});
-    std::string hint = fit.roll_hint_deg ? "roll hint " + std::to_string(*fit.roll_hint_deg) : std::string("no roll hint");
-    const std::string text = rt::calibrate::level_report_yaml(r, what + " (" + hint + ")", fit);
+    char hint[64] = "no roll hint";
+    if (fit.roll_hint_deg) std::snprintf(hint, sizeof hint, "roll hint %.1f deg", *fit.roll_hint_deg);
+    const std::string text = rt::calibrate::level_report_yaml(r, what + " (" + std::string(hint) + ")", fit);
     std::cout << text;
     if (!out_path.empty()) {
       std::ofstream out(out_path);

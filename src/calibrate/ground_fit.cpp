@@ -401,56 +401,50 @@ LevelResult GroundLeveller::result() const {
 
 std::string level_report_yaml(const LevelResult& r, const std::string& source, const GroundFitOptions& o) {
   std::ostringstream s;
-  char buf[512];
+  const auto put = [&s](const char* fmt, auto... args) {
+    char buf[512];
+    std::snprintf(buf, sizeof buf, fmt, args...);
+    s << buf;
+  };
   s << "# roadside-calibrate: ground levelling of " << source << "\n";
   if (!r.ok) {
     s << "# NOT LEVELLED: " << r.reason << "\n";
     return s.str();
   }
-  std::snprintf(buf, sizeof buf, "# frames %zu, fitted %zu, outliers %zu, without ground %zu (too few returns %zu)\n",
-                r.frames, r.frames_fitted, r.frames_outliers, r.rejected.no_ground + r.rejected.too_few_points,
-                r.rejected.too_few_points);
-  s << buf;
+  put("# frames %zu, fitted %zu, outliers %zu, without ground %zu (too few returns %zu)\n",
+      r.frames, r.frames_fitted, r.frames_outliers, r.rejected.no_ground + r.rejected.too_few_points,
+      r.rejected.too_few_points);
   for (const auto& w : r.warnings) s << "# WARNING: " << w << "\n";
   if (r.opposite_frames > 0) {
-    std::snprintf(buf, sizeof buf, "# the other hemisphere: a plane %.3f m from the sensor with %zu points in %zu frames\n",
-                  r.opposite_height_m, r.opposite_points, r.opposite_frames);
-    s << buf;
+    put("# the other hemisphere: a plane %.3f m from the sensor with %zu points in %zu frames\n",
+        r.opposite_height_m, r.opposite_points, r.opposite_frames);
   }
   s << "# yaw is not observable from the ground: yaw_deg is the configured value, kept\n";
   s << "mounting:\n";
-  std::snprintf(buf, sizeof buf, "  height: %.4f\n  roll_deg: %.4f\n  pitch_deg: %.4f\n  yaw_deg: %.4f\n", r.mounting.height,
-                r.mounting.roll_deg, r.mounting.pitch_deg, r.mounting.yaw_deg);
-  s << buf;
+  put("  height: %.4f\n  roll_deg: %.4f\n  pitch_deg: %.4f\n  yaw_deg: %.4f\n", r.mounting.height,
+      r.mounting.roll_deg, r.mounting.pitch_deg, r.mounting.yaw_deg);
   s << "# levelling:\n";
-  std::snprintf(buf, sizeof buf, "#   ground_points: %zu\n#   ground_rms_m: %.4f    # inliers to their frame's plane\n",
-                r.ground_points, r.ground_rms_m);
-  s << buf;
-  std::snprintf(buf, sizeof buf, "#   ground_rms_combined_m: %.4f    # inliers to the combined plane (adds shake)\n",
-                r.ground_rms_combined_m);
-  s << buf;
-  std::snprintf(buf, sizeof buf, "#   ground_extent_m: {r50: %.1f, r90: %.1f}    # horizontal distance from the pole's foot of half / 90 %% of the ground points\n",
-                r.ground_r50_m, r.ground_r90_m);
-  s << buf;
-  std::snprintf(buf, sizeof buf, "#   ground_azimuth_span_deg: %.0f    # 10 deg bins of the view holding 0.5 %% of the ground points or more\n",
-                r.ground_azimuth_span_deg);
-  s << buf;
-  std::snprintf(buf, sizeof buf, "#   frame_spread: {height_m: %.4f, roll_deg: %.4f, pitch_deg: %.4f}    # sd of the per-frame fits\n",
-                r.height_sd_m, r.roll_sd_deg, r.pitch_sd_deg);
-  s << buf;
-  std::snprintf(buf, sizeof buf, "#   sectors:    # azimuth in the sensor's view (0 ahead, + left) x distance from the pole; points within %.2f m of the plane\n",
-                o.sector_band_m);
-  s << buf;
+  put("#   ground_points: %zu\n#   ground_rms_m: %.4f    # inliers to their frame's plane\n",
+      r.ground_points, r.ground_rms_m);
+  put("#   ground_rms_combined_m: %.4f    # inliers to the combined plane (adds shake)\n",
+      r.ground_rms_combined_m);
+  put("#   ground_extent_m: {r50: %.1f, r90: %.1f}    # horizontal distance from the pole's foot of half / 90 %% of the ground points\n",
+      r.ground_r50_m, r.ground_r90_m);
+  put("#   ground_azimuth_span_deg: %.0f    # 10 deg bins of the view holding 0.5 %% of the ground points or more\n",
+      r.ground_azimuth_span_deg);
+  put("#   frame_spread: {height_m: %.4f, roll_deg: %.4f, pitch_deg: %.4f}    # sd of the per-frame fits\n",
+      r.height_sd_m, r.roll_sd_deg, r.pitch_sd_deg);
+  put("#   sectors:    # azimuth in the sensor's view (0 ahead, + left) x distance from the pole; points within %.2f m of the plane\n",
+      o.sector_band_m);
   for (const auto& sr : r.sectors) {
     const std::string rto = sr.r_to_m > 1e6 ? std::string("inf") : std::to_string(static_cast<int>(sr.r_to_m));
+    put("#     - {az: [%.0f, %.0f], r: [%.0f, %s], points: %zu", sr.az_from_deg, sr.az_to_deg, sr.r_from_m, rto.c_str(),
+        sr.points);
     if (sr.enough) {
-      std::snprintf(buf, sizeof buf, "#     - {az: [%.0f, %.0f], r: [%.0f, %s], points: %zu, mean_m: %+.4f, rms_m: %.4f}\n",
-                    sr.az_from_deg, sr.az_to_deg, sr.r_from_m, rto.c_str(), sr.points, sr.mean_m, sr.rms_m);
+      put(", mean_m: %+.4f, rms_m: %.4f}\n", sr.mean_m, sr.rms_m);
     } else {
-      std::snprintf(buf, sizeof buf, "#     - {az: [%.0f, %.0f], r: [%.0f, %s], points: %zu, too few points}\n", sr.az_from_deg,
-                    sr.az_to_deg, sr.r_from_m, rto.c_str(), sr.points);
+      s << ", too few points}\n";
     }
-    s << buf;
   }
   return s.str();
 }

@@ -10,14 +10,13 @@
 #include <filesystem>
 #include <fstream>
 
-#include "calibrate/ground_fit.hpp"
+#include "calibrate/level_source.hpp"
 #include "config/config_loader.hpp"
 #include "ingest/frame_source_factory.hpp"
 #include "process.hpp"
 #include "sim/scenario.hpp"
 
 using rt::calibrate::GroundFitOptions;
-using rt::calibrate::GroundLeveller;
 using rt::calibrate::LevelResult;
 using rt::test::Child;
 
@@ -49,20 +48,19 @@ void simulate(const std::string& scenario, const std::string& dir, double durati
   REQUIRE(run({rt::test::binary("tools/sim/roadside-sim"), scenario, dir, "--duration", std::to_string(duration_s)}) == 0);
 }
 
-LevelResult level_capture(const std::string& dir, GroundFitOptions o) {
+rt::SourceConfig sim_capture(const std::string& dir) {
   rt::SourceConfig src;
   src.type = rt::SourceType::kPcap;
   src.family = rt::SensorFamily::kOuster;
   src.pcap = dir + "/capture.pcap";
   src.metadata = dir + "/metadata.json";
   src.replay_speed = 0;
-  auto source = rt::make_frame_source(src);
-  GroundLeveller lev(std::move(o));
-  rt::Frame f;
-  for (rt::SourceStatus st; (st = source->next(f, std::chrono::milliseconds(200))) != rt::SourceStatus::kEnd;) {
-    if (st == rt::SourceStatus::kFrame) lev.add_frame(f.points);
-  }
-  return lev.result();
+  return src;
+}
+
+LevelResult level_capture(const std::string& dir, const GroundFitOptions& o) {
+  auto source = rt::make_frame_source(sim_capture(dir));
+  return rt::calibrate::level_source(*source, o, {});
 }
 
 // The scene's mounting, as the simulator reads it (the truth).
@@ -180,12 +178,7 @@ TEST_CASE("calibrate: the drift monitor reports a tilted mounting, not a right o
   rt::MountingConfig sagged = truth;
   sagged.height += 0.3;
   rt::calibrate::DriftMonitor right(truth, {}, 0.5, 0.1), tilted(knocked, {}, 0.5, 0.1), low(sagged, {}, 0.5, 0.1);
-  rt::SourceConfig src;
-  src.type = rt::SourceType::kPcap;
-  src.pcap = dir + "/capture.pcap";
-  src.metadata = dir + "/metadata.json";
-  src.replay_speed = 0;
-  auto source = rt::make_frame_source(src);
+  auto source = rt::make_frame_source(sim_capture(dir));
   rt::Frame f;
   int frames = 0;
   double max_tilt_right = 0;

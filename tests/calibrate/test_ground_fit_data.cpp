@@ -7,24 +7,30 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "calibrate/ground_fit.hpp"
+#include "calibrate/level_source.hpp"
 #include "ingest/frame_source_factory.hpp"
 #include "test_support.hpp"
 
 using rt::calibrate::GroundFitOptions;
-using rt::calibrate::GroundLeveller;
 using rt::calibrate::LevelResult;
 
 namespace {
 
-LevelResult level(const rt::SourceConfig& src, GroundFitOptions o = {}) {
+LevelResult level(const rt::SourceConfig& src, const GroundFitOptions& o = {}) {
   auto source = rt::make_frame_source(src);
-  GroundLeveller lev(std::move(o));
-  rt::Frame f;
-  for (rt::SourceStatus st; (st = source->next(f, std::chrono::milliseconds(200))) != rt::SourceStatus::kEnd;) {
-    if (st == rt::SourceStatus::kFrame) lev.add_frame(f.points);
-  }
-  return lev.result();
+  return rt::calibrate::level_source(*source, o, {});
+}
+
+rt::SourceConfig capture(rt::SensorFamily family, const std::filesystem::path& pcap, const std::filesystem::path& metadata,
+                         int port) {
+  rt::SourceConfig src;
+  src.type = rt::SourceType::kPcap;
+  src.family = family;
+  src.pcap = pcap.string();
+  src.metadata = metadata.string();
+  src.port = port;
+  src.replay_speed = 0;
+  return src;
 }
 
 void check_levelled(const LevelResult& r) {
@@ -42,14 +48,8 @@ void check_levelled(const LevelResult& r) {
 TEST_CASE("calibrate data: nebula VLS-128 on a vehicle roof, ground about 2.1 m below", "[calibrate][data]") {
   const auto dir = rt::test::shared_data() / "nebula/velodyne_vls128";
   RT_REQUIRE_DATA(dir);
-  rt::SourceConfig src;
-  src.type = rt::SourceType::kPcap;
-  src.family = rt::SensorFamily::kVelodyne;
+  auto src = capture(rt::SensorFamily::kVelodyne, dir / "DERIVED_velodyne_vls128_from_bag.pcap", dir / "VLS128.yaml", 2368);
   src.velodyne_model = "VLS128";
-  src.pcap = (dir / "DERIVED_velodyne_vls128_from_bag.pcap").string();
-  src.metadata = (dir / "VLS128.yaml").string();
-  src.port = 2368;
-  src.replay_speed = 0;
   src.min_range_m = 0.3;
   src.max_range_m = 300;
   const auto r = level(src);
@@ -71,13 +71,8 @@ TEST_CASE("calibrate data: nebula VLS-128 on a vehicle roof, ground about 2.1 m 
 TEST_CASE("calibrate data: ouster-sdk OS-1-128 outdoor drive levels upright", "[calibrate][data]") {
   const auto root = rt::test::shared_data() / "ouster-sdk";
   RT_REQUIRE_DATA(root);
-  rt::SourceConfig src;
-  src.type = rt::SourceType::kPcap;
-  src.family = rt::SensorFamily::kOuster;
-  src.pcap = (root / "OS-1-128_v2.3.0_1024x10_lb_n3.pcap").string();
-  src.metadata = (root / "OS-1-128_v2.3.0_1024x10.json").string();
-  src.port = 7502;
-  src.replay_speed = 0;
+  const auto src = capture(rt::SensorFamily::kOuster, root / "OS-1-128_v2.3.0_1024x10_lb_n3.pcap",
+                           root / "OS-1-128_v2.3.0_1024x10.json", 7502);
   const auto r = level(src);
   check_levelled(r);
   INFO("height " << r.mounting.height << " roll " << r.mounting.roll_deg << " pitch " << r.mounting.pitch_deg);
@@ -91,14 +86,8 @@ TEST_CASE("calibrate data: ouster-sdk OS-1-128 outdoor drive levels upright", "[
 TEST_CASE("calibrate data: one Pandar40P packet shows no ground, and says why", "[calibrate][data]") {
   const auto dir = rt::test::shared_data() / "velocity-report-hesai40p";
   RT_REQUIRE_DATA(dir);
-  rt::SourceConfig src;
-  src.type = rt::SourceType::kPcap;
-  src.family = rt::SensorFamily::kHesai;
+  auto src = capture(rt::SensorFamily::kHesai, dir / "sample_packet.pcapng", dir / "Pandar40P_Angle Correction File.csv", 2369);
   src.hesai_model = "Pandar40P";
-  src.pcap = (dir / "sample_packet.pcapng").string();
-  src.metadata = (dir / "Pandar40P_Angle Correction File.csv").string();
-  src.port = 2369;
-  src.replay_speed = 0;
   const auto r = level(src);
   CHECK(!r.ok);
   CHECK(r.reason.find("no ground plane") != std::string::npos);

@@ -11,7 +11,7 @@ include(GNUInstallDirs)
 
 # --- programs -------------------------------------------------------------------
 set(RT_INSTALLED_PROGRAMS roadside-tracker roadside-echo roadside-sim roadside-eval
-                          roadside-view roadside-decode roadside-bench)
+                          roadside-view roadside-decode roadside-calibrate roadside-bench)
 foreach(program IN LISTS RT_INSTALLED_PROGRAMS)
   if(TARGET ${program})
     install(TARGETS ${program} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

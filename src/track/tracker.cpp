@@ -111,8 +111,9 @@ bool Tracker::out_of_view(const Track& t) const noexcept {
   // outside the sensor's view (range, field of view, the blind zone under
   // the pole): nothing of it can be seen, and nothing will update it there.
   if (!view_.known) return false;
-  const double c = std::cos(t.x(4)), s = std::sin(t.x(4));
-  const double hl = 0.5 * t.dims[0].mean(), hw = 0.5 * t.dims[1].mean();
+  const Box2 box = box_of(t);  // the box published
+  const double c = std::cos(box.yaw), s = std::sin(box.yaw);
+  const double hl = 0.5 * box.l, hw = 0.5 * box.w;
   const double top = std::max(0.5, t.dims[2].mean());
   for (const double a : {-1.0, 0.0, 1.0}) {
     for (const double b : {-1.0, 0.0, 1.0}) {

@@ -187,10 +187,13 @@ def learned_site(site):
 
 def run_one(build, path, out, domain, min_hits, overrides=None, mode="boxes"):
     """mode: boxes, the scene's static objects as crop boxes (the background
-    model off); learned, no crop boxes, areas or lanes and the learned
-    background on: a learning run first (the same scene with other noise,
-    dropout and shake draws: seed + 1000; traffic passes during it) saves the
-    model to the scene's state folder, and the scored run starts from it."""
+    model off) and its site section (lanes, ...); lanes, the crop boxes but no
+    lanes and areas, the directions of travel learned from traffic instead;
+    learned, no crop boxes, areas or lanes, the learned background and learned
+    lanes on. Both learning modes make a learning run first (the same scene
+    with other noise, dropout and shake draws: seed + 1000; traffic passes
+    during it) that saves the models to the scene's state folder, and the
+    scored run starts from them."""
     name = os.path.splitext(os.path.basename(path))[0]
     d = os.path.join(out, name)
     os.makedirs(d, exist_ok=True)
@@ -200,7 +203,7 @@ def run_one(build, path, out, domain, min_hits, overrides=None, mode="boxes"):
     if os.path.exists(tracks):
         os.remove(tracks)
     config = replay_config(scenario, d, tracks, domain, mode, overrides)
-    if mode == "learned":
+    if mode in ("lanes", "learned"):
         state = os.path.join(d, "state")
         os.makedirs(state, exist_ok=True)
         for f in os.listdir(state):
@@ -231,14 +234,14 @@ def run_one(build, path, out, domain, min_hits, overrides=None, mode="boxes"):
 def replay_config(scenario, d, tracks, domain, mode, overrides):
     """The daemon's config replaying the capture in d (see run_one for the modes)."""
     m = scenario.get("mounting", {}) or {}
+    state = os.path.join(d, "..", "state") if os.path.basename(d) == "learn" else os.path.join(d, "state")
     config = {
         "source": {"type": "pcap", "family": "ouster", "metadata": os.path.join(d, "metadata.json"),
                    "pcap": os.path.join(d, "capture.pcap"), "replay_speed": 0},
         "mounting": {"height": m.get("height", 5.9), "pitch_deg": m.get("pitch_deg", 20.0),
                      "roll_deg": m.get("roll_deg", 180.0), "yaw_deg": m.get("yaw_deg", 0.0)},
-        "preprocess": ({"static_boxes": crop_boxes(scenario), "background": {"enabled": False}} if mode == "boxes" else
-                       {"static_boxes": [], "background": {"enabled": True, "state_dir": os.path.join(d, "..", "state")
-                                                           if os.path.basename(d) == "learn" else os.path.join(d, "state")}}),
+        "preprocess": ({"static_boxes": crop_boxes(scenario), "background": {"enabled": False}} if mode != "learned" else
+                       {"static_boxes": [], "background": {"enabled": True, "state_dir": state}}),
         # Tentative tracks are recorded too (marked): the figures are over
         # everything published, the *_confirmed ones over the confirmed tracks.
         "tracking": {"publish_tentative": True},
@@ -247,6 +250,8 @@ def replay_config(scenario, d, tracks, domain, mode, overrides):
         "dds": {"domain_id": domain},
         "log": {"level": "warn"},
     }
+    if mode != "boxes":
+        config["tracking"]["learned_lanes"] = {"enabled": True, "file": os.path.join(state, "learned-lanes.yaml")}
     merge(config, scenario.get("site") if mode == "boxes" else learned_site(scenario.get("site")))
     apply_overrides(config, overrides)
     return config
@@ -333,10 +338,11 @@ def main():
     ap.add_argument("--long", type=int, default=1, metavar="CYCLES",
                     help="the long versions: each scenario's moving actors CYCLES times over, one cycle every "
                          "period (duration_s, or longer while an actor is still on its way; see long_version)")
-    ap.add_argument("--site", choices=["boxes", "learned"], default="boxes",
+    ap.add_argument("--site", choices=["boxes", "lanes", "learned"], default="boxes",
                     help="boxes: the scene's static objects as crop boxes, its lanes, the background model off; "
-                         "learned: no crop boxes, areas or lanes, the learned background on, learned first on a "
-                         "run of the same scene with other noise draws (see run_one)")
+                         "lanes: the crop boxes, no lanes or areas, the lanes learned from traffic; "
+                         "learned: no crop boxes, areas or lanes, the learned background and lanes on; "
+                         "both learn first on a run of the same scene with other noise draws (see run_one)")
     ap.add_argument("--set", action="append", metavar="KEY=VALUE",
                     help="override a daemon config key, e.g. tracking.publish_min_existence=0.4 (repeatable)")
     a = ap.parse_args()

@@ -371,6 +371,36 @@ void Pipeline::load_background(BackgroundModel& model) {
   }
 }
 
+void Pipeline::load_learned_lanes(LearnedLanes& lanes) {
+  const LearnedLanesConfig& c = config_.tracking.learned_lanes;
+  if (!c.enabled) return;
+  if (c.file.empty()) {
+    spdlog::info("learned lanes: learning; not saved (tracking.learned_lanes.file is empty)");
+    return;
+  }
+  std::string message;
+  if (lanes.load(c.file, message)) {
+    spdlog::info("learned lanes: loaded {} ({} cells learned, {} votes)", c.file, lanes.learned_cells(), lanes.votes());
+  } else if (!message.empty()) {
+    spdlog::warn("learned lanes: {}: {}", c.file, message);
+  } else {
+    spdlog::info("learned lanes: learning (nothing saved in {} yet)", c.file);
+  }
+}
+
+void Pipeline::save_learned_lanes(const LearnedLanes& lanes, bool& failed_before) {
+  const std::string& file = config_.tracking.learned_lanes.file;
+  if (file.empty()) return;
+  std::string error;
+  if (lanes.save(file, error)) {
+    if (failed_before) spdlog::info("learned lanes: saved to {} again", file);
+    failed_before = false;
+  } else if (!failed_before) {
+    spdlog::warn("learned lanes: not saved: {}", error);
+    failed_before = true;
+  }
+}
+
 void Pipeline::save_background(const BackgroundModel& model, bool& failed_before) {
   const std::string& dir = config_.preprocess.background.state_dir;
   if (dir.empty()) return;
@@ -489,12 +519,17 @@ void Pipeline::track_loop() {
     publish_diagnostics(now, st, detail);
   }
   ts.next_diag_ns = realtime_ns() + static_cast<std::int64_t>(ts.config.dds.diagnostics_period_s * 1e9);
+  ts.tracker.set_mounting(ts.config.mounting);
+  load_learned_lanes(ts.tracker.learned_lanes());
+  std::int64_t last_lanes_save_ns = realtime_ns();
+  bool lanes_save_failed = false;
   for (;;) {
     beat(Thread::kTrack);
     stalled(Thread::kTrack);
     if (auto c = pending_config(generation)) {
       ts.tracker.reconfigure(c->config.detection, c->config.tracking);
       ts.tracker.set_view(view_limits(c->config));
+      ts.tracker.set_mounting(c->config.mounting);
       ts.config = c->config;
       ts.config_hash = c->hash;
     }
@@ -578,6 +613,15 @@ void Pipeline::track_loop() {
     }
     b_free_.push(in);
     a_wakeup_.notify();  // the preprocess stage may be waiting for this buffer
+    const double lanes_period = ts.config.tracking.learned_lanes.save_period_s;
+    if (ts.config.tracking.learned_lanes.enabled && lanes_period > 0.0 &&
+        static_cast<double>(t.publish_end_ns - last_lanes_save_ns) * 1e-9 >= lanes_period) {
+      save_learned_lanes(ts.tracker.learned_lanes(), lanes_save_failed);  // once in save_period_s, after the frame
+      last_lanes_save_ns = realtime_ns();
+    }
+  }
+  if (ts.config.tracking.learned_lanes.enabled && ts.tracker.learned_lanes().votes() > 0) {
+    save_learned_lanes(ts.tracker.learned_lanes(), lanes_save_failed);
   }
   {
     const std::int64_t now = realtime_ns();

@@ -123,6 +123,8 @@ class Pipeline {
   // The background model's file in preprocess.background.state_dir (preprocess thread).
   void load_background(BackgroundModel& model);
   void save_background(const BackgroundModel& model, bool& failed_before);
+  void load_learned_lanes(LearnedLanes& lanes);
+  void save_learned_lanes(const LearnedLanes& lanes, bool& failed_before);
   void track_loop();
   void beat(Thread t) noexcept { heartbeats_[static_cast<std::size_t>(t)].fetch_add(1, std::memory_order_relaxed); }
   bool stalled(Thread t) noexcept;

@@ -59,6 +59,7 @@ Tracker::Tracker(const DetectionConfig& detection, const TrackingConfig& trackin
   lost_.reserve(max_tracks);
   hints_.reserve(max_tracks);
   detections_.reserve(max_det);
+  learned_lanes_.configure(tracking.learned_lanes, MountingConfig{});
   det_track_.reserve(max_det);
   track_det_.reserve(max_tracks);
   duplicate_.reserve(max_tracks);
@@ -74,6 +75,12 @@ void Tracker::reconfigure(const DetectionConfig& detection, const TrackingConfig
   tracking_ = tracking;
   tracking_.max_tracks = static_cast<int>(tracks_.capacity());  // capacity is fixed at construction
   detector_.reconfigure(detection);
+  learned_lanes_.configure(tracking.learned_lanes, learned_lanes_mounting_);
+}
+
+void Tracker::set_mounting(const MountingConfig& mounting) {
+  learned_lanes_mounting_ = mounting;
+  learned_lanes_.configure(tracking_.learned_lanes, mounting);
 }
 
 void Tracker::set_view(const ViewLimits& view) noexcept {
@@ -450,15 +457,15 @@ void Tracker::align_static_box(Track& t, TrackerStats& stats) const noexcept {
 void Tracker::orient_unmoved(Track& t, bool cylinder, TrackerStats& stats) const noexcept {
   // A box tells its axis, not its direction: until the motion shows it, the
   // heading in a lane is the lane's (modulo the box's 180°); outside every
-  // lane, that of the nearest lane along its axis (lane_near); with none,
+  // lane, that of the nearest lane along its axis (travel_direction_along); with none,
   // nothing tells it and the box keeps what it has. Turned only when
   // more than 120° off, so a box near 90° to the lane does not swing back
   // and forth. A cylinder has no heading of its own: in a lane it takes the
   // lane's, elsewhere it keeps the paper's 0°.
-  const Lane* lane = lane_at(tracking_.lanes, t.x(0), t.x(1));
-  if (lane == nullptr && !cylinder) lane = lane_near(t.x(0), t.x(1), t.x(4));
-  if (lane == nullptr) return;
-  const double ref = lane->heading_deg * kDeg;
+  double ref = 0.0;
+  const bool known = travel_direction(t.x(0), t.x(1), ref) ||
+                     (!cylinder && travel_direction_along(t.x(0), t.x(1), t.x(4), ref));
+  if (!known) return;
   if (cylinder) {
     t.x(4) = wrap_angle(ref);
     return;
@@ -468,11 +475,23 @@ void Tracker::orient_unmoved(Track& t, bool cylinder, TrackerStats& stats) const
   ++stats.heading_corrections;
 }
 
-const Lane* Tracker::lane_near(double x, double y, double axis) const noexcept {
+bool Tracker::travel_direction(double x, double y, double& heading) const noexcept {
+  if (const Lane* lane = lane_at(tracking_.lanes, x, y); lane != nullptr) {
+    heading = lane->heading_deg * kDeg;
+    return true;
+  }
+  return learned_lanes_.heading_at(x, y, heading);
+}
+
+bool Tracker::travel_direction_along(double x, double y, double axis, double& heading) const noexcept {
   // Outside every lane (a junction box): the nearest lane that runs along
   // the box's axis, within tracking.lane_reach.
-  if (tracking_.lane_reach <= 0.0) return nullptr;
-  return lane_along(tracking_.lanes, x, y, axis, tracking_.lane_reach, 30.0 * kDeg);
+  if (tracking_.lane_reach <= 0.0) return false;
+  if (const Lane* lane = lane_along(tracking_.lanes, x, y, axis, tracking_.lane_reach, 30.0 * kDeg); lane != nullptr) {
+    heading = lane->heading_deg * kDeg;
+    return true;
+  }
+  return learned_lanes_.heading_along(x, y, axis, tracking_.lane_reach, heading);
 }
 
 void Tracker::refresh(Track& t, double now) noexcept {
@@ -510,9 +529,7 @@ void Tracker::refresh(Track& t, double now) noexcept {
                             along_line_of_sight(t.x(2) / speed, t.x(3) / speed);
   bool standing_along = false;
   if (!moving_along && standing(t)) {
-    if (const Lane* lane = lane_at(tracking_.lanes, t.x(0), t.x(1)); lane != nullptr) {
-      standing_along = along_line_of_sight(std::cos(lane->heading_deg * kDeg), std::sin(lane->heading_deg * kDeg));
-    }
+    if (double h = 0.0; travel_direction(t.x(0), t.x(1), h)) standing_along = along_line_of_sight(std::cos(h), std::sin(h));
   }
   const bool cut = tracking_.cut_length_lower_bound && t.length_cut;
   t.cls = classify(tracking_, l, t.dims[0].stddev(), w, t.dims[1].stddev(), speed_known ? speed : -1.0,
@@ -531,8 +548,8 @@ void Tracker::birth(const Detection& d, double now) noexcept {
   // tracking.birth_away_from_sensor). A cylinder is born at the paper's 0°,
   // or along its lane.
   Box2 b = d.box;
-  if (const Lane* lane = lane_at(tracking_.lanes, b.x, b.y); lane != nullptr) {
-    const double ref = lane->heading_deg * kDeg;
+  double ref = 0.0, near = 0.0;
+  if (travel_direction(b.x, b.y, ref)) {
     if (d.cylinder) {
       b.yaw = ref;
     } else {
@@ -540,8 +557,8 @@ void Tracker::birth(const Detection& d, double now) noexcept {
       b.yaw += k * kHalfPi;
       if (k % 2 == 1) std::swap(b.l, b.w);
     }
-  } else if (const Lane* near = d.cylinder ? nullptr : lane_near(b.x, b.y, b.yaw); near != nullptr) {
-    if (std::cos(b.yaw - near->heading_deg * kDeg) < 0.0) b.yaw += kPi;  // the direction only: the axis is the fit's
+  } else if (!d.cylinder && travel_direction_along(b.x, b.y, b.yaw, near)) {
+    if (std::cos(b.yaw - near) < 0.0) b.yaw += kPi;  // the direction only: the axis is the fit's
   } else if (!d.cylinder && tracking_.birth_away_from_sensor && std::cos(b.yaw - std::atan2(b.y, b.x)) < 0.0) {
     b.yaw += kPi;  // away from the sensor (tracking.birth_away_from_sensor)
   }
@@ -861,6 +878,12 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
     if (track_det_[i] >= 0) {
       update(t, detections_[static_cast<std::size_t>(track_det_[i])], stats);
       t.last_update_t = now;
+      // Traffic teaches the directions of travel: a confirmed track whose
+      // velocity is trusted votes in each cell it passes (tracking.learned_lanes).
+      if (t.confirmed && t.assoc_frames >= static_cast<std::uint32_t>(tracking_.heading_align_frames)) {
+        const double behind = std::hypot(t.x(2), t.x(3)) * (now - t.birth_t);
+        learned_lanes_.observe(t.x(0), t.x(1), t.x(2), t.x(3), behind, t.lane_cell);
+      }
     }
     refresh(t, now);
   }

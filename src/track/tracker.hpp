@@ -74,6 +74,13 @@ class Tracker {
   void step(const PointCloud& object_points, std::int64_t stamp_ns, ObjectList& out,
             TrackerStats& stats) noexcept;
 
+  // Directions of travel learned from traffic (tracking.learned_lanes); the
+  // owner configures it with the mounting and saves / loads it.
+  LearnedLanes& learned_lanes() noexcept { return learned_lanes_; }
+  // The mounting the learned directions belong to (a changed one discards them).
+  void set_mounting(const MountingConfig& mounting);
+  const LearnedLanes& learned_lanes() const noexcept { return learned_lanes_; }
+
   // The detections of the last step (for diagnostics, tests and the viewer).
   const std::vector<Detection>& detections() const noexcept { return detections_; }
 
@@ -95,6 +102,7 @@ class Tracker {
     std::uint32_t age_frames = 0;
     std::uint32_t assoc_frames = 0;
     std::uint32_t num_points = 0;
+    std::uint32_t lane_cell = LearnedLanes::kNoCell;  // the learned-lanes cell it voted in last
     bool associated = false;
     double meas_aspect = 0.0;  // of the last measured box
     double meas_l = 0.0, meas_w = 0.0;  // [m] sides of the last measured box, l along the heading
@@ -107,10 +115,14 @@ class Tracker {
 
   void predict(Track& t, double dt, double now) const noexcept;
   void update(Track& t, const Detection& d, TrackerStats& stats) noexcept;
+  // The direction of travel at (x, y) [rad]: a configured lane's, else a
+  // learned one (tracking.learned_lanes). ..._along: the nearest within
+  // tracking.lane_reach whose direction runs along `axis`.
+  bool travel_direction(double x, double y, double& heading) const noexcept;
+  bool travel_direction_along(double x, double y, double axis, double& heading) const noexcept;
   void align_heading(Track& t, bool cylinder, TrackerStats& stats) const noexcept;
   void align_static_box(Track& t, TrackerStats& stats) const noexcept;
   void orient_unmoved(Track& t, bool cylinder, TrackerStats& stats) const noexcept;
-  const Lane* lane_near(double x, double y, double axis) const noexcept;
   bool end_cut(const Box2& b, double height, int axis, int sign, bool sparse_counts) const noexcept;
   void refresh(Track& t, double now) noexcept;
   // The log-odds a detection with these box sides [m] and returns adds (tracking.evidence_*).
@@ -142,6 +154,8 @@ class Tracker {
   std::vector<LostTrack> lost_;  // deleted tracks that may be re-identified (capacity max_tracks)
   std::vector<TrackHint> hints_;
   std::vector<Detection> detections_;
+  LearnedLanes learned_lanes_;
+  MountingConfig learned_lanes_mounting_;
   std::vector<std::int32_t> det_track_;  // detection -> track index, -1 = none
   std::vector<std::int32_t> track_det_;  // track -> detection index, -1 = none
   std::vector<std::uint8_t> duplicate_;  // per track: 1 = fragment of another track, deleted

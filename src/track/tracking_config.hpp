@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/config_fields.hpp"
+#include "track/learned_lanes.hpp"
 
 namespace rt {
 
@@ -299,6 +300,9 @@ struct TrackingConfig {
   // keeps the heading it was born with (the fit gives the axis, not the
   // direction: birth_away_from_sensor below; docs/site.md, "Lanes").
   std::vector<Lane> lanes;
+  // Directions of travel learned from traffic, used where no lane is
+  // configured (track/learned_lanes.hpp).
+  LearnedLanesConfig learned_lanes;
   double lane_reach = 5.0;         // [m] 0 = only inside lanes
   // A box born with no lane to give it a direction (and not a cylinder)
   // points away from the sensor (cos(yaw - bearing) >= 0) instead of along
@@ -419,6 +423,7 @@ struct TrackingConfig {
     v.field("birth_away_from_sensor", birth_away_from_sensor, {.doc = "a box born outside every lane's reach points away from the sensor (false: the fit's [0, 180) deg)", .live = true});
     v.field("lane_reach", lane_reach, {.unit = "m", .min = 0.0, .max = 100.0, .doc = "a box outside every lane takes the direction of the nearest lane within this that runs along its axis (0 = only inside lanes)", .live = true});
     v.list("lanes", lanes, "lanes with their direction of travel: the heading of a box that has not moved yet");
+    v.section("learned_lanes", learned_lanes, "directions of travel learned from traffic, used where no lane is configured");
     v.field("duplicate_in_line_gap", duplicate_in_line_gap, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "two tracks moving alike one right behind the other within this gap are one body: the smaller is deleted (0 = off)", .live = true});
     v.field("duplicate_same_motion", duplicate_same_motion, {.unit = "m/s", .min = 0.0, .max = 10.0, .doc = "velocity difference below which two in-line tracks move alike", .live = true});
     v.field("birth_overlap_margin", birth_overlap_margin, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "an unassociated box overlapping a track box grown by this margin starts no track", .live = true});

@@ -283,6 +283,11 @@ def pooled(results):
     gt_objects = sum(c["gt_objects"] for c in cm)
     cls = [r["classification"] for _, r in results]
     ex = [r["existence"] for _, r in results]
+    def reversed_share():  # over the never-moving vehicles' matched frames of every scene
+        n = sum(r["errors"]["orientation_vehicle_unmoved_axis_deg"]["n"] for _, r in results)
+        k = sum(r["errors"]["vehicle_unmoved_reversed_share"] * r["errors"]["orientation_vehicle_unmoved_axis_deg"]["n"]
+                for _, r in results if r["errors"]["vehicle_unmoved_reversed_share"] is not None)
+        return k / n if n else float("nan")
     def wmean(key, nkey):
         n = sum(e[nkey] for e in ex)
         return sum(e[key] * e[nkey] for e in ex if e[nkey]) / n if n else float("nan")
@@ -295,6 +300,10 @@ def pooled(results):
         "confirm_frames_median": median(confirm_frames),
         "orientation_vehicle_rmse_deg": rmse("orientation_vehicle_rmse_deg", "orientation_vehicle_deg"),
         "orientation_vru_moving_rmse_deg": rmse("orientation_vru_moving_rmse_deg", "orientation_vru_moving_deg"),
+        "orientation_vehicle_moved_rmse_deg": rmse("orientation_vehicle_moved_rmse_deg", "orientation_vehicle_moved_deg"),
+        "orientation_vehicle_unmoved_axis_rmse_deg": rmse("orientation_vehicle_unmoved_axis_rmse_deg",
+                                                          "orientation_vehicle_unmoved_axis_deg"),
+        "vehicle_unmoved_reversed_share": reversed_share(),
         "id_switches_per_50_gt_tracks": 50.0 * sum(c["id_switches"] for c in cm) / gt_objects if gt_objects else 0,
         "class_accuracy": sum(c["correct"] for c in cls) / max(1, sum(c["tracks"] for c in cls)),
         "missed_objects": sum(r["objects"]["missed"] for _, r in results),
@@ -418,6 +427,10 @@ def main():
     for k, (op, target) in GENERALISATION.items():
         v = total[k]
         print(f"  {k:32s} {v:10.3f}   target {op} {target}   {'ok' if not math.isnan(v) and meets(v, op, target) else 'MISSED'}")
+    print("vehicle headings split (reported): that move at some time "
+          f"{total['orientation_vehicle_moved_rmse_deg']:.2f} deg; never moving (a box shows no front): axis "
+          f"{total['orientation_vehicle_unmoved_axis_rmse_deg']:.2f} deg, facing the wrong way in "
+          f"{100 * total['vehicle_unmoved_reversed_share']:.1f} % of their frames")
     print("per-scene targets: " + ", ".join(f"{k} {op} {t}" for k, (op, t) in PER_SCENE.items()) +
           f"; met by {sum(1 for v in per_scene.values() if not v['per_scene_missed'])} of {len(per_scene)} scenes")
     if a.json:

@@ -358,6 +358,11 @@ Hota hota(const std::vector<EvalFrame>& frames, const EvalOptions& opt) {
 Deviations deviations(const std::vector<EvalFrame>& frames, const FrameMatches& m) {
   Deviations d;
   std::vector<double> dist, dims, vel;
+  std::unordered_map<std::int64_t, bool> moved;  // truth id -> moves faster than 0.3 m/s at some time
+  for (const auto& f : frames) {
+    for (const auto& g : f.gt) moved[g.id] = moved[g.id] || std::hypot(g.vx, g.vy) > 0.3;
+  }
+  std::size_t unmoved = 0, reversed = 0;
   for (std::size_t f = 0; f < frames.size() && f < m.size(); ++f) {
     for (const auto& mm : m[f]) {
       const auto& g = frames[f].gt[static_cast<std::size_t>(mm.gt)];
@@ -369,6 +374,13 @@ Deviations deviations(const std::vector<EvalFrame>& frames, const FrameMatches& 
       if (g.cls != ObjectClass::kPedestrian) d.orientation_deg.push_back(yaw_err);
       if (g.cls == ObjectClass::kCar || g.cls == ObjectClass::kTruck || g.cls == ObjectClass::kMotorcycle) {
         d.orientation_vehicle_deg.push_back(yaw_err);
+        if (moved[g.id]) {
+          d.orientation_vehicle_moved_deg.push_back(yaw_err);
+        } else {
+          ++unmoved;
+          reversed += std::abs(yaw_err) > 90.0 ? 1 : 0;
+          d.orientation_vehicle_unmoved_axis_deg.push_back(std::abs(yaw_err) > 90.0 ? yaw_err - std::copysign(180.0, yaw_err) : yaw_err);
+        }
       } else if ((g.cls == ObjectClass::kPedestrian || g.cls == ObjectClass::kCyclist) && std::hypot(g.vx, g.vy) > 0.5) {
         d.orientation_vru_deg.push_back(yaw_err);
       }
@@ -389,6 +401,9 @@ Deviations deviations(const std::vector<EvalFrame>& frames, const FrameMatches& 
   d.orientation_rmse_deg = rms(d.orientation_deg);
   d.orientation_vehicle_rmse_deg = rms(d.orientation_vehicle_deg);
   d.orientation_vru_rmse_deg = rms(d.orientation_vru_deg);
+  d.orientation_vehicle_moved_rmse_deg = rms(d.orientation_vehicle_moved_deg);
+  d.orientation_vehicle_unmoved_axis_rmse_deg = rms(d.orientation_vehicle_unmoved_axis_deg);
+  d.vehicle_unmoved_reversed_share = unmoved > 0 ? static_cast<double>(reversed) / static_cast<double>(unmoved) : kNaN;
   d.velocity_rmse = rms(vel);
   return d;
 }

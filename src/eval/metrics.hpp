@@ -134,6 +134,13 @@ struct Deviations {
   // pedestrians and cyclists while they move faster than 0.5 m/s (truth).
   std::vector<double> orientation_vehicle_deg, orientation_vru_deg;
   double orientation_vehicle_rmse_deg = kNaN, orientation_vru_rmse_deg = kNaN;
+  // Vehicles split: those that move at some time in the scene (their heading
+  // is observable from their motion), and those that never move, whose front
+  // a box does not show (the simulator's actors are boxes): their axis error
+  // (modulo 180 deg) and the share of their frames facing the wrong way.
+  std::vector<double> orientation_vehicle_moved_deg, orientation_vehicle_unmoved_axis_deg;
+  double orientation_vehicle_moved_rmse_deg = kNaN, orientation_vehicle_unmoved_axis_rmse_deg = kNaN;
+  double vehicle_unmoved_reversed_share = kNaN;
   double velocity_rmse = kNaN;     // [m/s] |v_track - v_truth|
 };
 Deviations deviations(const std::vector<EvalFrame>& frames, const FrameMatches& m);

@@ -132,6 +132,11 @@ std::string result_json(const EvalResult& r) {
                  {"orientation_vru_moving_rmse_deg", nan_null(d.orientation_vru_rmse_deg)},
                  {"orientation_vehicle_deg", stats(d.orientation_vehicle_deg)},
                  {"orientation_vru_moving_deg", stats(d.orientation_vru_deg)},
+                 {"orientation_vehicle_moved_rmse_deg", nan_null(d.orientation_vehicle_moved_rmse_deg)},
+                 {"orientation_vehicle_moved_deg", stats(d.orientation_vehicle_moved_deg)},
+                 {"orientation_vehicle_unmoved_axis_rmse_deg", nan_null(d.orientation_vehicle_unmoved_axis_rmse_deg)},
+                 {"orientation_vehicle_unmoved_axis_deg", stats(d.orientation_vehicle_unmoved_axis_deg)},
+                 {"vehicle_unmoved_reversed_share", nan_null(d.vehicle_unmoved_reversed_share)},
                  {"velocity_rmse_mps", nan_null(d.velocity_rmse)},
                  {"forward_m", stats(d.forward)}, {"lateral_m", stats(d.lateral)},
                  {"orientation_deg", stats(d.orientation_deg)}, {"length_m", stats(d.dl)}, {"width_m", stats(d.dw)},
@@ -202,6 +207,9 @@ std::string result_table(const EvalResult& r) {
   line("  height RMSE [m]", "%.3f", r.dev.height_rmse);
   line("orientation RMSE [deg]", "%.2f", r.dev.orientation_rmse_deg);
   line("  vehicles [deg]", "%.2f", r.dev.orientation_vehicle_rmse_deg);
+  line("    that move [deg]", "%.2f", r.dev.orientation_vehicle_moved_rmse_deg);
+  line("    never moving, axis [deg]", "%.2f", r.dev.orientation_vehicle_unmoved_axis_rmse_deg);
+  line("    never moving, facing the wrong way", "%.3f", r.dev.vehicle_unmoved_reversed_share);
   line("  on foot, bike > 0.5 m/s", "%.2f", r.dev.orientation_vru_rmse_deg);
   line("velocity RMSE [m/s]", "%.3f", r.dev.velocity_rmse);
   line("forward median [m]", "%.3f", percentile(r.dev.forward, 0.5));

@@ -178,6 +178,29 @@ TEST_CASE("deviations: forward/lateral in the truth's heading, wrapped yaw, RMSE
   CHECK(d.dimension_rmse == Approx(std::sqrt((0.25 + 0.04) / 9)));
 }
 
+TEST_CASE("deviations: vehicles that move and vehicles that never move (axis, facing the wrong way)", "[eval][errors]") {
+  // A parked car (never moving) tracked facing the wrong way, 2 deg off its
+  // axis, and a car that moves in the second frame, tracked 5 deg off.
+  auto parked = gt(1, 10, 5, rt::ObjectClass::kCar, 50, 0.0);
+  auto wrong_way = tr(4, 10, 5, rt::ObjectClass::kCar, 0.5, M_PI + 2 * M_PI / 180);
+  auto mover = gt(2, 20, -5, rt::ObjectClass::kCar, 50, 0.0);
+  auto mover_moving = mover;
+  mover_moving.vx = 5.0;
+  auto off = tr(5, 20, -5, rt::ObjectClass::kCar, 0.5, 5 * M_PI / 180);
+  const std::vector<EvalFrame> f = {frame(0, {parked, mover}, {wrong_way, off}),
+                                    frame(0.1, {parked, mover_moving}, {wrong_way, off})};
+  FrameMatches m;
+  clear_mot(f, EvalOptions{}, &m);
+  const auto d = deviations(f, m);
+  REQUIRE(d.orientation_vehicle_deg.size() == 4);
+  REQUIRE(d.orientation_vehicle_moved_deg.size() == 2);  // both frames of the car that moves at some time
+  CHECK(d.orientation_vehicle_moved_rmse_deg == Approx(5.0));
+  REQUIRE(d.orientation_vehicle_unmoved_axis_deg.size() == 2);
+  CHECK(d.orientation_vehicle_unmoved_axis_rmse_deg == Approx(2.0));  // the axis is right but for 2 deg
+  CHECK(d.vehicle_unmoved_reversed_share == Approx(1.0));
+  CHECK(d.orientation_vehicle_rmse_deg > 100.0);  // the direction error stays in the vehicles' figure
+}
+
 TEST_CASE("classes, existence, missed and broken objects", "[eval][classes]") {
   using C = rt::ObjectClass;
   std::vector<EvalFrame> f;

@@ -371,6 +371,7 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
   t.dims[2].update(d.height, sd, dim_model(2));
   t.z = 0.5 * t.dims[2].mean();
   t.num_points = d.num_points;
+  t.cylinder = d.cylinder;
   t.associated = true;
   ++t.assoc_frames;
   t.evidence = std::min(t.evidence + evidence_of(l, w, d.height, d.num_points), tracking_.evidence_max);
@@ -494,8 +495,21 @@ bool Tracker::travel_direction_along(double x, double y, double axis, double& he
   return learned_lanes_.heading_along(x, y, axis, tracking_.lane_reach, heading);
 }
 
+void Tracker::publish_heading(Track& t) const noexcept {
+  const double speed = std::hypot(t.x(2), t.x(3));
+  const bool on_foot = t.cylinder || argmax_class(t.cls_smoothed) == ObjectClass::kPedestrian;
+  if (!on_foot || tracking_.walking_heading_speed <= 0.0) {
+    t.heading_out = t.x(4);
+  } else if (speed > tracking_.walking_heading_speed) {
+    t.heading_out = std::atan2(t.x(3), t.x(2));
+  } else if (t.age_frames <= 1) {
+    t.heading_out = t.x(4);  // nothing known yet: the state's (the paper's 0 deg, or its lane's)
+  }
+}
+
 void Tracker::refresh(Track& t, double now) noexcept {
   ++t.age_frames;
+  publish_heading(t);
   const double l = t.dims[0].mean(), w = t.dims[1].mean();
   HistorySample s;
   s.t = now;
@@ -563,6 +577,7 @@ void Tracker::birth(const Detection& d, double now) noexcept {
     b.yaw += kPi;  // away from the sensor (tracking.birth_away_from_sensor)
   }
   t.x << b.x, b.y, 0.0, 0.0, wrap_angle(b.yaw), 0.0;  // paper: v = 0, ω = 0
+  t.heading_out = t.x(4);
   t.P.setZero();
   const double ps = tracking_.init_pos_std, vs = tracking_.init_vel_std;
   const double ys = tracking_.init_yaw_std_deg * kDeg, ws = tracking_.init_yaw_rate_std;
@@ -588,6 +603,7 @@ void Tracker::birth(const Detection& d, double now) noexcept {
   t.age_frames = 1;
   t.assoc_frames = 1;
   t.num_points = d.num_points;
+  t.cylinder = d.cylinder;
   t.associated = true;
   HistorySample s;
   s.t = now;
@@ -742,6 +758,7 @@ void Tracker::write(const Track& t, double now, TrackedObject& o) const noexcept
   o = TrackedObject{};
   o.id = t.id;
   for (int i = 0; i < 6; ++i) o.state[static_cast<std::size_t>(i)] = t.x(i);
+  o.state[4] = t.heading_out;
   for (int r = 0; r < 6; ++r) {
     for (int c = 0; c < 6; ++c) o.covariance[static_cast<std::size_t>(r * 6 + c)] = t.P(r, c);
   }

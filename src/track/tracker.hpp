@@ -103,6 +103,8 @@ class Tracker {
     std::uint32_t assoc_frames = 0;
     std::uint32_t num_points = 0;
     std::uint32_t lane_cell = LearnedLanes::kNoCell;  // the learned-lanes cell it voted in last
+    bool cylinder = false;       // its last detection was a cylinder (a road user on foot)
+    double heading_out = 0.0;    // [rad] the heading published (Tracker::publish_heading)
     bool associated = false;
     double meas_aspect = 0.0;  // of the last measured box
     double meas_l = 0.0, meas_w = 0.0;  // [m] sides of the last measured box, l along the heading
@@ -115,6 +117,10 @@ class Tracker {
 
   void predict(Track& t, double dt, double now) const noexcept;
   void update(Track& t, const Detection& d, TrackerStats& stats) noexcept;
+  // The heading published: the state's, but for a road user on foot the
+  // direction of its trusted velocity above tracking.walking_heading_speed,
+  // kept while it stands (a cylinder's fit has no heading of its own).
+  void publish_heading(Track& t) const noexcept;
   // The direction of travel at (x, y) [rad]: a configured lane's, else a
   // learned one (tracking.learned_lanes). ..._along: the nearest within
   // tracking.lane_reach whose direction runs along `axis`.

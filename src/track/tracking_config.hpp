@@ -128,6 +128,11 @@ struct TrackingConfig {
   // the prediction puts it is the real one (a truck passing under the pole).
   double end_agreement = 1.0;  // [m]
   double cylinder_heading_speed = 0.8;  // [m/s] cylinders measure the heading from the velocity above this speed
+  // [m/s] a road user on foot (a cylinder fit) is published heading where its
+  // trusted velocity points above this speed, and keeps that heading while it
+  // stands (0 = the state's heading). On the train set the velocity's
+  // direction is 22 deg RMS off the walking direction, the state's 34 deg.
+  double walking_heading_speed = 0.5;
 
   // --- Dimension estimation (paper, section "Dimension Estimation", after Aeberhard).
   double dim_cell = 0.1;       // [m] Δd, paper: 0.1 m
@@ -367,6 +372,7 @@ struct TrackingConfig {
     v.field("end_on_angle_deg", end_on_angle_deg, {.unit = "deg", .min = 0.0, .max = 89.0, .doc = "angle to the line of sight within which a side is seen end-on", .live = true});
     v.field("end_agreement", end_agreement, {.unit = "m", .min = 0.0, .max = 10.0, .doc = "with both ends of a side cut by the view, the end within this of its predicted place is taken as real", .live = true});
     v.field("end_sampling_gap", end_sampling_gap, {.unit = "m", .min = 0.0, .max = 20.0, .doc = "a far box end sampled sparser than this counts as cut by the view (0 = never)", .live = true});
+    v.field("walking_heading_speed", walking_heading_speed, {.unit = "m/s", .min = 0.0, .max = 10.0, .doc = "a road user on foot is published heading where its velocity points above this speed, and keeps it while standing (0 = the state's heading)", .live = true});
     v.field("cylinder_heading_speed", cylinder_heading_speed, {.unit = "m/s", .min = 0.0, .max = 50.0, .doc = "speed above which cylinder fits take the heading from the velocity", .live = true});
     v.field("dim_cell", dim_cell, {.unit = "m", .min = 0.01, .max = 1.0, .doc = "cell size of the dimension grids", .live = false});
     v.field("dim_max", dim_max, {.unit = "m", .doc = "largest l w h of the dimension grids", .live = false});

@@ -10,6 +10,7 @@
 #include "track/learned_lanes.hpp"
 #include "track/observer_scene.hpp"
 #include "track/tracker.hpp"
+#include "tracker_rig.hpp"
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
@@ -113,12 +114,8 @@ TEST_CASE("learned lanes: a box standing in a learned lane is born facing its tr
   const auto scene = [](bool learn) {
     rt::TrackingConfig tc;
     tc.learned_lanes.enabled = learn;
-    tc.publish_tentative = true;
-    rt::Tracker tracker({}, tc, 20000);
-    rt::PointCloud pc;
-    rt::ObjectList out;
-    rt::TrackerStats st;
-    std::mt19937 rng(5);
+    rt::test::TrackerRig r(5, tc);  // every track published from its birth
+    auto& [tracker, rng, pc, out, st] = r;
     std::int64_t t = 1'700'000'000'000'000'000;
     for (int car = 0; car < 4; ++car) {
       for (int k = 0; k < 28; ++k, t += 100'000'000) {

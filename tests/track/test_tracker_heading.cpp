@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "track/tracker.hpp"
+#include "tracker_rig.hpp"
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
@@ -25,22 +26,16 @@ void person(rt::PointCloud& pc, double x, double y, std::mt19937& rng) {
 // frames; the published heading of each frame (NaN when nothing is published).
 std::vector<double> headings(double walking_heading_speed, int walk, int stand) {
   rt::TrackingConfig tc;
-  tc.publish_tentative = true;
-  tc.publish_min_associations = 1;
   tc.walking_heading_speed = walking_heading_speed;
-  rt::Tracker tracker({}, tc, 20000);
-  rt::PointCloud pc;
-  rt::ObjectList out;
-  rt::TrackerStats st;
-  std::mt19937 rng(3);
+  rt::test::TrackerRig r(3, tc);  // every track published from its birth
   std::vector<double> yaw;
   double y = -4.0;
   for (int k = 0; k < walk + stand; ++k) {
     if (k < walk && k > 0) y += 0.13;
-    pc.clear();
-    person(pc, 10.0, y, rng);
-    tracker.step(pc, 1'700'000'000'000'000'000 + k * 100'000'000LL, out, st);
-    yaw.push_back(out.objects.size() == 1 ? out.objects[0].state[4] : std::nan(""));
+    r.pc.clear();
+    person(r.pc, 10.0, y, r.rng);
+    r.tracker.step(r.pc, 1'700'000'000'000'000'000 + k * 100'000'000LL, r.out, r.st);
+    yaw.push_back(r.out.objects.size() == 1 ? r.out.objects[0].state[4] : std::nan(""));
   }
   return yaw;
 }

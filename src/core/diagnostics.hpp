@@ -75,6 +75,9 @@ struct DiagnosticsSnapshot {
   std::uint32_t points_after_background = 0;
   std::uint32_t points_after_voxel = 0;
   BackgroundStatus background;  // the learned static background
+  std::string lanes_state = "off";    // the learned lanes: off, learning, ready
+  std::uint32_t lanes_learned_cells = 0;
+  std::uint64_t lanes_votes = 0;
   std::uint32_t clusters = 0;
   std::uint32_t tracks = 0;
   std::uint32_t tracks_confirmed = 0;  // of tracks: confirmed, the others tentative

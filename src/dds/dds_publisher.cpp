@@ -238,6 +238,9 @@ bool DdsPublisher::publish_diagnostics(const DiagnosticsSnapshot& d) noexcept {
   msg.background_age_s = d.background.age_s;
   msg.background_share = d.background.share;
   msg.points_after_background = d.points_after_background;
+  copy_string(msg.lanes_state, d.lanes_state);
+  msg.lanes_learned_cells = d.lanes_learned_cells;
+  msg.lanes_votes = d.lanes_votes;
   const bool ok = dds_write(diagnostics_writer_, &msg) >= 0;
   if (!ok) ++write_errors_;
   return ok;

@@ -374,6 +374,36 @@ void draw_frame_png(const std::string& path, const FrameView& v, int width_px) {
     cairo_close_path(cr);
     cairo_stroke(cr);
   }
+  // Lanes: faint green polygons, an arrow along each one's direction of travel.
+  for (const LaneView& lane : v.lanes) {
+    if (lane.vertices.size() < 3) continue;
+    double cx = 0.0, cy = 0.0;
+    for (std::size_t i = 0; i < lane.vertices.size(); ++i) {
+      auto [px, py] = P(lane.vertices[i][0], lane.vertices[i][1]);
+      if (i == 0) {
+        cairo_move_to(cr, px, py);
+      } else {
+        cairo_line_to(cr, px, py);
+      }
+      cx += lane.vertices[i][0];
+      cy += lane.vertices[i][1];
+    }
+    cairo_close_path(cr);
+    cairo_set_source_rgba(cr, 0.3, 0.7, 0.3, 0.12);
+    cairo_fill(cr);
+    cx /= static_cast<double>(lane.vertices.size());
+    cy /= static_cast<double>(lane.vertices.size());
+    const double len = 0.7, hx = std::cos(lane.heading), hy = std::sin(lane.heading);
+    auto [tx, ty] = P(cx - 0.5 * len * hx, cy - 0.5 * len * hy);
+    auto [hx1, hy1] = P(cx + 0.5 * len * hx, cy + 0.5 * len * hy);
+    cairo_set_source_rgba(cr, 0.2, 0.55, 0.2, 0.8);
+    cairo_set_line_width(cr, 1.2);
+    cairo_move_to(cr, tx, ty);
+    cairo_line_to(cr, hx1, hy1);
+    cairo_stroke(cr);
+    cairo_arc(cr, hx1, hy1, 1.8, 0, 2 * kPi);
+    cairo_fill(cr);
+  }
   // Points: the ground (z < 0.25 m) faint blue-grey, everything above from orange
   // (low) to dark red (3 m and up), so objects stand out from the road.
   for (std::size_t i = 0; i + 2 < v.points.size(); i += 3) {

@@ -4,6 +4,7 @@
 // and one frame seen from above for roadside-view.
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,12 @@ namespace rt::eval {
 std::vector<std::string> write_plots(const std::string& dir, const std::vector<TruthFrame>& truth,
                                      const std::vector<TrackFrame>& tracks, const EvalResult& result);
 
+// A lane (drawn or learned) to draw under a frame: its polygon and direction.
+struct LaneView {
+  std::vector<std::array<double, 2>> vertices;  // [m] base frame
+  double heading = 0.0;                         // [rad] direction of travel
+};
+
 struct FrameView {
   std::vector<float> points;        // x y z interleaved, base frame [m] (may be empty)
   const TrackFrame* tracks = nullptr;
@@ -24,6 +31,7 @@ struct FrameView {
   double x_min = -2, x_max = 32, y_min = -26, y_max = 26;  // [m] shown area
   double fov_deg = 120, range_m = 30;                       // the sensor's wedge, drawn faintly
   std::string title;
+  std::vector<LaneView> lanes;  // drawn under the points, with an arrow each
 };
 // One frame from above: points, truth boxes (dashed), track boxes with ids and velocity arrows.
 void draw_frame_png(const std::string& path, const FrameView& view, int width_px = 1000);

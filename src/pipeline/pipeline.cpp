@@ -480,6 +480,10 @@ void Pipeline::publish_diagnostics(std::int64_t now_ns, SensorState state, const
       static_cast<double>(now_ns - ts.last_background_ns) * 1e-9 > ts.config.preprocess.background.stale_s) {
     d.background.state = BackgroundState::kStale;  // no frame for stale_s
   }
+  const LearnedLanes& lanes = ts.tracker.learned_lanes();
+  d.lanes_learned_cells = static_cast<std::uint32_t>(lanes.learned_cells());
+  d.lanes_votes = lanes.votes();
+  d.lanes_state = !ts.config.tracking.learned_lanes.enabled ? "off" : d.lanes_learned_cells > 0 ? "ready" : "learning";
   d.clusters = ts.last_track.clusters;
   d.tracks = ts.last_track.tracks;
   d.tracks_confirmed = ts.last_track.confirmed;

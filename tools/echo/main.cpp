@@ -63,7 +63,8 @@ std::string diagnostics_json(const roadside_Diagnostics& d) {
                 "\"points\":{\"input\":%u,\"after_range\":%u,\"after_ground\":%u,\"after_static\":%u,\"after_background\":%u,\"after_voxel\":%u},"
                 "\"clusters\":%u,\"tracks\":%u,\"tracks_confirmed\":%u,\"tracks_tentative\":%u,\"cpu_percent\":%.2f,\"rss_bytes\":%llu,\"uptime_s\":%.1f,"
                 "\"version\":\"%s\",\"config_hash\":\"%s\",\"recording_error\":\"%s\",\"reader_refusals\":%llu,\"measurement_cases\":{%s},"
-                "\"background\":{\"state\":\"%s\",\"age_s\":%.1f,\"share\":%.4f}}}",
+                "\"background\":{\"state\":\"%s\",\"age_s\":%.1f,\"share\":%.4f},"
+                "\"lanes\":{\"state\":\"%s\",\"learned_cells\":%u,\"votes\":%llu}}}",
                 d.sensor_id, static_cast<double>(d.stamp_ns) * 1e-9, state_name(d.sensor_state), d.sensor_detail,
                 static_cast<unsigned long long>(d.packets_received), static_cast<unsigned long long>(d.packets_dropped),
                 static_cast<unsigned long long>(d.packets_refused), refusals.c_str(),
@@ -74,7 +75,8 @@ std::string diagnostics_json(const roadside_Diagnostics& d) {
                 d.points_after_ground, d.points_after_static, d.points_after_background, d.points_after_voxel, d.clusters, d.tracks,
                 d.tracks_confirmed, d.tracks_tentative, d.cpu_percent, static_cast<unsigned long long>(d.rss_bytes), d.uptime_s,
                 d.version, d.config_hash, d.recording_error, static_cast<unsigned long long>(d.reader_refusals), cases.c_str(),
-                d.background_state, d.background_age_s, d.background_share);
+                d.background_state, d.background_age_s, d.background_share, d.lanes_state, d.lanes_learned_cells,
+                static_cast<unsigned long long>(d.lanes_votes));
   return buf;
 }
 

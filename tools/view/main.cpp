@@ -5,11 +5,29 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <yaml-cpp/yaml.h>
 
 #include "core/mounting.hpp"
 #include "eval/plots.hpp"
 #include "eval/recording_page.hpp"
 #include "pcd_points.hpp"
+
+namespace {
+// tracking.lanes of a YAML file (a configuration or a learned-lanes file).
+std::vector<rt::eval::LaneView> read_lanes(const std::string& path) {
+  const YAML::Node root = YAML::LoadFile(path);
+  const YAML::Node lanes = root["tracking"] ? root["tracking"]["lanes"] : YAML::Node();
+  if (!lanes || !lanes.IsSequence()) throw std::runtime_error(path + ": no tracking.lanes list");
+  std::vector<rt::eval::LaneView> out;
+  for (const auto& l : lanes) {
+    rt::eval::LaneView v;
+    v.heading = l["heading_deg"].as<double>() * 3.14159265358979323846 / 180.0;
+    for (const auto& p : l["vertices"]) v.vertices.push_back({p[0].as<double>(), p[1].as<double>()});
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"roadside-view: draw a recording of object lists from above"};
@@ -23,6 +41,9 @@ int main(int argc, char** argv) {
   app.add_flag("--pcd-sensor-frame", pcd_in_sensor_frame, "the PCD is in the sensor frame: apply the paper's mounting");
   app.add_option("-o,--png", png_path, "PNG to write");
   app.add_option("--html", html_path, "write a self-contained animated page of the whole recording");
+  std::string lanes_path;
+  app.add_option("--lanes", lanes_path,
+                 "lanes to draw under the frame: a configuration or a learned-lanes file (its tracking.lanes)");
   CLI11_PARSE(app, argc, argv);
   try {
     if (png_path.empty() && html_path.empty()) throw std::runtime_error("give -o out.png and/or --html out.html");
@@ -61,6 +82,7 @@ int main(int argc, char** argv) {
           }
         }
       }
+      if (!lanes_path.empty()) v.lanes = read_lanes(lanes_path);
       char title[160];
       std::snprintf(title, sizeof title, "frame %lld, stamp %.3f s, %zu tracks", static_cast<long long>(tracks[k].frame),
                     tracks[k].stamp, tracks[k].objects.size());

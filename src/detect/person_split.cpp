@@ -104,12 +104,12 @@ std::size_t PersonSplitter::split(const PointCloud& pts, const std::vector<std::
     pt.a0 = std::min(pt.a0, along);
     pt.a1 = std::max(pt.a1, along);
   }
-  // Every part with twice min_points or more (and half the largest part's)
+  // Every part with twice min_points or more (and a quarter of the largest part's)
   // must be one person; strays go to the nearest person. Parts are
   // renumbered 0..people-1 (root_part_ reused).
   std::uint32_t largest = 0;
   for (const Part& pt : parts_) largest = std::max(largest, pt.n);
-  const std::uint32_t stray = std::max(2 * p_.min_points, largest / 2);
+  const std::uint32_t stray = std::max(2 * p_.min_points, largest / 4);
   std::uint32_t people = 0;
   for (std::size_t q = 0; q < parts_.size(); ++q) {
     const Part& pt = parts_[q];

@@ -14,7 +14,7 @@
 // (the sensor's columns land metres apart along it) are each one column
 // thin across the line of sight and long along it, which no person is: they
 // reject it too, as does a part in the bearing shadow of another (the far
-// end of one body). Parts with less than half the largest part's
+// end of one body). Parts with less than a quarter of the largest part's
 // points are strays, given to the nearest person. A gap in the shadow of a
 // static object (a pole in front of a cyclist) is no gap between people.
 #pragma once

@@ -47,6 +47,10 @@ struct IngestCounters {
   std::atomic<std::uint64_t> frames_incomplete{0};
   std::atomic<std::uint64_t> frames_dropped_incomplete{0};
   std::atomic<std::int64_t> last_packet_host_ns{0};  // CLOCK_REALTIME of the newest packet
+  std::atomic<std::uint32_t> last_refused_bytes{0};  // size of the newest refused packet
+  // Packets to another UDP port than source.port (not decoded, not received).
+  std::atomic<std::uint64_t> packets_other_port{0};
+  std::atomic<std::uint32_t> last_other_port{0}, last_other_bytes{0};
 
   void refuse(RefusalReason r) noexcept {
     packets_refused[static_cast<std::size_t>(r)].fetch_add(1, std::memory_order_relaxed);

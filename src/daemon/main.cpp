@@ -164,6 +164,9 @@ int main(int argc, char** argv) {
   auto last_beats = pipeline->heartbeats();
   bool stalled_track = false;
   bool stopping = false;
+  // A source that assembles no frame in its first seconds says why, once.
+  const auto no_frame_check = Clock::now() + std::chrono::seconds(5);
+  bool no_frame_said = false;
 
   while (!pipeline->finished()) {
     timespec wait{0, 100 * 1000 * 1000};
@@ -214,6 +217,10 @@ int main(int argc, char** argv) {
       }
       next_ping = now + ping_period;
     }
+    if (!no_frame_said && now >= no_frame_check) {
+      no_frame_said = true;
+      if (pipeline->frames_assembled() == 0) spdlog::warn("no frame assembled in 5 s: {}", pipeline->no_frame_reason());
+    }
     if (now >= next_status) {
       systemd.status(status_line(pipeline->status()));
       next_status = now + std::chrono::seconds(1);
@@ -226,5 +233,10 @@ int main(int argc, char** argv) {
   pipeline->join();
   const auto s = pipeline->status();
   spdlog::info("stopped after {} frames ({} deadline misses)", s.frames_processed, s.deadline_misses);
+  if (!stopping && pipeline->frames_assembled() == 0) {
+    // A replay that decodes nothing is a failure, and says why.
+    spdlog::error("the source ended without a frame: {}", pipeline->no_frame_reason());
+    return 1;
+  }
   return 0;
 }

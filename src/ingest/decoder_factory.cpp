@@ -29,4 +29,20 @@ std::unique_ptr<ScanDecoder> make_decoder(const SourceConfig& c) {
   throw std::runtime_error("source: unknown sensor family");
 }
 
+std::string sensor_of_packet_size(std::size_t bytes) {
+  if (bytes == 1206) return "a Velodyne (VLP-16, VLP-32C, HDL-32E: source.family velodyne)";
+  std::string hesai;
+  for (const HesaiModel m : {HesaiModel::kPandar40P, HesaiModel::kPandar64, HesaiModel::kPandarQT64, HesaiModel::kPandarQT128,
+                             HesaiModel::kPandarXT16, HesaiModel::kPandarXT32, HesaiModel::kPandarXT32M}) {
+    const std::size_t size = hesai_packet_bytes(m);
+    if (bytes == size || (m == HesaiModel::kPandar40P && bytes == size + 4)) {
+      hesai += std::string(hesai.empty() ? "" : ", ") + hesai_model_name(m);
+    }
+  }
+  if (!hesai.empty()) return "a Hesai " + hesai + " (source.family hesai)";
+  // An Ouster packet holds 16 columns of every beam: several kilobytes.
+  if (bytes >= 3000) return "an Ouster (source.family ouster, with the sensor's metadata)";
+  return "";
+}
+
 }  // namespace rt

@@ -14,4 +14,8 @@ struct SpinOptions;
 SpinOptions spin_options(const SourceConfig& config);
 std::unique_ptr<ScanDecoder> make_decoder(const SourceConfig& config);
 
+// Which sensor sends UDP data packets of this size ("a Velodyne (VLP-16,
+// VLP-32C, HDL-32E)"), or "" when none of the supported families does.
+std::string sensor_of_packet_size(std::size_t bytes);
+
 }  // namespace rt

@@ -69,12 +69,21 @@ SourceStatus DecodingFrameSource::next(Frame& frame, std::chrono::milliseconds t
       return take(frame) ? SourceStatus::kFrame : SourceStatus::kEnd;
     }
     if (st == PacketStatus::kPacket) {
-      if (opt_.port != 0 && p.dst_port != 0 && p.dst_port != opt_.port) continue;
+      if (opt_.port != 0 && p.dst_port != 0 && p.dst_port != opt_.port) {
+        counters_.packets_other_port.store(counters_.packets_other_port.load(std::memory_order_relaxed) + 1,
+                                           std::memory_order_relaxed);
+        counters_.last_other_port.store(p.dst_port, std::memory_order_relaxed);
+        counters_.last_other_bytes.store(static_cast<std::uint32_t>(p.size), std::memory_order_relaxed);
+        continue;
+      }
       // One writer (this thread): a load and a store, no locked read-modify-write.
       counters_.packets_received.store(counters_.packets_received.load(std::memory_order_relaxed) + 1,
                                        std::memory_order_relaxed);
       counters_.last_packet_host_ns.store(opt_.replay ? realtime_ns() : p.host_time_ns, std::memory_order_relaxed);
-      if (const auto r = decoder_->feed(p.data, p.size, p.host_time_ns)) counters_.refuse(*r);
+      if (const auto r = decoder_->feed(p.data, p.size, p.host_time_ns)) {
+        counters_.refuse(*r);
+        counters_.last_refused_bytes.store(static_cast<std::uint32_t>(p.size), std::memory_order_relaxed);
+      }
       if (take(frame)) {
         count_drops();
         return SourceStatus::kFrame;

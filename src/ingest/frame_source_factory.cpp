@@ -45,10 +45,13 @@ std::unique_ptr<FrameSource> make_frame_source(const SourceConfig& config) {
     case SourceType::kPcap: {
       if (!std::filesystem::exists(config.pcap)) throw std::runtime_error("capture " + config.pcap + ": file not found");
       auto decoder = make_decoder(config);
+      // The source filters the port (not the stream), so that packets to
+      // other ports are counted: a replay with the wrong port says so.
       auto stream = std::make_unique<PcapPacketStream>(PcapReplayOptions{
-          .path = config.pcap, .port = config.port, .speed = config.replay_speed, .loop = config.loop});
-      return std::make_unique<DecodingFrameSource>(std::move(stream), std::move(decoder),
-                                                   source_options(config, "replay " + config.pcap, true));
+          .path = config.pcap, .port = 0, .speed = config.replay_speed, .loop = config.loop});
+      DecodingSourceOptions options = source_options(config, "replay " + config.pcap, true);
+      options.port = config.port;
+      return std::make_unique<DecodingFrameSource>(std::move(stream), std::move(decoder), std::move(options));
     }
     case SourceType::kUdp: {
       auto decoder = make_decoder(config);

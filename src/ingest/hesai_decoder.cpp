@@ -109,6 +109,8 @@ const char* hesai_model_name(HesaiModel m) noexcept {
   return "?";
 }
 
+std::size_t hesai_packet_bytes(HesaiModel m) noexcept { return layout_of(m).size; }
+
 HesaiCalibration parse_hesai_calibration(const std::string& text, const std::string& origin) {
   HesaiCalibration cal;
   cal.origin = origin;

@@ -25,6 +25,7 @@ enum class HesaiModel : std::uint8_t { kPandar40P, kPandar64, kPandarQT64, kPand
 
 HesaiModel hesai_model_from(const std::string& name);  // throws std::runtime_error on an unknown name
 const char* hesai_model_name(HesaiModel m) noexcept;
+std::size_t hesai_packet_bytes(HesaiModel m) noexcept;  // the size of one UDP data packet
 
 struct HesaiCalibration {
   std::string origin;

@@ -11,6 +11,7 @@
 
 #include "calibrate/ground_fit.hpp"
 #include "geo/georeferencer.hpp"
+#include "ingest/decoder_factory.hpp"
 #include "pipeline/latency_window.hpp"
 #include "pipeline/process_usage.hpp"
 
@@ -205,6 +206,50 @@ Pipeline::Status Pipeline::status() const noexcept {
   s.mounting_tilt_deg = mounting_tilt_deg_.load(std::memory_order_relaxed);
   s.mounting_height_offset_m = mounting_height_offset_m_.load(std::memory_order_relaxed);
   return s;
+}
+
+std::uint64_t Pipeline::frames_assembled() const noexcept {
+  return source_->counters().frames_assembled.load(std::memory_order_relaxed);
+}
+
+namespace {
+const char* family_name(SensorFamily f) noexcept {
+  switch (f) {
+    case SensorFamily::kOuster: return "ouster";
+    case SensorFamily::kVelodyne: return "velodyne";
+    case SensorFamily::kHesai: return "hesai";
+  }
+  return "?";
+}
+}  // namespace
+
+std::string Pipeline::no_frame_reason() const {
+  const IngestCounters& c = source_->counters();
+  const std::uint64_t received = c.packets_received.load(std::memory_order_relaxed);
+  const auto looks_like = [](std::uint32_t bytes) {
+    const std::string guess = sensor_of_packet_size(bytes);
+    return std::to_string(bytes) + "-byte packets" +
+           (guess.empty() ? std::string(": no supported sensor sends that size") : ": this looks like " + guess);
+  };
+  if (received == 0) {
+    const std::uint64_t other = c.packets_other_port.load(std::memory_order_relaxed);
+    if (other == 0) return "no packet received (check source.port, the network and the sensor's destination address)";
+    return "no packet to source.port " + std::to_string(config_.source.port) + ", " + std::to_string(other) +
+           " to other ports (the last to port " + std::to_string(c.last_other_port.load(std::memory_order_relaxed)) +
+           ", " + looks_like(c.last_other_bytes.load(std::memory_order_relaxed)) + "; source.family is " +
+           family_name(config_.source.family) + ")";
+  }
+  std::string why = std::to_string(received) + " packets received, none assembled into a frame";
+  std::string refused;
+  for (std::size_t i = 0; i < kNumRefusalReasons; ++i) {
+    const std::uint64_t n = c.packets_refused[i].load(std::memory_order_relaxed);
+    if (n > 0) refused += std::string(refused.empty() ? "" : ", ") + refusal_name(static_cast<RefusalReason>(i)) + " " + std::to_string(n);
+  }
+  if (refused.empty()) return why;
+  why += "; refused: " + refused;
+  why += "; " + looks_like(c.last_refused_bytes.load(std::memory_order_relaxed)) + "; source.family is " +
+         family_name(config_.source.family);
+  return why;
 }
 
 // ---------------------------------------------------------------- ingest ---

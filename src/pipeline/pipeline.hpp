@@ -114,6 +114,11 @@ class Pipeline {
   Status status() const noexcept;
 
   const std::string& source_description() const noexcept { return source_description_; }
+  // Frames assembled by the source so far.
+  std::uint64_t frames_assembled() const noexcept;
+  // Why no frame was assembled: the packets received, the refusals by reason,
+  // and a guess from the refused packets' size.
+  std::string no_frame_reason() const;
 
  private:
   struct TrackInput;

@@ -10,6 +10,7 @@
 #include <ctime>
 
 #include "geo/georeferencer.hpp"
+#include "track/held_tracks.hpp"
 #include "pipeline/latency_window.hpp"
 #include "pipeline/process_usage.hpp"
 
@@ -64,6 +65,7 @@ struct Pipeline::TrackInput {
   std::int64_t stamp_ns = 0;
   float completeness = 1.0F;
   PointCloud points;  // base frame, object points
+  PointCloud background_points;  // base frame, the background's returns above the ground (model on)
   PreprocessStats stats;
   BackgroundStatus background;
   FrameTiming timing;
@@ -124,6 +126,7 @@ Pipeline::Pipeline(const DaemonConfig& config, std::unique_ptr<FrameSource> sour
     a_free_.push(frames_.back().get());
     inputs_.push_back(std::make_unique<TrackInput>());
     inputs_.back()->points.reserve(max_points);
+    if (config.preprocess.background.enabled) inputs_.back()->background_points.reserve(max_points / 2);
     b_free_.push(inputs_.back().get());
   }
   max_points_ = max_points;
@@ -302,7 +305,8 @@ void Pipeline::preprocess_loop() {
     out->timing.ready_ns = frame->ready_host_ns;
     out->timing.popped_ns = popped;
     out->timing.preprocess_start_ns = start;
-    pre.process(frame->points, out->points, out->stats, frame->stamp_ns);
+    pre.process(frame->points, out->points, out->stats, frame->stamp_ns,
+                pre.background().enabled() ? &out->background_points : nullptr);
     out->background = pre.background().status();
     out->timing.preprocess_end_ns = realtime_ns();
     const double save_period = config_.preprocess.background.save_period_s;
@@ -343,6 +347,28 @@ void Pipeline::load_background(BackgroundModel& model) {
   } else {
     spdlog::info("background model: learning (no saved model in {})", dir);
   }
+}
+
+void Pipeline::load_held_tracks_into(Tracker& tracker) {
+  const std::string& dir = config_.preprocess.background.state_dir;
+  if (!config_.preprocess.background.enabled || dir.empty()) return;
+  std::vector<Tracker::HeldTrack> held;
+  std::string message;
+  if (load_held_tracks(dir, config_.mounting, held, message)) {
+    if (!held.empty()) spdlog::info("background model: {} tracks held by the background restored", held.size());
+    tracker.restore_held(held);
+  } else if (!message.empty()) {
+    spdlog::warn("background model: {}", message);
+  }
+}
+
+void Pipeline::save_held(const Tracker& tracker) {
+  const std::string& dir = config_.preprocess.background.state_dir;
+  if (dir.empty()) return;
+  std::vector<Tracker::HeldTrack> held;
+  tracker.held_tracks(held);
+  std::string error;
+  if (!save_held_tracks(dir, config_.mounting, held, error)) spdlog::warn("background model: held tracks not saved: {}", error);
 }
 
 void Pipeline::save_background(const BackgroundModel& model, bool& failed_before) {
@@ -463,6 +489,8 @@ void Pipeline::track_loop() {
     publish_diagnostics(now, st, detail);
   }
   ts.next_diag_ns = realtime_ns() + static_cast<std::int64_t>(ts.config.dds.diagnostics_period_s * 1e9);
+  load_held_tracks_into(ts.tracker);
+  std::int64_t last_held_save_ns = realtime_ns();
   for (;;) {
     beat(Thread::kTrack);
     stalled(Thread::kTrack);
@@ -507,7 +535,9 @@ void Pipeline::track_loop() {
     FrameTiming& t = in->timing;
     t.track_start_ns = realtime_ns();
     ts.list.frame_seq = in->seq;
+    ts.tracker.set_background(&in->background_points);
     ts.tracker.step(in->points, in->stamp_ns, ts.list, ts.last_track);
+    ts.tracker.set_background(nullptr);
     for (std::size_t i = 0; i < kNumMeasurementCases; ++i) ts.measurement_cases[i] += ts.last_track.cases[i];
     if (ts.last_track.time_resets != 0) {
       spdlog::warn("sensor time stepped by {:.3f} s: tracks reset",
@@ -552,7 +582,14 @@ void Pipeline::track_loop() {
     }
     b_free_.push(in);
     a_wakeup_.notify();  // the preprocess stage may be waiting for this buffer
+    const double save_period = config_.preprocess.background.save_period_s;
+    if (config_.preprocess.background.enabled && save_period > 0.0 &&
+        static_cast<double>(t.publish_end_ns - last_held_save_ns) * 1e-9 >= save_period) {
+      save_held(ts.tracker);  // a few tracks, once in save_period_s
+      last_held_save_ns = realtime_ns();
+    }
   }
+  if (config_.preprocess.background.enabled) save_held(ts.tracker);
   {
     const std::int64_t now = realtime_ns();
     const SensorState st = evaluate_sensor_state(now, detail);

@@ -118,6 +118,9 @@ class Pipeline {
   // The background model's file in preprocess.background.state_dir (preprocess thread).
   void load_background(BackgroundModel& model);
   void save_background(const BackgroundModel& model, bool& failed_before);
+  // The tracks held by the background, saved next to the model and restored at start.
+  void load_held_tracks_into(Tracker& tracker);
+  void save_held(const Tracker& tracker);
   void track_loop();
   void beat(Thread t) noexcept { heartbeats_[static_cast<std::size_t>(t)].fetch_add(1, std::memory_order_relaxed); }
   bool stalled(Thread t) noexcept;

@@ -77,8 +77,11 @@ void Preprocessor::reserve(std::size_t max_points) {
   gz_.assign(fit_cap, 0.0);
 }
 
-void Preprocessor::process(const PointCloud& in, PointCloud& out, PreprocessStats& stats, std::int64_t stamp_ns) noexcept {
+void Preprocessor::process(const PointCloud& in, PointCloud& out, PreprocessStats& stats, std::int64_t stamp_ns,
+                           PointCloud* background) noexcept {
   out.clear();
+  background_out_ = background;
+  if (background != nullptr) background->clear();
   stats = {};
   stats.input = static_cast<std::uint32_t>(in.size());
   std::size_t n = in.size();
@@ -99,6 +102,7 @@ void Preprocessor::process(const PointCloud& in, PointCloud& out, PreprocessStat
   }
   if (model) background_.end_frame();
   voxel_.finish(out);
+  background_out_ = nullptr;
   stats.dropped_capacity += static_cast<std::uint32_t>(voxel_.dropped());
   stats.after_voxel = static_cast<std::uint32_t>(out.size());
 }
@@ -230,6 +234,9 @@ void Preprocessor::filter_points(const PointCloud& in, std::size_t n, Preprocess
         const bool bg = background_.classify(xs[j], ys[j], std::sqrt(rr[j]), has_r ? in.ring[i] : std::uint16_t{0});
         sel[kept] = static_cast<std::uint16_t>(j);
         kept += bg ? 0U : 1U;
+        if (bg && background_out_ != nullptr && background_out_->size() < background_out_->capacity()) {
+          background_out_->push_back(bx[j], by[j], hz[j]);
+        }
       }
       m = kept;
     }

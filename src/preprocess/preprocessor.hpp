@@ -44,7 +44,12 @@ class Preprocessor {
   // `in` is in the sensor frame; `out` receives object points in the base frame.
   // `out` must have capacity reserved by the caller; it is never grown here.
   // `stamp_ns`: the frame's sensor time, for the background model's clocks (0: 10 Hz assumed).
-  void process(const PointCloud& in, PointCloud& out, PreprocessStats& stats, std::int64_t stamp_ns = 0) noexcept;
+  // `background` (optional): receives the returns above the ground that the
+  // learned background removed (base frame x, y, height above the ground),
+  // up to its reserved capacity (never grown here): the tracker holds parked
+  // vehicles with them (tracking.background_hold).
+  void process(const PointCloud& in, PointCloud& out, PreprocessStats& stats, std::int64_t stamp_ns = 0,
+               PointCloud* background = nullptr) noexcept;
 
   BackgroundModel& background() noexcept { return background_; }
   const BackgroundModel& background() const noexcept { return background_; }
@@ -60,6 +65,7 @@ class Preprocessor {
   VoxelGrid voxel_;
   BackgroundModel background_;
   std::size_t max_points_ = 0;
+  PointCloud* background_out_ = nullptr;  // process()'s `background`, during the call
   std::array<double, 3> ground_{0.0, 0.0, 0.0};  // a, b [1], c [m]
 
   // A crop box with float bounds whose float comparisons equal the double

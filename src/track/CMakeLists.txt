@@ -1,4 +1,4 @@
 rt_library(rt_track
   SOURCES tracker.cpp kalman_filter.cpp dimension_estimator.cpp existence.cpp classifier.cpp
-          hungarian.cpp static_map.cpp
+          hungarian.cpp static_map.cpp held_tracks.cpp
   DEPS rt_core rt_detect Eigen3::Eigen)

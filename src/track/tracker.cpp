@@ -765,12 +765,14 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
   }
   last_ns_ = stamp_ns;
   const double now = static_cast<double>(stamp_ns - t0_ns_) * 1e-9;
+  if (!restore_.empty()) adopt_restored(now);
 
   // --- Predict every track to the frame's time, and hand its box to the detector.
   hints_.clear();
   for (Track& t : tracks_) {
     predict(t, dt, now);
     t.associated = false;
+    t.held = false;
     TrackHint h;
     h.box = {t.x(0), t.x(1), t.x(4), t.dims[0].mean(), t.dims[1].mean()};
     const auto ped = static_cast<std::size_t>(ObjectClass::kPedestrian);
@@ -857,8 +859,11 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
   // --- Update state, dimensions, existence and class.
   for (std::size_t i = 0; i < nt; ++i) {
     Track& t = tracks_[i];
-    if (track_det_[i] >= 0) {
-      update(t, detections_[static_cast<std::size_t>(track_det_[i])], stats);
+    const Detection* d = track_det_[i] >= 0 ? &detections_[static_cast<std::size_t>(track_det_[i])] : nullptr;
+    if (hold_in_background(t, d, now, stats)) {
+      // held where it stands (tracking.background_hold)
+    } else if (d != nullptr) {
+      update(t, *d, stats);
       t.last_update_t = now;
     }
     refresh(t, now);
@@ -923,6 +928,99 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
     write(t, now, out.objects.back());
   }
   stats.tracks = static_cast<std::uint32_t>(tracks_.size());
+}
+
+bool Tracker::hold_in_background(Track& t, const Detection* d, double now, TrackerStats& stats) const noexcept {
+  if (!tracking_.background_hold || background_ == nullptr || background_->empty() || !t.confirmed || !standing(t)) {
+    return false;
+  }
+  const ObjectClass cls = argmax_class(t.cls_smoothed);
+  if (cls != ObjectClass::kCar && cls != ObjectClass::kTruck && cls != ObjectClass::kMotorcycle) return false;
+  // The background's returns in the track's box, grown by the margin.
+  const Box2 b = box_of(t);
+  const double m = tracking_.background_hold_margin;
+  const float hl = static_cast<float>(0.5 * b.l + m), hw = static_cast<float>(0.5 * b.w + m);
+  const float top = static_cast<float>(t.dims[2].mean() + m);
+  const float cx = static_cast<float>(b.x), cy = static_cast<float>(b.y);
+  const float c = static_cast<float>(std::cos(b.yaw)), sn = static_cast<float>(std::sin(b.yaw));
+  const float reach2 = hl * hl + hw * hw;
+  if (d != nullptr) {
+    // A detection reaching out of the box is the vehicle driving off: not held.
+    const double dc = std::cos(d->box.yaw), ds = std::sin(d->box.yaw);
+    for (int corner = 0; corner < 4; ++corner) {
+      const double a = (corner & 1) != 0 ? 0.5 * d->box.l : -0.5 * d->box.l;
+      const double e = (corner & 2) != 0 ? 0.5 * d->box.w : -0.5 * d->box.w;
+      const double dx = d->box.x + a * dc - e * ds - b.x, dy = d->box.y + a * ds + e * dc - b.y;
+      if (std::abs(dx * c + dy * sn) > hl || std::abs(dy * c - dx * sn) > hw) return false;
+    }
+  }
+  // Without a detection, enough returns; with one (a fragment: the rim of a
+  // vehicle learned as background, a few noisy returns), more background
+  // returns in the box than the detection has points.
+  const std::size_t need = std::max<std::size_t>(static_cast<std::size_t>(tracking_.background_hold_min_points),
+                                                 d != nullptr ? 2U * d->num_points + 1U : 0U);
+  const float* xs = background_->x.data();
+  const float* ys = background_->y.data();
+  const float* zs = background_->z.data();
+  std::size_t inside = 0;
+  for (std::size_t k = 0, n = background_->size(); k < n && inside < need; ++k) {
+    const float dx = xs[k] - cx, dy = ys[k] - cy;
+    if (dx * dx + dy * dy > reach2 || zs[k] > top) continue;
+    const float u = dx * c + dy * sn, v = dy * c - dx * sn;
+    inside += (std::fabs(u) <= hl && std::fabs(v) <= hw) ? 1U : 0U;
+  }
+  if (inside < need) return false;
+  // Still there, now part of the background: observed where it stands.
+  t.x(2) = 0.0;
+  t.x(3) = 0.0;
+  t.x(5) = 0.0;
+  t.associated = true;
+  t.held = true;
+  t.last_update_t = now;
+  ++stats.cases[static_cast<std::size_t>(MeasurementCase::kBackgroundHeld)];
+  return true;
+}
+
+void Tracker::held_tracks(std::vector<HeldTrack>& out) const {
+  out.clear();
+  for (const Track& t : tracks_) {
+    if (!t.held) continue;
+    const Box2 b = box_of(t);
+    HeldTrack h;
+    h.x = b.x;
+    h.y = b.y;
+    h.yaw = b.yaw;
+    h.l = b.l;
+    h.w = b.w;
+    h.h = t.dims[2].mean();
+    h.cls = t.cls_smoothed;
+    out.push_back(h);
+  }
+}
+
+void Tracker::adopt_restored(double now) noexcept {
+  // Born as from a detection, then given what was known: confirmed, its
+  // classes, standing. Its last update lies in the past: a track that is
+  // neither held nor updated in this step is deleted at its end.
+  const auto frames = static_cast<std::uint32_t>(std::max(tracking_.heading_align_frames, tracking_.publish_min_associations));
+  for (const HeldTrack& h : restore_) {
+    if (tracks_.size() >= tracks_.capacity()) break;
+    Detection d;
+    d.box = {h.x, h.y, h.yaw, h.l, h.w};
+    d.height = h.h;
+    d.num_points = static_cast<std::uint32_t>(tracking_.background_hold_min_points);
+    birth(d, now);
+    Track& t = tracks_.back();
+    t.x(4) = wrap_angle(h.yaw);  // as it was (birth may turn it to a lane)
+    t.cls = h.cls;
+    t.cls_smoothed = h.cls;
+    t.assoc_frames = std::max<std::uint32_t>(frames, 1U);
+    t.evidence = tracking_.evidence_max;
+    t.existence = 1.0;
+    t.confirmed = true;
+    t.last_update_t = now - 1e6;
+  }
+  restore_.clear();
 }
 
 }  // namespace rt

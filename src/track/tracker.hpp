@@ -74,6 +74,25 @@ class Tracker {
   void step(const PointCloud& object_points, std::int64_t stamp_ns, ObjectList& out,
             TrackerStats& stats) noexcept;
 
+  // The background returns above the ground of the next step's frame (base
+  // frame x, y, height above the ground; Preprocessor::process's
+  // `background`), or nullptr (none: no track is held). Kept by pointer: it
+  // must outlive the step.
+  void set_background(const PointCloud* points) noexcept { background_ = points; }
+  // A track held by the background (a parked vehicle that became part of
+  // it), kept across restarts with the learned model (track/held_tracks.hpp).
+  struct HeldTrack {
+    double x = 0.0, y = 0.0, yaw = 0.0;  // base frame [m], [rad]
+    double l = 0.0, w = 0.0, h = 0.0;    // [m]
+    ClassVector cls{};                   // smoothed class probabilities
+  };
+  // The tracks held by the background in the last step.
+  void held_tracks(std::vector<HeldTrack>& out) const;
+  // Tracks to start with on the next step (a restart with a saved model):
+  // each is kept when the background holds it (or a detection updates it)
+  // in that step, and dropped otherwise.
+  void restore_held(const std::vector<HeldTrack>& held) { restore_ = held; }
+
   // The detections of the last step (for diagnostics, tests and the viewer).
   const std::vector<Detection>& detections() const noexcept { return detections_; }
 
@@ -103,6 +122,7 @@ class Tracker {
     bool heading_from_motion = false;  // the velocity has set the heading once (lanes no longer do)
     bool length_cut = false;   // the last measurement's length was cut by the view (a lower bound)
     std::uint32_t reversed_frames = 0;  // consecutive frames of a velocity against that heading
+    bool held = false;  // held by the background in the last step (tracking.background_hold)
   };
 
   void predict(Track& t, double dt, double now) const noexcept;
@@ -129,6 +149,12 @@ class Tracker {
   void mark_duplicates() noexcept;
   void write(const Track& t, double now, TrackedObject& o) const noexcept;
   DimensionModel dim_model(int i) const noexcept;
+  // A track that the background holds (tracking.background_hold), without a
+  // detection or with `d` a fragment smaller than the background in its box:
+  // kept where it stands as if observed, counted as background_held. False:
+  // not held (`d`, if any, updates it).
+  bool hold_in_background(Track& t, const Detection* d, double now, TrackerStats& stats) const noexcept;
+  void adopt_restored(double now) noexcept;
 
   DetectionConfig detection_;
   TrackingConfig tracking_;
@@ -149,6 +175,8 @@ class Tracker {
   std::vector<double> cost_;
   std::vector<int> row_to_col_;
   HungarianSolver hungarian_;
+  const PointCloud* background_ = nullptr;
+  std::vector<HeldTrack> restore_;
   std::uint32_t next_id_ = 1;
   bool have_stamp_ = false;
   std::int64_t t0_ns_ = 0;

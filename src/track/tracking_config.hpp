@@ -274,6 +274,17 @@ struct TrackingConfig {
   // where no object can be seen (the project's generalisation of the
   // paper's 0 s outside the map to the view the mounting gives).
   bool delete_out_of_view = true;
+  // Held by the background (the measurement model's background_held case):
+  // a confirmed vehicle track standing still that gets no detection while
+  // at least background_hold_min_points of the frame's background returns
+  // above the ground lie in its box (grown by background_hold_margin) is
+  // still there, now part of the learned background (a vehicle parked
+  // longer than preprocess.background.learn_s or park_s): it stays alive
+  // and published where it stands until its returns are foreground again
+  // (it drives off) or its box holds no returns (gone).
+  bool background_hold = true;
+  int background_hold_min_points = 8;     // [returns]
+  double background_hold_margin = 0.3;    // [m]
   // Re-identification (the project's addition): a track deleted after
   // t_delete (not one that left the view, not a duplicate) and associated in
   // at least reid_min_associations frames keeps its identity for
@@ -408,6 +419,9 @@ struct TrackingConfig {
     v.field("t_delete_visible", t_delete_visible, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "deletion time in visible areas", .live = true});
     v.field("t_delete_occluded", t_delete_occluded, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "deletion time in occluded areas", .live = true});
     v.field("delete_out_of_view", delete_out_of_view, {.doc = "an unassociated track whose whole box is out of the sensor's view is deleted at once", .live = true});
+    v.field("background_hold", background_hold, {.doc = "a standing confirmed vehicle track without detection whose box holds learned-background returns stays alive where it stands (background_held)", .live = true});
+    v.field("background_hold_min_points", background_hold_min_points, {.unit = "returns", .min = 1, .max = 10000, .doc = "background returns above the ground its box must hold to be held", .live = true});
+    v.field("background_hold_margin", background_hold_margin, {.unit = "m", .min = 0.0, .max = 2.0, .doc = "the box is grown by this on each side when counting its background returns", .live = true});
     v.field("reid_max_gap", reid_max_gap, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "a deleted track keeps its identity this long after its last association: a new box at its predicted place takes it back (0 = off)", .live = true});
     v.field("reid_min_associations", reid_min_associations, {.unit = "frames", .min = 1, .max = 1000, .doc = "only tracks associated in at least this many frames are kept for re-identification", .live = true});
     v.field("reid_margin", reid_margin, {.unit = "m", .min = 0.0, .max = 20.0, .doc = "the lost track's predicted box is grown by this ...", .live = true});

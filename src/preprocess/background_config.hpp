@@ -20,7 +20,7 @@ struct BackgroundConfig {
   double margin = 0.6;            // [m] a return nearer than the background by more is foreground
   double margin_rel = 0.01;       // [1] and by more than this fraction of its range
   double spread_factor = 3.0;     // [1] and by more than this many times the cell's learned spread
-  int update_every = 1;           // [frames] each cell learns from one frame in this many (classification: every frame)
+  int update_every = 8;           // [frames] each cell learns from one frame in this many (classification: every frame)
   double stale_s = 5.0;           // [s] no frame for this long: the model is stale
   std::string state_dir = "/var/lib/roadside-tracker";  // the model is saved here (systemd StateDirectory=); "" = not saved
   double save_period_s = 600.0;   // [s] saved this often (and at shutdown); 0 = at shutdown only

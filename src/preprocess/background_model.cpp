@@ -68,8 +68,7 @@ void BackgroundModel::configure(const BackgroundConfig& c, const MountingConfig&
     col_scale_ = static_cast<float>(cols_) / (2.0F * kPi);
     const std::size_t n = static_cast<std::size_t>(cols_) * static_cast<std::size_t>(rings_);
     cells_.assign(n, Cell{});
-    bg_.assign(n, kInf);
-    fg_.assign(n, kInf);
+    th_.assign(n, Threshold{kInf, kInf});
     frames_ = 0;
     created_ns_ = 0;
   }
@@ -108,8 +107,7 @@ void BackgroundModel::set_thresholds(const BackgroundConfig& c) {
 
 void BackgroundModel::reset() noexcept {
   std::fill(cells_.begin(), cells_.end(), Cell{});
-  std::fill(bg_.begin(), bg_.end(), kInf);
-  std::fill(fg_.begin(), fg_.end(), kInf);
+  std::fill(th_.begin(), th_.end(), Threshold{kInf, kInf});
   frames_ = 0;
   created_ns_ = 0;
   share_ = learned_share_ = 0.0;
@@ -140,19 +138,30 @@ std::uint32_t BackgroundModel::column_of(float sx, float sy) const noexcept {
 bool BackgroundModel::classify(float sx, float sy, float range, std::uint16_t ring) noexcept {
   if (ring >= rings_ || !(range > 0.0F)) return false;  // not modelled: foreground
   const std::uint32_t col = column_of(sx, sy);
-  const std::size_t c = static_cast<std::size_t>(col) * static_cast<std::size_t>(rings_) + ring;
-  const bool background = range >= fg_[c];
-  ++n_returns_;
-  n_background_ += background ? 1U : 0U;
-  n_learned_ += bg_[c] < kInf ? 1U : 0U;
-  if (((col + phase_) & update_mask_) == 0) update_cell(c, range);
-  return background;
+  return classify_at(col, range, ring, ((col + phase_) & update_mask_) == 0);
 }
 
 void BackgroundModel::learn(float sx, float sy, float range, std::uint16_t ring) noexcept {
   if (ring >= rings_ || !(range > 0.0F)) return;
   const std::uint32_t col = column_of(sx, sy);
-  if (((col + phase_) & update_mask_) == 0) update_cell(static_cast<std::size_t>(col) * static_cast<std::size_t>(rings_) + ring, range);
+  if (((col + phase_) & update_mask_) == 0) learn_at(col, range, ring);
+}
+
+bool BackgroundModel::classify_at(std::uint32_t col, float range, std::uint16_t ring, bool learn) noexcept {
+  if (ring >= rings_ || !(range > 0.0F)) return false;  // not modelled: foreground
+  const std::size_t c = static_cast<std::size_t>(col) * static_cast<std::size_t>(rings_) + ring;
+  const Threshold t = th_[c];
+  const bool background = range >= t.fg;
+  ++n_returns_;
+  n_background_ += background ? 1U : 0U;
+  n_learned_ += t.bg < kInf ? 1U : 0U;
+  if (learn) update_cell(c, range);
+  return background;
+}
+
+void BackgroundModel::learn_at(std::uint32_t col, float range, std::uint16_t ring) noexcept {
+  if (ring >= rings_ || !(range > 0.0F)) return;
+  update_cell(static_cast<std::size_t>(col) * static_cast<std::size_t>(rings_) + ring, range);
 }
 
 void BackgroundModel::update_cell(std::size_t c, float r) noexcept {
@@ -219,12 +228,12 @@ void BackgroundModel::refresh_threshold(std::size_t c) noexcept {
     const float m = std::max({margin_, margin_rel_ * e.range[k], spread_factor_ * e.spread[k]});
     t = std::min(t, e.range[k] - m);
   }
-  const float old = bg_[c];
-  bg_[c] = t;
+  const float old = th_[c].bg;
+  th_[c].bg = t;
   // The neighbours' thresholds only when this one moved noticeably (its
   // range follows the returns by millimetres every update).
   if (old == t || (old < kInf && t < kInf && std::fabs(old - t) < 0.05F)) {
-    fg_[c] = std::min(fg_[c], t);
+    th_[c].fg = std::min(th_[c].fg, t);
     return;
   }
   refresh_neighbours(c);
@@ -240,9 +249,9 @@ void BackgroundModel::refresh_neighbours(std::size_t c) noexcept {
     float t = kInf;
     for (int dd = -w; dd <= w; ++dd) {
       const std::size_t n = (cc + static_cast<std::size_t>(cols_) + static_cast<std::size_t>(dd)) & mask;
-      t = std::min(t, bg_[n * rings + ring]);
+      t = std::min(t, th_[n * rings + ring].bg);
     }
-    fg_[cc * rings + ring] = t;
+    th_[cc * rings + ring].fg = t;
   }
 }
 
@@ -256,7 +265,7 @@ void BackgroundModel::rebuild_thresholds() noexcept {
       const float m = std::max({margin_, margin_rel_ * e.range[k], spread_factor_ * e.spread[k]});
       t = std::min(t, e.range[k] - m);
     }
-    bg_[c] = t;
+    th_[c].bg = t;
   }
   const std::size_t rings = static_cast<std::size_t>(rings_);
   const std::size_t mask = static_cast<std::size_t>(cols_ - 1);
@@ -266,9 +275,9 @@ void BackgroundModel::rebuild_thresholds() noexcept {
       float t = kInf;
       for (int dd = -w; dd <= w; ++dd) {
         const std::size_t n = (col + static_cast<std::size_t>(cols_) + static_cast<std::size_t>(dd)) & mask;
-        t = std::min(t, bg_[n * rings + ring]);
+        t = std::min(t, th_[n * rings + ring].bg);
       }
-      fg_[col * rings + ring] = t;
+      th_[col * rings + ring].fg = t;
     }
   }
 }
@@ -284,14 +293,14 @@ void BackgroundModel::end_frame() noexcept {
 }
 
 std::size_t BackgroundModel::learned_cells() const noexcept {
-  return static_cast<std::size_t>(std::count_if(bg_.begin(), bg_.end(), [](float t) { return t < kInf; }));
+  return static_cast<std::size_t>(std::count_if(th_.begin(), th_.end(), [](const Threshold& t) { return t.bg < kInf; }));
 }
 
 BackgroundStatus BackgroundModel::status() const noexcept { return status_at(last_stamp_ns_); }
 
 BackgroundStatus BackgroundModel::status_at(std::int64_t stamp_ns) const noexcept {
   BackgroundStatus s;
-  s.memory_bytes = cells_.capacity() * sizeof(Cell) + (bg_.capacity() + fg_.capacity()) * sizeof(float);
+  s.memory_bytes = cells_.capacity() * sizeof(Cell) + th_.capacity() * sizeof(Threshold);
   if (!config_.enabled) return s;
   s.share = share_;
   s.learned_share = learned_share_;

@@ -56,6 +56,18 @@ class BackgroundModel {
   // Learns from a return that is not classified (the ground: a vehicle that
   // stops on the road is nearer than the road's background, so it needs park_s).
   void learn(float sx, float sy, float range, std::uint16_t ring) noexcept;
+  // The same for a return whose azimuth cell is known (column(), or columns()
+  // for a block): `learn` = the cell learns from it in this frame (learns()).
+  bool classify_at(std::uint32_t col, float range, std::uint16_t ring, bool learn) noexcept;
+  void learn_at(std::uint32_t col, float range, std::uint16_t ring) noexcept;
+  // Whether the returns of block `block` (a run of consecutive returns of the
+  // frame, in the decoder's fixed order: the same cells every frame) learn
+  // in this frame: one frame in update_every, staggered by block.
+  bool learns(std::size_t block) const noexcept {
+    return ((static_cast<std::uint32_t>(block) + phase_) & update_mask_) == 0;
+  }
+  // The azimuth cell of a return (sensor frame x, y).
+  std::uint32_t column(float sx, float sy) const noexcept { return column_of(sx, sy); }
   // Ends the frame: updates the state and the share of background.
   void end_frame() noexcept;
 
@@ -73,7 +85,7 @@ class BackgroundModel {
 
   // Forgets everything (a moved sensor).
   void reset() noexcept;
-  std::size_t cells() const noexcept { return fg_.size(); }
+  std::size_t cells() const noexcept { return th_.size(); }
   std::size_t learned_cells() const noexcept;
   std::int64_t frames_seen() const noexcept { return frames_; }
 
@@ -92,8 +104,12 @@ class BackgroundModel {
   BackgroundConfig config_;
   MountingConfig mounting_;
   std::vector<Cell> cells_;
-  std::vector<float> bg_;   // per cell: the nearest background range minus its margin (own cell), +inf none
-  std::vector<float> fg_;   // per cell: min of bg_ over the cell and its azimuth neighbours: a return nearer is foreground
+  // Per cell, the two thresholds side by side (one cache line access per return):
+  struct Threshold {
+    float fg;  // min of bg over the cell and its azimuth neighbours: a return nearer is foreground
+    float bg;  // the nearest background range minus its margin (own cell), +inf none
+  };
+  std::vector<Threshold> th_;
   int cols_ = 0, rings_ = 0, col_shift_ = 0;
   float col_scale_ = 0.0F;
   std::int64_t frames_ = 0;          // frames learned from (kept across restarts)

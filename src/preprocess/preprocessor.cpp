@@ -189,12 +189,15 @@ void Preprocessor::filter_points(const PointCloud& in, std::size_t n, Preprocess
       ng += ok & above;
     }
     // The ground's returns within range teach the background model (a vehicle
-    // that stops on the road is then nearer than the road's background).
-    if (model) {
+    // that stops on the road is then nearer than the road's background), in
+    // the frames the block learns in (one in update_every: the other blocks
+    // skip their ground returns altogether).
+    const bool learn_block = model && background_.learns(i0 / kBlock);
+    if (learn_block) {
       for (std::size_t j = 0; j < len; ++j) {
         if (keep_ground[j] != 0 || in_view[j] == 0) continue;
         const std::size_t i = i0 + j;
-        background_.learn(xs[j], ys[j], std::sqrt(rr[j]), has_r ? in.ring[i] : std::uint16_t{0});
+        background_.learn_at(background_.column(xs[j], ys[j]), std::sqrt(rr[j]), has_r ? in.ring[i] : std::uint16_t{0});
       }
     }
     // The points above the ground, in input order (branch-free compaction).
@@ -231,7 +234,8 @@ void Preprocessor::filter_points(const PointCloud& in, std::size_t n, Preprocess
       for (std::size_t k = 0; k < m; ++k) {
         const std::size_t j = sel[k];
         const std::size_t i = i0 + j;
-        const bool bg = background_.classify(xs[j], ys[j], std::sqrt(rr[j]), has_r ? in.ring[i] : std::uint16_t{0});
+        const bool bg = background_.classify_at(background_.column(xs[j], ys[j]), std::sqrt(rr[j]),
+                                                has_r ? in.ring[i] : std::uint16_t{0}, learn_block);
         sel[kept] = static_cast<std::uint16_t>(j);
         kept += bg ? 0U : 1U;
         if (bg && background_out_ != nullptr && background_out_->size() < background_out_->capacity()) {

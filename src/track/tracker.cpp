@@ -944,32 +944,35 @@ bool Tracker::hold_in_background(Track& t, const Detection* d, double now, Track
   const float cx = static_cast<float>(b.x), cy = static_cast<float>(b.y);
   const float c = static_cast<float>(std::cos(b.yaw)), sn = static_cast<float>(std::sin(b.yaw));
   const float reach2 = hl * hl + hw * hw;
-  if (d != nullptr) {
-    // A detection reaching out of the box is the vehicle driving off: not held.
-    const double dc = std::cos(d->box.yaw), ds = std::sin(d->box.yaw);
-    for (int corner = 0; corner < 4; ++corner) {
-      const double a = (corner & 1) != 0 ? 0.5 * d->box.l : -0.5 * d->box.l;
-      const double e = (corner & 2) != 0 ? 0.5 * d->box.w : -0.5 * d->box.w;
-      const double dx = d->box.x + a * dc - e * ds - b.x, dy = d->box.y + a * ds + e * dc - b.y;
-      if (std::abs(dx * c + dy * sn) > hl || std::abs(dy * c - dx * sn) > hw) return false;
-    }
-  }
-  // Without a detection, enough returns; with one (a fragment: the rim of a
-  // vehicle learned as background, a few noisy returns), more background
-  // returns in the box than the detection has points.
-  const std::size_t need = std::max<std::size_t>(static_cast<std::size_t>(tracking_.background_hold_min_points),
-                                                 d != nullptr ? 2U * d->num_points + 1U : 0U);
   const float* xs = background_->x.data();
   const float* ys = background_->y.data();
   const float* zs = background_->z.data();
   std::size_t inside = 0;
-  for (std::size_t k = 0, n = background_->size(); k < n && inside < need; ++k) {
+  for (std::size_t k = 0, n = background_->size(); k < n; ++k) {
     const float dx = xs[k] - cx, dy = ys[k] - cy;
     if (dx * dx + dy * dy > reach2 || zs[k] > top) continue;
     const float u = dx * c + dy * sn, v = dy * c - dx * sn;
     inside += (std::fabs(u) <= hl && std::fabs(v) <= hw) ? 1U : 0U;
   }
-  if (inside < need) return false;
+  if (inside < static_cast<std::size_t>(tracking_.background_hold_min_points)) return false;
+  if (d != nullptr) {
+    // A detection within the box is a part of the vehicle (the rim of a
+    // vehicle being learned, noise). One reaching out of it is the vehicle
+    // driving off once the box has lost half of the background returns it
+    // held (its old place is seen through); before, something passing by
+    // that the detector merged into the box.
+    const double dc = std::cos(d->box.yaw), ds = std::sin(d->box.yaw);
+    bool within = true;
+    for (int corner = 0; corner < 4 && within; ++corner) {
+      const double a = (corner & 1) != 0 ? 0.5 * d->box.l : -0.5 * d->box.l;
+      const double e = (corner & 2) != 0 ? 0.5 * d->box.w : -0.5 * d->box.w;
+      const double dx = d->box.x + a * dc - e * ds - b.x, dy = d->box.y + a * ds + e * dc - b.y;
+      within = std::abs(dx * c + dy * sn) <= hl && std::abs(dy * c - dx * sn) <= hw;
+    }
+    if (!within && 2U * inside < t.held_points) return false;
+  } else {
+    t.held_points = static_cast<std::uint32_t>(inside);
+  }
   // Still there, now part of the background: observed where it stands.
   t.x(2) = 0.0;
   t.x(3) = 0.0;

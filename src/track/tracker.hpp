@@ -123,6 +123,7 @@ class Tracker {
     bool length_cut = false;   // the last measurement's length was cut by the view (a lower bound)
     std::uint32_t reversed_frames = 0;  // consecutive frames of a velocity against that heading
     bool held = false;  // held by the background in the last step (tracking.background_hold)
+    std::uint32_t held_points = 0;  // background returns in its box when last held without a detection
   };
 
   void predict(Track& t, double dt, double now) const noexcept;

@@ -275,13 +275,14 @@ struct TrackingConfig {
   // paper's 0 s outside the map to the view the mounting gives).
   bool delete_out_of_view = true;
   // Held by the background (the measurement model's background_held case):
-  // a confirmed vehicle track standing still that gets no detection while
-  // at least background_hold_min_points of the frame's background returns
-  // above the ground lie in its box (grown by background_hold_margin) is
-  // still there, now part of the learned background (a vehicle parked
-  // longer than preprocess.background.learn_s or park_s): it stays alive
-  // and published where it stands until its returns are foreground again
-  // (it drives off) or its box holds no returns (gone).
+  // a confirmed vehicle track standing still while at least
+  // background_hold_min_points of the frame's background returns above the
+  // ground lie in its box (grown by background_hold_margin) is still there,
+  // now part of the learned background (a vehicle parked longer than
+  // preprocess.background.learn_s or park_s): it stays alive and published
+  // where it stands, whether it gets no detection or one of a part of it
+  // (within its grown box), until a detection reaches out of the box (it
+  // drives off) or the box holds no returns (gone).
   bool background_hold = true;
   int background_hold_min_points = 8;     // [returns]
   double background_hold_margin = 0.3;    // [m]

@@ -465,8 +465,9 @@ Json measure_background(const rt::DaemonConfig& config, const FrameStore& store,
   on.background.state_dir.clear();
   off.background.enabled = false;
   rt::Preprocessor pre_on(config.mounting, on, max_points), pre_off(config.mounting, off, max_points);
-  rt::PointCloud out;
+  rt::PointCloud out, background;
   out.reserve(max_points);
+  background.reserve(max_points / 2);  // as the pipeline: the background's returns for the tracker's hold
   rt::PreprocessStats st;
   const std::size_t k = store.frames.size();
   const std::int64_t t0 = store.frames.front().stamp_ns;
@@ -482,7 +483,7 @@ Json measure_background(const rt::DaemonConfig& config, const FrameStore& store,
     pre_off.process(f.points, out, st, stamp);
     const auto b = std::chrono::steady_clock::now();
     const std::uint64_t a0 = rt::bench::thread_allocations();
-    pre_on.process(f.points, out, st, stamp);
+    pre_on.process(f.points, out, st, stamp, &background);
     const std::uint64_t a1 = rt::bench::thread_allocations();
     const auto c = std::chrono::steady_clock::now();
     if (j < opt.warmup) continue;

@@ -20,7 +20,10 @@ struct BackgroundConfig {
   double margin = 0.6;            // [m] a return nearer than the background by more is foreground
   double margin_rel = 0.01;       // [1] and by more than this fraction of its range
   double spread_factor = 3.0;     // [1] and by more than this many times the cell's learned spread
-  int update_every = 8;           // [frames] each cell learns from one frame in this many (classification: every frame)
+  int update_every = 8;           // [frames] each cell learns from one frame in this many, staggered by block of returns (classification: every frame)
+  // Off by default: on the random train scenes with shake it helps some
+  // and hurts others (docs/site.md).
+  bool shake_compensation = false;  // compare each return in the beam it has at the reference attitude (the pole's shake)
   double stale_s = 5.0;           // [s] no frame for this long: the model is stale
   std::string state_dir = "/var/lib/roadside-tracker";  // the model is saved here (systemd StateDirectory=); "" = not saved
   double save_period_s = 600.0;   // [s] saved this often (and at shutdown); 0 = at shutdown only
@@ -35,7 +38,8 @@ struct BackgroundConfig {
     v.field("margin", margin, {.unit = "m", .min = 0.01, .max = 5.0, .doc = "a return nearer than the background by more than this is foreground", .live = true});
     v.field("margin_rel", margin_rel, {.min = 0.0, .max = 0.5, .doc = "and by more than this fraction of its range", .live = true});
     v.field("spread_factor", spread_factor, {.min = 0.0, .max = 20.0, .doc = "and by more than this many times the cell's learned spread (swaying crowns, flags)", .live = true});
-    v.field("update_every", update_every, {.unit = "frames", .min = 1, .max = 16, .doc = "each cell learns from one frame in this many; every frame is classified", .live = true});
+    v.field("update_every", update_every, {.unit = "frames", .min = 1, .max = 16, .doc = "each cell learns from one frame in this many (a power of two, staggered by block of returns); every frame is classified", .live = true});
+    v.field("shake_compensation", shake_compensation, {.doc = "estimate the sensor's tilt each frame from the ground plane against its long-term mean (the pole's shake) and compare each return in the beam it has at that attitude", .live = true});
     v.field("stale_s", stale_s, {.unit = "s", .min = 0.1, .max = 3600.0, .doc = "no frame for this long: the model is reported stale", .live = true});
     v.field("state_dir", state_dir, {.doc = "directory the model is saved to and loaded from (empty: not saved)"});
     v.field("save_period_s", save_period_s, {.unit = "s", .min = 0.0, .max = 86400.0, .doc = "the model is saved this often and at shutdown (0: at shutdown only)", .live = true});

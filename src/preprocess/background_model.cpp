@@ -69,6 +69,18 @@ void BackgroundModel::configure(const BackgroundConfig& c, const MountingConfig&
     const std::size_t n = static_cast<std::size_t>(cols_) * static_cast<std::size_t>(rings_);
     cells_.assign(n, Cell{});
     th_.assign(n, Threshold{kInf, kInf});
+    col_sin_.resize(static_cast<std::size_t>(cols_));
+    col_cos_.resize(static_cast<std::size_t>(cols_));
+    for (int k = 0; k < cols_; ++k) {  // column_of: az = atan2 + pi in [0, 2 pi)
+      const double az = (static_cast<double>(k) + 0.5) / static_cast<double>(col_scale_) - static_cast<double>(kPi);
+      col_sin_[static_cast<std::size_t>(k)] = static_cast<float>(std::sin(az));
+      col_cos_[static_cast<std::size_t>(k)] = static_cast<float>(std::cos(az));
+    }
+    ring_shift_.assign(static_cast<std::size_t>(cols_), 0);
+    ring_sum_.assign(static_cast<std::size_t>(rings_), 0.0);
+    ring_n_.assign(static_cast<std::size_t>(rings_), 0.0);
+    ring_step_ = 0.0;
+    tilted_ = false;
     frames_ = 0;
     created_ns_ = 0;
   }
@@ -90,6 +102,7 @@ void BackgroundModel::set_thresholds(const BackgroundConfig& c) {
   config_.update_every = every;
   update_mask_ = static_cast<std::uint32_t>(every - 1);
   config_.stale_s = c.stale_s;
+  config_.shake_compensation = c.shake_compensation;
   config_.save_period_s = c.save_period_s;
   margin_ = static_cast<float>(c.margin);
   margin_rel_ = static_cast<float>(c.margin_rel);
@@ -149,7 +162,7 @@ void BackgroundModel::learn(float sx, float sy, float range, std::uint16_t ring)
 
 bool BackgroundModel::classify_at(std::uint32_t col, float range, std::uint16_t ring, bool learn) noexcept {
   if (ring >= rings_ || !(range > 0.0F)) return false;  // not modelled: foreground
-  const std::size_t c = static_cast<std::size_t>(col) * static_cast<std::size_t>(rings_) + ring;
+  const std::size_t c = cell_of(col, ring);
   const Threshold t = th_[c];
   const bool background = range >= t.fg;
   ++n_returns_;
@@ -161,7 +174,26 @@ bool BackgroundModel::classify_at(std::uint32_t col, float range, std::uint16_t 
 
 void BackgroundModel::learn_at(std::uint32_t col, float range, std::uint16_t ring) noexcept {
   if (ring >= rings_ || !(range > 0.0F)) return;
-  update_cell(static_cast<std::size_t>(col) * static_cast<std::size_t>(rings_) + ring, range);
+  update_cell(cell_of(col, ring), range);
+}
+
+void BackgroundModel::set_tilt(double wx, double wy) noexcept {
+  const bool was = tilted_;
+  tilted_ = false;
+  if (!config_.shake_compensation || cells_.empty() || !(std::abs(ring_step_) > 1e-5)) {
+    if (was) std::fill(ring_shift_.begin(), ring_shift_.end(), std::int8_t{0});
+    return;
+  }
+  // A ray of azimuth a (near the horizon) turns in elevation by wx sin a - wy cos a.
+  const float kx = static_cast<float>(wx / ring_step_), ky = static_cast<float>(wy / ring_step_);
+  bool any = false;
+  for (std::size_t k = 0; k < ring_shift_.size(); ++k) {
+    const float beams = kx * col_sin_[k] - ky * col_cos_[k];
+    const auto shift = static_cast<std::int8_t>(std::clamp(std::lround(beams), -8L, 8L));
+    ring_shift_[k] = shift;
+    any = any || shift != 0;
+  }
+  tilted_ = any;
 }
 
 void BackgroundModel::update_cell(std::size_t c, float r) noexcept {
@@ -284,6 +316,22 @@ void BackgroundModel::rebuild_thresholds() noexcept {
 
 void BackgroundModel::end_frame() noexcept {
   ++frames_;
+  // The beams' elevation per index (least squares over the beams seen on the ground).
+  if (!ring_n_.empty() && (frames_ & 15) == 0) {
+    double sn = 0, si = 0, sii = 0, se = 0, sie = 0;
+    for (std::size_t r = 0; r < ring_n_.size(); ++r) {
+      if (ring_n_[r] < 1.0) continue;
+      const double e = std::asin(std::clamp(ring_sum_[r] / ring_n_[r], -1.0, 1.0));
+      const double i = static_cast<double>(r);
+      sn += 1.0;
+      si += i;
+      sii += i * i;
+      se += e;
+      sie += i * e;
+    }
+    const double den = sn * sii - si * si;
+    ring_step_ = sn >= 4.0 && den > 0.0 ? (sn * sie - si * se) / den : 0.0;
+  }
   if (n_returns_ > 0) {
     share_ = static_cast<double>(n_background_) / static_cast<double>(n_returns_);
     learned_share_ = static_cast<double>(n_learned_) / static_cast<double>(n_returns_);

@@ -16,10 +16,12 @@
 // of that background mode): swaying crowns and flags learn their spread, and
 // a crown's edge that sways across cells is covered by its neighbours.
 //
-// Cost: every return is classified with one load and one compare against a
-// per-cell threshold; a cell learns from one frame in update_every, so the
-// update is amortised. The tables are allocated once (configure()); nothing
-// is allocated per frame.
+// Cost: every return above the ground is classified with one load (the
+// cell's two thresholds side by side) and one compare; a block of returns
+// learns in one frame in update_every (staggered by block: the decoders give
+// the returns in a fixed order, so a block covers the same cells every
+// frame), and the ground returns of the other blocks are not even located.
+// The tables are allocated once (configure()); nothing is allocated per frame.
 //
 // The model is saved to state_dir/background.bin (save()) and loaded at
 // start (load()); the file names the mounting and the cell layout it was
@@ -27,6 +29,7 @@
 // log line (the model relearns).
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -65,6 +68,19 @@ class BackgroundModel {
   // in this frame: one frame in update_every, staggered by block.
   bool learns(std::size_t block) const noexcept {
     return ((static_cast<std::uint32_t>(block) + phase_) & update_mask_) == 0;
+  }
+  // The sensor's tilt in this frame against the reference attitude (the pole's
+  // shake): the small rotation (sensor frame, rad, about x and y) that takes
+  // this frame's rays to the reference's. Each return is then compared with,
+  // and learns in, the beam whose elevation it has in the reference (the
+  // beams' elevations are learned from the ground's returns: observe()).
+  // (0, 0) or shake_compensation off: the beam as decoded.
+  void set_tilt(double wx, double wy) noexcept;
+  // A ground return of beam `ring` with the sine of its elevation `sin_el`.
+  void observe(std::uint16_t ring, float sin_el) noexcept {
+    if (ring >= rings_) return;
+    ring_sum_[ring] += sin_el;
+    ring_n_[ring] += 1.0;
   }
   // The azimuth cell of a return (sensor frame x, y).
   std::uint32_t column(float sx, float sy) const noexcept { return column_of(sx, sy); }
@@ -110,6 +126,11 @@ class BackgroundModel {
     float bg;  // the nearest background range minus its margin (own cell), +inf none
   };
   std::vector<Threshold> th_;
+  std::vector<float> col_sin_, col_cos_;   // per azimuth cell: its centre's sin and cos
+  std::vector<std::int8_t> ring_shift_;    // per azimuth cell: beams to add this frame (the tilt, to the nearest beam)
+  std::vector<double> ring_sum_, ring_n_;  // per beam: the ground returns' sum of sin(elevation), their count
+  double ring_step_ = 0.0;                 // [rad] elevation per beam index (signed), 0 = unknown
+  bool tilted_ = false;                    // ring_shift_ is not all 0
   int cols_ = 0, rings_ = 0, col_shift_ = 0;
   float col_scale_ = 0.0F;
   std::int64_t frames_ = 0;          // frames learned from (kept across restarts)
@@ -130,6 +151,11 @@ class BackgroundModel {
   void refresh_neighbours(std::size_t c) noexcept;
   void rebuild_thresholds() noexcept;
   std::uint32_t column_of(float sx, float sy) const noexcept;
+  std::size_t cell_of(std::uint32_t col, std::uint16_t ring) const noexcept {
+    int r = ring;
+    if (tilted_) r = std::clamp(r + ring_shift_[col], 0, rings_ - 1);
+    return static_cast<std::size_t>(col) * static_cast<std::size_t>(rings_) + static_cast<std::size_t>(r);
+  }
 };
 
 }  // namespace rt

@@ -92,7 +92,10 @@ void Preprocessor::process(const PointCloud& in, PointCloud& out, PreprocessStat
   fit_ground(in, n);
   voxel_.begin(config_.voxel_leaf, n);
   const bool model = background_.enabled();
-  if (model) background_.begin_frame(stamp_ns);
+  if (model) {
+    background_.begin_frame(stamp_ns);
+    estimate_tilt();
+  }
   if (config_.fov_deg >= 360.0) {
     filter_points<kFovFull>(in, n, stats);
   } else if (config_.fov_deg * 0.5 * 3.14159265358979323846 / 180.0 > 0.5 * 3.14159265358979323846) {
@@ -197,7 +200,10 @@ void Preprocessor::filter_points(const PointCloud& in, std::size_t n, Preprocess
       for (std::size_t j = 0; j < len; ++j) {
         if (keep_ground[j] != 0 || in_view[j] == 0) continue;
         const std::size_t i = i0 + j;
-        background_.learn_at(background_.column(xs[j], ys[j]), std::sqrt(rr[j]), has_r ? in.ring[i] : std::uint16_t{0});
+        const float range = std::sqrt(rr[j]);
+        const std::uint16_t ring = has_r ? in.ring[i] : std::uint16_t{0};
+        background_.observe(ring, zs[j] / range);
+        background_.learn_at(background_.column(xs[j], ys[j]), range, ring);
       }
     }
     // The points above the ground, in input order (branch-free compaction).
@@ -268,6 +274,36 @@ void Preprocessor::filter_points(const PointCloud& in, std::size_t n, Preprocess
 template void Preprocessor::filter_points<kFovFull>(const PointCloud&, std::size_t, PreprocessStats&) noexcept;
 template void Preprocessor::filter_points<kFovWide>(const PointCloud&, std::size_t, PreprocessStats&) noexcept;
 template void Preprocessor::filter_points<kFovNarrow>(const PointCloud&, std::size_t, PreprocessStats&) noexcept;
+
+void Preprocessor::estimate_tilt() noexcept {
+  // The frame's ground plane against its long-term mean (time constant
+  // kTiltMemory frames): the rotation taking this frame's ground normal to
+  // the mean's is the tilt of the pole's shake (yaw is not observable from
+  // the ground and the shake's is small). A frame whose fit failed (the flat
+  // ground kept) is not tilted and does not move the mean.
+  constexpr double kTiltMemory = 100.0;  // [frames] 10 s at 10 Hz
+  const double a = ground_[0], b = ground_[1];
+  tilt_ = {0.0, 0.0};
+  if (a == 0.0 && b == 0.0 && ground_[2] == 0.0) {
+    background_.set_tilt(0.0, 0.0);
+    return;
+  }
+  if (!have_ground_ref_) {
+    ground_ref_ = {a, b};
+    have_ground_ref_ = true;
+  }
+  ground_ref_[0] += (a - ground_ref_[0]) / kTiltMemory;
+  ground_ref_[1] += (b - ground_ref_[1]) / kTiltMemory;
+  // Normals (-a, -b, 1): w = n_now x n_ref (small angles: the unit lengths are ~1).
+  const double n1[3] = {-a, -b, 1.0}, n2[3] = {-ground_ref_[0], -ground_ref_[1], 1.0};
+  const double wb[3] = {n1[1] * n2[2] - n1[2] * n2[1], n1[2] * n2[0] - n1[0] * n2[2], n1[0] * n2[1] - n1[1] * n2[0]};
+  tilt_ = {wb[0], wb[1]};
+  // In the sensor frame: R^T w (R: sensor to base, row-major).
+  const auto& r = tf_.r;
+  const double wx = r[0] * wb[0] + r[3] * wb[1] + r[6] * wb[2];
+  const double wy = r[1] * wb[0] + r[4] * wb[1] + r[7] * wb[2];
+  background_.set_tilt(wx, wy);
+}
 
 void Preprocessor::fit_ground(const PointCloud& in, std::size_t n) noexcept {
   // Least squares z = a x + b y + c over the points within ground_fit_band of

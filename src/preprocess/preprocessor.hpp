@@ -57,6 +57,10 @@ class Preprocessor {
   const RigidTransform& sensor_to_base_transform() const noexcept { return tf_; }
   // The ground plane z = a x + b y + c of the last frame (base frame; {0, 0, 0} = flat).
   const std::array<double, 3>& ground_plane() const noexcept { return ground_; }
+  // The tilt of the last frame against the ground's long-term mean (base
+  // frame rotation about x and y [rad] taking this frame to the mean; the
+  // pole's shake), with the model on; {0, 0} otherwise.
+  const std::array<double, 2>& tilt() const noexcept { return tilt_; }
 
  private:
   MountingConfig mounting_;
@@ -67,6 +71,9 @@ class Preprocessor {
   std::size_t max_points_ = 0;
   PointCloud* background_out_ = nullptr;  // process()'s `background`, during the call
   std::array<double, 3> ground_{0.0, 0.0, 0.0};  // a, b [1], c [m]
+  std::array<double, 2> ground_ref_{0.0, 0.0};   // the ground's long-term slopes a, b (the reference attitude)
+  bool have_ground_ref_ = false;
+  std::array<double, 2> tilt_{0.0, 0.0};
 
   // A crop box with float bounds whose float comparisons equal the double
   // comparisons of PreprocessConfig's box (the smallest float >= min, the
@@ -82,6 +89,8 @@ class Preprocessor {
 
   void prepare_boxes();
   void fit_ground(const PointCloud& in, std::size_t n) noexcept;
+  // The pole's shake from the ground plane, handed to the background model.
+  void estimate_tilt() noexcept;
   template <int kFov> void filter_points(const PointCloud& in, std::size_t n, PreprocessStats& stats) noexcept;
 };
 

@@ -420,7 +420,7 @@ struct TrackingConfig {
     v.field("t_delete_visible", t_delete_visible, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "deletion time in visible areas", .live = true});
     v.field("t_delete_occluded", t_delete_occluded, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "deletion time in occluded areas", .live = true});
     v.field("delete_out_of_view", delete_out_of_view, {.doc = "an unassociated track whose whole box is out of the sensor's view is deleted at once", .live = true});
-    v.field("background_hold", background_hold, {.doc = "a standing confirmed vehicle track without detection whose box holds learned-background returns stays alive where it stands (background_held)", .live = true});
+    v.field("background_hold", background_hold, {.doc = "a standing confirmed vehicle track whose box holds learned-background returns (a parked vehicle that became background) stays alive where it stands, with no detection or one within its box (background_held)", .live = true});
     v.field("background_hold_min_points", background_hold_min_points, {.unit = "returns", .min = 1, .max = 10000, .doc = "background returns above the ground its box must hold to be held", .live = true});
     v.field("background_hold_margin", background_hold_margin, {.unit = "m", .min = 0.0, .max = 2.0, .doc = "the box is grown by this on each side when counting its background returns", .live = true});
     v.field("reid_max_gap", reid_max_gap, {.unit = "s", .min = 0.0, .max = 60.0, .doc = "a deleted track keeps its identity this long after its last association: a new box at its predicted place takes it back (0 = off)", .live = true});

@@ -14,6 +14,7 @@
 
 #include "core/mounting.hpp"
 #include "preprocess/preprocessor.hpp"
+#include "sim/sensor_model.hpp"
 #include "sim/simulator.hpp"
 #include "track/held_tracks.hpp"
 #include "track/tracker.hpp"
@@ -54,6 +55,21 @@ void to_sensor(const rt::sim::Simulator& sim, const rt::sim::FrameRender& f, rt:
     const auto s = inv.apply(b[0], b[1], b[2]);
     out.push_back(static_cast<float>(s[0]), static_cast<float>(s[1]), static_cast<float>(s[2]), 0.0F,
                   static_cast<std::uint16_t>(i % px));
+  }
+}
+
+// The same as the decoder computes it from the ranges (the pole's shake is in
+// these; the base-frame truth of to_sensor has none).
+void measured(const rt::sim::Simulator& sim, const rt::sim::FrameRender& f, rt::PointCloud& out) {
+  const rt::sim::SensorModel& m = sim.sensor();
+  const std::size_t px = static_cast<std::size_t>(m.pixels_per_column);
+  out.clear();
+  for (std::size_t i = 0; i < f.range_mm.size(); ++i) {
+    if (f.range_mm[i] == 0) continue;
+    const int col = m.window_first + static_cast<int>(i / px), beam = static_cast<int>(i % px);
+    const auto s = rt::sim::ouster_xyz_sensor(m, col, beam, f.range_mm[i]);
+    out.push_back(static_cast<float>(s[0]), static_cast<float>(s[1]), static_cast<float>(s[2]), 0.0F,
+                  static_cast<std::uint16_t>(beam));
   }
 }
 
@@ -221,4 +237,43 @@ TEST_CASE("background hold: held tracks saved with the model are restored after 
   CHECK(restored.parked_tracked == restored.frames_parked);
   CHECK(fresh.parked_tracked <= 1);
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("background: the pole's shake is estimated from the ground", "[background][shake]") {
+  // 2 m/s^2 at the head: the simulator sways the pole about its foot by
+  // A sin(w t) in pitch (about the base y axis) and roll (about x), A = a / (h w^2).
+  rt::sim::Scenario sc = parked_scene();
+  sc.actors.clear();
+  sc.effects.shake.peak_accel = 2.0;
+  rt::sim::Simulator sim(sc);
+  sim.set_keep_points(true);
+  const double h = sc.mounting.height, kPi = 3.14159265358979323846;
+  const double wp = 2 * kPi * sc.effects.shake.pitch_hz, wr = 2 * kPi * sc.effects.shake.roll_hz;
+  const double amp_p = 2.0 / (h * wp * wp), amp_r = 2.0 / (h * wr * wr);
+  rt::PreprocessConfig pc;
+  pc.fov_deg = 360.0;
+  pc.background.enabled = true;
+  rt::Preprocessor pre(sc.mounting, pc, 200000);
+  rt::PointCloud cloud, objects;
+  cloud.reserve(200000);
+  objects.reserve(200000);
+  rt::sim::FrameRender fr;
+  rt::PreprocessStats ps;
+  double err2 = 0.0, truth2 = 0.0;
+  int n = 0;
+  for (std::int64_t k = 0; k < 300; ++k) {
+    sim.render(k, fr);
+    measured(sim, fr, cloud);
+    pre.process(cloud, objects, ps, fr.stamp_ns);
+    if (k < 150) continue;  // the long-term mean has settled
+    const double tg = static_cast<double>(k) * 0.1 + 0.05;  // the middle of the sweep
+    const double dp = amp_p * std::sin(wp * tg), dr = amp_r * std::sin(wr * tg + 1.0);
+    err2 += std::pow(pre.tilt()[0] - dr, 2) + std::pow(pre.tilt()[1] - dp, 2);
+    truth2 += dr * dr + dp * dp;
+    ++n;
+  }
+  const double rms_err = std::sqrt(err2 / n), rms_truth = std::sqrt(truth2 / n);
+  INFO("tilt rms " << rms_truth * 180.0 / kPi << " deg, estimate's error rms " << rms_err * 180.0 / kPi << " deg");
+  CHECK(rms_truth > 0.002);          // the shake is there (0.2 deg)
+  CHECK(rms_err < 0.3 * rms_truth);  // and the ground tells it
 }

@@ -8,9 +8,8 @@
 namespace rt {
 
 struct BackgroundConfig {
-  // Off by default: a vehicle parked since before learning began becomes
-  // background, and with the model instead of crop boxes the random test
-  // scenes lose MOTA (docs/site.md).
+  // Off by default: with the model instead of crop boxes the random test
+  // scenes still lose MOTA (docs/site.md).
   bool enabled = false;
   int rings = 128;                // beams modelled (a beam index at or above is passed through)
   int azimuth_cells = 2048;       // cells per turn (a power of two); at least the sensor's columns

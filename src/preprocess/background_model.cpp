@@ -1,5 +1,7 @@
 #include "preprocess/background_model.hpp"
 
+#include "core/atomic_file.hpp"
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -391,13 +393,7 @@ bool BackgroundModel::save(const std::string& dir, std::string& error) const {
   }
   bool ok = std::fwrite(&h, sizeof(h), 1, f) == 1 &&
             std::fwrite(cells_.data(), sizeof(Cell), cells_.size(), f) == cells_.size();
-  ok = (std::fclose(f) == 0) && ok;
-  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    error = path + ": " + std::strerror(errno);
-    std::remove(tmp.c_str());
-    return false;
-  }
-  return true;
+  return finish_atomic_write(f, ok, tmp, path, error);
 }
 
 bool BackgroundModel::load(const std::string& dir, std::string& message) {

@@ -1,5 +1,7 @@
 #include "track/held_tracks.hpp"
 
+#include "core/atomic_file.hpp"
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -37,13 +39,7 @@ bool save_held_tracks(const std::string& dir, const MountingConfig& mounting,
     for (double p : h.cls) ok = ok && std::fprintf(f, " %.6f", p) > 0;
     ok = ok && std::fputc('\n', f) != EOF;
   }
-  ok = (std::fclose(f) == 0) && ok;
-  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    error = path + ": " + std::strerror(errno);
-    std::remove(tmp.c_str());
-    return false;
-  }
-  return true;
+  return finish_atomic_write(f, ok, tmp, path, error);
 }
 
 bool load_held_tracks(const std::string& dir, const MountingConfig& mounting, std::vector<Tracker::HeldTrack>& held,

@@ -989,15 +989,7 @@ void Tracker::held_tracks(std::vector<HeldTrack>& out) const {
   for (const Track& t : tracks_) {
     if (!t.held) continue;
     const Box2 b = box_of(t);
-    HeldTrack h;
-    h.x = b.x;
-    h.y = b.y;
-    h.yaw = b.yaw;
-    h.l = b.l;
-    h.w = b.w;
-    h.h = t.dims[2].mean();
-    h.cls = t.cls_smoothed;
-    out.push_back(h);
+    out.push_back({b.x, b.y, b.yaw, b.l, b.w, t.dims[2].mean(), t.cls_smoothed});
   }
 }
 

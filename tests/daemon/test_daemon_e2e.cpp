@@ -57,6 +57,7 @@ TEST_CASE("object lists and diagnostics reach a subscriber in another process", 
   REQUIRE(d.contains("measurement_cases"));
   CHECK(d["measurement_cases"].contains("person_group"));
   CHECK(d["measurement_cases"]["person_group"].get<long long>() >= 0);
+  CHECK(d["measurement_cases"].contains("background_held"));
 
   daemon.signal(SIGTERM);
   CHECK(daemon.wait_exit(std::chrono::seconds(10)) == 0);

@@ -91,8 +91,9 @@ const rt::TrackedObject* near(const rt::ObjectList& list, double x, double y) {
   return nullptr;
 }
 
+// `state_dir`: the model is loaded from there; `save_dir`: saved there at the end.
 Run run(bool hold, double seconds, const std::vector<rt::Tracker::HeldTrack>* restore = nullptr,
-        const std::string& state_dir = "") {
+        const std::string& state_dir = "", const std::string& save_dir = "") {
   rt::sim::Scenario sc = parked_scene();
   rt::sim::Simulator sim(sc);
   sim.set_keep_points(true);
@@ -145,6 +146,10 @@ Run run(bool hold, double seconds, const std::vector<rt::Tracker::HeldTrack>* re
       }
     }
   }
+  if (!save_dir.empty()) {
+    std::string error;
+    REQUIRE(pre.background().save(save_dir, error));
+  }
   return r;
 }
 
@@ -183,34 +188,9 @@ TEST_CASE("background hold: held tracks saved with the model are restored after 
   const std::string dir = temp_dir();
   // The first run learns (the car is background after learn_s) and holds the car.
   rt::sim::Scenario sc = parked_scene();
-  Run first;
+  const Run first = run(true, 15.0, nullptr, "", dir);
   {
-    rt::sim::Simulator sim(sc);
-    sim.set_keep_points(true);
-    rt::PreprocessConfig pc;
-    pc.fov_deg = 360.0;
-    pc.background.enabled = true;
-    pc.background.learn_s = 4.0;
-    rt::Preprocessor pre(sc.mounting, pc, 200000);
-    rt::Tracker tracker(rt::DetectionConfig{}, rt::TrackingConfig{});
-    rt::PointCloud cloud, objects, background;
-    cloud.reserve(200000);
-    objects.reserve(200000);
-    background.reserve(100000);
-    rt::sim::FrameRender fr;
-    rt::PreprocessStats ps;
-    rt::TrackerStats ts;
-    rt::ObjectList list;
-    for (std::int64_t k = 0; k < 150; ++k) {
-      sim.render(k, fr);
-      to_sensor(sim, fr, cloud);
-      pre.process(cloud, objects, ps, fr.stamp_ns, &background);
-      tracker.set_background(&background);
-      tracker.step(objects, fr.stamp_ns, list, ts);
-    }
     std::string error;
-    REQUIRE(pre.background().save(dir, error));
-    tracker.held_tracks(first.held_at_end_of_parking);
     REQUIRE(first.held_at_end_of_parking.size() == 1);
     CHECK(std::hypot(first.held_at_end_of_parking[0].x - kParkX, first.held_at_end_of_parking[0].y - kParkY) < 0.5);
     REQUIRE(rt::save_held_tracks(dir, sc.mounting, first.held_at_end_of_parking, error));

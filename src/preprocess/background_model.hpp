@@ -50,6 +50,7 @@ class BackgroundModel {
   // Applies the live fields of `c` (thresholds, times) without forgetting.
   void set_thresholds(const BackgroundConfig& c);
   bool enabled() const noexcept { return config_.enabled; }
+  bool compensates() const noexcept { return config_.enabled && config_.shake_compensation; }
 
   // Starts a frame stamped `stamp_ns` (sensor time; 0 = unknown: 10 Hz assumed).
   void begin_frame(std::int64_t stamp_ns) noexcept;

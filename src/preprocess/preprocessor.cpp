@@ -196,13 +196,14 @@ void Preprocessor::filter_points(const PointCloud& in, std::size_t n, Preprocess
     // the frames the block learns in (one in update_every: the other blocks
     // skip their ground returns altogether).
     const bool learn_block = model && background_.learns(i0 / kBlock);
+    const bool observe = learn_block && background_.compensates();  // the beams' elevations, for the shake
     if (learn_block) {
       for (std::size_t j = 0; j < len; ++j) {
         if (keep_ground[j] != 0 || in_view[j] == 0) continue;
         const std::size_t i = i0 + j;
         const float range = std::sqrt(rr[j]);
         const std::uint16_t ring = has_r ? in.ring[i] : std::uint16_t{0};
-        background_.observe(ring, zs[j] / range);
+        if (observe) background_.observe(ring, zs[j] / range);
         background_.learn_at(background_.column(xs[j], ys[j]), range, ring);
       }
     }

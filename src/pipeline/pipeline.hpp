@@ -130,6 +130,9 @@ class Pipeline {
   void save_background(const BackgroundModel& model, bool& failed_before);
   void load_learned_lanes(LearnedLanes& lanes);
   void save_learned_lanes(const LearnedLanes& lanes, bool& failed_before);
+  // The tracks held by the background, saved next to the model and restored at start.
+  void load_held_tracks_into(Tracker& tracker);
+  void save_held(const Tracker& tracker);
   void track_loop();
   void beat(Thread t) noexcept { heartbeats_[static_cast<std::size_t>(t)].fetch_add(1, std::memory_order_relaxed); }
   bool stalled(Thread t) noexcept;

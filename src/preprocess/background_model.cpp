@@ -1,5 +1,7 @@
 #include "preprocess/background_model.hpp"
 
+#include "core/atomic_file.hpp"
+
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
@@ -68,8 +70,19 @@ void BackgroundModel::configure(const BackgroundConfig& c, const MountingConfig&
     col_scale_ = static_cast<float>(cols_) / (2.0F * kPi);
     const std::size_t n = static_cast<std::size_t>(cols_) * static_cast<std::size_t>(rings_);
     cells_.assign(n, Cell{});
-    bg_.assign(n, kInf);
-    fg_.assign(n, kInf);
+    th_.assign(n, Threshold{kInf, kInf});
+    col_sin_.resize(static_cast<std::size_t>(cols_));
+    col_cos_.resize(static_cast<std::size_t>(cols_));
+    for (int k = 0; k < cols_; ++k) {  // column_of: az = atan2 + pi in [0, 2 pi)
+      const double az = (static_cast<double>(k) + 0.5) / static_cast<double>(col_scale_) - static_cast<double>(kPi);
+      col_sin_[static_cast<std::size_t>(k)] = static_cast<float>(std::sin(az));
+      col_cos_[static_cast<std::size_t>(k)] = static_cast<float>(std::cos(az));
+    }
+    ring_shift_.assign(static_cast<std::size_t>(cols_), 0);
+    ring_sum_.assign(static_cast<std::size_t>(rings_), 0.0);
+    ring_n_.assign(static_cast<std::size_t>(rings_), 0.0);
+    ring_step_ = 0.0;
+    tilted_ = false;
     frames_ = 0;
     created_ns_ = 0;
   }
@@ -91,6 +104,7 @@ void BackgroundModel::set_thresholds(const BackgroundConfig& c) {
   config_.update_every = every;
   update_mask_ = static_cast<std::uint32_t>(every - 1);
   config_.stale_s = c.stale_s;
+  config_.shake_compensation = c.shake_compensation;
   config_.save_period_s = c.save_period_s;
   margin_ = static_cast<float>(c.margin);
   margin_rel_ = static_cast<float>(c.margin_rel);
@@ -108,8 +122,7 @@ void BackgroundModel::set_thresholds(const BackgroundConfig& c) {
 
 void BackgroundModel::reset() noexcept {
   std::fill(cells_.begin(), cells_.end(), Cell{});
-  std::fill(bg_.begin(), bg_.end(), kInf);
-  std::fill(fg_.begin(), fg_.end(), kInf);
+  std::fill(th_.begin(), th_.end(), Threshold{kInf, kInf});
   frames_ = 0;
   created_ns_ = 0;
   share_ = learned_share_ = 0.0;
@@ -140,19 +153,49 @@ std::uint32_t BackgroundModel::column_of(float sx, float sy) const noexcept {
 bool BackgroundModel::classify(float sx, float sy, float range, std::uint16_t ring) noexcept {
   if (ring >= rings_ || !(range > 0.0F)) return false;  // not modelled: foreground
   const std::uint32_t col = column_of(sx, sy);
-  const std::size_t c = static_cast<std::size_t>(col) * static_cast<std::size_t>(rings_) + ring;
-  const bool background = range >= fg_[c];
-  ++n_returns_;
-  n_background_ += background ? 1U : 0U;
-  n_learned_ += bg_[c] < kInf ? 1U : 0U;
-  if (((col + phase_) & update_mask_) == 0) update_cell(c, range);
-  return background;
+  return classify_at(col, range, ring, ((col + phase_) & update_mask_) == 0);
 }
 
 void BackgroundModel::learn(float sx, float sy, float range, std::uint16_t ring) noexcept {
   if (ring >= rings_ || !(range > 0.0F)) return;
   const std::uint32_t col = column_of(sx, sy);
-  if (((col + phase_) & update_mask_) == 0) update_cell(static_cast<std::size_t>(col) * static_cast<std::size_t>(rings_) + ring, range);
+  if (((col + phase_) & update_mask_) == 0) learn_at(col, range, ring);
+}
+
+bool BackgroundModel::classify_at(std::uint32_t col, float range, std::uint16_t ring, bool learn) noexcept {
+  if (ring >= rings_ || !(range > 0.0F)) return false;  // not modelled: foreground
+  const std::size_t c = cell_of(col, ring);
+  const Threshold t = th_[c];
+  const bool background = range >= t.fg;
+  ++n_returns_;
+  n_background_ += background ? 1U : 0U;
+  n_learned_ += t.bg < kInf ? 1U : 0U;
+  if (learn) update_cell(c, range);
+  return background;
+}
+
+void BackgroundModel::learn_at(std::uint32_t col, float range, std::uint16_t ring) noexcept {
+  if (ring >= rings_ || !(range > 0.0F)) return;
+  update_cell(cell_of(col, ring), range);
+}
+
+void BackgroundModel::set_tilt(double wx, double wy) noexcept {
+  const bool was = tilted_;
+  tilted_ = false;
+  if (!config_.shake_compensation || cells_.empty() || !(std::abs(ring_step_) > 1e-5)) {
+    if (was) std::fill(ring_shift_.begin(), ring_shift_.end(), std::int8_t{0});
+    return;
+  }
+  // A ray of azimuth a (near the horizon) turns in elevation by wx sin a - wy cos a.
+  const float kx = static_cast<float>(wx / ring_step_), ky = static_cast<float>(wy / ring_step_);
+  bool any = false;
+  for (std::size_t k = 0; k < ring_shift_.size(); ++k) {
+    const float beams = kx * col_sin_[k] - ky * col_cos_[k];
+    const auto shift = static_cast<std::int8_t>(std::clamp(std::lround(beams), -8L, 8L));
+    ring_shift_[k] = shift;
+    any = any || shift != 0;
+  }
+  tilted_ = any;
 }
 
 void BackgroundModel::update_cell(std::size_t c, float r) noexcept {
@@ -219,12 +262,12 @@ void BackgroundModel::refresh_threshold(std::size_t c) noexcept {
     const float m = std::max({margin_, margin_rel_ * e.range[k], spread_factor_ * e.spread[k]});
     t = std::min(t, e.range[k] - m);
   }
-  const float old = bg_[c];
-  bg_[c] = t;
+  const float old = th_[c].bg;
+  th_[c].bg = t;
   // The neighbours' thresholds only when this one moved noticeably (its
   // range follows the returns by millimetres every update).
   if (old == t || (old < kInf && t < kInf && std::fabs(old - t) < 0.05F)) {
-    fg_[c] = std::min(fg_[c], t);
+    th_[c].fg = std::min(th_[c].fg, t);
     return;
   }
   refresh_neighbours(c);
@@ -240,9 +283,9 @@ void BackgroundModel::refresh_neighbours(std::size_t c) noexcept {
     float t = kInf;
     for (int dd = -w; dd <= w; ++dd) {
       const std::size_t n = (cc + static_cast<std::size_t>(cols_) + static_cast<std::size_t>(dd)) & mask;
-      t = std::min(t, bg_[n * rings + ring]);
+      t = std::min(t, th_[n * rings + ring].bg);
     }
-    fg_[cc * rings + ring] = t;
+    th_[cc * rings + ring].fg = t;
   }
 }
 
@@ -256,7 +299,7 @@ void BackgroundModel::rebuild_thresholds() noexcept {
       const float m = std::max({margin_, margin_rel_ * e.range[k], spread_factor_ * e.spread[k]});
       t = std::min(t, e.range[k] - m);
     }
-    bg_[c] = t;
+    th_[c].bg = t;
   }
   const std::size_t rings = static_cast<std::size_t>(rings_);
   const std::size_t mask = static_cast<std::size_t>(cols_ - 1);
@@ -266,15 +309,31 @@ void BackgroundModel::rebuild_thresholds() noexcept {
       float t = kInf;
       for (int dd = -w; dd <= w; ++dd) {
         const std::size_t n = (col + static_cast<std::size_t>(cols_) + static_cast<std::size_t>(dd)) & mask;
-        t = std::min(t, bg_[n * rings + ring]);
+        t = std::min(t, th_[n * rings + ring].bg);
       }
-      fg_[col * rings + ring] = t;
+      th_[col * rings + ring].fg = t;
     }
   }
 }
 
 void BackgroundModel::end_frame() noexcept {
   ++frames_;
+  // The beams' elevation per index (least squares over the beams seen on the ground).
+  if (!ring_n_.empty() && (frames_ & 15) == 0) {
+    double sn = 0, si = 0, sii = 0, se = 0, sie = 0;
+    for (std::size_t r = 0; r < ring_n_.size(); ++r) {
+      if (ring_n_[r] < 1.0) continue;
+      const double e = std::asin(std::clamp(ring_sum_[r] / ring_n_[r], -1.0, 1.0));
+      const double i = static_cast<double>(r);
+      sn += 1.0;
+      si += i;
+      sii += i * i;
+      se += e;
+      sie += i * e;
+    }
+    const double den = sn * sii - si * si;
+    ring_step_ = sn >= 4.0 && den > 0.0 ? (sn * sie - si * se) / den : 0.0;
+  }
   if (n_returns_ > 0) {
     share_ = static_cast<double>(n_background_) / static_cast<double>(n_returns_);
     learned_share_ = static_cast<double>(n_learned_) / static_cast<double>(n_returns_);
@@ -284,14 +343,14 @@ void BackgroundModel::end_frame() noexcept {
 }
 
 std::size_t BackgroundModel::learned_cells() const noexcept {
-  return static_cast<std::size_t>(std::count_if(bg_.begin(), bg_.end(), [](float t) { return t < kInf; }));
+  return static_cast<std::size_t>(std::count_if(th_.begin(), th_.end(), [](const Threshold& t) { return t.bg < kInf; }));
 }
 
 BackgroundStatus BackgroundModel::status() const noexcept { return status_at(last_stamp_ns_); }
 
 BackgroundStatus BackgroundModel::status_at(std::int64_t stamp_ns) const noexcept {
   BackgroundStatus s;
-  s.memory_bytes = cells_.capacity() * sizeof(Cell) + (bg_.capacity() + fg_.capacity()) * sizeof(float);
+  s.memory_bytes = cells_.capacity() * sizeof(Cell) + th_.capacity() * sizeof(Threshold);
   if (!config_.enabled) return s;
   s.share = share_;
   s.learned_share = learned_share_;
@@ -334,13 +393,7 @@ bool BackgroundModel::save(const std::string& dir, std::string& error) const {
   }
   bool ok = std::fwrite(&h, sizeof(h), 1, f) == 1 &&
             std::fwrite(cells_.data(), sizeof(Cell), cells_.size(), f) == cells_.size();
-  ok = (std::fclose(f) == 0) && ok;
-  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
-    error = path + ": " + std::strerror(errno);
-    std::remove(tmp.c_str());
-    return false;
-  }
-  return true;
+  return finish_atomic_write(f, ok, tmp, path, error);
 }
 
 bool BackgroundModel::load(const std::string& dir, std::string& message) {

@@ -58,6 +58,7 @@ TEST_CASE("object lists and diagnostics reach a subscriber in another process", 
   CHECK(d["measurement_cases"].contains("person_group"));
   CHECK(d["measurement_cases"]["person_group"].get<long long>() >= 0);
   CHECK(d["lanes"]["state"] == "off");  // tracking.learned_lanes is off by default
+  CHECK(d["measurement_cases"].contains("background_held"));
 
   daemon.signal(SIGTERM);
   CHECK(daemon.wait_exit(std::chrono::seconds(10)) == 0);

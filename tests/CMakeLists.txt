@@ -28,7 +28,7 @@ function(rt_test name)
                        PROPERTIES LABELS ${ARG_LABELS} TIMEOUT 300)
 endfunction()
 
-foreach(room core calibrate preprocess detect track geo ingest sim eval config dds idl pipeline daemon faults ops accuracy bench)
+foreach(room core calibrate preprocess detect track traffic geo ingest sim eval config dds idl pipeline daemon faults ops accuracy bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/CMakeLists.txt)
     add_subdirectory(${room})
   endif()

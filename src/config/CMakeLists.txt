@@ -5,4 +5,4 @@ file(READ ${RT_DEFAULT_CONFIG} RT_DEFAULT_CONFIG_TEXT)
 configure_file(embedded_config.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_config.cpp @ONLY)
 
 rt_library(rt_config SOURCES config_loader.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_config.cpp
-           DEPS rt_core yaml-cpp)
+           DEPS rt_core rt_traffic yaml-cpp)

@@ -1,5 +1,7 @@
 #include "config/config_loader.hpp"
 
+#include "core/polygon.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <array>
@@ -44,7 +46,8 @@ class YamlReader {
  public:
   YamlReader(const YAML::Node& node, std::string prefix, const std::string& file,
              std::vector<std::string>& errors, const std::set<std::string>& overridden)
-      : node_(node), prefix_(std::move(prefix)), file_(file), errors_(errors), overridden_(overridden) {}
+      : node_(node), prefix_(std::move(prefix)), file_(file), errors_(errors), overridden_(overridden),
+        errors_before_(errors.size()) {}
 
   template <class T> void field(const char* name, T& value, const FieldInfo& info) {
     seen_.insert(name);
@@ -87,6 +90,15 @@ class YamlReader {
     YamlReader r(n, prefix_ + name + ".", file_, errors_, overridden_);
     sub.visit(r);
     r.check_unknown();
+    // Checks across fields (names that refer to other entries, counts): a
+    // section may have validate(errors) giving (key below it, message) pairs.
+    if constexpr (requires(std::vector<std::pair<std::string, std::string>>& e) { sub.validate(e); }) {
+      if (r.errors_before_ == errors_.size()) {
+        std::vector<std::pair<std::string, std::string>> problems;
+        sub.validate(problems);
+        for (const auto& [key, what] : problems) fail(node_at(n, key), prefix_ + name + "." + key, what);
+      }
+    }
   }
 
   template <class S> void list(const char* name, std::vector<S>& items, const char* /*doc*/) {
@@ -181,6 +193,12 @@ class YamlReader {
         }
         out.push_back({e[0].as<double>(), e[1].as<double>()});
       }
+      if (info.polygon) {
+        if (const std::string problem = polygon_problem(out); !problem.empty()) {
+          fail(n, path, "expected a simple polygon of at least 3 [x, y] vertices: " + problem);
+          return;
+        }
+      }
       value = std::move(out);
     } else if constexpr (is_std_array<T>::value) {
       if (!n.IsSequence() || n.size() != value.size()) {
@@ -200,12 +218,39 @@ class YamlReader {
     }
   }
 
+  // The node at a key path like "approaches[1].origin" below n (n itself
+  // where the path ends early), for the line of an error.
+  static YAML::Node node_at(const YAML::Node& n, const std::string& key) {
+    YAML::Node cur = n;
+    std::size_t i = 0;
+    while (i < key.size()) {
+      std::size_t j = key.find_first_of(".[", i);
+      if (j == std::string::npos) j = key.size();
+      if (j > i) {
+        const std::string k = key.substr(i, j - i);
+        if (!cur.IsMap() || !cur[k]) return cur;
+        cur = cur[k];
+      }
+      if (j < key.size() && key[j] == '[') {
+        const std::size_t close = key.find(']', j);
+        if (close == std::string::npos) return cur;
+        const std::size_t idx = std::stoul(key.substr(j + 1, close - j - 1));
+        if (!cur.IsSequence() || idx >= cur.size()) return cur;
+        cur = cur[idx];
+        j = close + 1;
+      }
+      i = j < key.size() && key[j] == '.' ? j + 1 : j;
+    }
+    return cur;
+  }
+
   YAML::Node node_;
   std::string prefix_;
   const std::string& file_;
   std::vector<std::string>& errors_;
   const std::set<std::string>& overridden_;  // key paths set by --set
   std::set<std::string> seen_;
+  std::size_t errors_before_ = 0;  // errors already there when this section began
 };
 
 std::string yaml_scalar(double v) {

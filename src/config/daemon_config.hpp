@@ -12,6 +12,7 @@
 #include "ingest/source_config.hpp"
 #include "preprocess/preprocess_config.hpp"
 #include "track/tracking_config.hpp"
+#include "traffic/traffic_config.hpp"
 
 namespace rt {
 
@@ -121,6 +122,7 @@ struct DaemonConfig {
   PreprocessConfig preprocess;
   DetectionConfig detection;
   TrackingConfig tracking;
+  TrafficConfig traffic;
   PipelineConfig pipeline;
   DdsConfig dds;
   OutputConfig output;
@@ -134,6 +136,7 @@ struct DaemonConfig {
     v.section("preprocess", preprocess, "point cloud preprocessing");
     v.section("detection", detection, "clustering and box fitting");
     v.section("tracking", tracking, "association, filters and track management");
+    v.section("traffic", traffic, "traffic measures: count lines, zones, approaches and safety events");
     v.section("pipeline", pipeline, "threads, rings and deadline");
     v.section("dds", dds, "DDS publication");
     v.section("output", output, "recording");

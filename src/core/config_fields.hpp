@@ -26,6 +26,7 @@ struct FieldInfo {
   double max = std::numeric_limits<double>::infinity();
   const char* doc = "";
   bool live = false;  // may change on SIGHUP without a restart
+  bool polygon = false;  // a list of [x, y]: a simple polygon of at least 3 vertices
 };
 
 }  // namespace rt

@@ -81,6 +81,8 @@ struct DdsConfig {
   std::string objects_topic = "roadside_objects";
   std::string diagnostics_topic = "roadside_diagnostics";
   std::string points_topic = "roadside_debug_points";
+  std::string zone_stats_topic = "roadside_zone_stats";
+  std::string events_topic = "roadside_events";
   bool publish_points = false;  // DEBUG: publish raw points (base frame); off = no raw data leaves the node
   double diagnostics_period_s = 1.0;  // [s]
   DdsSecurityConfig security;
@@ -90,6 +92,8 @@ struct DdsConfig {
     v.field("objects_topic", objects_topic, {.doc = "topic of the object lists"});
     v.field("diagnostics_topic", diagnostics_topic, {.doc = "topic of the diagnostics"});
     v.field("points_topic", points_topic, {.doc = "topic of the debug point clouds"});
+    v.field("zone_stats_topic", zone_stats_topic, {.doc = "topic of the traffic statistics per zone and interval (docs/traffic.md)"});
+    v.field("events_topic", events_topic, {.doc = "topic of the traffic safety events (docs/traffic.md)"});
     v.field("publish_points", publish_points, {.doc = "DEBUG: publish every frame's raw points; keep false in the field (privacy)"});
     v.field("diagnostics_period_s", diagnostics_period_s, {.unit = "s", .min = 0.05, .max = 3600.0, .doc = "diagnostics period (also sent on every state change)", .live = true});
     v.section("security", security, "DDS Security; all empty = off");

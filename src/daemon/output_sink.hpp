@@ -21,6 +21,7 @@ class DaemonOutput final : public OutputSink {
   void publish_objects(const ObjectList& list, const PointCloud& base_points,
                        const FrameTiming& timing) noexcept override;
   void publish_diagnostics(const DiagnosticsSnapshot& diagnostics) noexcept override;
+  void publish_traffic(const TrafficMeasures& traffic) noexcept override;
   std::string recording_error() const override;
   // log.rate_limit_s, a live key: how often a refused DDS reader is logged per topic.
   void set_log_period(double seconds) noexcept { dds_.set_log_period(seconds); }
@@ -30,6 +31,11 @@ class DaemonOutput final : public OutputSink {
   bool publish_points_;
   DdsPublisher dds_;
   std::unique_ptr<JsonlRecorder> recorder_;
+  std::unique_ptr<JsonlRecorder> traffic_recorder_;  // beside recorder_ (traffic on)
+  const char* traffic_frame_ = "base";
+  std::uint64_t event_seq_ = 0;
+  std::string traffic_lines_;
+  void recording_failed(const JsonlRecorder& r) noexcept;
   bool recording_error_logged_ = false;
   mutable std::mutex error_mutex_;
   std::string recording_error_;

@@ -75,6 +75,13 @@ dds_qos_t* base_qos(dds_reliability_kind_t reliability, dds_durability_kind_t du
 dds_qos_t* objects_qos() { return base_qos(DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_VOLATILE); }
 dds_qos_t* diagnostics_qos() { return base_qos(DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_TRANSIENT_LOCAL); }
 dds_qos_t* points_qos() { return base_qos(DDS_RELIABILITY_BEST_EFFORT, DDS_DURABILITY_VOLATILE); }
+dds_qos_t* zone_stats_qos() { return base_qos(DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_TRANSIENT_LOCAL); }
+dds_qos_t* events_qos() {
+  dds_qos_t* q = base_qos(DDS_RELIABILITY_RELIABLE, DDS_DURABILITY_VOLATILE);
+  dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
+  dds_qset_resource_limits(q, kEventsHistory, DDS_LENGTH_UNLIMITED, kEventsHistory);
+  return q;
+}
 
 const char* qos_policy_name(std::uint32_t id) noexcept {
   switch (id) {

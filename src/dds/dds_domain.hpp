@@ -32,6 +32,9 @@ void delete_participant(dds_entity_t participant) noexcept;
 dds_qos_t* objects_qos();      // reliable, keep last 1, volatile
 dds_qos_t* diagnostics_qos();  // reliable, keep last 1, transient local
 dds_qos_t* points_qos();       // best effort, keep last 1, volatile
+dds_qos_t* zone_stats_qos();   // reliable, keep last 1 per instance (zone, interval), transient local
+dds_qos_t* events_qos();       // reliable, keep all within kEventsHistory samples, volatile
+inline constexpr int kEventsHistory = 1000;
 
 // The DDS name of a QoS policy (a dds_qos_policy_id_t), as an incompatible-QoS
 // status reports it in last_policy_id: e.g. "RELIABILITY", or

@@ -1,6 +1,7 @@
 #include "dds/dds_publisher.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstring>
 #include <mutex>
@@ -43,6 +44,37 @@ void to_dds(const TrackedObject& o, roadside_TrackedObject& d) noexcept {
   d.latitude_deg = o.lat;
   d.longitude_deg = o.lon;
   d.confirmed = o.confirmed;
+}
+
+void to_dds(const TrackSnapshot& t, roadside_TrackSnapshot& d) noexcept {
+  d.track_id = t.id;
+  d.object_class = static_cast<roadside_ObjectClass>(t.object_class);
+  d.x = t.x;
+  d.y = t.y;
+  d.vx = t.vx;
+  d.vy = t.vy;
+  d.yaw = t.yaw;
+  d.length = t.length;
+  d.width = t.width;
+  d.stamp_ns = t.stamp_ns;
+}
+
+const char* stats_kind_name(StatsKind k) noexcept {
+  switch (k) {
+    case StatsKind::kLine: return "line";
+    case StatsKind::kZone: return "zone";
+    case StatsKind::kApproach: return "approach";
+  }
+  return "zone";
+}
+
+template <std::size_t N> void copy_cstr(char (&dst)[N], const char* src) noexcept {
+  std::size_t n = 0;
+  while (n + 1 < N && src[n] != '\0') {
+    dst[n] = src[n];
+    ++n;
+  }
+  dst[n] = '\0';
 }
 
 roadside_LatencyStats to_dds(const LatencySummary& l) noexcept { return {l.last_ms, l.mean_ms, l.p99_ms}; }
@@ -92,7 +124,7 @@ void DdsPublisher::set_log_period(double seconds) noexcept {
 }
 
 DdsPublisher::DdsPublisher(const DdsConfig& config, const std::string& node_id, std::size_t max_objects,
-                           double log_period_s)
+                           double log_period_s, bool traffic)
     : log_period_ns_(period_ns(log_period_s)), node_id_(node_id), objects_buf_(max_objects) {
   participant_ = create_participant(config.domain_id, config.security);
   dds_entity_t objects_topic = 0;
@@ -117,6 +149,10 @@ DdsPublisher::DdsPublisher(const DdsConfig& config, const std::string& node_id, 
   diagnostics_writer_ = make_writer(&roadside_Diagnostics_desc, config.diagnostics_topic, diagnostics_qos());
   if (config.publish_points) {
     points_writer_ = make_writer(&roadside_PointCloudDebug_desc, config.points_topic, points_qos());
+  }
+  if (traffic) {
+    zone_stats_writer_ = make_writer(&roadside_ZoneStats_desc, config.zone_stats_topic, zone_stats_qos());
+    events_writer_ = make_writer(&roadside_TrafficEvent_desc, config.events_topic, events_qos());
   }
   // The node's one instance per topic (key: sensor_id) stays registered for
   // the writer's lifetime. Otherwise a write that no reader keeps (none
@@ -258,6 +294,51 @@ bool DdsPublisher::publish_points(const PointCloud& pts, std::uint64_t frame_seq
   msg.xyz = {static_cast<std::uint32_t>(points_buf_.size()), static_cast<std::uint32_t>(points_buf_.size()),
              points_buf_.data(), false};
   const bool ok = dds_write(points_writer_, &msg) >= 0;
+  if (!ok) ++write_errors_;
+  return ok;
+}
+
+bool DdsPublisher::publish_zone_stats(const ZoneStats& s, const char* frame) noexcept {
+  if (zone_stats_writer_ <= 0) return false;
+  roadside_ZoneStats msg{};
+  copy_string(msg.sensor_id, node_id_);
+  copy_cstr(msg.zone, s.name);
+  msg.interval_s = static_cast<std::uint32_t>(std::lround(s.interval_s));
+  copy_cstr(msg.kind, stats_kind_name(s.kind));
+  copy_cstr(msg.frame, frame);
+  msg.start_ns = s.start_ns;
+  msg.end_ns = s.end_ns;
+  msg.frames = s.frames;
+  msg.occupied_frames = s.occupied_frames;
+  msg.occupancy = s.occupancy;
+  for (std::size_t c = 0; c < static_cast<std::size_t>(kNumClasses); ++c) {
+    msg.count[c] = s.count[c];
+    msg.count_against[c] = s.count_against[c];
+    msg.speed_samples[c] = s.speed_samples[c];
+    msg.mean_speed[c] = s.mean_speed[c];
+    msg.p85_speed[c] = s.p85_speed[c];
+  }
+  const bool ok = dds_write(zone_stats_writer_, &msg) >= 0;
+  if (!ok) ++write_errors_;
+  return ok;
+}
+
+bool DdsPublisher::publish_event(const TrafficEvent& e, const char* frame) noexcept {
+  if (events_writer_ <= 0) return false;
+  roadside_TrafficEvent msg{};
+  copy_string(msg.sensor_id, node_id_);
+  msg.event_seq = ++event_seq_;
+  copy_cstr(msg.kind, event_name(e.kind));
+  msg.stamp_ns = e.stamp_ns;
+  copy_cstr(msg.zone, e.zone_name);
+  copy_cstr(msg.frame, frame);
+  msg.x = e.x;
+  msg.y = e.y;
+  msg.value = e.value;
+  to_dds(e.a, msg.first);
+  if (e.has_b) to_dds(e.b, msg.second);
+  msg.has_second = e.has_b;
+  const bool ok = dds_write(events_writer_, &msg) >= 0;
   if (!ok) ++write_errors_;
   return ok;
 }

@@ -14,6 +14,7 @@
 #include "core/diagnostics.hpp"
 #include "core/object_list.hpp"
 #include "core/point_cloud.hpp"
+#include "traffic/traffic_measures.hpp"
 
 struct roadside_TrackedObject;
 struct roadside_ObjectList;
@@ -27,7 +28,7 @@ class DdsPublisher {
   // max_objects: the object-list buffer is sized once; longer lists are cut and counted.
   // log_period_s: a refused reader (below) is logged at most once per period and topic.
   DdsPublisher(const DdsConfig& config, const std::string& node_id, std::size_t max_objects,
-               double log_period_s = 5.0);
+               double log_period_s = 5.0, bool traffic = false);
   ~DdsPublisher();
   DdsPublisher(const DdsPublisher&) = delete;
   DdsPublisher& operator=(const DdsPublisher&) = delete;
@@ -38,6 +39,10 @@ class DdsPublisher {
   bool publish_diagnostics(const DiagnosticsSnapshot& d) noexcept;
   // Only when config.publish_points; a no-op (false) otherwise.
   bool publish_points(const PointCloud& base_points, std::uint64_t frame_seq, std::int64_t stamp_ns) noexcept;
+  // Traffic measures (docs/traffic.md); the writers exist only with `traffic`
+  // on (a no-op, false, otherwise). frame: "base" or "map".
+  bool publish_zone_stats(const ZoneStats& s, const char* frame) noexcept;
+  bool publish_event(const TrafficEvent& e, const char* frame) noexcept;
 
   std::uint64_t objects_truncated() const noexcept { return objects_truncated_; }
   std::uint64_t write_errors() const noexcept { return write_errors_; }
@@ -76,6 +81,9 @@ class DdsPublisher {
   dds_entity_t objects_writer_ = 0;
   dds_entity_t diagnostics_writer_ = 0;
   dds_entity_t points_writer_ = 0;
+  dds_entity_t zone_stats_writer_ = 0;
+  dds_entity_t events_writer_ = 0;
+  std::uint64_t event_seq_ = 0;
   dds_instance_handle_t objects_instance_ = 0;  // registered once (see the constructor)
   dds_instance_handle_t diagnostics_instance_ = 0;
   dds_instance_handle_t points_instance_ = 0;

@@ -56,19 +56,79 @@ void object_list_from_dds(const roadside_ObjectList& msg, ObjectList& out) {
   }
 }
 
+namespace {
+
+void snapshot_from_dds(const roadside_TrackSnapshot& d, TrackSnapshot& t) {
+  t.id = d.track_id;
+  t.object_class = static_cast<ObjectClass>(d.object_class);
+  t.x = d.x;
+  t.y = d.y;
+  t.vx = d.vx;
+  t.vy = d.vy;
+  t.yaw = d.yaw;
+  t.length = d.length;
+  t.width = d.width;
+  t.stamp_ns = d.stamp_ns;
+}
+
+}  // namespace
+
+void zone_stats_from_dds(const roadside_ZoneStats& msg, ZoneStats& out) {
+  out = ZoneStats{};
+  const std::string kind = msg.kind;
+  out.kind = kind == "line" ? StatsKind::kLine : kind == "approach" ? StatsKind::kApproach : StatsKind::kZone;
+  out.name = msg.zone;
+  out.interval_s = msg.interval_s;
+  out.start_ns = msg.start_ns;
+  out.end_ns = msg.end_ns;
+  out.frames = msg.frames;
+  out.occupied_frames = msg.occupied_frames;
+  out.occupancy = msg.occupancy;
+  for (std::size_t c = 0; c < static_cast<std::size_t>(kNumClasses); ++c) {
+    out.count[c] = msg.count[c];
+    out.count_against[c] = msg.count_against[c];
+    out.speed_samples[c] = msg.speed_samples[c];
+    out.mean_speed[c] = msg.mean_speed[c];
+    out.p85_speed[c] = msg.p85_speed[c];
+  }
+}
+
+void event_from_dds(const roadside_TrafficEvent& msg, TrafficEvent& out) {
+  out = TrafficEvent{};
+  const std::string kind = msg.kind;
+  for (const EventKind k : {EventKind::kPet, EventKind::kTtc, EventKind::kWrongWay, EventKind::kPedestrianOnCarriageway})
+    if (kind == event_name(k)) out.kind = k;
+  out.stamp_ns = msg.stamp_ns;
+  out.zone_name = msg.zone;
+  out.x = msg.x;
+  out.y = msg.y;
+  out.value = msg.value;
+  snapshot_from_dds(msg.first, out.a);
+  snapshot_from_dds(msg.second, out.b);
+  out.has_b = msg.has_second;
+}
+
+dds_entity_t DdsSubscriber::make_reader(const dds_topic_descriptor_t* desc, const std::string& name, dds_qos_t* qos) {
+  const dds_entity_t topic =
+      dds_check(dds_create_topic(participant_, desc, name.c_str(), qos, nullptr), "creating topic " + name);
+  const dds_entity_t r = dds_check(dds_create_reader(participant_, topic, qos, nullptr), "creating reader " + name);
+  dds_delete_qos(qos);
+  const dds_entity_t cond = dds_check(dds_create_readcondition(r, DDS_ANY_STATE), "creating read condition");
+  dds_check(dds_waitset_attach(waitset_, cond, r), "attaching read condition");
+  readers_.push_back({r, name});
+  return r;
+}
+
+void DdsSubscriber::enable_traffic(const DdsConfig& config, ZoneStatsHandler on_stats, EventHandler on_event) {
+  on_zone_stats_ = std::move(on_stats);
+  on_event_ = std::move(on_event);
+  zone_stats_reader_ = make_reader(&roadside_ZoneStats_desc, config.zone_stats_topic, zone_stats_qos());
+  events_reader_ = make_reader(&roadside_TrafficEvent_desc, config.events_topic, events_qos());
+}
+
 DdsSubscriber::DdsSubscriber(const DdsConfig& config, bool best_effort, bool with_points) {
   participant_ = create_participant(config.domain_id, config.security);
   waitset_ = dds_check(dds_create_waitset(participant_), "creating waitset");
-  const auto make_reader = [&](const dds_topic_descriptor_t* desc, const std::string& name, dds_qos_t* qos) {
-    const dds_entity_t topic =
-        dds_check(dds_create_topic(participant_, desc, name.c_str(), qos, nullptr), "creating topic " + name);
-    const dds_entity_t r = dds_check(dds_create_reader(participant_, topic, qos, nullptr), "creating reader " + name);
-    dds_delete_qos(qos);
-    const dds_entity_t cond = dds_check(dds_create_readcondition(r, DDS_ANY_STATE), "creating read condition");
-    dds_check(dds_waitset_attach(waitset_, cond, r), "attaching read condition");
-    readers_.push_back({r, name});
-    return r;
-  };
   dds_qos_t* oq = objects_qos();
   if (best_effort) dds_qset_reliability(oq, DDS_RELIABILITY_BEST_EFFORT, 0);
   objects_reader_ = make_reader(&roadside_ObjectList_desc, config.objects_topic, oq);
@@ -95,11 +155,13 @@ template <class T, class H> void DdsSubscriber::take_all(dds_entity_t reader, co
 
 void DdsSubscriber::poll(std::chrono::milliseconds timeout, const ObjectsHandler& on_objects,
                          const DiagnosticsHandler& on_diagnostics, const PointsHandler& on_points) {
-  dds_attach_t triggered[4];
-  dds_waitset_wait(waitset_, triggered, 4, DDS_MSECS(timeout.count()));
+  dds_attach_t triggered[8];
+  dds_waitset_wait(waitset_, triggered, 8, DDS_MSECS(timeout.count()));
   take_all<roadside_ObjectList>(objects_reader_, on_objects);
   take_all<roadside_Diagnostics>(diagnostics_reader_, on_diagnostics);
   if (points_reader_ > 0) take_all<roadside_PointCloudDebug>(points_reader_, on_points);
+  if (zone_stats_reader_ > 0) take_all<roadside_ZoneStats>(zone_stats_reader_, on_zone_stats_);
+  if (events_reader_ > 0) take_all<roadside_TrafficEvent>(events_reader_, on_event_);
 }
 
 std::vector<std::string> DdsSubscriber::new_refusals() const {

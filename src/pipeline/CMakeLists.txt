@@ -1,2 +1,2 @@
 rt_library(rt_pipeline SOURCES pipeline.cpp process_usage.cpp
-           DEPS rt_core rt_calibrate rt_preprocess rt_track rt_geo spdlog::spdlog Threads::Threads)
+           DEPS rt_core rt_calibrate rt_preprocess rt_track rt_traffic rt_geo spdlog::spdlog Threads::Threads)

@@ -73,9 +73,10 @@ struct Pipeline::TrackInput {
 // State that only the tracking thread touches.
 struct Pipeline::TrackState {
   TrackState(const DaemonConfig& c, std::size_t max_points)
-      : tracker(c.detection, c.tracking, max_points, view_limits(c)), georef(c.georef), config(c) {}
+      : tracker(c.detection, c.tracking, max_points, view_limits(c)), georef(c.georef), traffic(c.traffic), config(c) {}
   Tracker tracker;
   Georeferencer georef;
+  TrafficMeasures traffic;  // idle (no cost) without lines and zones
   DaemonConfig config;
   std::string config_hash;
   ObjectList list;
@@ -580,6 +581,10 @@ void Pipeline::track_loop() {
     t.track_end_ns = realtime_ns();
     sink_.publish_objects(ts.list, in->points, t);
     t.publish_end_ns = realtime_ns();
+    if (ts.traffic.enabled()) {
+      ts.traffic.step(ts.list);
+      if (!ts.traffic.stats().empty() || !ts.traffic.events().empty()) sink_.publish_traffic(ts.traffic);
+    }
     ts.last_pre = in->stats;
     ts.last_background = in->background;
     ts.last_background_ns = t.publish_end_ns;
@@ -619,6 +624,10 @@ void Pipeline::track_loop() {
       save_learned_lanes(ts.tracker.learned_lanes(), lanes_save_failed);  // once in save_period_s, after the frame
       last_lanes_save_ns = realtime_ns();
     }
+  }
+  if (ts.traffic.enabled()) {  // the end of the source: the open intervals close
+    ts.traffic.flush();
+    if (!ts.traffic.stats().empty()) sink_.publish_traffic(ts.traffic);
   }
   if (ts.config.tracking.learned_lanes.enabled && ts.tracker.learned_lanes().votes() > 0) {
     save_learned_lanes(ts.tracker.learned_lanes(), lanes_save_failed);

@@ -5,6 +5,7 @@
 //   preprocess thread  Preprocessor::process -> base-frame points
 //        | ring B (SPSC, preallocated TrackInput buffers)
 //   tracking thread    Tracker::step -> Georeferencer::apply -> OutputSink
+//                      -> TrafficMeasures::step -> OutputSink (traffic on)
 //
 // Each link is a pair of lock-free SPSC rings of buffer pointers: "full"
 // (producer -> consumer) and "free" (consumer -> producer), so no buffer is
@@ -38,6 +39,7 @@
 #include "pipeline/wakeup.hpp"
 #include "preprocess/preprocessor.hpp"
 #include "track/tracker.hpp"
+#include "traffic/traffic_measures.hpp"
 
 namespace rt {
 
@@ -63,6 +65,9 @@ class OutputSink {
   virtual void publish_objects(const ObjectList& list, const PointCloud& base_points,
                                const FrameTiming& timing) noexcept = 0;
   virtual void publish_diagnostics(const DiagnosticsSnapshot& diagnostics) noexcept = 0;
+  // The traffic stage's output of a frame (traffic.stats() closed intervals,
+  // traffic.events() new events); called only when there is some.
+  virtual void publish_traffic(const TrafficMeasures& /*traffic*/) noexcept {}
   // Non-empty once the JSON-lines recording has failed.
   virtual std::string recording_error() const { return {}; }
 };

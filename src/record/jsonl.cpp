@@ -88,6 +88,82 @@ void append_json_line(const ObjectList& list, const std::string& sensor_id, doub
   out += "]}\n";
 }
 
+namespace {
+
+const char* stats_kind_text(StatsKind k) noexcept {
+  switch (k) {
+    case StatsKind::kLine: return "line";
+    case StatsKind::kZone: return "zone";
+    case StatsKind::kApproach: return "approach";
+  }
+  return "zone";
+}
+
+void append_snapshot(std::string& out, const TrackSnapshot& t) {
+  appendf(out, "{\"id\":%u,\"class\":\"%s\"", t.id, class_name(t.object_class));
+  const struct {
+    const char* key;
+    double value;
+  } fields[] = {{"x", t.x}, {"y", t.y}, {"vx", t.vx}, {"vy", t.vy}, {"yaw", t.yaw}, {"l", t.length}, {"w", t.width}};
+  for (const auto& f : fields) {
+    appendf(out, ",\"%s\":", f.key);
+    append_number(out, f.value);
+  }
+  appendf(out, ",\"stamp\":%.6f}", static_cast<double>(t.stamp_ns) * 1e-9);
+}
+
+}  // namespace
+
+void append_zone_stats_json(const ZoneStats& s, const std::string& sensor_id, const char* frame, std::string& out) {
+  out += "{\"zone_stats\":{\"sensor_id\":";
+  append_escaped(out, sensor_id);
+  out += ",\"zone\":";
+  append_escaped(out, s.name);
+  appendf(out, ",\"kind\":\"%s\",\"frame\":\"%s\",\"interval_s\":", stats_kind_text(s.kind), frame);
+  append_number(out, s.interval_s, "%.0f");
+  appendf(out, ",\"start\":%.6f,\"end\":%.6f,\"frames\":%u,\"occupied_frames\":%u,\"occupancy\":",
+          static_cast<double>(s.start_ns) * 1e-9, static_cast<double>(s.end_ns) * 1e-9, s.frames, s.occupied_frames);
+  append_number(out, s.occupancy);
+  out += ",\"classes\":{";
+  for (std::size_t c = 0; c < static_cast<std::size_t>(kNumClasses); ++c) {
+    appendf(out, "%s\"%s\":{\"count\":%u,\"count_against\":%u,\"speed_samples\":%u,\"mean_speed\":", c ? "," : "",
+            class_name(static_cast<ObjectClass>(c)), s.count[c], s.count_against[c], s.speed_samples[c]);
+    append_number(out, s.mean_speed[c], "%.3f");
+    out += ",\"p85_speed\":";
+    append_number(out, s.p85_speed[c], "%.3f");
+    out += '}';
+  }
+  out += "}}}\n";
+}
+
+void append_event_json(const TrafficEvent& e, std::uint64_t seq, const std::string& sensor_id, const char* frame,
+                       std::string& out) {
+  out += "{\"event\":{\"sensor_id\":";
+  append_escaped(out, sensor_id);
+  appendf(out, ",\"seq\":%llu,\"kind\":\"%s\",\"stamp\":%.6f,\"zone\":", static_cast<unsigned long long>(seq),
+          event_name(e.kind), static_cast<double>(e.stamp_ns) * 1e-9);
+  append_escaped(out, e.zone_name);
+  appendf(out, ",\"frame\":\"%s\",\"x\":", frame);
+  append_number(out, e.x);
+  out += ",\"y\":";
+  append_number(out, e.y);
+  out += ",\"value\":";
+  append_number(out, e.value);
+  out += ",\"first\":";
+  append_snapshot(out, e.a);
+  out += ",\"second\":";
+  if (e.has_b) append_snapshot(out, e.b);
+  else out += "null";
+  out += "}}\n";
+}
+
+std::string traffic_recording_path(const std::string& objects_path) {
+  const std::string ext = ".jsonl";
+  if (objects_path.size() > ext.size() && objects_path.compare(objects_path.size() - ext.size(), ext.size(), ext) == 0)
+    return objects_path.substr(0, objects_path.size() - ext.size()) + ".traffic.jsonl";
+  return objects_path + ".traffic.jsonl";
+}
+
 JsonlRecorder::JsonlRecorder(const std::string& path) : path_(path) {
   file_ = std::fopen(path.c_str(), "a");
   if (file_ == nullptr) throw std::runtime_error(path + ": cannot open for recording: " + std::strerror(errno));
@@ -102,8 +178,13 @@ bool JsonlRecorder::write(const ObjectList& list, const std::string& sensor_id, 
   if (file_ == nullptr) return false;
   line_.clear();
   append_json_line(list, sensor_id, latency_ms, line_);
+  return write_text(line_);
+}
+
+bool JsonlRecorder::write_text(const std::string& text) noexcept {
+  if (file_ == nullptr) return false;
   // Flush per line: a crash loses nothing, and a full disk shows at once.
-  if (std::fwrite(line_.data(), 1, line_.size(), file_) != line_.size() || std::fflush(file_) != 0) {
+  if (std::fwrite(text.data(), 1, text.size(), file_) != text.size() || std::fflush(file_) != 0) {
     error_ = path_ + ": recording stopped: " + std::strerror(errno);
     std::fclose(file_);
     file_ = nullptr;

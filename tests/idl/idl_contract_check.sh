@@ -82,11 +82,11 @@ added=$(diff "$root/idl/roadside.idl" "$tmp/roadside_next.idl" | grep -c '^>' ||
 [ "$added" = 3 ] || fail "the next release's IDL adds $added lines, not 3"
 # Today's IDL without the annotations of the enums and nested structs.
 awk '
-  held != "" { if ($0 !~ /^  (enum |struct (CaseCount|RefusalCount|LatencyStats|StageLatency) )/) print held; held = "" }
+  held != "" { if ($0 !~ /^  (enum |struct (CaseCount|RefusalCount|LatencyStats|StageLatency|TrackSnapshot) )/) print held; held = "" }
   /^  @appendable$/ { held = $0; next }
   { print }' "$root/idl/roadside.idl" > "$tmp/roadside_unannotated.idl"
 removed=$(diff "$root/idl/roadside.idl" "$tmp/roadside_unannotated.idl" | grep -c '^<' || true)
-[ "$removed" = 6 ] || fail "the unannotated IDL removes $removed annotations, not 6"
+[ "$removed" = 7 ] || fail "the unannotated IDL removes $removed annotations, not 7"
 
 build() {  # build DIR IDL SOURCE OUTPUT [CFLAGS...]
   local dir=$tmp/$1 idl=$2 src=$3 out=$4; shift 4

@@ -102,7 +102,7 @@ void print_table(const roadside_ObjectList& m, const std::string& diag_line, boo
 
 int main(int argc, char** argv) {
   CLI::App app{"roadside-echo: prints what a roadside-tracker node publishes over DDS"};
-  bool json = false, diagnostics = false, best_effort = false, no_clear = false, points = false;
+  bool json = false, diagnostics = false, best_effort = false, no_clear = false, points = false, traffic = false;
   double list_topics_s = 0.0;
   std::string config_path;
   int domain = -1;
@@ -116,6 +116,7 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", timeout_s, "exit after this many seconds");
   app.add_flag("--best-effort", best_effort, "request best-effort object lists (lossy links)");
   app.add_flag("--no-clear", no_clear, "table mode: do not clear the screen between frames");
+  app.add_flag("--traffic", traffic, "also subscribe to the traffic statistics and events (docs/traffic.md); one line each ({\"zone_stats\": ...}, {\"event\": ...})");
   app.add_flag("--points", points, "also subscribe to the debug point clouds; print one line per cloud");
   app.add_option("--list-topics", list_topics_s, "list the topics of every writer discovered within this many seconds, then exit");
   CLI11_PARSE(app, argc, argv);
@@ -138,6 +139,28 @@ int main(int argc, char** argv) {
       return 0;
     }
     rt::DdsSubscriber sub(config.dds, best_effort, points);
+    std::string traffic_line;
+    if (traffic) {
+      // Lines in the traffic recording's schema, table mode or not: they are rare.
+      sub.enable_traffic(
+          config.dds,
+          [&](const roadside_ZoneStats& m) {
+            rt::ZoneStats s;
+            rt::zone_stats_from_dds(m, s);
+            traffic_line.clear();
+            rt::append_zone_stats_json(s, m.sensor_id, m.frame, traffic_line);
+            std::fwrite(traffic_line.data(), 1, traffic_line.size(), stdout);
+            std::fflush(stdout);
+          },
+          [&](const roadside_TrafficEvent& m) {
+            rt::TrafficEvent e;
+            rt::event_from_dds(m, e);
+            traffic_line.clear();
+            rt::append_event_json(e, m.event_seq, m.sensor_id, m.frame, traffic_line);
+            std::fwrite(traffic_line.data(), 1, traffic_line.size(), stdout);
+            std::fflush(stdout);
+          });
+    }
     const bool clear = !no_clear && isatty(fileno(stdout));
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
     long long received = 0;

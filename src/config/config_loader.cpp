@@ -140,9 +140,19 @@ class YamlReader {
     return "nothing";
   }
 
+  // The key, or a section or list it is in, came from --set.
+  bool set_by_override(const std::string& path) const {
+    for (std::size_t i = 0; i <= path.size(); ++i) {
+      if (i == path.size() || path[i] == '.' || path[i] == '[') {
+        if (overridden_.count(path.substr(0, i)) != 0) return true;
+      }
+    }
+    return false;
+  }
+
   void fail(const YAML::Node& n, const std::string& path, const std::string& what) {
     std::ostringstream s;
-    if (overridden_.count(path) != 0) {
+    if (set_by_override(path)) {
       s << "--set";
     } else {
       s << file_;

@@ -104,3 +104,67 @@ TEST_CASE("a bad configuration stops the start with the file, key and expectatio
   CHECK(line.find("configuration is valid") != std::string::npos);
   CHECK(good.wait_exit(std::chrono::seconds(10)) == 0);
 }
+
+TEST_CASE("traffic statistics reach a subscriber in another process, and a late joiner at once", "[e2e][dds][traffic]") {
+  const int domain = rt::test::unique_domain(4);
+  const std::string dom = std::to_string(domain);
+  const auto env = rt::test::loopback_dds_env();
+  // The built-in intersection, one zone over all of it and one line: 5 s intervals.
+  Child daemon({rt::test::binary("src/daemon/roadside-tracker"), "--set", "dds.domain_id=" + dom, "--set",
+                "node.id=traffic-node", "--set", "traffic.intervals_s=[5]", "--set",
+                "traffic.zones=[{name: all, kind: carriageway, vertices: [[-80, -80], [80, -80], [80, 80], [-80, 80]]}]",
+                "--set", "traffic.lines=[{name: x0, from: [0, -80], to: [0, 80], heading_deg: 0}]"},
+               env, false);
+  Child echo({rt::test::binary("tools/echo/roadside-echo"), "--json", "--traffic", "--domain", dom, "--timeout", "40"},
+             env);
+  std::vector<json> stats;
+  std::string line;
+  while (stats.size() < 4 && echo.read_line(line, std::chrono::seconds(20))) {
+    const json j = json::parse(line);
+    if (j.contains("zone_stats")) stats.push_back(j["zone_stats"]);
+  }
+  REQUIRE(stats.size() == 4);  // two intervals of the zone and the line
+  std::set<std::string> zones;
+  for (const auto& s : stats) {
+    CHECK(s["sensor_id"] == "traffic-node");
+    CHECK(s["interval_s"].get<double>() == 5.0);
+    CHECK(s["end"].get<double>() - s["start"].get<double>() == Approx(5.0));
+    CHECK(s["kind"] == (s["zone"] == "x0" ? "line" : "zone"));
+    CHECK(s["frames"].get<int>() > 0);
+    CHECK(s["classes"].contains("car"));
+    zones.insert(s["zone"].get<std::string>());
+  }
+  CHECK(zones == std::set<std::string>{"all", "x0"});
+  CHECK(stats.back()["end"].get<double>() > stats.front()["end"].get<double>());  // the second interval
+  // The second interval is whole: the scene's road users were in the zone.
+  for (const auto& s : stats)
+    if (s["zone"] == "all" && s["end"] == stats.back()["end"]) CHECK(s["occupancy"].get<double>() > 0.0);
+
+  // A late joiner, right after an interval closed (the next one closes in
+  // 5 s), gets each zone's statistics of that interval: the history, at once.
+  const double last_end = stats.back()["end"].get<double>();
+  Child late({rt::test::binary("tools/echo/roadside-echo"), "--json", "--traffic", "--domain", dom, "--timeout", "20"},
+             env);
+  std::set<std::string> late_zones;
+  while (late_zones.size() < 2 && late.read_line(line, std::chrono::seconds(4))) {
+    const json j = json::parse(line);
+    if (!j.contains("zone_stats")) continue;
+    CHECK(j["zone_stats"]["end"].get<double>() == last_end);
+    late_zones.insert(j["zone_stats"]["zone"].get<std::string>());
+  }
+  CHECK(late_zones == std::set<std::string>{"all", "x0"});
+  daemon.signal(SIGTERM);
+  CHECK(daemon.wait_exit(std::chrono::seconds(10)) == 0);
+}
+
+TEST_CASE("a traffic zone that is no polygon stops the start", "[e2e][config][traffic]") {
+  Child bad({rt::test::binary("src/daemon/roadside-tracker"), "--check-config", "--set",
+             "traffic.zones=[{name: a, vertices: [[0, 0], [1, 1]]}]"});
+  CHECK(bad.wait_exit(std::chrono::seconds(10)) == 2);
+  Child good({rt::test::binary("src/daemon/roadside-tracker"), "--check-config", "--set",
+              "traffic.zones=[{name: a, vertices: [[0, 0], [1, 1], [0, 1]]}]"});
+  std::string line;
+  REQUIRE(good.read_line(line, std::chrono::seconds(10)));
+  CHECK(line.find("configuration is valid") != std::string::npos);
+  CHECK(good.wait_exit(std::chrono::seconds(10)) == 0);
+}

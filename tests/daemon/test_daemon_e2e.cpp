@@ -106,7 +106,7 @@ TEST_CASE("a bad configuration stops the start with the file, key and expectatio
 }
 
 TEST_CASE("traffic statistics reach a subscriber in another process, and a late joiner at once", "[e2e][dds][traffic]") {
-  const int domain = rt::test::unique_domain(4);
+  const int domain = rt::test::unique_domain(5);
   const std::string dom = std::to_string(domain);
   const auto env = rt::test::loopback_dds_env();
   // The built-in intersection, one zone over all of it and one line: 5 s intervals.

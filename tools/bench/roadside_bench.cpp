@@ -26,6 +26,7 @@
 #include <thread>
 #include <vector>
 
+#include "traffic_bench.hpp"
 #include "alloc_counter.hpp"
 #include "bench_scenarios.hpp"
 #include "config/config_loader.hpp"
@@ -730,7 +731,10 @@ int main(int argc, char** argv) {
   app.add_flag("--digest", opt.digest, "digest of every frame's outputs (points, tracks), to compare builds");
   app.add_flag("--scaling", scaling, "run the scaling sweeps (points 26k..300k, objects 10..200) instead of S0..S6");
   app.add_option("--json", json_path, "write the figures as JSON to this file");
+  bool traffic = false;
+  app.add_flag("--traffic", traffic, "measure the traffic stage alone (100 tracks, 20 lanes and lines) instead of S0..S6");
   CLI11_PARSE(app, argc, argv);
+  if (traffic) return rt::bench::run_traffic_bench(opt.frames, opt.warmup);
 
   rt::DaemonConfig config = rt::load_config(config_path);
   config.dds.domain_id = opt.domain;

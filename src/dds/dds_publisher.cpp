@@ -10,6 +10,7 @@
 
 #include "dds/dds_domain.hpp"
 #include "dds/serdata_pool.hpp"
+#include "dds/traffic_fields.hpp"
 #include "roadside.h"
 
 namespace rt {
@@ -46,27 +47,7 @@ void to_dds(const TrackedObject& o, roadside_TrackedObject& d) noexcept {
   d.confirmed = o.confirmed;
 }
 
-void to_dds(const TrackSnapshot& t, roadside_TrackSnapshot& d) noexcept {
-  d.track_id = t.id;
-  d.object_class = static_cast<roadside_ObjectClass>(t.object_class);
-  d.x = t.x;
-  d.y = t.y;
-  d.vx = t.vx;
-  d.vy = t.vy;
-  d.yaw = t.yaw;
-  d.length = t.length;
-  d.width = t.width;
-  d.stamp_ns = t.stamp_ns;
-}
-
-const char* stats_kind_name(StatsKind k) noexcept {
-  switch (k) {
-    case StatsKind::kLine: return "line";
-    case StatsKind::kZone: return "zone";
-    case StatsKind::kApproach: return "approach";
-  }
-  return "zone";
-}
+void to_dds(const TrackSnapshot& t, roadside_TrackSnapshot& d) noexcept { snapshot_fields(t, d, kToIdl); }
 
 template <std::size_t N> void copy_cstr(char (&dst)[N], const char* src) noexcept {
   std::size_t n = 0;
@@ -306,18 +287,7 @@ bool DdsPublisher::publish_zone_stats(const ZoneStats& s, const char* frame) noe
   msg.interval_s = static_cast<std::uint32_t>(std::lround(s.interval_s));
   copy_cstr(msg.kind, stats_kind_name(s.kind));
   copy_cstr(msg.frame, frame);
-  msg.start_ns = s.start_ns;
-  msg.end_ns = s.end_ns;
-  msg.frames = s.frames;
-  msg.occupied_frames = s.occupied_frames;
-  msg.occupancy = s.occupancy;
-  for (std::size_t c = 0; c < static_cast<std::size_t>(kNumClasses); ++c) {
-    msg.count[c] = s.count[c];
-    msg.count_against[c] = s.count_against[c];
-    msg.speed_samples[c] = s.speed_samples[c];
-    msg.mean_speed[c] = s.mean_speed[c];
-    msg.p85_speed[c] = s.p85_speed[c];
-  }
+  zone_stats_fields(s, msg, kToIdl);
   const bool ok = dds_write(zone_stats_writer_, &msg) >= 0;
   if (!ok) ++write_errors_;
   return ok;

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "dds/dds_domain.hpp"
+#include "dds/traffic_fields.hpp"
 
 namespace rt {
 
@@ -56,41 +57,13 @@ void object_list_from_dds(const roadside_ObjectList& msg, ObjectList& out) {
   }
 }
 
-namespace {
-
-void snapshot_from_dds(const roadside_TrackSnapshot& d, TrackSnapshot& t) {
-  t.id = d.track_id;
-  t.object_class = static_cast<ObjectClass>(d.object_class);
-  t.x = d.x;
-  t.y = d.y;
-  t.vx = d.vx;
-  t.vy = d.vy;
-  t.yaw = d.yaw;
-  t.length = d.length;
-  t.width = d.width;
-  t.stamp_ns = d.stamp_ns;
-}
-
-}  // namespace
-
 void zone_stats_from_dds(const roadside_ZoneStats& msg, ZoneStats& out) {
   out = ZoneStats{};
   const std::string kind = msg.kind;
   out.kind = kind == "line" ? StatsKind::kLine : kind == "approach" ? StatsKind::kApproach : StatsKind::kZone;
   out.name = msg.zone;
   out.interval_s = msg.interval_s;
-  out.start_ns = msg.start_ns;
-  out.end_ns = msg.end_ns;
-  out.frames = msg.frames;
-  out.occupied_frames = msg.occupied_frames;
-  out.occupancy = msg.occupancy;
-  for (std::size_t c = 0; c < static_cast<std::size_t>(kNumClasses); ++c) {
-    out.count[c] = msg.count[c];
-    out.count_against[c] = msg.count_against[c];
-    out.speed_samples[c] = msg.speed_samples[c];
-    out.mean_speed[c] = msg.mean_speed[c];
-    out.p85_speed[c] = msg.p85_speed[c];
-  }
+  zone_stats_fields(out, msg, kFromIdl);
 }
 
 void event_from_dds(const roadside_TrafficEvent& msg, TrafficEvent& out) {
@@ -103,8 +76,8 @@ void event_from_dds(const roadside_TrafficEvent& msg, TrafficEvent& out) {
   out.x = msg.x;
   out.y = msg.y;
   out.value = msg.value;
-  snapshot_from_dds(msg.first, out.a);
-  snapshot_from_dds(msg.second, out.b);
+  snapshot_fields(out.a, msg.first, kFromIdl);
+  snapshot_fields(out.b, msg.second, kFromIdl);
   out.has_b = msg.has_second;
 }
 

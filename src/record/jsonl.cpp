@@ -90,15 +90,6 @@ void append_json_line(const ObjectList& list, const std::string& sensor_id, doub
 
 namespace {
 
-const char* stats_kind_text(StatsKind k) noexcept {
-  switch (k) {
-    case StatsKind::kLine: return "line";
-    case StatsKind::kZone: return "zone";
-    case StatsKind::kApproach: return "approach";
-  }
-  return "zone";
-}
-
 void append_snapshot(std::string& out, const TrackSnapshot& t) {
   appendf(out, "{\"id\":%u,\"class\":\"%s\"", t.id, class_name(t.object_class));
   const struct {
@@ -119,7 +110,7 @@ void append_zone_stats_json(const ZoneStats& s, const std::string& sensor_id, co
   append_escaped(out, sensor_id);
   out += ",\"zone\":";
   append_escaped(out, s.name);
-  appendf(out, ",\"kind\":\"%s\",\"frame\":\"%s\",\"interval_s\":", stats_kind_text(s.kind), frame);
+  appendf(out, ",\"kind\":\"%s\",\"frame\":\"%s\",\"interval_s\":", stats_kind_name(s.kind), frame);
   append_number(out, s.interval_s, "%.0f");
   appendf(out, ",\"start\":%.6f,\"end\":%.6f,\"frames\":%u,\"occupied_frames\":%u,\"occupancy\":",
           static_cast<double>(s.start_ns) * 1e-9, static_cast<double>(s.end_ns) * 1e-9, s.frames, s.occupied_frames);

@@ -35,6 +35,15 @@ const char* event_name(EventKind k) noexcept {
   return "pet";
 }
 
+const char* stats_kind_name(StatsKind k) noexcept {
+  switch (k) {
+    case StatsKind::kLine: return "line";
+    case StatsKind::kZone: return "zone";
+    case StatsKind::kApproach: return "approach";
+  }
+  return "zone";
+}
+
 struct TrafficMeasures::Track {
   std::uint32_t id = 0;
   std::uint64_t seen_frame = 0;
@@ -209,6 +218,20 @@ void TrafficMeasures::emit(const TrafficEvent& e) {
   else ++step_stats_.events_dropped;
 }
 
+// An event of one party, at its place in `zone`.
+void TrafficMeasures::emit_single(EventKind kind, const Track& t, int zone, double value, std::int64_t now) {
+  TrafficEvent e;
+  e.kind = kind;
+  e.stamp_ns = now;
+  e.zone = zone;
+  e.zone_name = config_.zones[static_cast<std::size_t>(zone)].name.c_str();
+  e.x = t.x;
+  e.y = t.y;
+  e.value = value;
+  e.a = t.snapshot(now);
+  emit(e);
+}
+
 bool TrafficMeasures::seen_pair(std::uint32_t a, std::uint32_t b, EventKind kind, std::int64_t now) {
   if (a > b) std::swap(a, b);
   const auto repeat_ns = static_cast<std::int64_t>(config_.event_repeat_s * 1e9);
@@ -372,15 +395,7 @@ void TrafficMeasures::update_track(Track& t, const TrackedObject& o, std::int64_
     if (t.wrong_since_ns == 0) t.wrong_since_ns = now;
     if (!t.wrong_reported && static_cast<double>(now - t.wrong_since_ns) * 1e-9 >= config_.wrong_way_duration_s - 1e-6) {
       t.wrong_reported = true;
-      TrafficEvent e;
-      e.kind = EventKind::kWrongWay;
-      e.stamp_ns = now;
-      e.zone = wrong_zone;
-      e.zone_name = config_.zones[static_cast<std::size_t>(wrong_zone)].name.c_str();
-      e.x = x; e.y = y;
-      e.value = against;
-      e.a = t.snapshot(now);
-      emit(e);
+      emit_single(EventKind::kWrongWay, t, wrong_zone, against, now);
     }
   } else {
     t.wrong_since_ns = 0;
@@ -401,15 +416,7 @@ void TrafficMeasures::update_track(Track& t, const TrackedObject& o, std::int64_
       const double on_s = static_cast<double>(now - t.ped_since_ns) * 1e-9;
       if (!t.ped_reported && on_s >= config_.pedestrian_duration_s - 1e-6) {
         t.ped_reported = true;
-        TrafficEvent e;
-        e.kind = EventKind::kPedestrianOnCarriageway;
-        e.stamp_ns = now;
-        e.zone = carriageway;
-        e.zone_name = config_.zones[static_cast<std::size_t>(carriageway)].name.c_str();
-        e.x = x; e.y = y;
-        e.value = on_s;
-        e.a = t.snapshot(now);
-        emit(e);
+        emit_single(EventKind::kPedestrianOnCarriageway, t, carriageway, on_s, now);
       }
     } else {
       t.ped_since_ns = 0;

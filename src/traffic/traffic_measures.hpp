@@ -24,6 +24,7 @@ namespace rt {
 
 // What the statistics are about.
 enum class StatsKind : std::uint8_t { kLine = 0, kZone = 1, kApproach = 2 };
+const char* stats_kind_name(StatsKind k) noexcept;  // "line", "zone", "approach"
 
 // One zone's (line's, approach's) measures over one closed interval.
 struct ZoneStats {
@@ -128,6 +129,7 @@ class TrafficMeasures {
   void ttc_pairs(std::int64_t now);
   bool seen_pair(std::uint32_t a, std::uint32_t b, EventKind kind, std::int64_t now);
   void emit(const TrafficEvent& e);
+  void emit_single(EventKind kind, const Track& t, int zone, double value, std::int64_t now);
   void roll_bins(std::int64_t now);
   void close_bin(std::size_t interval, std::int64_t end_ns);
   int zone_at(double x, double y) const noexcept;

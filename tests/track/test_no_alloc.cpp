@@ -7,40 +7,11 @@
 #include <new>
 #include <random>
 
+#include "alloc_count.hpp"
 #include "core/mounting.hpp"
 #include "track/observer_scene.hpp"
 #include "preprocess/preprocessor.hpp"
 #include "track/tracker.hpp"
-
-namespace {
-std::atomic<long> g_allocs{0};
-}
-
-// Sanitizers bring their own operator new; counting is off in those builds
-// (the release build runs this test).
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define RT_COUNT_ALLOCATIONS 0
-#else
-#define RT_COUNT_ALLOCATIONS 1
-void* operator new(std::size_t n) {
-  g_allocs.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void* operator new(std::size_t n, std::align_val_t a) {
-  g_allocs.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t al = static_cast<std::size_t>(a);
-  if (void* p = std::aligned_alloc(al, (n + al - 1) / al * al)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-#endif
 
 TEST_CASE("Preprocess + detect + track allocate nothing per frame once warm", "[track][alloc]") {
   if (!RT_COUNT_ALLOCATIONS) {

@@ -7,27 +7,8 @@
 #include <cstdlib>
 #include <new>
 
+#include "alloc_count.hpp"
 #include "traffic/traffic_measures.hpp"
-
-namespace {
-std::atomic<long> g_allocs{0};
-}
-
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define RT_COUNT_ALLOCATIONS 0
-#else
-#define RT_COUNT_ALLOCATIONS 1
-void* operator new(std::size_t n) {
-  g_allocs.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-#endif
 
 namespace {
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -75,14 +76,23 @@ void place(TrackedObject& o, int i, int k) {
   }
 }
 
+// CPU time of the calling thread [ms]: what the step itself costs, without
+// the time the thread waited for a core on a shared machine.
+double thread_cpu_ms() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
+}
+
 }  // namespace
 
 int run_traffic_bench(int frames, int warmup) {
   TrafficMeasures tm(busy_site());
   ObjectList list;
   list.objects.resize(kTracks);
-  std::vector<double> ms;
+  std::vector<double> ms, cpu;
   ms.reserve(static_cast<std::size_t>(frames));
+  cpu.reserve(static_cast<std::size_t>(frames));
   std::uint64_t allocs = 0, events = 0, stats = 0;
   const std::int64_t t0 = 1'700'000'000'000'000'000LL;
   for (int k = 0; k < warmup + frames; ++k) {
@@ -90,12 +100,15 @@ int run_traffic_bench(int frames, int warmup) {
     list.sensor_stamp_ns = t0 + static_cast<std::int64_t>(k) * 100'000'000LL;
     for (int i = 0; i < kTracks; ++i) place(list.objects[static_cast<std::size_t>(i)], i, k);
     const std::uint64_t a0 = thread_allocations();
+    const double c0 = thread_cpu_ms();
     const auto s = std::chrono::steady_clock::now();
     tm.step(list);
     const auto e = std::chrono::steady_clock::now();
+    const double c1 = thread_cpu_ms();
     const std::uint64_t a1 = thread_allocations();
     if (k < warmup) continue;
     ms.push_back(std::chrono::duration<double, std::milli>(e - s).count());
+    cpu.push_back(c1 - c0);
     allocs += a1 - a0;
     events += tm.events().size();
     stats += tm.stats().size();
@@ -106,8 +119,10 @@ int run_traffic_bench(int frames, int warmup) {
   std::printf("roadside-bench --traffic: the traffic stage alone, %d tracks (cars, trucks, pedestrians), %d lanes, %d lines, "
               "%d approaches; %d frames after %d warm-up frames (%.0f s of sensor time)\n",
               kTracks, kLanes, kLanes, kLanes - 1, frames, warmup, 0.1 * frames);
-  std::printf("  step [ms]: p50 %.4f  p99 %.4f  max %.4f  mean %.4f\n", percentile(ms, 50), percentile(ms, 99),
+  std::printf("  step, wall time [ms]: p50 %.4f  p99 %.4f  max %.4f  mean %.4f\n", percentile(ms, 50), percentile(ms, 99),
               *std::max_element(ms.begin(), ms.end()), mean);
+  std::printf("  step, thread CPU time [ms]: p50 %.4f  p99 %.4f  max %.4f\n", percentile(cpu, 50), percentile(cpu, 99),
+              *std::max_element(cpu.begin(), cpu.end()));
   std::printf("  heap allocations per frame: %.3f (%s)\n", static_cast<double>(allocs) / static_cast<double>(frames),
               allocation_hook_active() ? "counted" : "not counted in this build");
   std::printf("  events raised: %llu, statistics closed: %llu\n", static_cast<unsigned long long>(events),

@@ -9,8 +9,11 @@ target_compile_definitions(rt_test_main PUBLIC
 
 # rt_test(NAME SOURCES ... LIBS ... [LABELS label]): one Catch2 binary, each
 # TEST_CASE registered with CTest so the runner's summary shows them.
-# One label per binary: unit, pipeline (also run under TSan), data (reads
-# ../shared/data), e2e (separate processes over DDS), package.
+# One label per binary: unit, pipeline (also run under TSan), e2e (separate
+# processes over DDS), package. A TEST_CASE tagged [data] reads ../shared/data:
+# it also carries the `data` label, and exits kSkipReturnCode (77) when the
+# data is absent, which CTest reports as "Skipped" (RT_REQUIRE_DATA=1 makes
+# that a failure instead; RT_REQUIRE_DATA refuses to run in an untagged test).
 function(rt_test name)
   cmake_parse_arguments(ARG "" "LABELS" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
@@ -22,10 +25,41 @@ function(rt_test name)
   endif()
   # A test name is a CMake list element: a ';' in a TEST_CASE name splits it
   # into names that match no test case. --warn NoTests makes such a run fail
-  # instead of passing with nothing run.
-  catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                       EXTRA_ARGS --warn NoTests
-                       PROPERTIES LABELS ${ARG_LABELS} TIMEOUT 300)
+  # instead of passing with nothing run; --warn NoAssertions fails a test case
+  # that checked nothing.
+  # Which kinds of TEST_CASE the sources hold (the [data] tag on the
+  # TEST_CASE's first line); a source edit re-reads them.
+  set(n_all 0)
+  set(n_data 0)
+  foreach(src ${ARG_SOURCES})
+    file(STRINGS ${src} all_cases REGEX "^TEST_CASE\\(")
+    file(STRINGS ${src} data_cases REGEX "^TEST_CASE\\(.*\\[data\\]")
+    list(LENGTH all_cases n)
+    math(EXPR n_all "${n_all} + ${n}")
+    list(LENGTH data_cases n)
+    math(EXPR n_data "${n_data} + ${n}")
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${src})
+  endforeach()
+  if(n_all GREATER n_data)
+    catch_discover_tests(${name} TEST_SPEC "~[data]" WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                         EXTRA_ARGS --warn NoTests --warn NoAssertions
+                         PROPERTIES LABELS ${ARG_LABELS} TIMEOUT 300)
+  endif()
+  if(n_data GREATER 0)
+    # A list cannot pass through catch_discover_tests' PROPERTIES: the second
+    # label and the skip code are set by a CTest include file read after the
+    # one that adds the tests (it sets ${name}_DATA_TESTS).
+    catch_discover_tests(${name} TEST_SPEC "[data]" WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                         EXTRA_ARGS --warn NoTests --warn NoAssertions
+                         TEST_LIST ${name}_DATA_TESTS
+                         PROPERTIES TIMEOUT 300)
+    set(labels_file ${CMAKE_CURRENT_BINARY_DIR}/${name}_data_labels.cmake)
+    file(WRITE ${labels_file}
+         "if(${name}_DATA_TESTS)\n"
+         "  set_tests_properties(\${${name}_DATA_TESTS} PROPERTIES LABELS \"${ARG_LABELS};data\" SKIP_RETURN_CODE 77)\n"
+         "endif()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_file})
+  endif()
 endfunction()
 
 foreach(room core calibrate preprocess detect track geo ingest sim eval config dds idl pipeline daemon faults ops accuracy bench)

@@ -141,7 +141,7 @@ TEST_CASE("velodyne restart: a decoder restarted with another cut decodes as a n
   CHECK_FALSE(same(control, expected));
 }
 
-TEST_CASE("hesai restart: a decoder restarted with another cut decodes a recording as a new one", "[ingest][hesai]") {
+TEST_CASE("hesai restart: a decoder restarted with another cut decodes a recording as a new one", "[ingest][hesai][data]") {
   const auto dir = rt::test::shared_data() / "nebula" / "hesai_pandar64";
   RT_REQUIRE_DATA(dir);
   Stream packets;

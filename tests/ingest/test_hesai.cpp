@@ -48,13 +48,13 @@ TEST_CASE("hesai calibration: bad files are named", "[ingest][hesai]") {
   CHECK_THROWS_WITH(HesaiDecoder(HesaiModel::kPandar64, parse_hesai_calibration("1,2,3\n", "s.csv")), Contains("the Pandar64 has 64"));
 }
 
-TEST_CASE("hesai nebula recordings: no refusals, reference clouds matched", "[ingest][hesai]") {
+TEST_CASE("hesai nebula recordings: no refusals, reference clouds matched", "[ingest][hesai][data]") {
   const auto root = rt::test::shared_data() / "nebula";
   RT_REQUIRE_DATA(root);
   for (const auto& c : kCases) {
     const auto dir = root / c.folder;
     INFO(c.folder);
-    if (!std::filesystem::exists(dir)) continue;
+    REQUIRE(std::filesystem::exists(dir));  // the data folder is there: a missing case is an error, not a skip
     SourceConfig cfg;
     cfg.type = SourceType::kPcap;
     cfg.family = SensorFamily::kHesai;
@@ -112,7 +112,7 @@ TEST_CASE("hesai nebula recordings: no refusals, reference clouds matched", "[in
   }
 }
 
-TEST_CASE("hesai Pandar40P with UDP sequence: the velocity.report pcapng packet decodes", "[ingest][hesai]") {
+TEST_CASE("hesai Pandar40P with UDP sequence: the velocity.report pcapng packet decodes", "[ingest][hesai][data]") {
   const auto dir = rt::test::shared_data() / "velocity-report-hesai40p";
   RT_REQUIRE_DATA(dir);
   HesaiDecoder d(HesaiModel::kPandar40P, load_hesai_calibration((dir / "Pandar40P_Angle Correction File.csv").string()));

@@ -78,7 +78,7 @@ std::size_t valid_pixels(const std::vector<std::uint8_t>& pkt, const OusterMetad
 
 }  // namespace
 
-TEST_CASE("ouster metadata: every shipped file parses with consistent dimensions", "[ingest][ouster]") {
+TEST_CASE("ouster metadata: every shipped file parses with consistent dimensions", "[ingest][ouster][data]") {
   const auto root = rt::test::shared_data();
   RT_REQUIRE_DATA(root / "ouster-sdk");
   for (const auto& c : kCaptures) {
@@ -130,7 +130,7 @@ TEST_CASE("ouster metadata: bad input names the file and the problem", "[ingest]
   CHECK_THROWS_WITH(parse_ouster_metadata(window, "c.json"), Contains("c.json") && Contains("column_window"));
 }
 
-TEST_CASE("ouster captures: every frame complete, one point per valid pixel, geometry per metadata", "[ingest][ouster]") {
+TEST_CASE("ouster captures: every frame complete, one point per valid pixel, geometry per metadata", "[ingest][ouster][data]") {
   const auto root = rt::test::shared_data();
   RT_REQUIRE_DATA(root / "ouster-sdk");
   for (const auto& c : kCaptures) {
@@ -343,7 +343,7 @@ TEST_CASE("ouster: frame_due_host_ns: the window still to come at 90 % of the co
   CHECK(d.frame_due_host_ns() == kHost + kCols / kCpp - 1 + col * kCols);  // finished: the next frame's window, a revolution on
 }
 
-TEST_CASE("ouster: incomplete-frame policy drops and counts", "[ingest][ouster]") {
+TEST_CASE("ouster: incomplete-frame policy drops and counts", "[ingest][ouster][data]") {
   const auto root = rt::test::shared_data();
   RT_REQUIRE_DATA(root / "rust-lidar-utils");
   SourceConfig cfg;

@@ -34,9 +34,11 @@ std::size_t count_packets(PcapPacketStream& s, std::size_t size = 0) {
 }
 }  // namespace
 
-TEST_CASE("pcap: port filter, classic pcap and pcapng", "[ingest][pcap]") {
+TEST_CASE("pcap: port filter, classic pcap and pcapng", "[ingest][pcap][data]") {
   const auto root = rt::test::shared_data();
+  const auto ng = root / "velocity-report-hesai40p/sample_packet.pcapng";
   RT_REQUIRE_DATA(root / "rust-lidar-utils");
+  RT_REQUIRE_DATA(ng);  // both before any check: the test runs whole or is skipped
   {
     // velodyne_vlp16.pcap: 84 data packets (2368) + 16 position packets (8308).
     PcapPacketStream all(PcapReplayOptions{.path = (root / "rust-lidar-utils/velodyne_vlp16.pcap").string(), .speed = 0});
@@ -46,8 +48,6 @@ TEST_CASE("pcap: port filter, classic pcap and pcapng", "[ingest][pcap]") {
     PcapPacketStream pos(PcapReplayOptions{.path = (root / "rust-lidar-utils/velodyne_vlp16.pcap").string(), .port = 8308, .speed = 0});
     CHECK(count_packets(pos, 512) == 16);
   }
-  const auto ng = root / "velocity-report-hesai40p/sample_packet.pcapng";
-  RT_REQUIRE_DATA(ng);
   PcapPacketStream s(PcapReplayOptions{.path = ng.string(), .port = 2369, .speed = 0});
   Packet p;
   REQUIRE(s.next(p, 0ms) == PacketStatus::kPacket);
@@ -58,7 +58,7 @@ TEST_CASE("pcap: port filter, classic pcap and pcapng", "[ingest][pcap]") {
   CHECK_THROWS_WITH(PcapPacketStream(PcapReplayOptions{.path = "/nonexistent.pcap"}), Catch::Contains("/nonexistent.pcap"));
 }
 
-TEST_CASE("pcap: original pacing, speed factor and loop", "[ingest][pcap]") {
+TEST_CASE("pcap: original pacing, speed factor and loop", "[ingest][pcap][data]") {
   const auto root = rt::test::shared_data();
   const auto file = root / "ouster-sdk/OS-1-32-G_v2.1.1_1024x10.pcap";  // 64 packets over ~0.1 s
   RT_REQUIRE_DATA(file);
@@ -305,7 +305,7 @@ TEST_CASE("pcd: binary round trip, ascii read, folder source", "[ingest][pcd]") 
   CHECK_THROWS_WITH(make_frame_source(cfg), Catch::Contains(dir.string()));
 }
 
-TEST_CASE("export: capture -> PCD per frame, sensor and base frame", "[ingest][export]") {
+TEST_CASE("export: capture -> PCD per frame, sensor and base frame", "[ingest][export][data]") {
   const auto root = rt::test::shared_data();
   RT_REQUIRE_DATA(root / "ouster-sdk");
   const auto dir = std::filesystem::temp_directory_path() / ("rt_export_test_" + std::to_string(::getpid()));

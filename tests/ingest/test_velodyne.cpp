@@ -62,7 +62,7 @@ std::pair<double, double> best_match(const std::vector<Frame>& frames, const Poi
 
 }  // namespace
 
-TEST_CASE("velodyne calibration: shipped files parse, bad files are named", "[ingest][velodyne]") {
+TEST_CASE("velodyne calibration: shipped files parse, bad files are named", "[ingest][velodyne][data]") {
   const auto root = rt::test::shared_data() / "velodyne-calibration-ros-drivers";
   RT_REQUIRE_DATA(root);
   CHECK(load_velodyne_calibration((root / "VLP16db.yaml").string()).lasers.size() == 16);
@@ -76,7 +76,7 @@ TEST_CASE("velodyne calibration: shipped files parse, bad files are named", "[in
                     Contains("16 lasers"));
 }
 
-TEST_CASE("velodyne nebula VLP-16 dual: matches the reference cloud", "[ingest][velodyne]") {
+TEST_CASE("velodyne nebula VLP-16 dual: matches the reference cloud", "[ingest][velodyne][data]") {
   const auto dir = rt::test::shared_data() / "nebula/velodyne_vlp16";
   RT_REQUIRE_DATA(dir);
   // SOURCE.txt: scan_phase 0, min_range 0.3, max_range 300, cloud angles 0..359.
@@ -107,7 +107,7 @@ TEST_CASE("velodyne nebula VLP-16 dual: matches the reference cloud", "[ingest][
   CHECK(exact_count);  // duplicate dual returns folded as nebula does
 }
 
-TEST_CASE("velodyne nebula VLS-128: matches the reference cloud", "[ingest][velodyne]") {
+TEST_CASE("velodyne nebula VLS-128: matches the reference cloud", "[ingest][velodyne][data]") {
   const auto dir = rt::test::shared_data() / "nebula/velodyne_vls128";
   RT_REQUIRE_DATA(dir);
   auto cfg = velodyne_pcap(dir / "DERIVED_velodyne_vls128_from_bag.pcap", dir / "VLS128.yaml", "VLS128");
@@ -156,7 +156,7 @@ double median_range(const PointCloud& p) {
 }
 }  // namespace
 
-TEST_CASE("velodyne rust-lidar-utils + nebula VLP-32C: no refusals, plausible frames", "[ingest][velodyne]") {
+TEST_CASE("velodyne rust-lidar-utils + nebula VLP-32C: no refusals, plausible frames", "[ingest][velodyne][data]") {
   const auto root = rt::test::shared_data();
   RT_REQUIRE_DATA(root / "rust-lidar-utils");
   const auto cal = root / "velodyne-calibration-ros-drivers";
@@ -177,7 +177,7 @@ TEST_CASE("velodyne rust-lidar-utils + nebula VLP-32C: no refusals, plausible fr
   };
   for (const auto& c : cases) {
     INFO(c.pcap.string());
-    if (!std::filesystem::exists(c.pcap)) continue;
+    REQUIRE(std::filesystem::exists(c.pcap));  // the data folder is there: a missing case is an error, not a skip
     auto cfg = velodyne_pcap(c.pcap, c.yaml, c.model);
     cfg.cut_azimuth_deg = c.cut_deg;
     std::unique_ptr<FrameSource> keep;
@@ -274,7 +274,7 @@ TEST_CASE("velodyne: frame_due_host_ns from the revolution still to come at the 
   CHECK(due < 0.9 * period * 46.0 / 75.0);
 }
 
-TEST_CASE("velodyne: the AVX2 and baseline builds of the block decode agree bit for bit", "[ingest][velodyne]") {
+TEST_CASE("velodyne: the AVX2 and baseline builds of the block decode agree bit for bit", "[ingest][velodyne][data]") {
   const auto dir = rt::test::shared_data() / "nebula/velodyne_vls128";
   RT_REQUIRE_DATA(dir);
   if (!VelodyneDecoder::avx2_supported()) {

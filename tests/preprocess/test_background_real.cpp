@@ -16,7 +16,7 @@
 #include "preprocess/preprocessor.hpp"
 #include "test_support.hpp"
 
-TEST_CASE("background: the real Ouster captures are background after learning", "[background][real]") {
+TEST_CASE("background: the real Ouster captures are background after learning", "[background][real][data]") {
   const auto dir = rt::test::shared_data() / "ouster-sdk";
   RT_REQUIRE_DATA(dir);
   const std::vector<std::pair<const char*, const char*>> captures = {

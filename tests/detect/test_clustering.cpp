@@ -318,6 +318,7 @@ TEST_CASE("A radial line (one column down a side seen at a grazing angle) is mar
     cfg.radial_line_width = 0.0;
     det.reconfigure(cfg);
     det.detect(pc, {}, out, st);
+    REQUIRE_FALSE(out.empty());  // the loop below checks something
     for (const auto& d : out) CHECK_FALSE(d.radial_line);
   }
 }
@@ -389,6 +390,7 @@ TEST_CASE("A whole group in line with a moving track's reach merges, beside it, 
   SECTION("a standing track takes nothing beyond its box") {
     hints[0].moving = false;
     det.detect(pc, hints, out, st);
+    REQUIRE_FALSE(out.empty());  // the loop below checks something
     for (const auto& d : out) CHECK(d.track == -1);
   }
   SECTION("a group with more points than the track had merges up to in_line_max_points_ratio") {
@@ -402,12 +404,14 @@ TEST_CASE("A whole group in line with a moving track's reach merges, beside it, 
     cfg.in_line_max_points_ratio = 1.0;  // no larger than the track: the face stays apart
     det.reconfigure(cfg);
     det.detect(pc, hints, out, st);
+    REQUIRE_FALSE(out.empty());  // the loop below checks something
     for (const auto& d : out) CHECK(d.track == -1);
     cfg.in_line_max_points_ratio = 1.5;
     det.reconfigure(cfg);
     // Ten times the track's points is no part of it (a car a pedestrian walks to).
     hints[0].num_points = face / 10;
     det.detect(pc, hints, out, st);
+    REQUIRE_FALSE(out.empty());  // the loop below checks something
     for (const auto& d : out) CHECK(d.track == -1);
   }
 }

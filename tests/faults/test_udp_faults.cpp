@@ -331,6 +331,10 @@ TEST_CASE("sensor time jumps backwards and forwards", "[faults][udp]") {
   REQUIRE(lists.size() > forward + 5);
   const auto ids_a = track_ids(lists, 0, back), ids_b = track_ids(lists, back, forward),
              ids_c = track_ids(lists, forward, lists.size());
+  // Each window holds tracks, or the checks below check nothing.
+  REQUIRE_FALSE(ids_a.empty());
+  REQUIRE_FALSE(ids_b.empty());
+  REQUIRE_FALSE(ids_c.empty());
   for (const auto id : ids_b) CHECK(ids_a.count(id) == 0);
   for (const auto id : ids_c) CHECK(ids_b.count(id) == 0);
   stop_node(*node);

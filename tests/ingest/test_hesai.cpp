@@ -71,6 +71,7 @@ TEST_CASE("hesai nebula recordings: no refusals, reference clouds matched", "[in
     for (SourceStatus st; (st = src->next(f, std::chrono::milliseconds(100))) != SourceStatus::kEnd;)  // a slow build may time out: go on
     if (st == SourceStatus::kFrame) frames.push_back(f);
     CHECK(src->counters().refused_total() == 0);
+    REQUIRE_FALSE(frames.empty());  // frames.front() below
     int whole = 0;
     for (const auto& fr : frames) whole += fr.completeness >= 0.999F;
     CHECK(whole >= 1);

@@ -20,11 +20,12 @@ namespace rt::test {
 inline std::string binary(const std::string& relative) { return std::string(RT_BINARY_DIR) + "/" + relative; }
 inline std::string source(const std::string& relative) { return std::string(RT_SOURCE_DIR) + "/" + relative; }
 
-// A child process with its stdout on a pipe.
+// A child process with its stdout (or, with capture_stderr, its stderr; or
+// both) on a pipe that read_line reads.
 class Child {
  public:
   Child(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env = {},
-        bool capture_stdout = true) {
+        bool capture_stdout = true, bool capture_stderr = false) {
     std::vector<std::string> envs;
     for (char** e = environ; *e != nullptr; ++e) {
       const std::string kv = *e;
@@ -39,15 +40,17 @@ class Child {
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     int fds[2] = {-1, -1};
-    if (capture_stdout) {
+    const bool capture = capture_stdout || capture_stderr;
+    if (capture) {
       if (pipe(fds) != 0) return;
-      posix_spawn_file_actions_adddup2(&fa, fds[1], 1);
+      if (capture_stdout) posix_spawn_file_actions_adddup2(&fa, fds[1], 1);
+      if (capture_stderr) posix_spawn_file_actions_adddup2(&fa, fds[1], 2);
       posix_spawn_file_actions_addclose(&fa, fds[0]);
       posix_spawn_file_actions_addclose(&fa, fds[1]);
     }
     if (posix_spawn(&pid_, cargv[0], &fa, nullptr, cargv.data(), cenv.data()) != 0) pid_ = -1;
     posix_spawn_file_actions_destroy(&fa);
-    if (capture_stdout) {
+    if (capture) {
       close(fds[1]);
       out_ = fds[0];
     }
@@ -86,6 +89,21 @@ class Child {
         return false;
       }
       buf_.append(chunk, static_cast<std::size_t>(n));
+    }
+  }
+
+  // Reads lines until one contains `text` (true), or `timeout` passes or the
+  // output ends (false).
+  bool wait_for_line(const std::string& text, std::chrono::milliseconds timeout, std::string* found = nullptr) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    std::string line;
+    for (;;) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now());
+      if (left.count() <= 0 || !read_line(line, left)) return false;
+      if (line.find(text) != std::string::npos) {
+        if (found != nullptr) *found = line;
+        return true;
+      }
     }
   }
 

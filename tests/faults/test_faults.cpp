@@ -68,7 +68,8 @@ TEST_CASE("SIGHUP with an invalid file keeps the old configuration in force", "[
   const auto write_file = [&](const std::string& text) { std::ofstream(path) << text; };
   write_file("dds: {domain_id: " + dom + ", diagnostics_period_s: 0.2}\npreprocess: {voxel_leaf: 0.1}\n");
   const auto env = rt::test::loopback_dds_env();
-  Child daemon({rt::test::binary("src/daemon/roadside-tracker"), "--config", path}, env, false);
+  // The daemon's log (stderr) is read: it acknowledges each reload.
+  Child daemon({rt::test::binary("src/daemon/roadside-tracker"), "--config", path}, env, false, true);
   Child echo({rt::test::binary("tools/echo/roadside-echo"), "--json", "--diagnostics", "--domain", dom}, env);
   const auto hash_now = [&] {
     const auto o = observe(echo, 6, std::chrono::seconds(20));
@@ -79,11 +80,16 @@ TEST_CASE("SIGHUP with an invalid file keeps the old configuration in force", "[
 
   write_file("preprocess: {voxel_leaf: -1}\n");
   daemon.signal(SIGHUP);
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  // The refusal is acknowledged before the hash is compared: "unchanged" is
+  // then the reload's outcome, not a reload that has not happened yet.
+  std::string refusal;
+  REQUIRE(daemon.wait_for_line("reload refused, keeping the running configuration", std::chrono::seconds(20), &refusal));
+  CHECK_THAT(refusal, Catch::Contains("voxel_leaf"));
   CHECK(hash_now() == before);
 
   write_file("dds: {domain_id: " + dom + ", diagnostics_period_s: 0.2}\npreprocess: {voxel_leaf: 0.2}\n");
   daemon.signal(SIGHUP);
+  CHECK(daemon.wait_for_line("reloaded ", std::chrono::seconds(20)));
   // The new hash shows once the reload is through: under a sanitizer on a
   // loaded machine that takes longer than any fixed sleep, so read on until
   // it shows (or 15 s pass).
@@ -113,8 +119,12 @@ TEST_CASE("a subscriber that comes and goes, and one that is stuck, do not distu
                env, false);
   // A slow subscriber: a reader process that is stopped (SIGSTOP) and takes
   // nothing, for the whole test, next to the ones that come and go.
+  // It is stopped once it has matched and received a list, so the publisher
+  // does have a reader that takes nothing.
   Child slow({rt::test::binary("tools/echo/roadside-echo"), "--json", "--domain", dom}, env);
-  std::this_thread::sleep_for(std::chrono::seconds(1));
+  std::string first;
+  REQUIRE(slow.read_line(first, std::chrono::seconds(20)));
+  CHECK(json::parse(first).contains("frame"));
   slow.signal(SIGSTOP);
   for (int round = 0; round < 3; ++round) {
     Child echo({rt::test::binary("tools/echo/roadside-echo"), "--json", "--diagnostics", "--domain", dom}, env);
@@ -122,6 +132,7 @@ TEST_CASE("a subscriber that comes and goes, and one that is stuck, do not distu
     REQUIRE(o.lists.size() == 10);
     for (std::size_t i = 1; i < o.lists.size(); ++i)
       CHECK(o.lists[i]["frame"].get<long long>() > o.lists[i - 1]["frame"].get<long long>());
+    REQUIRE_FALSE(o.diagnostics.empty());  // the p99 check below checks something
     for (const auto& d : o.diagnostics) CHECK(d["stages"]["publish"]["p99_ms"].get<double>() < 50.0);
   }
   slow.signal(SIGCONT);
@@ -147,14 +158,14 @@ TEST_CASE("a truncated capture ends cleanly, a corrupted one stops with a clear 
     std::fstream f(out + "/bad.pcap", std::ios::in | std::ios::out | std::ios::binary);
     f.write("this is not a pcap header", 24);
   }
-  const auto replay = [&](const std::string& pcap, const std::string& record) {
+  const auto replay = [&](const std::string& pcap, const std::string& record, bool read_log = false) {
     return std::make_unique<Child>(
         std::vector<std::string>{rt::test::binary("src/daemon/roadside-tracker"), "--set", "source.type=pcap", "--set",
                                  "source.pcap=" + pcap, "--set", "source.metadata=" + out + "/metadata.json", "--set",
                                  "source.replay_speed=0", "--set", "pipeline.shedding=none", "--set",
                                  "output.jsonl=" + record, "--set",
                                  "dds.domain_id=" + std::to_string(rt::test::unique_domain(14))},
-        rt::test::loopback_dds_env(), false);
+        rt::test::loopback_dds_env(), false, read_log);
   };
   auto cut = replay(out + "/cut.pcap", out + "/cut.jsonl");
   CHECK(cut->wait_exit(std::chrono::seconds(60)) == 0);
@@ -164,7 +175,10 @@ TEST_CASE("a truncated capture ends cleanly, a corrupted one stops with a clear 
   CHECK(lines >= 8);   // 20 frames in the capture, about 60 % of them kept
   CHECK(lines <= 14);
 
-  auto bad = replay(out + "/bad.pcap", out + "/bad.jsonl");
+  auto bad = replay(out + "/bad.pcap", out + "/bad.jsonl", true);
+  std::string message;
+  CHECK(bad->wait_for_line("bad.pcap", std::chrono::seconds(30), &message));  // the message names the file
+  INFO(message);
   CHECK(bad->wait_exit(std::chrono::seconds(30)) == 1);
   std::filesystem::remove_all(out);
 }

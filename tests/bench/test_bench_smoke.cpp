@@ -8,12 +8,15 @@
 #include <string>
 #include <unistd.h>
 
+#include "process.hpp"
+
 namespace {
 
 nlohmann::json run_bench(const std::string& args) {
   const std::string out = "/tmp/roadside-bench-smoke-" + std::to_string(getpid()) + ".json";
   std::remove(out.c_str());
-  const std::string cmd = std::string(RT_BENCH_EXE) + " " + args + " --json " + out + " --domain 97 >/dev/null 2>&1";
+  const std::string cmd = std::string(RT_BENCH_EXE) + " " + args + " --json " + out + " --domain " +
+                          std::to_string(rt::test::unique_domain(15)) + " >/dev/null 2>&1";  // a domain of its own
   REQUIRE(std::system(cmd.c_str()) == 0);
   std::ifstream f(out);
   REQUIRE(f.good());
@@ -25,8 +28,11 @@ nlohmann::json run_bench(const std::string& args) {
 void check_summary(const nlohmann::json& s) {
   for (const char* k : {"p50", "p95", "p99", "p99_9", "max"}) {
     REQUIRE(s.contains(k));
-    CHECK(s[k].get<double>() >= 0.0);
+    REQUIRE(s[k].is_number());
   }
+  // Measured: the slowest frame took some time (0 would be a figure never filled in).
+  CHECK(s["max"].get<double>() > 0.0);
+  CHECK(s["p50"].get<double>() >= 0.0);
   CHECK(s["p50"].get<double>() <= s["p95"].get<double>());
   CHECK(s["p95"].get<double>() <= s["p99"].get<double>());
   CHECK(s["p99"].get<double>() <= s["p99_9"].get<double>());
@@ -49,13 +55,13 @@ TEST_CASE("roadside-bench --frames 20 writes valid JSON with every figure", "[be
   for (const char* stage : {"preprocess", "track", "georef", "publish"}) {
     REQUIRE(s["stages_ms"].contains(stage));
     check_summary(s["stages_ms"][stage]);
-    CHECK(s["stages_ms"][stage]["allocs_per_frame"].get<double>() >= 0.0);
+    CHECK(s["stages_ms"][stage]["allocs_per_frame"].is_number());  // present (its value is no requirement here)
   }
   // End to end covers the stages run in turn.
   CHECK(s["end_to_end_ms"]["max"].get<double>() >= s["stages_ms"]["track"]["p50"].get<double>());
   CHECK(s["fps"].get<double>() > 0.0);
   CHECK(s["rss_peak_mb"].get<double>() > 0.0);
-  CHECK(s["allocs_per_frame"].get<double>() >= 0.0);
+  CHECK(s["allocs_per_frame"].is_number());
   // The PCL chain ran on the same frames and found the same clusters.
   const nlohmann::json& a = s["pcl"]["agreement"];
   CHECK(a["pcl_clusters"].get<int>() > 0);

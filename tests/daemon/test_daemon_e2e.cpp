@@ -1,6 +1,9 @@
 // The daemon in one process, a subscriber (roadside-echo) in another, over
 // real Cyclone DDS on loopback.
 #include <catch2/catch.hpp>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 
 #include <nlohmann/json.hpp>
 #include <set>
@@ -96,8 +99,21 @@ TEST_CASE("with default settings only object lists and diagnostics are published
 }
 
 TEST_CASE("a bad configuration stops the start with the file, key and expectation", "[e2e][config]") {
-  Child bad({rt::test::binary("src/daemon/roadside-tracker"), "--check-config", "--set", "preprocess.voxel_leaf=-3"});
+  // Asserted: exit code 2 and one message naming the file, the line, the key
+  // path and what was expected.
+  char path[] = "/tmp/rt-badconfig-XXXXXX";
+  const int fd = mkstemp(path);
+  REQUIRE(fd >= 0);
+  close(fd);
+  std::ofstream(path) << "preprocess:\n  voxel_leaf: -3\n";
+  Child bad({rt::test::binary("src/daemon/roadside-tracker"), "--check-config", "--config", path}, {}, true, true);
+  std::string message;
+  CHECK(bad.wait_for_line("preprocess.voxel_leaf", std::chrono::seconds(10), &message));
+  INFO(message);
+  CHECK_THAT(message, Catch::Contains(std::filesystem::path(path).filename().string() + ":2:") &&
+                          Catch::Contains("expected a number in [0.01, 2]") && Catch::Contains("got '-3'"));
   CHECK(bad.wait_exit(std::chrono::seconds(10)) == 2);
+  unlink(path);
   Child good({rt::test::binary("src/daemon/roadside-tracker"), "--check-config"});
   std::string line;
   REQUIRE(good.read_line(line, std::chrono::seconds(10)));

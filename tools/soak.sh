@@ -61,13 +61,15 @@ while True:
   ppid=$!
 fi
 
-rss_kb() { awk '/^VmRSS/ {print $2}' /proc/$dpid/status; }
+# 0 when the daemon is gone (the summary then says so and fails).
+rss_kb() { awk '/^VmRSS/ {print $2}' /proc/$dpid/status 2>/dev/null || echo 0; }
 sleep "$warmup"
 rss_start=$(rss_kb)
 sleep $(( seconds > warmup ? seconds - warmup : 1 ))
 rss_end=$(rss_kb)
-kill -TERM $dpid
-wait $dpid; rc=$?
+kill -TERM $dpid 2>/dev/null || true
+# Under set -e a failed wait would end the script before its summary.
+set +e; wait $dpid; rc=$?; set -e
 sleep 1
 kill $epid 2>/dev/null || true
 if [ -n "$ppid" ]; then
@@ -90,6 +92,10 @@ for line in open(path):
     j = json.loads(line)
     if "diagnostics" in j: diags.append(j["diagnostics"])
     else: lists += 1
+print(f"soak: daemon exit code {rc}")
+if not diags or rss0 == 0 or rss1 == 0:
+    print(f"soak: FAIL: {len(diags)} diagnostics received, RSS {rss0} / {rss1} kB (the daemon did not run the whole time)")
+    sys.exit(1)
 d = diags[-1]
 lost = d["frames_assembled"] - d["frames_processed"] - d["frames_shed"]
 growth = (rss1 - rss0) / 1024.0

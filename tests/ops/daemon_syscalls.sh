@@ -6,7 +6,8 @@
 # gives a Type=notify service with WatchdogSec= (NOTIFY_SOCKET, WATCHDOG_USEC,
 # JOURNAL_STREAM), a SIGHUP reload half way and a SIGTERM stop. When the
 # roadside-echo subscriber is built it runs alongside, so the daemon publishes
-# to a matched reader (the DDS write path, not only discovery).
+# to a matched reader (the DDS write path, not only discovery), and the reader
+# must have received object lists, or the test fails.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 unit=${1:?unit}; daemon=${2:-}; echo_tool=${3:-}
@@ -22,7 +23,7 @@ trap cleanup EXIT
 # A private DDS domain so parallel tests and other runs do not interfere.
 export CYCLONEDDS_URI="<CycloneDDS><Domain><General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces><AllowMulticast>spdp</AllowMulticast></General></Domain></CycloneDDS>"
 if [ -n "$echo_tool" ] && [ -x "$echo_tool" ]; then
-  "$echo_tool" > "$tmp/echo.out" 2>&1 &
+  "$echo_tool" --json > "$tmp/echo.out" 2>&1 &
   sub=$!
 fi
 
@@ -42,8 +43,12 @@ else
 fi
 if [ -n "$sub" ]; then
   kill "$sub" 2>/dev/null || true; wait "$sub" 2>/dev/null || true; sub=""
-  lines=$(grep -c . "$tmp/echo.out" || true)
-  echo "roadside-echo printed $lines lines while the daemon ran"
+  lists=$(grep -c sensor_id "$tmp/echo.out" || true)
+  echo "roadside-echo received $lists object lists while the daemon ran"
+  if [ "$lists" -eq 0 ]; then
+    echo "FAIL: the subscriber received no object list (no matched reader: the DDS write path went unchecked)"
+    tail -5 "$tmp/echo.out"; status=1
+  fi
 fi
 
 # 2. Live UDP ingest (recvmmsg on the sensor socket), fed with packets the
@@ -89,7 +94,11 @@ if command -v openssl >/dev/null; then
     "$daemon" --set dds.domain_id=$domain $(sec roadside-node) || status=1
   if [ -n "$sub" ]; then
     kill "$sub" 2>/dev/null || true; wait "$sub" 2>/dev/null || true; sub=""
-    echo "secured roadside-echo printed $(grep -c sensor_id "$tmp/echo-sec.out" || true) object lists"
+    lists=$(grep -c sensor_id "$tmp/echo-sec.out" || true)
+    echo "secured roadside-echo received $lists object lists"
+    if [ "$lists" -eq 0 ]; then
+      echo "FAIL: the secured subscriber received no object list"; tail -5 "$tmp/echo-sec.out"; status=1
+    fi
   fi
 fi
 exit $status

@@ -130,8 +130,8 @@ echo "  node: $(result plain); subscriber: $(result plainsub)"
 grep -q "$hex" "$tmp/plain.trace" || fail "the control run's packets do not show the key: the encryption check cannot fail"
 
 if [ -z "$daemon" ] || [ ! -x "$daemon" ] || [ -z "$echo_tool" ] || [ ! -x "$echo_tool" ]; then
-  echo "== the daemon: not built, its secured run was skipped"
-  exit $status
+  echo "SKIP: the daemon or roadside-echo is not built: the PKI and probe checks ran, the daemon's secured run did not"
+  exit $(( status == 0 ? 77 : 1 ))
 fi
 echo "== the daemon with dds.security.* (node identity); roadside-echo as traffic centre, impostor, unsecured"
 domain=$((RT_DDS_DOMAIN + 1))
@@ -157,11 +157,18 @@ export CYCLONEDDS_URI=$(uri none)
 "$daemon" --config "$tmp/node.yaml" --set node.id="$marker" > "$tmp/daemon.out" 2>&1 &
 dpid=$!
 pids+=($dpid)
+# Each subscriber must end by itself with exit 0: after 5 lists, or after its
+# 8 s with nothing. One that dies at start (a bad config, a participant that
+# cannot be made) would otherwise count as "got nothing".
+declare -A epid erc
 for who in tc impostor plain; do
   "$echo_tool" --config "$tmp/$who.yaml" --json -n 5 --timeout 8 > "$tmp/echo-$who.out" 2> "$tmp/echo-$who.err" &
+  epid[$who]=$!
   pids+=($!)
 done
-for p in "${pids[@]:1}"; do wait "$p" || true; done
+for who in tc impostor plain; do
+  set +e; wait "${epid[$who]}"; erc[$who]=$?; set -e
+done
 kill -TERM "$dpid" 2>/dev/null || true
 set +e; wait "$dpid"; drc=$?; set -e
 pids=()
@@ -173,4 +180,7 @@ echo "  traffic centre: $tc object lists; impostor: $imp lines; unsecured: $pl l
 [ "$imp" -eq 0 ] || fail "the impostor got data from the secured daemon"
 [ "$pl" -eq 0 ] || fail "an unsecured subscriber got data from the secured daemon"
 [ "$drc" -eq 0 ] || { fail "the secured daemon exited $drc"; tail -5 "$tmp/daemon.out"; }
+for who in tc impostor plain; do
+  [ "${erc[$who]}" -eq 0 ] || { fail "roadside-echo ($who) exited ${erc[$who]}"; tail -5 "$tmp/echo-$who.err"; }
+done
 exit $status

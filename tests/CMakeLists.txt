@@ -24,9 +24,10 @@ function(rt_test name)
     set(ARG_LABELS unit)
   endif()
   # A test name is a CMake list element: a ';' in a TEST_CASE name splits it
-  # into names that match no test case. --warn NoTests makes such a run fail
-  # instead of passing with nothing run; --warn NoAssertions fails a test case
-  # that checked nothing.
+  # into names that match no test case. Warnings NoTests (such a run fails
+  # instead of passing with nothing run) and NoAssertions (a test case that
+  # checked nothing fails) are set by test_main.cpp for every run: Catch2 2
+  # takes a single --warn, and the one on the CTest command line shows it.
   # Which kinds of TEST_CASE the sources hold (the [data] tag on the
   # TEST_CASE's first line); a source edit re-reads them.
   set(n_all 0)
@@ -42,7 +43,7 @@ function(rt_test name)
   endforeach()
   if(n_all GREATER n_data)
     catch_discover_tests(${name} TEST_SPEC "~[data]" WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                         EXTRA_ARGS --warn NoTests --warn NoAssertions
+                         EXTRA_ARGS --warn NoAssertions
                          PROPERTIES LABELS ${ARG_LABELS} TIMEOUT 300)
   endif()
   if(n_data GREATER 0)
@@ -50,7 +51,7 @@ function(rt_test name)
     # label and the skip code are set by a CTest include file read after the
     # one that adds the tests (it sets ${name}_DATA_TESTS).
     catch_discover_tests(${name} TEST_SPEC "[data]" WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                         EXTRA_ARGS --warn NoTests --warn NoAssertions
+                         EXTRA_ARGS --warn NoAssertions
                          TEST_LIST ${name}_DATA_TESTS
                          PROPERTIES TIMEOUT 300)
     set(labels_file ${CMAKE_CURRENT_BINARY_DIR}/${name}_data_labels.cmake)

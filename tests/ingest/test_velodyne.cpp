@@ -92,8 +92,12 @@ TEST_CASE("velodyne nebula VLP-16 dual: matches the reference cloud", "[ingest][
     // By the manual's firing times.
     const auto [a, b] = best_match(decode_all(cfg), ref);
     std::printf("VLP-16 dual, manual azimuths: ours in reference %.4f, reference in ours %.4f\n", a, b);
-    CHECK(a >= 0.94);  // measured 0.9495 / 0.9593
-    CHECK(b >= 0.95);
+    // Requirement, not today's figure: the manual's firing times and the
+    // ROS convention give the same cloud for 9 points in 10 within 1 cm (the
+    // rest sit a firing-time step apart); a wrong laser table or azimuth
+    // matches far less. The exact match is the ROS-azimuth case below.
+    CHECK(a >= 0.90);
+    CHECK(b >= 0.90);
   }
   // As the ROS driver / nebula interpolate (the reference's own convention).
   cfg.velodyne_ros_azimuth = true;
@@ -122,11 +126,17 @@ TEST_CASE("velodyne nebula VLS-128: matches the reference cloud", "[ingest][velo
   REQUIRE(ref.size() == 208680);
   {
     const auto [a, b] = best_match(frames, ref);
-    // Whole clouds: measured 0.9896 / 0.9927, all of the misses within 8 deg
-    // of the cut (see below).
-    std::printf("VLS-128, ROS azimuths, whole cloud: ours in reference %.4f, reference in ours %.4f\n", a, b);
-    CHECK(a >= 0.985);
-    CHECK(b >= 0.99);
+    // Whole clouds: the misses all lie within 8 deg of the cut (see below), so
+    // the requirement follows from that band's share of the points, not from
+    // today's figures (printed above the checks).
+    const double band = 1.0 - static_cast<double>(rt::test::outside_azimuth_band(ref, 0.0, 8.0).size()) /
+                                  static_cast<double>(ref.size());
+    std::printf("VLS-128, ROS azimuths, whole cloud: ours in reference %.4f, reference in ours %.4f (band %.4f)\n", a,
+                b, band);
+    REQUIRE(band > 0.0);
+    REQUIRE(band < 0.1);
+    CHECK(a >= 0.999 * (1.0 - band) - 0.005);  // 0.005: our frame's band share differs from the reference's
+    CHECK(b >= 0.999 * (1.0 - band));
   }
   // We cut each laser's revolution at its own corrected azimuth (spin_scan.hpp).
   // nebula's VLS-128 decoder cuts by packet: the packet whose block azimuths

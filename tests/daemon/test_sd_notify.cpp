@@ -188,9 +188,9 @@ TEST_CASE("SIGHUP with an invalid file: RELOADING=1, the refusal logged, READY=1
   scan(sock.collect_until(scan, std::chrono::seconds(20)));
   CHECK(reloading);
   CHECK(ready_again);
-  std::string refusal;
-  CHECK(daemon.wait_for_line("reload refused, keeping the running configuration", std::chrono::seconds(20), &refusal));
-  CHECK_THAT(refusal, Catch::Contains("voxel_leaf"));
+  CHECK(daemon.wait_for_line("reload refused, keeping the running configuration", std::chrono::seconds(20)));
+  // The message's next line names the key.
+  CHECK(daemon.wait_for_line("preprocess.voxel_leaf", std::chrono::seconds(5)));
   CHECK(daemon.wait_exit(std::chrono::milliseconds(200)) == -1);  // still running
 
   daemon.signal(SIGTERM);

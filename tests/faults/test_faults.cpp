@@ -82,9 +82,9 @@ TEST_CASE("SIGHUP with an invalid file keeps the old configuration in force", "[
   daemon.signal(SIGHUP);
   // The refusal is acknowledged before the hash is compared: "unchanged" is
   // then the reload's outcome, not a reload that has not happened yet.
-  std::string refusal;
-  REQUIRE(daemon.wait_for_line("reload refused, keeping the running configuration", std::chrono::seconds(20), &refusal));
-  CHECK_THAT(refusal, Catch::Contains("voxel_leaf"));
+  REQUIRE(daemon.wait_for_line("reload refused, keeping the running configuration", std::chrono::seconds(20)));
+  // The message's next line names the key.
+  CHECK(daemon.wait_for_line("preprocess.voxel_leaf", std::chrono::seconds(5)));
   CHECK(hash_now() == before);
 
   write_file("dds: {domain_id: " + dom + ", diagnostics_period_s: 0.2}\npreprocess: {voxel_leaf: 0.2}\n");

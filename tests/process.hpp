@@ -11,6 +11,7 @@
 #include <chrono>
 #include <map>
 #include <string>
+#include <thread>
 #include <vector>
 
 extern char** environ;
@@ -133,6 +134,18 @@ class Child {
 // meet. Domains are split between the runners: tests 1-170,
 // tools/accuracy.py 171-200, tools/soak.sh 201-230.
 inline int unique_domain(int salt) { return 1 + static_cast<int>((getpid() * 7 + salt) % 170); }
+
+// Polls f every 10 ms until it holds or `ms` have passed (measured on the
+// clock, so a slow f does not stretch the deadline): a test waits for a
+// state, never for a fixed time.
+template <class F> bool eventually(F f, int ms = 10000) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
+  for (;;) {
+    if (f()) return true;
+    if (std::chrono::steady_clock::now() >= end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
 
 inline std::map<std::string, std::string> loopback_dds_env() {
   return {{"CYCLONEDDS_URI", "file://" + source("tests/cyclonedds-loopback.xml")}};

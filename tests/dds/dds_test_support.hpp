@@ -19,13 +19,6 @@ inline DdsConfig loopback_config(int salt) {
   return c;
 }
 
-// Polls f every 10 ms until it holds or `ms` have passed.
-template <class F> bool eventually(F f, int ms = 10000) {
-  for (int i = 0; i < ms / 10; ++i) {
-    if (f()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return false;
-}
+// eventually(f, ms): tests/process.hpp.
 
 }  // namespace rt::test

@@ -119,6 +119,11 @@ class Observer {
     std::lock_guard<std::mutex> lock(mu_);
     return diags_.empty() ? json{} : diags_.back();
   }
+  // The daemon publishes diagnostics from its start, data or not: once one
+  // has arrived its socket is bound and this reader is matched.
+  bool wait_ready() {
+    return rt::test::eventually([&] { return !last_diagnostics().is_null(); }, 30000);
+  }
 
  private:
   Child echo_;
@@ -155,8 +160,7 @@ std::unique_ptr<Node> start_node(int salt, const std::string& metadata_json, con
                                    "--set", "pipeline.no_data_timeout_s=1.0"};
   for (const auto& e : extra) argv.insert(argv.end(), {"--set", e});
   n->daemon = std::make_unique<Child>(argv, rt::test::loopback_dds_env(), false);
-  std::this_thread::sleep_for(std::chrono::milliseconds(800));  // socket bound, writers up
-  return n;
+  return n;  // ready once an Observer has its first diagnostics (Observer::wait_ready)
 }
 
 void stop_node(Node& n) {
@@ -205,7 +209,9 @@ TEST_CASE("the sensor goes silent for 10 s and comes back", "[faults][udp]") {
   auto node = start_node(21, sensor.metadata());
   FakeSensor live(node->port);
   Observer obs(node->domain, rt::test::loopback_dds_env());
+  REQUIRE(obs.wait_ready());
   play(live, 30);
+  CHECK(rt::test::eventually([&] { return obs.lists().size() > 10; }));
   const auto before = obs.lists();
   REQUIRE(before.size() > 10);
   CHECK(obs.last_diagnostics()["sensor_state"] == "ok");
@@ -219,9 +225,10 @@ TEST_CASE("the sensor goes silent for 10 s and comes back", "[faults][udp]") {
   CHECK(obs.last_diagnostics()["sensor_state"] == "no_data");
 
   play(live, 30);
+  CHECK(rt::test::eventually([&] { return obs.lists().size() > before.size() + 10; }));
   const auto after = obs.lists();
   REQUIRE(after.size() > before.size() + 10);
-  CHECK(obs.last_diagnostics()["sensor_state"] == "ok");
+  CHECK(rt::test::eventually([&] { return obs.last_diagnostics()["sensor_state"] == "ok"; }));
   // The gap in sensor time (more than tracking.max_dt) splits the recording;
   // found by the stamps, not by when the lists arrived.
   std::size_t gap = 0;
@@ -242,11 +249,21 @@ TEST_CASE("a packet storm at 10 times the sensor's rate", "[faults][udp]") {
   auto node = start_node(22, sensor.metadata());
   FakeSensor live(node->port);
   Observer obs(node->domain, rt::test::loopback_dds_env());
+  REQUIRE(obs.wait_ready());
   play(live, 20);
   const long long rss_before = rss_kb(node->daemon->pid());
   play(live, 300, std::chrono::milliseconds(10));  // 100 frames/s for 3 s
   play(live, 10);
-  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  // Read once the rings have drained: the counts of a later diagnostics
+  // sample account for every frame but those in flight. A frame that
+  // vanished stays missing, so this never holds and the checks below fail.
+  const auto settled = [&] {
+    const json x = obs.last_diagnostics();
+    const auto in_flight = x["frames_assembled"].get<long long>() - x["frames_processed"].get<long long>() -
+                           x["frames_shed"].get<long long>();
+    return x["frames_assembled"].get<long long>() >= 250 && in_flight >= 0 && in_flight <= 6;
+  };
+  CHECK(rt::test::eventually(settled, 20000));
   const long long rss_after = rss_kb(node->daemon->pid());
   const json d = obs.last_diagnostics();
   REQUIRE_FALSE(d.is_null());
@@ -269,6 +286,7 @@ TEST_CASE("garbage, truncated and foreign packets are refused and counted", "[fa
   auto node = start_node(23, sensor.metadata());
   FakeSensor live(node->port);
   Observer obs(node->domain, rt::test::loopback_dds_env());
+  REQUIRE(obs.wait_ready());
   play(live, 10);
   std::mt19937 rng(7);
   int sent_bad = 0;
@@ -288,7 +306,14 @@ TEST_CASE("garbage, truncated and foreign packets are refused and counted", "[fa
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   play(live, 5);
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  // Until the diagnostics show every bad datagram counted (or 20 s pass): a
+  // refusal that is not counted never gets there.
+  CHECK(rt::test::eventually(
+      [&] {
+        const json x = obs.last_diagnostics();
+        return x["packets_refused"].get<int>() >= sent_bad && x["frames_processed"].get<int>() >= 30;
+      },
+      20000));
   const json d = obs.last_diagnostics();
   REQUIRE_FALSE(d.is_null());
   INFO(d["refusals"].dump());
@@ -309,6 +334,7 @@ TEST_CASE("sensor time jumps backwards and forwards", "[faults][udp]") {
   auto node = start_node(24, sensor.metadata());
   FakeSensor live(node->port);
   Observer obs(node->domain, rt::test::loopback_dds_env());
+  REQUIRE(obs.wait_ready());
   play(live, 30);
   for (int i = 0; i < 20; ++i) {  // the sensor restarts with its clock 20 s back
     auto frame = live.next_frame();
@@ -317,15 +343,26 @@ TEST_CASE("sensor time jumps backwards and forwards", "[faults][udp]") {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
   play(live, 20);  // and jumps forward again
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  const auto lists = obs.lists();
   // The two steps, found by the stamps the lists carry.
-  std::size_t back = 0, forward = 0;
-  for (std::size_t i = 1; i < lists.size(); ++i) {
-    const double d = lists[i]["stamp"].get<double>() - lists[i - 1]["stamp"].get<double>();
-    if (back == 0 && d < -19.0) back = i;
-    if (back != 0 && forward == 0 && d > 19.0) forward = i;
-  }
+  const auto steps = [](const std::vector<json>& l) {
+    std::size_t back = 0, forward = 0;
+    for (std::size_t i = 1; i < l.size(); ++i) {
+      const double d = l[i]["stamp"].get<double>() - l[i - 1]["stamp"].get<double>();
+      if (back == 0 && d < -19.0) back = i;
+      if (back != 0 && forward == 0 && d > 19.0) forward = i;
+    }
+    return std::pair{back, forward};
+  };
+  // Until the lists after the forward step have arrived (or 20 s pass).
+  CHECK(rt::test::eventually(
+      [&] {
+        const auto l = obs.lists();
+        const auto [b, f] = steps(l);
+        return f != 0 && l.size() > f + 5;
+      },
+      20000));
+  const auto lists = obs.lists();
+  const auto [back, forward] = steps(lists);
   REQUIRE(back > 5);
   REQUIRE(forward > back + 5);
   REQUIRE(lists.size() > forward + 5);

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -79,16 +80,37 @@ TEST_CASE("pcap: original pacing, speed factor and loop", "[ingest][pcap][data]"
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return std::tuple{wall, static_cast<double>(last - first) * 1e-9, n};
   };
+  // Pacing holds packets back until their time: a loaded machine only delays
+  // them, so the wall time is checked from below. That speed 0 does not pace
+  // is checked without a clock: a stream that paces says "not yet" to a zero
+  // timeout, one that does not never does.
   const auto [w1, span, n1] = run(1.0);
   CHECK(n1 == 64);
   CHECK(w1 >= span * 0.95);
   const auto [w4, span4, n4] = run(4.0);
+  CHECK(n4 == 64);
   CHECK(w4 >= span4 / 4 * 0.95);
+  // Speed 4 takes a quarter of speed 1's floor: w4 >= w1 needs ~70 ms more
+  // delay in the 4x run than in the other (the pacing sleeps to an absolute
+  // schedule, so delays do not add up). Kept: without a clock nothing tells
+  // 4x from 1x.
   CHECK(w4 < w1);
-  const auto [w0, span0, n0] = run(0.0);
-  CHECK(w0 < span0 / 4);
-  (void)n4;
-  (void)n0;
+  const auto not_yet = [&](double speed) {
+    PcapPacketStream s(PcapReplayOptions{.path = file.string(), .speed = speed});
+    Packet p;
+    int waits = 0, n = 0;
+    for (PacketStatus st; (st = s.next(p, 0ms)) != PacketStatus::kEnd;) {
+      if (st == PacketStatus::kPacket) ++n;
+      else ++waits;
+    }
+    return std::pair{n, waits};
+  };
+  const auto [n0, waits0] = not_yet(0.0);
+  CHECK(n0 == 64);
+  CHECK(waits0 == 0);  // speed 0: every packet at once
+  const auto [n1b, waits1] = not_yet(1.0);
+  CHECK(n1b == 64);
+  CHECK(waits1 > 0);   // speed 1: held back
   PcapPacketStream loop(PcapReplayOptions{.path = file.string(), .speed = 0, .loop = true});
   Packet p;
   std::int64_t prev = 0;
@@ -228,7 +250,7 @@ TEST_CASE("udp hold: a few wake-ups a frame, the frame still delivered within th
     });
     Frame f;
     int frames = 0;
-    std::int64_t worst_ms = 0;
+    std::vector<std::int64_t> delivery_ms;
     long switches = 0;
     for (int tries = 0; frames < kFrames - 1 && tries < 100; ++tries) {
       rusage r0{};
@@ -243,17 +265,22 @@ TEST_CASE("udp hold: a few wake-ups a frame, the frame still delivered within th
       // From the frame's last datagram (kernel stamp) to its delivery, past the
       // first frames (the hold starts once the data rate is measured).
       if (frames > 4) {
-        worst_ms = std::max<std::int64_t>(worst_ms, (now.tv_sec * 1000000000LL + now.tv_nsec - f.last_packet_host_ns) / 1000000);
+        delivery_ms.push_back((now.tv_sec * 1000000000LL + now.tv_nsec - f.last_packet_host_ns) / 1000000);
         switches += r1.ru_nvcsw - r0.ru_nvcsw;
       }
     }
     sender.join();
     CHECK(frames == kFrames - 1);
-    // The coalescing wait is 5 ms; slack for a loaded machine.
-    CHECK(worst_ms < 30);
+    // The coalescing wait is 5 ms. A hold that waited for the next frame would
+    // deliver every frame ~100 ms late; a loaded machine delays single frames.
+    // So the median is checked, against a third of a frame.
+    REQUIRE(delivery_ms.size() >= 5);
+    std::sort(delivery_ms.begin(), delivery_ms.end());
+    const auto median_ms = delivery_ms[delivery_ms.size() / 2];
+    CHECK(median_ms < 33);
     const double per_frame = static_cast<double>(switches) / (frames - 4);
-    std::printf("udp hold %d: %.1f wake-ups a frame, worst delivery %lld ms after the last datagram\n", hold ? 1 : 0,
-                per_frame, static_cast<long long>(worst_ms));
+    std::printf("udp hold %d: %.1f wake-ups a frame, median delivery %lld ms (worst %lld) after the last datagram\n",
+                hold ? 1 : 0, per_frame, static_cast<long long>(median_ms), static_cast<long long>(delivery_ms.back()));
     if (hold) {
       CHECK(per_frame < 8.0);  // ~3 (without the hold ~20: a 100 ms frame in 5 ms waits)
     } else {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "pipeline/pipeline.hpp"
+#include "process.hpp"  // rt::test::eventually
 
 namespace {
 
@@ -172,23 +173,39 @@ TEST_CASE("heartbeats advance while idle, and stop while a stage is stalled", "[
   RecordingSink sink;
   rt::Pipeline p(cfg, std::make_unique<SilentSource>(), sink, "test", "hash");
   p.start();
+  // Every wait is a poll with a deadline: a loaded machine slows the beats,
+  // it does not change which ones advance.
+  const auto kTrack = static_cast<std::size_t>(rt::Thread::kTrack);
+  const auto kIngest = static_cast<std::size_t>(rt::Thread::kIngest);
   const auto before = p.heartbeats();
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  const auto after = p.heartbeats();
-  for (std::size_t i = 0; i < before.size(); ++i) CHECK(after[i] > before[i]);
+  CHECK(rt::test::eventually([&] {
+    const auto now = p.heartbeats();
+    for (std::size_t i = 0; i < before.size(); ++i)
+      if (now[i] <= before[i]) return false;
+    return true;
+  }));
 
+  // Stalled: the track beat stands still while the ingest beat goes on. Read
+  // until a window where ingest advanced 5 times and track not at all (the
+  // beat in progress when the stall was set may still land first); a stall
+  // that does not stop the track beat never gives one.
   p.set_stalled(rt::Thread::kTrack, true);
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  const auto stalled_a = p.heartbeats();
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  const auto stalled_b = p.heartbeats();
-  CHECK(stalled_b[static_cast<std::size_t>(rt::Thread::kTrack)] == stalled_a[static_cast<std::size_t>(rt::Thread::kTrack)]);
-  CHECK(stalled_b[static_cast<std::size_t>(rt::Thread::kIngest)] > stalled_a[static_cast<std::size_t>(rt::Thread::kIngest)]);
+  auto stalled_a = p.heartbeats();
+  auto stalled_b = stalled_a;
+  const bool track_stood = rt::test::eventually([&] {
+    stalled_b = p.heartbeats();
+    if (stalled_b[kTrack] != stalled_a[kTrack]) {
+      stalled_a = stalled_b;  // start the window again
+      return false;
+    }
+    return stalled_b[kIngest] >= stalled_a[kIngest] + 5;
+  });
+  CHECK(track_stood);
+  CHECK(stalled_b[kTrack] == stalled_a[kTrack]);
+  CHECK(stalled_b[kIngest] > stalled_a[kIngest]);
 
   p.set_stalled(rt::Thread::kTrack, false);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  CHECK(p.heartbeats()[static_cast<std::size_t>(rt::Thread::kTrack)] >
-        stalled_b[static_cast<std::size_t>(rt::Thread::kTrack)]);
+  CHECK(rt::test::eventually([&] { return p.heartbeats()[kTrack] > stalled_b[kTrack]; }));
   p.request_stop();
   p.join();
   REQUIRE_FALSE(sink.diagnostics.empty());

@@ -45,18 +45,21 @@ TEST_CASE("simulated stream: real time releases packets after their column times
   rt::Packet p;
   int got = 0, early = 0;
   const auto t0 = now_ns();
-  while (got < 20) {
+  const auto deadline = t0 + 20'000'000'000LL;  // a deadline for the loop, not a timing check
+  while (got < 20 && now_ns() < deadline) {
     const auto st = s.packets->next(p, std::chrono::milliseconds(200));
     if (st != rt::PacketStatus::kPacket) continue;
     ++got;
     // A packet is released when its last column is measured: never before its first.
     if (p.host_time_ns < first_column_ts(p)) ++early;
   }
+  REQUIRE(got == 20);
   CHECK(early == 0);
   const double elapsed_ms = static_cast<double>(now_ns() - t0) * 1e-6;
-  // 20 packets of one frame span most of the 120 deg window (a third of 100 ms).
+  // 20 packets of one frame span most of the 120 deg window (a third of 100 ms):
+  // released in real time they cannot come sooner (a load only delays them, so
+  // there is no upper bound: the 20 s deadline above ends a stream that stalls).
   CHECK(elapsed_ms > 25.0);
-  CHECK(elapsed_ms < 400.0);
 }
 
 TEST_CASE("simulated stream: a scenario file ends, or loops with time running on", "[sim][stream]") {

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <map>
 #include <string>
+#include <thread>
 #include <vector>
 
 extern char** environ;
@@ -20,11 +21,12 @@ namespace rt::test {
 inline std::string binary(const std::string& relative) { return std::string(RT_BINARY_DIR) + "/" + relative; }
 inline std::string source(const std::string& relative) { return std::string(RT_SOURCE_DIR) + "/" + relative; }
 
-// A child process with its stdout on a pipe.
+// A child process with its stdout (or, with capture_stderr, its stderr; or
+// both) on a pipe that read_line reads.
 class Child {
  public:
   Child(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env = {},
-        bool capture_stdout = true) {
+        bool capture_stdout = true, bool capture_stderr = false) {
     std::vector<std::string> envs;
     for (char** e = environ; *e != nullptr; ++e) {
       const std::string kv = *e;
@@ -39,15 +41,17 @@ class Child {
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     int fds[2] = {-1, -1};
-    if (capture_stdout) {
+    const bool capture = capture_stdout || capture_stderr;
+    if (capture) {
       if (pipe(fds) != 0) return;
-      posix_spawn_file_actions_adddup2(&fa, fds[1], 1);
+      if (capture_stdout) posix_spawn_file_actions_adddup2(&fa, fds[1], 1);
+      if (capture_stderr) posix_spawn_file_actions_adddup2(&fa, fds[1], 2);
       posix_spawn_file_actions_addclose(&fa, fds[0]);
       posix_spawn_file_actions_addclose(&fa, fds[1]);
     }
     if (posix_spawn(&pid_, cargv[0], &fa, nullptr, cargv.data(), cenv.data()) != 0) pid_ = -1;
     posix_spawn_file_actions_destroy(&fa);
-    if (capture_stdout) {
+    if (capture) {
       close(fds[1]);
       out_ = fds[0];
     }
@@ -89,6 +93,21 @@ class Child {
     }
   }
 
+  // Reads lines until one contains `text` (true), or `timeout` passes or the
+  // output ends (false).
+  bool wait_for_line(const std::string& text, std::chrono::milliseconds timeout, std::string* found = nullptr) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    std::string line;
+    for (;;) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now());
+      if (left.count() <= 0 || !read_line(line, left)) return false;
+      if (line.find(text) != std::string::npos) {
+        if (found != nullptr) *found = line;
+        return true;
+      }
+    }
+  }
+
   // Waits for the exit; returns the exit code, or -1 on timeout / a signal death.
   int wait_exit(std::chrono::milliseconds timeout) {
     const auto end = std::chrono::steady_clock::now() + timeout;
@@ -115,6 +134,18 @@ class Child {
 // meet. Domains are split between the runners: tests 1-170,
 // tools/accuracy.py 171-200, tools/soak.sh 201-230.
 inline int unique_domain(int salt) { return 1 + static_cast<int>((getpid() * 7 + salt) % 170); }
+
+// Polls f every 10 ms until it holds or `ms` have passed (measured on the
+// clock, so a slow f does not stretch the deadline): a test waits for a
+// state, never for a fixed time.
+template <class F> bool eventually(F f, int ms = 10000) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
+  for (;;) {
+    if (f()) return true;
+    if (std::chrono::steady_clock::now() >= end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
 
 inline std::map<std::string, std::string> loopback_dds_env() {
   return {{"CYCLONEDDS_URI", "file://" + source("tests/cyclonedds-loopback.xml")}};

@@ -9,8 +9,9 @@ if ! git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
   exit 77
 fi
 # Whole words, any case. The rule "a change that ... is not kept" is a rule,
-# not history, so "not kept" is not in the list.
-words='\b(sessions?|subagents?|helper-[0-9]+|we tried|was tried|tried and|previously|lab notebook|this round|the agent)\b'
+# not history, so "not kept" is not in the list; a lone "session" is code
+# (Catch::Session), so only its narrating forms are.
+words='\b((this|last|previous|next|earlier|each|every|a|one) session|sessions|subagents?|helper-[0-9]+|we tried|was tried|tried and|previously|lab notebook|this round|the agent)\b'
 self=tests/config/no_history.sh
 hits=$(git ls-files -z | grep -zv -e '\.pcap$' -e '\.bin$' -e "^$self\$" |
        xargs -0 grep -I -n -i -E "$words" -- 2>/dev/null || true)

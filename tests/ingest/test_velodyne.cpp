@@ -62,7 +62,7 @@ std::pair<double, double> best_match(const std::vector<Frame>& frames, const Poi
 
 }  // namespace
 
-TEST_CASE("velodyne calibration: shipped files parse, bad files are named", "[ingest][velodyne]") {
+TEST_CASE("velodyne calibration: shipped files parse, bad files are named", "[ingest][velodyne][data]") {
   const auto root = rt::test::shared_data() / "velodyne-calibration-ros-drivers";
   RT_REQUIRE_DATA(root);
   CHECK(load_velodyne_calibration((root / "VLP16db.yaml").string()).lasers.size() == 16);
@@ -76,7 +76,7 @@ TEST_CASE("velodyne calibration: shipped files parse, bad files are named", "[in
                     Contains("16 lasers"));
 }
 
-TEST_CASE("velodyne nebula VLP-16 dual: matches the reference cloud", "[ingest][velodyne]") {
+TEST_CASE("velodyne nebula VLP-16 dual: matches the reference cloud", "[ingest][velodyne][data]") {
   const auto dir = rt::test::shared_data() / "nebula/velodyne_vlp16";
   RT_REQUIRE_DATA(dir);
   // SOURCE.txt: scan_phase 0, min_range 0.3, max_range 300, cloud angles 0..359.
@@ -92,8 +92,12 @@ TEST_CASE("velodyne nebula VLP-16 dual: matches the reference cloud", "[ingest][
     // By the manual's firing times.
     const auto [a, b] = best_match(decode_all(cfg), ref);
     std::printf("VLP-16 dual, manual azimuths: ours in reference %.4f, reference in ours %.4f\n", a, b);
-    CHECK(a >= 0.94);  // measured 0.9495 / 0.9593
-    CHECK(b >= 0.95);
+    // Requirement, not today's figure: the manual's firing times and the
+    // ROS convention give the same cloud for 9 points in 10 within 1 cm (the
+    // rest sit a firing-time step apart); a wrong laser table or azimuth
+    // matches far less. The exact match is the ROS-azimuth case below.
+    CHECK(a >= 0.90);
+    CHECK(b >= 0.90);
   }
   // As the ROS driver / nebula interpolate (the reference's own convention).
   cfg.velodyne_ros_azimuth = true;
@@ -107,7 +111,7 @@ TEST_CASE("velodyne nebula VLP-16 dual: matches the reference cloud", "[ingest][
   CHECK(exact_count);  // duplicate dual returns folded as nebula does
 }
 
-TEST_CASE("velodyne nebula VLS-128: matches the reference cloud", "[ingest][velodyne]") {
+TEST_CASE("velodyne nebula VLS-128: matches the reference cloud", "[ingest][velodyne][data]") {
   const auto dir = rt::test::shared_data() / "nebula/velodyne_vls128";
   RT_REQUIRE_DATA(dir);
   auto cfg = velodyne_pcap(dir / "DERIVED_velodyne_vls128_from_bag.pcap", dir / "VLS128.yaml", "VLS128");
@@ -122,11 +126,17 @@ TEST_CASE("velodyne nebula VLS-128: matches the reference cloud", "[ingest][velo
   REQUIRE(ref.size() == 208680);
   {
     const auto [a, b] = best_match(frames, ref);
-    // Whole clouds: measured 0.9896 / 0.9927, all of the misses within 8 deg
-    // of the cut (see below).
-    std::printf("VLS-128, ROS azimuths, whole cloud: ours in reference %.4f, reference in ours %.4f\n", a, b);
-    CHECK(a >= 0.985);
-    CHECK(b >= 0.99);
+    // Whole clouds: the misses all lie within 8 deg of the cut (see below), so
+    // the requirement follows from that band's share of the points, not from
+    // today's figures (printed above the checks).
+    const double band = 1.0 - static_cast<double>(rt::test::outside_azimuth_band(ref, 0.0, 8.0).size()) /
+                                  static_cast<double>(ref.size());
+    std::printf("VLS-128, ROS azimuths, whole cloud: ours in reference %.4f, reference in ours %.4f (band %.4f)\n", a,
+                b, band);
+    REQUIRE(band > 0.0);
+    REQUIRE(band < 0.1);
+    CHECK(a >= 0.999 * (1.0 - band) - 0.005);  // 0.005: our frame's band share differs from the reference's
+    CHECK(b >= 0.999 * (1.0 - band));
   }
   // We cut each laser's revolution at its own corrected azimuth (spin_scan.hpp).
   // nebula's VLS-128 decoder cuts by packet: the packet whose block azimuths
@@ -156,7 +166,7 @@ double median_range(const PointCloud& p) {
 }
 }  // namespace
 
-TEST_CASE("velodyne rust-lidar-utils + nebula VLP-32C: no refusals, plausible frames", "[ingest][velodyne]") {
+TEST_CASE("velodyne rust-lidar-utils + nebula VLP-32C: no refusals, plausible frames", "[ingest][velodyne][data]") {
   const auto root = rt::test::shared_data();
   RT_REQUIRE_DATA(root / "rust-lidar-utils");
   const auto cal = root / "velodyne-calibration-ros-drivers";
@@ -177,7 +187,7 @@ TEST_CASE("velodyne rust-lidar-utils + nebula VLP-32C: no refusals, plausible fr
   };
   for (const auto& c : cases) {
     INFO(c.pcap.string());
-    if (!std::filesystem::exists(c.pcap)) continue;
+    REQUIRE(std::filesystem::exists(c.pcap));  // the data folder is there: a missing case is an error, not a skip
     auto cfg = velodyne_pcap(c.pcap, c.yaml, c.model);
     cfg.cut_azimuth_deg = c.cut_deg;
     std::unique_ptr<FrameSource> keep;
@@ -274,7 +284,7 @@ TEST_CASE("velodyne: frame_due_host_ns from the revolution still to come at the 
   CHECK(due < 0.9 * period * 46.0 / 75.0);
 }
 
-TEST_CASE("velodyne: the AVX2 and baseline builds of the block decode agree bit for bit", "[ingest][velodyne]") {
+TEST_CASE("velodyne: the AVX2 and baseline builds of the block decode agree bit for bit", "[ingest][velodyne][data]") {
   const auto dir = rt::test::shared_data() / "nebula/velodyne_vls128";
   RT_REQUIRE_DATA(dir);
   if (!VelodyneDecoder::avx2_supported()) {

@@ -4,4 +4,8 @@ rt_test(test_track
           test_tracker_confirmation.cpp test_learned_lanes.cpp test_tracker_heading.cpp
           test_config_schema.cpp
   LIBS rt_track LABELS unit)
-rt_test(test_observer_alloc SOURCES test_no_alloc.cpp LIBS rt_track rt_preprocess LABELS unit)
+# Counting allocations replaces operator new, which the sanitizers own: the
+# allocation tests are built without them (the release pass runs them).
+if(NOT RT_SANITIZE)
+  rt_test(test_observer_alloc SOURCES test_no_alloc.cpp LIBS rt_track rt_preprocess LABELS unit)
+endif()

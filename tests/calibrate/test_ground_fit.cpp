@@ -117,7 +117,11 @@ TEST_CASE("calibrate: roadside-sim scenes, mounting recovered within 0.05 m and 
     const auto truth = truth_of(scene);
     (std::abs(wrap(truth.roll_deg)) > 90 ? upside_down : upright)++;
     const std::string cap = dir + "/cap" + std::to_string(i);
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+    simulate(scene, cap, 2.0);  // 20 frames: the sanitizer builds run 5-10 times slower; 10 frames fit within 0.05 deg
+#else
     simulate(scene, cap, 6.0);
+#endif
     // No hint: the best-supported hemisphere.
     GroundFitOptions o;
     const auto r = level_capture(cap, o);

@@ -31,6 +31,7 @@ endforeach()
 
 # The configuration parser (issue: reliability). Instrumented copy of the config room.
 add_library(rt_config_fuzz STATIC ${PROJECT_SOURCE_DIR}/src/config/config_loader.cpp
+                                  ${PROJECT_SOURCE_DIR}/src/traffic/traffic_config.cpp
                                   ${PROJECT_BINARY_DIR}/src/config/embedded_config.cpp)
 target_include_directories(rt_config_fuzz PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(rt_config_fuzz PUBLIC rt_core yaml-cpp)

@@ -1,8 +1,8 @@
 // Counts the heap allocations of a test binary: replaces the global
 // operator new (and delete) with ones that count into g_allocs. Include it
 // in exactly one translation unit of a binary of its own.
-// RT_COUNT_ALLOCATIONS is 0 in sanitizer builds, which bring their own
-// operator new (the release build runs these tests).
+// Sanitizer builds bring their own operator new: the allocation tests are
+// not built there (tests/track, tests/traffic), and this header refuses them.
 #pragma once
 
 #include <atomic>
@@ -14,9 +14,8 @@ std::atomic<long> g_allocs{0};
 }
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-#define RT_COUNT_ALLOCATIONS 0
+#error "allocation counting replaces operator new, which the sanitizers own"
 #else
-#define RT_COUNT_ALLOCATIONS 1
 void* operator new(std::size_t n) {
   g_allocs.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;

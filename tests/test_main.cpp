@@ -11,12 +11,12 @@
 #include "test_support.hpp"
 
 int main(int argc, char* argv[]) {
-  Catch::Session session;
-  if (const int rc = session.applyCommandLine(argc, argv); rc != 0) return rc;
-  auto& cd = session.configData();
+  Catch::Session runner;
+  if (const int rc = runner.applyCommandLine(argc, argv); rc != 0) return rc;
+  auto& cd = runner.configData();
   cd.warnings = static_cast<Catch::WarnAbout::What>(cd.warnings | Catch::WarnAbout::NoAssertions |
                                                     Catch::WarnAbout::NoTests);
-  const int rc = session.run();
+  const int rc = runner.run();
   if (rc == 0 && rt::test::g_skipped) return rt::test::kSkipReturnCode;
   return rc;
 }

@@ -254,14 +254,33 @@ void BackgroundModel::update_cell(std::size_t c, float r) noexcept {
   refresh_threshold(c);
 }
 
-void BackgroundModel::refresh_threshold(std::size_t c) noexcept {
-  const Cell& e = cells_[c];
+float BackgroundModel::background_threshold(const Cell& e) const noexcept {
+  // The nearest learned mode less its margin; none learned: no threshold.
   float t = kInf;
   for (int k = 0; k < 2; ++k) {
     if ((e.flags & kBg[k]) == 0) continue;
     const float m = std::max({margin_, margin_rel_ * e.range[k], spread_factor_ * e.spread[k]});
     t = std::min(t, e.range[k] - m);
   }
+  return t;
+}
+
+void BackgroundModel::refresh_foreground(std::size_t col, std::size_t ring) noexcept {
+  // A return is foreground only when nearer than the background of its cell
+  // and of neighbour_cells cells either side in azimuth.
+  const std::size_t rings = static_cast<std::size_t>(rings_);
+  const std::size_t mask = static_cast<std::size_t>(cols_ - 1);
+  const int w = config_.neighbour_cells;
+  float t = kInf;
+  for (int dd = -w; dd <= w; ++dd) {
+    const std::size_t n = (col + static_cast<std::size_t>(cols_) + static_cast<std::size_t>(dd)) & mask;
+    t = std::min(t, th_[n * rings + ring].bg);
+  }
+  th_[col * rings + ring].fg = t;
+}
+
+void BackgroundModel::refresh_threshold(std::size_t c) noexcept {
+  const float t = background_threshold(cells_[c]);
   const float old = th_[c].bg;
   th_[c].bg = t;
   // The neighbours' thresholds only when this one moved noticeably (its
@@ -270,49 +289,20 @@ void BackgroundModel::refresh_threshold(std::size_t c) noexcept {
     th_[c].fg = std::min(th_[c].fg, t);
     return;
   }
-  refresh_neighbours(c);
-}
-
-void BackgroundModel::refresh_neighbours(std::size_t c) noexcept {
   const std::size_t rings = static_cast<std::size_t>(rings_);
   const std::size_t col = c / rings, ring = c % rings;
-  const int w = config_.neighbour_cells;
   const std::size_t mask = static_cast<std::size_t>(cols_ - 1);
+  const int w = config_.neighbour_cells;
   for (int dc = -w; dc <= w; ++dc) {
-    const std::size_t cc = (col + static_cast<std::size_t>(cols_) + static_cast<std::size_t>(dc)) & mask;
-    float t = kInf;
-    for (int dd = -w; dd <= w; ++dd) {
-      const std::size_t n = (cc + static_cast<std::size_t>(cols_) + static_cast<std::size_t>(dd)) & mask;
-      t = std::min(t, th_[n * rings + ring].bg);
-    }
-    th_[cc * rings + ring].fg = t;
+    refresh_foreground((col + static_cast<std::size_t>(cols_) + static_cast<std::size_t>(dc)) & mask, ring);
   }
 }
 
 void BackgroundModel::rebuild_thresholds() noexcept {
   if (cells_.empty()) return;
-  for (std::size_t c = 0; c < cells_.size(); ++c) {
-    const Cell& e = cells_[c];
-    float t = kInf;
-    for (int k = 0; k < 2; ++k) {
-      if ((e.flags & kBg[k]) == 0) continue;
-      const float m = std::max({margin_, margin_rel_ * e.range[k], spread_factor_ * e.spread[k]});
-      t = std::min(t, e.range[k] - m);
-    }
-    th_[c].bg = t;
-  }
-  const std::size_t rings = static_cast<std::size_t>(rings_);
-  const std::size_t mask = static_cast<std::size_t>(cols_ - 1);
-  const int w = config_.neighbour_cells;
+  for (std::size_t c = 0; c < cells_.size(); ++c) th_[c].bg = background_threshold(cells_[c]);
   for (std::size_t col = 0; col < static_cast<std::size_t>(cols_); ++col) {
-    for (std::size_t ring = 0; ring < rings; ++ring) {
-      float t = kInf;
-      for (int dd = -w; dd <= w; ++dd) {
-        const std::size_t n = (col + static_cast<std::size_t>(cols_) + static_cast<std::size_t>(dd)) & mask;
-        t = std::min(t, th_[n * rings + ring].bg);
-      }
-      th_[col * rings + ring].fg = t;
-    }
+    for (std::size_t ring = 0; ring < static_cast<std::size_t>(rings_); ++ring) refresh_foreground(col, ring);
   }
 }
 

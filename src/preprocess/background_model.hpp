@@ -148,8 +148,9 @@ class BackgroundModel {
   double share_ = 0.0, learned_share_ = 0.0;
 
   void update_cell(std::size_t c, float r) noexcept;
+  float background_threshold(const Cell& e) const noexcept;
+  void refresh_foreground(std::size_t col, std::size_t ring) noexcept;
   void refresh_threshold(std::size_t c) noexcept;
-  void refresh_neighbours(std::size_t c) noexcept;
   void rebuild_thresholds() noexcept;
   std::uint32_t column_of(float sx, float sy) const noexcept;
   std::size_t cell_of(std::uint32_t col, std::uint16_t ring) const noexcept {

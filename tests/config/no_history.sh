@@ -8,12 +8,11 @@ if ! git rev-parse --is-inside-work-tree >/dev/null 2>&1; then
   echo "SKIPPED: not a git checkout (the tracked files are not known)"
   exit 77
 fi
-# Whole words, any case. The rule "a change that ... is not kept" is a rule,
-# not history, so "not kept" is not in the list; a lone "session" is code
-# (Catch::Session), so only its narrating forms are.
-words='\b((this|last|previous|next|earlier|each|every|a|one) session|sessions|subagents?|helper-[0-9]+|we tried|was tried|tried and|previously|lab notebook|this round|the agent)\b'
-self=tests/config/no_history.sh
-hits=$(git ls-files -z | grep -zv -e '\.pcap$' -e '\.bin$' -e "^$self\$" |
+# Whole words, any case, written with a bracket in each so that this file
+# does not match itself. The rule "a change that ... is not kept" is a rule,
+# not history, so it is not in the list.
+words='\b((this|last|previous|next|earlier|each|every|a|one) sess[i]on|sess[i]ons|sub[a]gents?|h[e]lper-[0-9]+|we [t]ried|was [t]ried|[t]ried and|previ[o]usly|lab n[o]tebook|this r[o]und|the [a]gents?)\b'
+hits=$(git ls-files -z | grep -zv -e '\.pcap$' -e '\.bin$' |
        xargs -0 grep -I -n -i -E "$words" -- 2>/dev/null || true)
 if [ -n "$hits" ]; then
   echo "FAIL: tracked files narrate the history of the work (it belongs to git):"

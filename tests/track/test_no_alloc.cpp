@@ -14,10 +14,6 @@
 #include "track/tracker.hpp"
 
 TEST_CASE("Preprocess + detect + track allocate nothing per frame once warm", "[track][alloc]") {
-  if (!RT_COUNT_ALLOCATIONS) {
-    WARN("SKIPPED: allocation counting is off in sanitizer builds; the release build runs this test");
-    return;
-  }
   rt::MountingConfig m;
   rt::PreprocessConfig pc_cfg;
   rt::DetectionConfig dc;

@@ -33,10 +33,6 @@ rt::TrafficConfig busy_site() {
 }  // namespace
 
 TEST_CASE("Traffic measures allocate nothing per frame at 100 tracks and 20 zones", "[traffic][alloc]") {
-  if (!RT_COUNT_ALLOCATIONS) {
-    WARN("SKIPPED: allocation counting is off in sanitizer builds; the release build runs this test");
-    return;
-  }
   rt::TrafficMeasures tm(busy_site());
   rt::ObjectList list;
   list.objects.resize(100);

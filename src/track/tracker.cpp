@@ -198,7 +198,7 @@ void Tracker::predict(Track& t, double dt, double now) const noexcept {
   kf_predict(t.x, t.P, dt, u, w);
 }
 
-void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept {
+Tracker::Measurement Tracker::measure(const Track& t, const Detection& d) const noexcept {
   Box2 b = d.box;
   // Rolling shutter: the points were taken t_offset after the stamp.
   b.x -= t.x(2) * d.t_offset_s;
@@ -322,10 +322,27 @@ void Tracker::update(Track& t, const Detection& d, TrackerStats& stats) noexcept
       }
     }
   }
+  Measurement m;
+  m.box = b;
+  m.yaw = yaw_meas;
+  m.with_yaw = with_yaw;
+  m.r_yaw = r_yaw;
+  m.cut = cut;
+  m.merged = merged;
+  m.moving = moving;
+  m.grow_x = grow_x;
+  m.grow_y = grow_y;
+  return m;
+}
+
+void Tracker::update(Track& t, const Detection& d, const Measurement& m, TrackerStats& stats) noexcept {
+  const Box2& b = m.box;
+  const bool moving = m.moving, merged = m.merged;
+  const std::array<bool, 2>& cut = m.cut;
   t.length_cut = cut[0];
-  kf_update(t.x, t.P, Eigen::Vector3d(b.x, b.y, yaw_meas), with_yaw, tracking_.r_pos, r_yaw);
-  t.x(0) += grow_x;
-  t.x(1) += grow_y;
+  kf_update(t.x, t.P, Eigen::Vector3d(b.x, b.y, m.yaw), m.with_yaw, tracking_.r_pos, m.r_yaw);
+  t.x(0) += m.grow_x;
+  t.x(1) += m.grow_y;
   // Dimensions (measured sides, not the grown box).
   double l = d.box.l, w = d.box.w;
   if (!d.cylinder && quadrant_to(d.box.yaw, t.x(4)) % 2 == 1) std::swap(l, w);
@@ -736,7 +753,7 @@ bool Tracker::revive(const Detection& d, double now, TrackerStats& stats) noexce
   lost_[best] = lost_.back();
   lost_.pop_back();
   predict(t, dt, now);
-  update(t, d, stats);
+  update(t, d, measure(t, d), stats);
   t.last_update_t = now;
   refresh(t, now);
   tracks_.push_back(t);
@@ -780,11 +797,24 @@ void Tracker::write(const Track& t, double now, TrackedObject& o) const noexcept
 
 void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, ObjectList& out,
                    TrackerStats& stats) noexcept {
+  // The paper's figure "overview", one stage a call.
   stats = {};
   out.sensor_stamp_ns = stamp_ns;
   out.objects.clear();
-  // --- Time (see the header): never a negative dt.
   double dt = 0.0;
+  const double now = advance_time(stamp_ns, dt, stats);
+  if (!restore_.empty()) adopt_restored(now);
+  predict_tracks(dt, now);
+  detect(object_points, stats);
+  associate(stats);
+  update_tracks(now, stats);  // measure, then update state, dimensions, existence and class
+  delete_tracks(now, stats);
+  initiate_tracks(now, stats);
+  publish(now, out, stats);
+}
+
+double Tracker::advance_time(std::int64_t stamp_ns, double& dt, TrackerStats& stats) noexcept {
+  // --- Time (see the header): never a negative dt.
   if (have_stamp_) {
     const std::int64_t d_ns = stamp_ns - last_ns_;
     if (d_ns < 0 || static_cast<double>(d_ns) * 1e-9 > tracking_.max_dt) {
@@ -799,9 +829,10 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
     t0_ns_ = stamp_ns;
   }
   last_ns_ = stamp_ns;
-  const double now = static_cast<double>(stamp_ns - t0_ns_) * 1e-9;
-  if (!restore_.empty()) adopt_restored(now);
+  return static_cast<double>(stamp_ns - t0_ns_) * 1e-9;  // [s] since the first frame
+}
 
+void Tracker::predict_tracks(double dt, double now) noexcept {
   // --- Predict every track to the frame's time, and hand its box to the detector.
   hints_.clear();
   for (Track& t : tracks_) {
@@ -828,7 +859,9 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
     h.vy = t.x(3);
     hints_.push_back(h);
   }
+}
 
+void Tracker::detect(const PointCloud& object_points, TrackerStats& stats) noexcept {
   // --- Detect: cluster, merge into predicted boxes (A_a), fit.
   DetectorStats ds;
   detector_.detect(object_points, hints_, detections_, ds);
@@ -836,7 +869,9 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
   stats.detections = ds.detections;
   stats.huge_clusters = ds.huge_clusters;
   stats.cases[static_cast<std::size_t>(MeasurementCase::kPersonGroup)] = ds.person_groups;
+}
 
+void Tracker::associate(TrackerStats& stats) noexcept {
   // --- Associate: A_a from the merging, then a gated Hungarian on the rest (A_b).
   const std::size_t nt = tracks_.size(), nd = detections_.size();
   track_det_.assign(nt, -1);
@@ -890,7 +925,10 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
       }
     }
   }
+}
 
+void Tracker::update_tracks(double now, TrackerStats& stats) noexcept {
+  const std::size_t nt = tracks_.size();
   // --- Update state, dimensions, existence and class.
   for (std::size_t i = 0; i < nt; ++i) {
     Track& t = tracks_[i];
@@ -898,7 +936,7 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
     if (hold_in_background(t, d, now, stats)) {
       // held where it stands (tracking.background_hold)
     } else if (d != nullptr) {
-      update(t, *d, stats);
+      update(t, *d, measure(t, *d), stats);
       t.last_update_t = now;
       // Traffic teaches the directions of travel: a confirmed track whose
       // velocity is trusted votes in each cell it passes (tracking.learned_lanes).
@@ -909,7 +947,10 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
     }
     refresh(t, now);
   }
+}
 
+void Tracker::delete_tracks(double now, TrackerStats& stats) noexcept {
+  const std::size_t nt = tracks_.size();
   // --- Delete tracks unobserved for longer than t_delete(p), and duplicates.
   mark_duplicates();
   std::size_t kept = 0;
@@ -928,7 +969,10 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
     ++kept;
   }
   tracks_.resize(kept);  // shrinking only: no allocation
+}
 
+void Tracker::initiate_tracks(double now, TrackerStats& stats) noexcept {
+  const std::size_t nd = detections_.size();
   // --- Initiate tracks from unassociated detections, except in occluded
   // areas; a box where a lost track is predicted takes that track back.
   std::size_t lost_kept = 0;
@@ -957,7 +1001,9 @@ void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, Objec
     birth(d, now);
     ++stats.births;
   }
+}
 
+void Tracker::publish(double now, ObjectList& out, TrackerStats& stats) const noexcept {
   // --- Output.
   if (out.objects.capacity() < tracks_.capacity()) out.objects.reserve(tracks_.capacity());  // first call only
   for (const Track& t : tracks_) {

@@ -135,8 +135,34 @@ class Tracker {
     std::uint32_t held_points = 0;  // background returns in its box when last held without a detection
   };
 
+  // The stages of step(), in order (paper, figure "overview").
+  // The time rule (see the top): sets dt [s], returns the frame's time [s] since the first.
+  double advance_time(std::int64_t stamp_ns, double& dt, TrackerStats& stats) noexcept;
+  void predict_tracks(double dt, double now) noexcept;  // every track to `now`; their boxes as hints
+  void detect(const PointCloud& object_points, TrackerStats& stats) noexcept;  // cluster, merge (A_a), fit
+  void associate(TrackerStats& stats) noexcept;  // A_a from the merging, then the gated Hungarian (A_b)
+  void update_tracks(double now, TrackerStats& stats) noexcept;  // measure and update the associated tracks
+  void delete_tracks(double now, TrackerStats& stats) noexcept;  // unobserved beyond t_delete, left the view, duplicates
+  void initiate_tracks(double now, TrackerStats& stats) noexcept;  // births and re-identifications
+  void publish(double now, ObjectList& out, TrackerStats& stats) const noexcept;
+
   void predict(Track& t, double dt, double now) const noexcept;
-  void update(Track& t, const Detection& d, TrackerStats& stats) noexcept;
+  // What a detection measures of a track (the measurement model): the box
+  // fed to the filter, in the track's quadrant, anchored at its seen ends
+  // where an end is cut by the view or a neighbour is merged in.
+  struct Measurement {
+    Box2 box;                           // the box the filter sees (centre anchored at the seen ends)
+    double yaw = 0.0;                   // [rad] the heading measured
+    bool with_yaw = true;               // false: the heading is not measured (a slow cylinder)
+    double r_yaw = 0.0;                 // [rad] its noise
+    std::array<bool, 2> cut{false, false};  // l, w: an end cut by the view (the side is a lower bound)
+    bool merged = false;                // the length has a neighbour merged in
+    bool moving = true;                 // the track is not known to stand
+    double grow_x = 0.0, grow_y = 0.0;  // [m] the state's move into a cut side after the update
+  };
+  Measurement measure(const Track& t, const Detection& d) const noexcept;
+  // The filter, dimension, evidence and heading updates with that measurement.
+  void update(Track& t, const Detection& d, const Measurement& m, TrackerStats& stats) noexcept;
   // The heading published: the state's, but for a road user on foot the
   // direction of its trusted velocity above tracking.walking_heading_speed,
   // kept while it stands (a cylinder's fit has no heading of its own).

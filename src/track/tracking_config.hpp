@@ -221,9 +221,15 @@ struct TrackingConfig {
   // crown, a fence, a fragment) gains nothing from its returns.
   bool evidence_existence = true;
   double evidence_prior = 0.1;      // [1]
-  int evidence_min_points = 20;     // [points]
-  int evidence_full_points = 50;    // [points]
-  double evidence_gain = 1.5;       // [log-odds per frame]
+  // From the prior 0.1 (log-odds -2.2), two detections of 30 returns or
+  // more and a road user's size confirm a track (-2.2 + 2 x 2.0 > 0). On
+  // the train set the median object is confirmed in its 2nd frame with 20
+  // or more returns, MOTA over confirmed objects 0.861, 24 confirmed false
+  // tracks; a ramp of 20 to 50 points and a gain of 1.5 take 3 frames,
+  // 0.847 and 21.
+  int evidence_min_points = 10;     // [points]
+  int evidence_full_points = 30;    // [points]
+  double evidence_gain = 2.0;       // [log-odds per frame]
   double evidence_miss = 1.0;       // [log-odds per frame]
   double evidence_max = 4.0;        // [log-odds] bound either way
   // Confirmation (the project's addition): a track is confirmed once its

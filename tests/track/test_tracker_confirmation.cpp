@@ -62,10 +62,13 @@ void car(int k, rt::PointCloud& pc, std::mt19937& rng) {
 
 TEST_CASE("Existence from evidence: returns and a road user's size, nothing below the minimum", "[track][existence]") {
   const rt::TrackingConfig cfg;
-  CHECK(rt::detection_evidence(cfg, 10, 1.0) == 0.0);
-  CHECK(rt::detection_evidence(cfg, 20, 1.0) == 0.0);
-  CHECK(rt::detection_evidence(cfg, 35, 1.0) == Approx(0.5 * cfg.evidence_gain));
-  CHECK(rt::detection_evidence(cfg, 50, 1.0) == Approx(cfg.evidence_gain));
+  const auto lo = static_cast<std::uint32_t>(cfg.evidence_min_points), hi = static_cast<std::uint32_t>(cfg.evidence_full_points);
+  REQUIRE(lo >= 2);
+  REQUIRE(hi > lo + 1);
+  CHECK(rt::detection_evidence(cfg, lo / 2, 1.0) == 0.0);
+  CHECK(rt::detection_evidence(cfg, lo, 1.0) == 0.0);
+  CHECK(rt::detection_evidence(cfg, (lo + hi) / 2, 1.0) == Approx((0.5 * (lo + hi) - lo) / (hi - lo) * cfg.evidence_gain).epsilon(0.05));
+  CHECK(rt::detection_evidence(cfg, hi, 1.0) == Approx(cfg.evidence_gain));
   CHECK(rt::detection_evidence(cfg, 5000, 1.0) == Approx(cfg.evidence_gain));
   CHECK(rt::detection_evidence(cfg, 5000, 0.0) == 0.0);
   CHECK(rt::logistic(rt::logit(0.3)) == Approx(0.3));
@@ -88,11 +91,12 @@ TEST_CASE("Confirmation: a car with 150 returns is confirmed and published in it
 }
 
 TEST_CASE("Confirmation: a sparse object waits for its history, a tentative one is published only on request", "[track][existence]") {
-  // A pedestrian walking at 1.2 m/s with 40 returns: little evidence per frame.
+  // A pedestrian walking at 1.2 m/s with 16 returns (a far one): little
+  // evidence per frame (tracking.evidence_min_points .. evidence_full_points).
   auto person = [](int k, rt::PointCloud& pc, std::mt19937& rng) {
     std::uniform_real_distribution<double> u(-0.01, 0.01);
     const double x = 8.0 + 0.12 * k, y = -2.0, toward = std::atan2(-y, -x);
-    for (int a = 0; a < 5; ++a)
+    for (int a = 0; a < 2; ++a)
       for (int z = 0; z < 8; ++z)
         pc.push_back(static_cast<float>(x + 0.25 * std::cos(toward + 0.6 * (a - 2)) + u(rng)),
                      static_cast<float>(y + 0.25 * std::sin(toward + 0.6 * (a - 2)) + u(rng)),

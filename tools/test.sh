@@ -32,7 +32,7 @@ run_pass() {  # name, preset, build targets ("" = all), ctest args...
 run_pass release release ""
 if [ "${RT_TEST_QUICK:-0}" != 1 ]; then
   run_pass asan asan "" -LE 'ops|soak'
-  run_pass tsan tsan "test_spsc_ring test_pipeline" -L pipeline
+  run_pass tsan tsan "test_spsc_ring test_pipeline test_recording" -L pipeline
   echo "=== fuzz: build the libFuzzer targets (clang) and run the smoke over the seed corpus"
   cmake --preset fuzz >/dev/null
   cmake --build --preset fuzz --target fuzz_ouster fuzz_velodyne fuzz_hesai fuzz_pcap fuzz_metadata fuzz_config

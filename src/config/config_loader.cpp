@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <fstream>
 #include <initializer_list>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string_view>
@@ -45,8 +46,8 @@ template <class T> const char* type_name() {
 class YamlReader {
  public:
   YamlReader(const YAML::Node& node, std::string prefix, const std::string& file,
-             std::vector<std::string>& errors, const std::set<std::string>& overridden)
-      : node_(node), prefix_(std::move(prefix)), file_(file), errors_(errors), overridden_(overridden),
+             std::vector<std::string>& errors, const std::set<std::string>& overridden, std::set<std::string>& given)
+      : node_(node), prefix_(std::move(prefix)), file_(file), errors_(errors), overridden_(overridden), given_(given),
         errors_before_(errors.size()) {}
 
   template <class T> void field(const char* name, T& value, const FieldInfo& info) {
@@ -54,6 +55,7 @@ class YamlReader {
     const YAML::Node n = node_[name];
     if (!n) return;
     const std::string path = prefix_ + name;
+    given_.insert(path);
     try {
       read_value(n, value, info, path);
     } catch (const YAML::Exception&) {
@@ -67,6 +69,7 @@ class YamlReader {
     seen_.insert(name);
     const YAML::Node n = node_[name];
     if (!n) return;
+    given_.insert(prefix_ + name);
     const std::string got = n.IsScalar() ? n.Scalar() : text(n);
     for (const auto& [label, e] : options) {
       if (got == label) {
@@ -87,7 +90,7 @@ class YamlReader {
       fail(n, prefix_ + name, "expected a map of keys, got " + text(n));
       return;
     }
-    YamlReader r(n, prefix_ + name + ".", file_, errors_, overridden_);
+    YamlReader r(n, prefix_ + name + ".", file_, errors_, overridden_, given_);
     sub.visit(r);
     r.check_unknown();
     // Checks across fields (names that refer to other entries, counts): a
@@ -117,7 +120,7 @@ class YamlReader {
         continue;
       }
       S item{};
-      YamlReader r(n[i], path + ".", file_, errors_, overridden_);
+      YamlReader r(n[i], path + ".", file_, errors_, overridden_, given_);
       item.visit(r);
       r.check_unknown();
       items.push_back(std::move(item));
@@ -137,7 +140,7 @@ class YamlReader {
     if (n.IsScalar()) return "'" + n.Scalar() + "'";
     if (n.IsSequence()) return "a list";
     if (n.IsMap()) return "a map";
-    return "nothing";
+    return "an empty value";
   }
 
   // The key, or a section or list it is in, came from --set.
@@ -182,6 +185,11 @@ class YamlReader {
       const auto v = n.as<double>();
       if (in_range(n, v, info, path, type_name<T>())) value = static_cast<T>(v);
     } else if constexpr (std::is_same_v<T, std::string>) {
+      // `key:` with nothing after it (or `--set key=`) is the empty string.
+      if (n.IsNull()) {
+        value.clear();
+        return;
+      }
       if (!n.IsScalar()) throw YAML::TypedBadConversion<std::string>(n.Mark());
       value = n.Scalar();
     } else if constexpr (std::is_same_v<T, std::vector<double>>) {
@@ -259,6 +267,7 @@ class YamlReader {
   const std::string& file_;
   std::vector<std::string>& errors_;
   const std::set<std::string>& overridden_;  // key paths set by --set
+  std::set<std::string>& given_;             // key paths the file or --set gave
   std::set<std::string> seen_;
   std::size_t errors_before_ = 0;  // errors already there when this section began
 };
@@ -326,9 +335,10 @@ class Flattener {
 // Emits the effective config as YAML.
 class Dumper {
  public:
-  explicit Dumper(YAML::Emitter& e) : e_(e) {}
+  Dumper(YAML::Emitter& e, const std::map<std::string, std::string>& notes) : e_(e), notes_(notes) {}
   template <class T> void field(const char* name, const T& value, const FieldInfo& /*info*/) {
     e_ << YAML::Key << name << YAML::Value << YAML::Load(value_text(value));
+    if (const auto it = notes_.find(prefix_ + name); it != notes_.end()) e_ << YAML::Comment(it->second);
   }
   template <class E>
   void choice(const char* name, const E& value, std::initializer_list<std::pair<std::string_view, E>> options,
@@ -338,21 +348,29 @@ class Dumper {
   }
   template <class S> void section(const char* name, S& sub, const char* /*doc*/) {
     e_ << YAML::Key << name << YAML::Value << YAML::BeginMap;
+    const std::string outer = prefix_;
+    prefix_ += std::string(name) + ".";
     sub.visit(*this);
+    prefix_ = outer;
     e_ << YAML::EndMap;
   }
   template <class S> void list(const char* name, std::vector<S>& items, const char* /*doc*/) {
     e_ << YAML::Key << name << YAML::Value << YAML::BeginSeq;
-    for (auto& item : items) {
+    const std::string outer = prefix_;
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      prefix_ = outer + name + "[" + std::to_string(i) + "].";
       e_ << YAML::BeginMap;
-      item.visit(*this);
+      items[i].visit(*this);
       e_ << YAML::EndMap;
     }
+    prefix_ = outer;
     e_ << YAML::EndSeq;
   }
 
  private:
   YAML::Emitter& e_;
+  const std::map<std::string, std::string>& notes_;
+  std::string prefix_;  // key path of the section or list item being written
 };
 
 // Rows of the configuration reference.
@@ -465,7 +483,7 @@ DaemonConfig parse_config_unguarded(const std::string& yaml_text, const std::str
     overridden.insert(o.substr(0, o.find('=')));
   }
   DaemonConfig config;
-  YamlReader reader(root, "", name, errors, overridden);
+  YamlReader reader(root, "", name, errors, overridden, config.given);
   config.visit(reader);
   reader.check_unknown();
   if (!errors.empty()) {
@@ -507,11 +525,11 @@ std::vector<FlatEntry> flatten_config(const DaemonConfig& config) {
   return out;
 }
 
-std::string dump_config(const DaemonConfig& config) {
+std::string dump_config(const DaemonConfig& config, const std::map<std::string, std::string>& notes) {
   DaemonConfig copy = config;
   YAML::Emitter e;
   e << YAML::BeginMap;
-  Dumper d(e);
+  Dumper d(e, notes);
   copy.visit(d);
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";

@@ -4,6 +4,7 @@
 //   config/site.yaml:12: preprocess.voxel_leaf: expected a number in [0.01, 2] (m), got -1
 #pragma once
 
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -42,7 +43,9 @@ struct FlatEntry {
 std::vector<FlatEntry> flatten_config(const DaemonConfig& config);
 
 // The effective configuration as YAML text (every key, with defaults).
-std::string dump_config(const DaemonConfig& config);
+// `notes`: a comment after the value of each key path named (where a value
+// came from, for --print-config).
+std::string dump_config(const DaemonConfig& config, const std::map<std::string, std::string>& notes = {});
 
 // FNV-1a 64 of the effective configuration, 16 hex digits.
 std::string config_hash(const DaemonConfig& config);

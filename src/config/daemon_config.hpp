@@ -2,6 +2,7 @@
 // Parsed and validated once at start (and on SIGHUP) by config_loader.hpp.
 #pragma once
 
+#include <set>
 #include <string>
 
 #include "core/config_fields.hpp"
@@ -131,6 +132,10 @@ struct DaemonConfig {
   DdsConfig dds;
   OutputConfig output;
   LogConfig log;
+  // Not a key: the key paths the file or --set gave a value (the rest hold
+  // their defaults), so values worked out at start (the view, from the
+  // sensor's metadata) fill only what the user left open.
+  std::set<std::string> given;
 
   template <class V> void visit(V& v) {
     v.section("node", node, "identity of the sensor node");

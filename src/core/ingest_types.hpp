@@ -51,6 +51,9 @@ struct IngestCounters {
   // Packets to another UDP port than source.port (not decoded, not received).
   std::atomic<std::uint64_t> packets_other_port{0};
   std::atomic<std::uint32_t> last_other_port{0}, last_other_bytes{0};
+  // A replayed capture cut off or corrupted: byte offset of its first
+  // unreadable record (-1 = none). FrameSource::damage() says more.
+  std::atomic<std::int64_t> damaged_at_byte{-1};
 
   void refuse(RefusalReason r) noexcept {
     packets_refused[static_cast<std::size_t>(r)].fetch_add(1, std::memory_order_relaxed);
@@ -79,6 +82,10 @@ class FrameSource {
   virtual std::string describe() const = 0;
   // Upper bound of points in a frame, so the pipeline can preallocate.
   virtual std::size_t max_points_per_frame() const noexcept = 0;
+  // Where and why a finite source's data is damaged (a capture cut off or
+  // corrupted; counters().damaged_at_byte is then >= 0); empty = not damaged.
+  // Called from the ingest thread, or after it ended.
+  virtual std::string damage() const { return {}; }
 };
 
 }  // namespace rt

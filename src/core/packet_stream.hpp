@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <string>
 
 namespace rt {
 
@@ -22,6 +23,11 @@ class PacketStream {
  public:
   virtual ~PacketStream() = default;
   virtual PacketStatus next(Packet& packet, std::chrono::milliseconds timeout) = 0;
+  // A capture replay whose file is cut off or corrupted: the byte offset of
+  // the first record that could not be read (-1 = none), and a sentence
+  // saying where and why (empty = none).
+  virtual std::int64_t damaged_at_byte() const noexcept { return -1; }
+  virtual std::string damage() const { return {}; }
 };
 
 }  // namespace rt

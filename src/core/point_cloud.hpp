@@ -52,8 +52,8 @@ struct PointCloud {
     t_offset_ns.push_back(t_ns);
   }
 
-  // Shrinks every column to n points (n <= size()).
-  void truncate(std::size_t n) noexcept {
+  // Every column to n points (new ones zero).
+  void resize(std::size_t n) {
     x.resize(n);
     y.resize(n);
     z.resize(n);
@@ -61,6 +61,9 @@ struct PointCloud {
     ring.resize(n);
     t_offset_ns.resize(n);
   }
+
+  // Shrinks every column to n points (n <= size(): never allocates).
+  void truncate(std::size_t n) noexcept { resize(n); }
 };
 
 }  // namespace rt

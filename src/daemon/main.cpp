@@ -14,6 +14,7 @@
 #include "daemon/output_sink.hpp"
 #include "daemon/systemd_notifier.hpp"
 #include "ingest/frame_source_factory.hpp"
+#include "ingest/sensor_view.hpp"
 #include "pipeline/pipeline.hpp"
 
 #ifndef RT_VERSION
@@ -112,8 +113,17 @@ int main(int argc, char** argv) {
     std::cerr << "roadside-tracker: " << e.what() << "\n";
     return kExitConfig;
   }
+  // The view (vertical field of view, beam spacing, horizontal window): from
+  // the sensor's metadata where the configuration leaves it open.
+  rt::SensorView sensor_view;
+  try {
+    sensor_view = rt::sensor_view(config.source);
+  } catch (const std::exception& e) {
+    std::cerr << "roadside-tracker: the view from the sensor's metadata is unknown: " << e.what() << "\n";
+  }
+  const rt::ResolvedView view = rt::apply_sensor_view(sensor_view, config.given, config.preprocess);
   if (print_config) {
-    std::cout << rt::dump_config(config);
+    std::cout << rt::dump_config(config, view.notes());
     return 0;
   }
   if (check_only) {
@@ -123,6 +133,8 @@ int main(int argc, char** argv) {
 
   rt::setup_logging(config.log.level);
   if (!rt::set_log_level(config.log.level)) spdlog::warn("log.level '{}' is unknown; using info", config.log.level);
+  spdlog::info("view: {}", view.summary());
+  for (const auto& w : view.warnings) spdlog::warn("view: {}", w);
 
   // Every thread inherits this mask; the main thread takes the signals synchronously.
   sigset_t signals;
@@ -183,6 +195,7 @@ int main(int argc, char** argv) {
       try {
         auto next = rt::load_config(config_path, overrides);
         apply_levelled(next, levelled);
+        rt::apply_sensor_view(sensor_view, next.given, next.preprocess);
         const auto restart_keys = rt::restart_only_changes(config, next);
         for (const auto& k : restart_keys) spdlog::warn("reload: {} changed but needs a restart; keeping the running value", k);
         config = rt::merge_live_changes(config, next);
@@ -232,7 +245,12 @@ int main(int argc, char** argv) {
   }
   pipeline->join();
   const auto s = pipeline->status();
-  spdlog::info("stopped after {} frames ({} deadline misses)", s.frames_processed, s.deadline_misses);
+  if (const std::string damage = pipeline->source_damage(); !damage.empty()) {
+    spdlog::warn("stopped after {} frames ({} deadline misses); the capture is damaged at {}", s.frames_processed,
+                 s.deadline_misses, damage);
+  } else {
+    spdlog::info("stopped after {} frames ({} deadline misses)", s.frames_processed, s.deadline_misses);
+  }
   if (!stopping && pipeline->frames_assembled() == 0) {
     // A replay that decodes nothing is a failure, and says why.
     spdlog::error("the source ended without a frame: {}", pipeline->no_frame_reason());

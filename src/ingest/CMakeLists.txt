@@ -14,6 +14,7 @@ rt_library(rt_ingest
     decoder_factory.cpp
     frame_source_factory.cpp
     capture_export.cpp
+    sensor_view.cpp
   DEPS rt_core Threads::Threads nlohmann_json::nlohmann_json yaml-cpp PkgConfig::PCAP)
 # The simulator room (src/sim) provides the "simulated" source once merged;
 # until then the branch builds alone and the factory reports it missing.

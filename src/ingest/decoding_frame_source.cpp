@@ -41,6 +41,7 @@ void DecodingFrameSource::count_drops() noexcept {
   std::uint64_t dropped = decoder_->packets_lost();
   if (opt_.stream_drops) dropped += opt_.stream_drops();
   counters_.packets_dropped.store(dropped, std::memory_order_relaxed);
+  counters_.damaged_at_byte.store(stream_->damaged_at_byte(), std::memory_order_relaxed);
 }
 
 SourceStatus DecodingFrameSource::next(Frame& frame, std::chrono::milliseconds timeout) {
@@ -65,7 +66,7 @@ SourceStatus DecodingFrameSource::next(Frame& frame, std::chrono::milliseconds t
     if (st == PacketStatus::kEnd) {
       decoder_->flush();
       ended_ = true;
-      counters_.packets_dropped.store(decoder_->packets_lost(), std::memory_order_relaxed);
+      count_drops();
       return take(frame) ? SourceStatus::kFrame : SourceStatus::kEnd;
     }
     if (st == PacketStatus::kPacket) {

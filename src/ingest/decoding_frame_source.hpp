@@ -39,6 +39,7 @@ class DecodingFrameSource final : public FrameSource {
   const IngestCounters& counters() const noexcept override { return counters_; }
   std::string describe() const override;
   std::size_t max_points_per_frame() const noexcept override { return decoder_->max_points_per_frame(); }
+  std::string damage() const override { return stream_->damage(); }
 
   std::uint64_t packets_ignored() const noexcept { return decoder_->packets_ignored(); }
   // CLOCK_MONOTONIC time [ns] before which the frame under assembly cannot be

@@ -150,7 +150,17 @@ bool PcapPacketStream::read_next() noexcept {
   for (;;) {
     pcap_pkthdr* hdr = nullptr;
     const u_char* bytes = nullptr;
+    // Where the record starts: libpcap reads the file through this stream.
+    FILE* file = pcap_file(impl_->pcap);
+    const long at = file != nullptr ? std::ftell(file) : -1L;
     const int rc = pcap_next_ex(impl_->pcap, &hdr, &bytes);
+    if (rc == PCAP_ERROR && damaged_at_ < 0) {
+      // A damaged record (cut off, or a header libpcap refuses): the capture
+      // ends there; every record before it was delivered.
+      damaged_at_ = at;
+      damage_ = "byte " + (at >= 0 ? std::to_string(at) : std::string("?")) + " (record " +
+                std::to_string(records_ + 1) + "): " + pcap_geterr(impl_->pcap);
+    }
     if (rc != 1) return false;  // end of file or a damaged record: the capture ends there
     ++records_;
     UdpView v;

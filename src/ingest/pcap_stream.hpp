@@ -46,6 +46,12 @@ class PcapPacketStream final : public PacketStream {
 
   std::uint64_t skipped_fragments() const noexcept { return fragments_; }
   std::uint64_t records() const noexcept { return records_; }
+  // The first record libpcap could not read (cut off at the end of the file,
+  // or a corrupted record header): the replay ends there, after every record
+  // before it. Byte offset of that record in the file, -1 = none.
+  std::int64_t damaged_at_byte() const noexcept override { return damaged_at_; }
+  // "byte OFFSET (record N): libpcap's reason", empty = none.
+  std::string damage() const override { return damage_; }
 
  private:
   void open();
@@ -63,6 +69,8 @@ class PcapPacketStream final : public PacketStream {
   std::int64_t first_rec_ns_ = -1, last_rec_ns_ = 0, loop_offset_ns_ = 0;
   std::int64_t wall_base_ns_ = 0, rec_base_ns_ = 0;  // pacing anchor (steady clock vs record time)
   std::uint64_t fragments_ = 0, records_ = 0;
+  std::int64_t damaged_at_ = -1;
+  std::string damage_;
 };
 
 }  // namespace rt

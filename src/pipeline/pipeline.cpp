@@ -264,6 +264,7 @@ void Pipeline::ingest_loop() {
   std::uint64_t seq = 0;
   Frame* frame = nullptr;
   Frame spare;  // read into when no buffer is free (the frame is shed)
+  bool damage_said = false;  // a damaged capture is logged once
   spare.points.reserve(frames_.front()->points.capacity());
   while (!stop_.load(std::memory_order_acquire)) {
     beat(Thread::kIngest);
@@ -279,6 +280,10 @@ void Pipeline::ingest_loop() {
     }
     Frame& target = frame != nullptr ? *frame : spare;
     const SourceStatus st = source_->next(target, std::chrono::milliseconds(100));
+    if (!damage_said && source_->counters().damaged_at_byte.load(std::memory_order_relaxed) >= 0) {
+      damage_said = true;
+      spdlog::warn("{}: damaged at {}; every frame before it is processed", source_description_, source_->damage());
+    }
     if (st == SourceStatus::kEnd) break;
     if (st == SourceStatus::kTimeout) continue;
     target.seq = ++seq;

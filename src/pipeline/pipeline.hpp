@@ -124,6 +124,8 @@ class Pipeline {
   // Why no frame was assembled: the packets received, the refusals by reason,
   // and a guess from the refused packets' size.
   std::string no_frame_reason() const;
+  // Where and why the source's data is damaged (FrameSource::damage); empty = not.
+  std::string source_damage() const { return source_->damage(); }
 
  private:
   struct TrackInput;

@@ -1,6 +1,7 @@
 #include "record/jsonl.hpp"
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -8,26 +9,33 @@
 namespace rt {
 namespace {
 
-// printf-append into a string without a temporary.
+// printf-append into a string: formatted on the stack, then appended (the
+// string grows only by what is written).
 template <class... Args> void appendf(std::string& out, const char* fmt, Args... args) noexcept {
+  char buf[256];
+  const int n = std::snprintf(buf, sizeof buf, fmt, args...);
+  if (n <= 0) return;
+  if (static_cast<std::size_t>(n) < sizeof buf) {
+    out.append(buf, static_cast<std::size_t>(n));
+    return;
+  }
   const std::size_t old = out.size();
-  std::size_t room = out.capacity() - old;
-  if (room < 256) {
-    out.reserve(out.capacity() * 2 + 512);
-    room = out.capacity() - old;
-  }
-  out.resize(out.capacity());
-  int n = std::snprintf(out.data() + old, room, fmt, args...);
-  if (n >= 0 && static_cast<std::size_t>(n) >= room) {
-    out.resize(old + static_cast<std::size_t>(n) + 1);
-    n = std::snprintf(out.data() + old, static_cast<std::size_t>(n) + 1, fmt, args...);
-  }
-  out.resize(old + (n > 0 ? static_cast<std::size_t>(n) : 0));
+  out.resize(old + static_cast<std::size_t>(n) + 1);
+  std::snprintf(out.data() + old, static_cast<std::size_t>(n) + 1, fmt, args...);
+  out.resize(old + static_cast<std::size_t>(n));
 }
 
-// JSON has no NaN/Inf: write null.
-void append_number(std::string& out, double v, const char* fmt = "%.4f") noexcept {
-  if (std::isfinite(v)) appendf(out, fmt, v);
+// A number with `decimals` digits after the point, as printf's "%.Nf" writes
+// it (std::to_chars rounds the exact binary value alike); JSON has no
+// NaN/Inf: null.
+void append_number(std::string& out, double v, int decimals = 4) noexcept {
+  if (!std::isfinite(v)) {
+    out += "null";
+    return;
+  }
+  char buf[400];  // the largest double in fixed notation with 9 decimals fits
+  const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
+  if (r.ec == std::errc{}) out.append(buf, static_cast<std::size_t>(r.ptr - buf));
   else out += "null";
 }
 
@@ -53,7 +61,7 @@ void append_json_line(const ObjectList& list, const std::string& sensor_id, doub
   append_escaped(out, sensor_id);
   appendf(out, ",\"frame\":%llu,\"stamp\":%.6f,\"latency_ms\":", static_cast<unsigned long long>(list.frame_seq),
           static_cast<double>(list.sensor_stamp_ns) * 1e-9);
-  append_number(out, latency_ms, "%.3f");
+  append_number(out, latency_ms, 3);
   out += ",\"objects\":[";
   for (std::size_t i = 0; i < list.objects.size(); ++i) {
     const TrackedObject& o = list.objects[i];
@@ -76,13 +84,15 @@ void append_json_line(const ObjectList& list, const std::string& sensor_id, doub
                   {"h_std", o.dims_std[2]},  {"age", o.age_s},         {"map_x", o.map_x},
                   {"map_y", o.map_y}};
     for (const auto& f : fields) {
-      appendf(out, ",\"%s\":", f.key);
+      out += ",\"";
+      out += f.key;
+      out += "\":";
       append_number(out, f.value);
     }
     appendf(out, ",\"points\":%u,\"lat\":", o.num_points);
-    append_number(out, o.lat, "%.9f");
+    append_number(out, o.lat, 9);
     out += ",\"lon\":";
-    append_number(out, o.lon, "%.9f");
+    append_number(out, o.lon, 9);
     out += '}';
   }
   out += "]}\n";
@@ -111,7 +121,7 @@ void append_zone_stats_json(const ZoneStats& s, const std::string& sensor_id, co
   out += ",\"zone\":";
   append_escaped(out, s.name);
   appendf(out, ",\"kind\":\"%s\",\"frame\":\"%s\",\"interval_s\":", stats_kind_name(s.kind), frame);
-  append_number(out, s.interval_s, "%.0f");
+  append_number(out, s.interval_s, 0);
   appendf(out, ",\"start\":%.6f,\"end\":%.6f,\"frames\":%u,\"occupied_frames\":%u,\"occupancy\":",
           static_cast<double>(s.start_ns) * 1e-9, static_cast<double>(s.end_ns) * 1e-9, s.frames, s.occupied_frames);
   append_number(out, s.occupancy);
@@ -119,9 +129,9 @@ void append_zone_stats_json(const ZoneStats& s, const std::string& sensor_id, co
   for (std::size_t c = 0; c < static_cast<std::size_t>(kNumClasses); ++c) {
     appendf(out, "%s\"%s\":{\"count\":%u,\"count_against\":%u,\"speed_samples\":%u,\"mean_speed\":", c ? "," : "",
             class_name(static_cast<ObjectClass>(c)), s.count[c], s.count_against[c], s.speed_samples[c]);
-    append_number(out, s.mean_speed[c], "%.3f");
+    append_number(out, s.mean_speed[c], 3);
     out += ",\"p85_speed\":";
-    append_number(out, s.p85_speed[c], "%.3f");
+    append_number(out, s.p85_speed[c], 3);
     out += '}';
   }
   out += "}}}\n";

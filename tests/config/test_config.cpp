@@ -83,6 +83,19 @@ TEST_CASE("a --set override changes a key and is validated like the file", "[con
   CHECK(error_of("", {"novalue"}) == "invalid configuration:\n  --set novalue: expected key.path=value");
 }
 
+TEST_CASE("an empty --set key= sets an empty string where the key is a string and is refused elsewhere", "[config]") {
+  const auto c = parse_config("source: {scenario: tests/scenarios/dense_scene.yaml, pcap: x.pcap}\n", "site.yaml",
+                              {"source.scenario=", "output.jsonl="});
+  CHECK(c.source.scenario.empty());
+  CHECK(c.output.jsonl.empty());
+  CHECK(c.source.pcap == "x.pcap");
+  CHECK(error_of("", {"preprocess.voxel_leaf="}) ==
+        "invalid configuration:\n  --set: preprocess.voxel_leaf: expected a number in [0.01, 2] (m), got an empty value");
+  CHECK(error_of("", {"source.loop="}) ==
+        "invalid configuration:\n  --set: source.loop: expected a boolean (true or false), got an empty value");
+  CHECK(error_of("", {"pipeline.ring_slots="}).find("expected an integer") != std::string::npos);
+}
+
 TEST_CASE("dump, flatten and hash describe the effective config", "[config]") {
   const auto a = rt::load_config("");
   const auto round_trip = parse_config(rt::dump_config(a), "dump.yaml");

@@ -8,8 +8,10 @@
 
 #include <catch2/catch.hpp>
 #include <algorithm>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <thread>
 
 #include "ingest/capture_export.hpp"
@@ -121,6 +123,106 @@ TEST_CASE("pcap: original pacing, speed factor and loop", "[ingest][pcap][data]"
     prev = p.host_time_ns;
   }
   CHECK(monotonic);  // record time keeps increasing across loops
+}
+
+namespace {
+// Byte offsets of every record of a classic pcap file (24-byte file header,
+// 16-byte record headers: ts_sec, ts_frac, caplen, len, little-endian).
+std::vector<std::size_t> pcap_record_offsets(const std::string& bytes) {
+  std::vector<std::size_t> out;
+  std::size_t at = 24;
+  while (at + 16 <= bytes.size()) {
+    std::uint32_t caplen = 0;
+    std::memcpy(&caplen, bytes.data() + at + 8, 4);
+    if (at + 16 + caplen > bytes.size()) break;
+    out.push_back(at);
+    at += 16 + caplen;
+  }
+  return out;
+}
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+void spit(const std::filesystem::path& p, const std::string& bytes) {
+  std::ofstream out(p, std::ios::binary);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+struct Replayed {
+  std::vector<std::size_t> frame_points;
+  std::int64_t damaged_at = -1;
+  std::string damage;
+};
+
+Replayed replay_frames(const std::filesystem::path& pcap, const std::filesystem::path& cal) {
+  SourceConfig c;
+  c.type = SourceType::kPcap;
+  c.family = SensorFamily::kVelodyne;
+  c.velodyne_model = "VLP16";
+  c.pcap = pcap.string();
+  c.metadata = cal.string();
+  c.replay_speed = 0;
+  c.port = 2368;
+  auto src = make_frame_source(c);
+  Replayed r;
+  Frame f;
+  for (SourceStatus st; (st = src->next(f, 100ms)) != SourceStatus::kEnd;)
+    if (st == SourceStatus::kFrame) r.frame_points.push_back(f.points.size());
+  r.damaged_at = src->counters().damaged_at_byte.load();
+  r.damage = src->damage();
+  return r;
+}
+}  // namespace
+
+TEST_CASE("pcap: a truncated or corrupted capture names the first bad record's offset, frames before it kept", "[ingest][pcap][data]") {
+  const auto dir = rt::test::shared_data() / "nebula/velodyne_vlp16";
+  RT_REQUIRE_DATA(dir);
+  const std::string whole = slurp(dir / "DERIVED_velodyne_vlp16_from_bag.pcap");
+  const auto records = pcap_record_offsets(whole);
+  REQUIRE(records.size() > 500);
+  const auto tmp = std::filesystem::temp_directory_path() / ("rt_pcap_damage_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(tmp);
+  const auto cal = dir / "VLP16.yaml";
+
+  const Replayed full = replay_frames(dir / "DERIVED_velodyne_vlp16_from_bag.pcap", cal);
+  CHECK(full.damaged_at == -1);
+  CHECK(full.damage.empty());
+  REQUIRE(full.frame_points.size() >= 3);
+
+  // The record where the damage starts: in the third revolution.
+  const std::size_t bad = records[records.size() * 3 / 4];
+  spit(tmp / "clean.pcap", whole.substr(0, bad));  // ends cleanly before that record
+  const Replayed clean = replay_frames(tmp / "clean.pcap", cal);
+  CHECK(clean.damaged_at == -1);
+  REQUIRE(clean.frame_points.size() >= 2);
+
+  // Cut off in the middle of the record's data.
+  spit(tmp / "cut.pcap", whole.substr(0, bad + 16 + 300));
+  const Replayed cut = replay_frames(tmp / "cut.pcap", cal);
+  CHECK(cut.damaged_at == static_cast<std::int64_t>(bad));
+  CHECK_THAT(cut.damage, Catch::StartsWith("byte " + std::to_string(bad) + " (record "));
+  CHECK(cut.frame_points == clean.frame_points);  // every frame before it, the same
+
+  // Cut off in the middle of the record's header.
+  spit(tmp / "cut_header.pcap", whole.substr(0, bad + 7));
+  const Replayed cut_header = replay_frames(tmp / "cut_header.pcap", cal);
+  CHECK(cut_header.damaged_at == static_cast<std::int64_t>(bad));
+  CHECK(cut_header.frame_points == clean.frame_points);
+
+  // A corrupted record header (a captured length no capture can have) in the
+  // middle of the file: the replay ends there too.
+  std::string corrupt = whole;
+  const std::uint32_t huge = 0x7FFFFFFFU;
+  std::memcpy(corrupt.data() + bad + 8, &huge, 4);
+  spit(tmp / "corrupt.pcap", corrupt);
+  const Replayed bad_header = replay_frames(tmp / "corrupt.pcap", cal);
+  CHECK(bad_header.damaged_at == static_cast<std::int64_t>(bad));
+  CHECK(bad_header.frame_points == clean.frame_points);
+  std::printf("damaged capture: %s\n", bad_header.damage.c_str());
+  std::filesystem::remove_all(tmp);
 }
 
 TEST_CASE("pcap: link-layer parsing refuses junk without reading out of bounds", "[ingest][pcap]") {

@@ -19,7 +19,7 @@ rt_warnings(rt_bench_pcl)
 
 # alloc_counter.cpp interposes malloc: benchmark executables only, never a library.
 add_executable(roadside-bench roadside_bench.cpp bench_scenarios.cpp traffic_bench.cpp alloc_counter.cpp)
-target_link_libraries(roadside-bench PRIVATE rt_bench_pcl rt_preprocess rt_track rt_traffic rt_geo rt_dds rt_config rt_ingest
+target_link_libraries(roadside-bench PRIVATE rt_bench_pcl rt_preprocess rt_track rt_traffic rt_geo rt_dds rt_config rt_ingest rt_record
                                              rt_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
 rt_warnings(roadside-bench)
 

@@ -26,6 +26,8 @@
 #include <thread>
 #include <vector>
 
+#include "record/jsonl.hpp"
+#include "record/jsonl_writer.hpp"
 #include "traffic_bench.hpp"
 #include "alloc_counter.hpp"
 #include "bench_scenarios.hpp"
@@ -140,6 +142,10 @@ struct Options {
   int domain = 79;
   bool subscriber = false;
   bool digest = false;
+  // The JSON-lines recording in the publish stage: as the daemon records
+  // (a writer thread), or formatted and written inline (--jsonl-inline).
+  std::string jsonl;
+  bool jsonl_inline = false;
 };
 
 // FNV-1a over bytes: a digest of the stages' outputs, to show that a faster
@@ -220,6 +226,12 @@ std::size_t copy_frame(const rt::Frame& src, rt::Frame& dst) noexcept {
   std::chrono::steady_clock::time_point loop_start;
   Digest dig;
   std::uint64_t fallbacks_at_start = 0;
+  std::unique_ptr<rt::JsonlWriterThread> writer;
+  std::unique_ptr<rt::JsonlRecorder> inline_recorder;
+  if (!opt.jsonl.empty() && opt.jsonl_inline) inline_recorder = std::make_unique<rt::JsonlRecorder>(opt.jsonl);
+  else if (!opt.jsonl.empty())
+    writer = std::make_unique<rt::JsonlWriterThread>(opt.jsonl, "roadside-bench", 16,
+                                                     static_cast<std::size_t>(config.tracking.max_tracks));
   for (int j = 0; j < total; ++j) {
     const bool measured = j >= opt.warmup;
     if (j == opt.warmup) {
@@ -247,7 +259,10 @@ std::size_t copy_frame(const rt::Frame& src, rt::Frame& dst) noexcept {
     list.frame_seq = work.seq;
     list.sensor_stamp_ns = work.stamp_ns;
     const std::int64_t publish_ns = realtime_now_ns();
-    pub.publish_objects(list, publish_ns, static_cast<double>(publish_ns - work.last_packet_host_ns) * 1e-6);
+    const double latency_ms = static_cast<double>(publish_ns - work.last_packet_host_ns) * 1e-6;
+    pub.publish_objects(list, publish_ns, latency_ms);
+    if (writer) writer->submit(list, latency_ms);
+    if (inline_recorder) inline_recorder->write(list, "roadside-bench", latency_ms);
     const std::int64_t done_ns = realtime_now_ns();
     const auto c4 = std::chrono::steady_clock::now();
     const std::uint64_t a4 = rt::bench::thread_allocations();
@@ -275,6 +290,11 @@ std::size_t copy_frame(const rt::Frame& src, rt::Frame& dst) noexcept {
   for (std::size_t s = 0; s < kStages; ++s) {
     r.stage[s] = summarise(stage_ms[s]);
     r.stage_allocs[s] = static_cast<double>(st_allocs[s]) / n;
+  }
+  if (writer) {
+    writer->drain();
+    std::fprintf(stderr, "recording on a writer thread: %llu lines written, the publish stage waited for the writer %llu times\n",
+                 static_cast<unsigned long long>(writer->lines()), static_cast<unsigned long long>(writer->waits()));
   }
   r.e2e = summarise(e2e);
   r.fps = n / wall_s;
@@ -729,6 +749,8 @@ int main(int argc, char** argv) {
   app.add_option("--domain", opt.domain, "DDS domain id of the publisher");
   app.add_option("--config", config_path, "daemon config file (default: the built-in defaults)");
   app.add_flag("--subscriber", opt.subscriber, "match a DDS reader in this process (the write then delivers locally)");
+  app.add_option("--jsonl", opt.jsonl, "record every object list to this JSON-lines file in the publish stage, on a writer thread as the daemon does (output.jsonl)");
+  app.add_flag("--jsonl-inline", opt.jsonl_inline, "with --jsonl: format and write each line in the publish stage itself");
   app.add_flag("--digest", opt.digest, "digest of every frame's outputs (points, tracks), to compare builds");
   app.add_flag("--scaling", scaling, "run the scaling sweeps (points 26k..300k, objects 10..200) instead of S0..S6");
   app.add_option("--json", json_path, "write the figures as JSON to this file");
@@ -786,8 +808,9 @@ int main(int argc, char** argv) {
   if (drain.joinable()) drain.join();
 
   std::printf("roadside-bench: %d frames per scenario after %d warm-up frames, median of %d runs; one thread runs every stage "
-              "in turn; RelWithDebInfo (-O2) build; %u hardware threads shared with other work; DDS %s; object lists %s\n",
+              "in turn; RelWithDebInfo (-O2) build; %u hardware threads shared with other work; JSON-lines recording %s; DDS %s; object lists %s\n",
               opt.frames, opt.warmup, opt.repeat, std::thread::hardware_concurrency(),
+              opt.jsonl.empty() ? "off" : (opt.jsonl_inline ? "inline in the publish stage" : "on a writer thread"),
               opt.subscriber ? "with a reader matched in process" : "without a matched reader",
               pub.objects_pool_off_reason().empty()
                   ? "from the serdata pool (dds_writecdr)"

@@ -29,8 +29,9 @@ struct PreprocessConfig {
   // The sensor's vertical field of view, in its own frame. Points are not cut
   // by it (the sensor has none outside); the tracker uses it, with the range
   // and horizontal limits, to tell a box end cut by the edge of the view from
-  // the object's end. Default: the paper's E1R-class node (±45°); an OS1-128
-  // is ±22.5°.
+  // the object's end. Left out of the configuration, it comes from the
+  // sensor's metadata (ingest/sensor_view.hpp); these defaults (the paper's
+  // E1R-class node, ±45°) apply to a source without metadata (PCD folders).
   double min_elevation_deg = -45.0;  // [deg]
   double max_elevation_deg = 45.0;   // [deg]
   // Vertical angle between adjacent beams (e1r: 90/127 = 0.71; OS1-128: 0.35).
@@ -56,10 +57,10 @@ struct PreprocessConfig {
   template <class V> void visit(V& v) {
     v.field("min_range", min_range, {.unit = "m", .min = 0.0, .max = 100.0, .doc = "minimum range from the sensor", .live = true});
     v.field("max_range", max_range, {.unit = "m", .min = 0.1, .max = 500.0, .doc = "maximum range from the sensor", .live = true});
-    v.field("fov_deg", fov_deg, {.unit = "deg", .min = 1.0, .max = 360.0, .doc = "horizontal field of view kept", .live = true});
-    v.field("min_elevation_deg", min_elevation_deg, {.unit = "deg", .min = -90.0, .max = 90.0, .doc = "lowest beam's elevation in the sensor frame (tells the tracker where the view ends)", .live = true});
-    v.field("max_elevation_deg", max_elevation_deg, {.unit = "deg", .min = -90.0, .max = 90.0, .doc = "highest beam's elevation in the sensor frame", .live = true});
-    v.field("beam_spacing_deg", beam_spacing_deg, {.unit = "deg", .min = 0.01, .max = 10.0, .doc = "vertical angle between adjacent beams of the sensor", .live = true});
+    v.field("fov_deg", fov_deg, {.unit = "deg", .min = 1.0, .max = 360.0, .doc = "horizontal field of view kept; left out, narrowed to the horizontal window the sensor sends when that is less (docs/sensors.md, the view)", .live = true});
+    v.field("min_elevation_deg", min_elevation_deg, {.unit = "deg", .min = -90.0, .max = 90.0, .doc = "lowest beam's elevation in the sensor frame (tells the tracker where the view ends); left out: from the sensor's metadata (docs/sensors.md, the view), the default only without metadata", .live = true});
+    v.field("max_elevation_deg", max_elevation_deg, {.unit = "deg", .min = -90.0, .max = 90.0, .doc = "highest beam's elevation in the sensor frame; left out: from the sensor's metadata", .live = true});
+    v.field("beam_spacing_deg", beam_spacing_deg, {.unit = "deg", .min = 0.01, .max = 10.0, .doc = "vertical angle between adjacent beams of the sensor; left out: the median spacing of the sensor's metadata", .live = true});
     v.field("ground_z", ground_z, {.unit = "m", .min = -5.0, .max = 5.0, .doc = "ground removal threshold p_z,min", .live = true});
     v.field("ground_fit_band", ground_fit_band, {.unit = "m", .min = 0.0, .max = 2.0, .doc = "band around the ground estimate whose points fit the ground plane (0 = flat ground z = 0)", .live = true});
     v.field("ground_fit_max_slope", ground_fit_max_slope, {.min = 0.0, .max = 1.0, .doc = "largest ground slope accepted from the plane fit", .live = true});

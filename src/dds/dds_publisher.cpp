@@ -78,13 +78,15 @@ struct DdsPublisher::RefusalLog {
   std::int64_t last_log_ns = 0;  // steady clock
   std::uint64_t unreported = 0;  // refused since the last line
   std::uint64_t total = 0;       // refused since start
+  std::atomic<dds_entity_t> writer{0};  // set by the first refusal
 };
 
-void DdsPublisher::on_reader_refused(dds_entity_t, dds_offered_incompatible_qos_status_t status, void* arg) {
+void DdsPublisher::on_reader_refused(dds_entity_t writer, dds_offered_incompatible_qos_status_t status, void* arg) {
   RefusalLog& log = *static_cast<RefusalLog*>(arg);
   const std::uint64_t refused = status.total_count_change;
   if (refused == 0 || status.last_policy_id == DDS_PARTITION_QOS_POLICY_ID) return;
-  log.owner->reader_refusals_.fetch_add(refused, std::memory_order_relaxed);
+  log.writer.store(writer, std::memory_order_relaxed);
+  log.owner->note_refused_readers(log);
   std::lock_guard<std::mutex> lock(log.mutex);
   log.unreported += refused;
   log.total += refused;
@@ -100,6 +102,71 @@ void DdsPublisher::on_reader_refused(dds_entity_t, dds_offered_incompatible_qos_
   log.unreported = 0;
 }
 
+namespace {
+
+// A reader's partitions overlap the writers' default partition ("").
+bool in_default_partition(const dds_qos_t* qos) noexcept {
+  std::uint32_t n = 0;
+  char** names = nullptr;
+  if (qos == nullptr || !dds_qget_partition(qos, &n, &names) || n == 0) return true;
+  bool found = false;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    if (names[i][0] == '\0') found = true;
+    dds_free(names[i]);
+  }
+  dds_free(names);
+  return found;
+}
+
+}  // namespace
+
+// The readers of the writer's topic (DCPSSubscription) in its partition that
+// it has not matched are the ones it refused: each is noted once by its GUID,
+// however often Cyclone reports it again.
+void DdsPublisher::note_refused_readers(RefusalLog& log) const noexcept {
+  const dds_entity_t writer = log.writer.load(std::memory_order_relaxed);
+  if (writer <= 0 || subscriptions_reader_ <= 0) return;
+  std::lock_guard<std::mutex> lock(readers_mutex_);
+  dds_instance_handle_t matched[kMaxMatchedReaders];
+  const dds_return_t n_matched = dds_get_matched_subscriptions(writer, matched, kMaxMatchedReaders);
+  if (n_matched < 0 || static_cast<std::size_t>(n_matched) > kMaxMatchedReaders) return;
+  void** samples = subscription_samples_.data();
+  std::fill(subscription_samples_.begin(), subscription_samples_.end(), nullptr);  // Cyclone lends them
+  const auto batch = subscription_samples_.size();
+  const dds_return_t n = dds_read(subscriptions_reader_, samples, subscription_infos_.data(), batch,
+                                  static_cast<std::uint32_t>(batch));
+  if (n < 0) return;
+  for (dds_return_t i = 0; i < n; ++i) {
+    const auto& info = subscription_infos_[static_cast<std::size_t>(i)];
+    const auto* ep = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
+    if (!info.valid_data || info.instance_state != DDS_IST_ALIVE || ep->topic_name == nullptr ||
+        log.topic != ep->topic_name || !in_default_partition(ep->qos))
+      continue;
+    if (std::find(matched, matched + n_matched, info.instance_handle) != matched + n_matched) continue;
+    const auto same = [&](const dds_guid_t& g) { return std::memcmp(g.v, ep->key.v, sizeof g.v) == 0; };
+    if (std::none_of(refused_readers_.begin(), refused_readers_.end(), same) &&
+        refused_readers_.size() < refused_readers_.capacity())
+      refused_readers_.push_back(ep->key);
+  }
+  (void)dds_return_loan(subscriptions_reader_, samples, n);
+}
+
+std::uint64_t DdsPublisher::reader_refusal_reports() const noexcept {
+  std::uint64_t total = 0;
+  for (const auto& log : refusal_logs_) {
+    std::lock_guard<std::mutex> lock(log->mutex);
+    total += log->total;
+  }
+  return total;
+}
+
+std::uint64_t DdsPublisher::reader_refusals() const noexcept {
+  // A reader refused before Cyclone showed it in DCPSSubscription is noted here, at the next check.
+  for (const auto& log : refusal_logs_) note_refused_readers(*log);
+  std::lock_guard<std::mutex> lock(readers_mutex_);
+  return refused_readers_.size();
+}
+
 void DdsPublisher::set_log_period(double seconds) noexcept {
   log_period_ns_.store(period_ns(seconds), std::memory_order_relaxed);
 }
@@ -108,6 +175,10 @@ DdsPublisher::DdsPublisher(const DdsConfig& config, const std::string& node_id, 
                            double log_period_s, bool traffic)
     : log_period_ns_(period_ns(log_period_s)), node_id_(node_id), objects_buf_(max_objects) {
   participant_ = create_participant(config.domain_id, config.security);
+  refused_readers_.reserve(kMaxRefusedReaders);
+  subscription_samples_.assign(kMaxKnownReaders, nullptr);
+  subscription_infos_.resize(kMaxKnownReaders);
+  subscriptions_reader_ = dds_create_reader(participant_, DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr);
   dds_entity_t objects_topic = 0;
   const auto make_writer = [&](const dds_topic_descriptor_t* desc, const std::string& name, dds_qos_t* qos,
                                dds_entity_t* topic_out = nullptr) {

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -47,14 +48,20 @@ class DdsPublisher {
   std::uint64_t objects_truncated() const noexcept { return objects_truncated_; }
   std::uint64_t write_errors() const noexcept { return write_errors_; }
 
-  // Refusals of a reader by a writer of the node for an incompatible QoS or
-  // type (DDS_OFFERED_INCOMPATIBLE_QOS_STATUS), since start. Cyclone reports a
-  // refused reader at each check of the match (several times). Each is logged
-  // as a warning naming the topic and the policy, at most once per log period
-  // and topic (the count of those not logged goes with the next line), and
-  // the diagnostics carry the count (reader_refusals). A reader in another
-  // partition is not refused (partitions separate on purpose): not counted.
-  std::uint64_t reader_refusals() const noexcept { return reader_refusals_.load(std::memory_order_relaxed); }
+  // Readers refused by a writer of the node for an incompatible QoS or type
+  // (DDS_OFFERED_INCOMPATIBLE_QOS_STATUS), since start: distinct readers, by
+  // their GUID. Cyclone reports a refused reader at each check of the match;
+  // each such reader counts once. They are the readers of the writer's topic
+  // (DCPSSubscription) in its partition that the writer did not match. Each
+  // report is logged as a warning naming the topic and the policy, at most
+  // once per log period and topic (the refusals not logged go with the next
+  // line), and the diagnostics carry the count (reader_refusals). A reader in
+  // another partition is not refused (partitions separate on purpose): not
+  // counted. At most kMaxRefusedReaders are told apart.
+  std::uint64_t reader_refusals() const noexcept;
+  static constexpr std::size_t kMaxRefusedReaders = 1024;
+  // Cyclone's reports of refusals behind that count (one reader, one or more reports).
+  std::uint64_t reader_refusal_reports() const noexcept;
   void set_log_period(double seconds) noexcept;
 
   // Object lists are written from a pool of reused serdatas (serdata_pool.hpp):
@@ -72,11 +79,18 @@ class DdsPublisher {
  private:
   struct RefusalLog;
   static void on_reader_refused(dds_entity_t writer, dds_offered_incompatible_qos_status_t status, void* arg);
+  void note_refused_readers(RefusalLog& log) const noexcept;
+  static constexpr std::size_t kMaxMatchedReaders = 256;
+  static constexpr std::size_t kMaxKnownReaders = 512;  // DCPSSubscription samples looked at
 
   dds_entity_t participant_ = 0;
   // One per writer, the listener's argument; outlives the writers (deleted with the participant).
   std::vector<std::unique_ptr<RefusalLog>> refusal_logs_;
-  std::atomic<std::uint64_t> reader_refusals_{0};
+  dds_entity_t subscriptions_reader_ = 0;  // DCPSSubscription: the readers this participant knows
+  mutable std::mutex readers_mutex_;
+  mutable std::vector<dds_guid_t> refused_readers_;  // reserved at kMaxRefusedReaders
+  mutable std::vector<void*> subscription_samples_;  // kMaxKnownReaders, lent by Cyclone
+  mutable std::vector<dds_sample_info_t> subscription_infos_;
   std::atomic<std::int64_t> log_period_ns_;
   dds_entity_t objects_writer_ = 0;
   dds_entity_t diagnostics_writer_ = 0;

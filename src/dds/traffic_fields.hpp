@@ -37,6 +37,15 @@ template <class Plain, class Idl, class F> void zone_stats_fields(Plain& s, Idl&
     f(s.mean_speed[c], d.mean_speed[c]);
     f(s.p85_speed[c], d.p85_speed[c]);
   }
+  f(s.queue_mean_m, d.queue_mean_m);
+  f(s.queue_max_m, d.queue_max_m);
+  f(s.queue_mean_vehicles, d.queue_mean_vehicles);
+  f(s.queue_max_vehicles, d.queue_max_vehicles);
+  f(s.headways, d.headways);
+  f(s.headway_mean_s, d.headway_mean_s);
+  f(s.headway_min_s, d.headway_min_s);
+  f(s.gap_mean_s, d.gap_mean_s);
+  f(s.gap_min_s, d.gap_min_s);
 }
 
 // The two directions of a field.

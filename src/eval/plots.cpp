@@ -346,6 +346,93 @@ std::vector<std::string> write_plots(const std::string& dir, const std::vector<T
   return files;
 }
 
+namespace {
+
+// Zones tinted by kind, lines with their counted direction, a label each
+// (name and counts); events as crosses with their value; approaches listed
+// top left.
+template <class Proj>
+void draw_traffic(cairo_t* cr, Proj P, const TrafficTimeline& tl, std::size_t frame, double stamp) {
+  const std::vector<std::string>* labels = frame < tl.labels.size() ? &tl.labels[frame] : nullptr;
+  auto label_of = [&](std::size_t i) { return labels != nullptr && i < labels->size() ? (*labels)[i] : tl.zones[i].name; };
+  cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+  cairo_set_font_size(cr, 11);
+  double legend_y = 66;
+  for (std::size_t i = 0; i < tl.zones.size(); ++i) {
+    const TrafficZoneView& z = tl.zones[i];
+    const std::string text = label_of(i);
+    if (z.kind == "approach") {
+      cairo_set_source_rgb(cr, 0.25, 0.25, 0.45);
+      cairo_move_to(cr, 90, legend_y);
+      cairo_show_text(cr, text.c_str());
+      legend_y += 14;
+      continue;
+    }
+    if (z.vertices.size() < 2) continue;
+    double cx = 0.0, cy = 0.0;
+    for (std::size_t k = 0; k < z.vertices.size(); ++k) {
+      auto [px, py] = P(z.vertices[k][0], z.vertices[k][1]);
+      if (k == 0) cairo_move_to(cr, px, py);
+      else cairo_line_to(cr, px, py);
+      cx += z.vertices[k][0];
+      cy += z.vertices[k][1];
+    }
+    cx /= static_cast<double>(z.vertices.size());
+    cy /= static_cast<double>(z.vertices.size());
+    if (z.kind == "line") {
+      cairo_set_source_rgb(cr, 0.1, 0.3, 0.85);
+      cairo_set_line_width(cr, 3);
+      cairo_stroke(cr);
+    } else {
+      cairo_close_path(cr);
+      if (z.kind == "crosswalk") cairo_set_source_rgba(cr, 0.9, 0.9, 0.2, 0.25);
+      else if (z.kind == "stop_area") cairo_set_source_rgba(cr, 0.9, 0.3, 0.1, 0.15);
+      else if (z.kind == "carriageway") cairo_set_source_rgba(cr, 0.5, 0.5, 0.5, 0.10);
+      else cairo_set_source_rgba(cr, 0.2, 0.4, 0.9, 0.10);
+      cairo_fill_preserve(cr);
+      cairo_set_source_rgba(cr, 0.2, 0.3, 0.6, 0.6);
+      cairo_set_line_width(cr, 1);
+      cairo_stroke(cr);
+    }
+    if (z.directed) {  // the direction of travel, 1.5 m
+      const double hx = std::cos(z.heading), hy = std::sin(z.heading);
+      auto [tx, ty] = P(cx - 0.75 * hx, cy - 0.75 * hy);
+      auto [ex, ey] = P(cx + 0.75 * hx, cy + 0.75 * hy);
+      cairo_set_source_rgb(cr, 0.1, 0.3, 0.85);
+      cairo_set_line_width(cr, 1.5);
+      cairo_move_to(cr, tx, ty);
+      cairo_line_to(cr, ex, ey);
+      cairo_stroke(cr);
+      const double a = std::atan2(ey - ty, ex - tx);
+      cairo_move_to(cr, ex, ey);
+      cairo_line_to(cr, ex - 7 * std::cos(a - 0.45), ey - 7 * std::sin(a - 0.45));
+      cairo_line_to(cr, ex - 7 * std::cos(a + 0.45), ey - 7 * std::sin(a + 0.45));
+      cairo_close_path(cr);
+      cairo_fill(cr);
+    }
+    auto [lx, ly] = P(cx, cy);
+    cairo_set_source_rgb(cr, 0.1, 0.2, 0.5);
+    cairo_move_to(cr, lx + 6, ly + (z.kind == "line" ? -6 : 12));
+    cairo_show_text(cr, text.c_str());
+  }
+  for (const TrafficEventView& e : tl.events) {
+    if (e.t > stamp + 1e-6) continue;
+    const double alpha = stamp - e.t <= 3.0 ? 1.0 : 0.35;
+    auto [px, py] = P(e.x, e.y);
+    cairo_set_source_rgba(cr, 0.85, 0.05, 0.05, alpha);
+    cairo_set_line_width(cr, 2.5);
+    cairo_move_to(cr, px - 7, py - 7);
+    cairo_line_to(cr, px + 7, py + 7);
+    cairo_move_to(cr, px + 7, py - 7);
+    cairo_line_to(cr, px - 7, py + 7);
+    cairo_stroke(cr);
+    cairo_move_to(cr, px + 9, py + 4);
+    cairo_show_text(cr, e.label.c_str());
+  }
+}
+
+}  // namespace
+
 void draw_frame_png(const std::string& path, const FrameView& v, int width_px) {
   double x0 = v.x_min, x1 = v.x_max, y0 = v.y_min, y1 = v.y_max;
   // Base frame seen from above with +x up the page and +y to the left, as a
@@ -419,6 +506,7 @@ void draw_frame_png(const std::string& path, const FrameView& v, int width_px) {
     }
     cairo_fill(cr);
   }
+  if (v.traffic != nullptr) draw_traffic(cr, P, *v.traffic, v.traffic_frame, v.stamp);
   auto box = [&](double x, double y, double l, double w, double yaw) {
     const double cs = std::cos(yaw), sn = std::sin(yaw);
     const double cx[4] = {l / 2, l / 2, -l / 2, -l / 2}, cy[4] = {w / 2, -w / 2, -w / 2, w / 2};

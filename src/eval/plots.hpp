@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "eval/metrics.hpp"
+#include "eval/traffic_view.hpp"
 
 namespace rt::eval {
 
@@ -32,6 +33,11 @@ struct FrameView {
   double fov_deg = 120, range_m = 30;                       // the sensor's wedge, drawn faintly
   std::string title;
   std::vector<LaneView> lanes;  // drawn under the points, with an arrow each
+  // The traffic stage's zones, their counts after frame traffic_frame and the
+  // events found up to it (the last 3 s of them strong), over the points.
+  const TrafficTimeline* traffic = nullptr;
+  std::size_t traffic_frame = 0;
+  double stamp = 0.0;  // [s] the frame's sensor time (for the events)
 };
 // One frame from above: points, truth boxes (dashed), track boxes with ids and velocity arrows.
 void draw_frame_png(const std::string& path, const FrameView& view, int width_px = 1000);

@@ -48,6 +48,39 @@ function box(x, y, l, w, yaw) {
   const a = P(x, y), b = P(x + c * l / 2, y + s * l / 2);
   ctx.beginPath(); ctx.moveTo(a[0], a[1]); ctx.lineTo(b[0], b[1]); ctx.stroke();
 }
+// The traffic stage's zones (tinted by kind), lines, labels with the counts
+// after this frame, approaches top left, events up to this frame (the last 3 s strong).
+const ZFILL = {lane: "rgba(50,100,230,0.10)", stop_area: "rgba(230,80,20,0.15)", crosswalk: "rgba(230,230,50,0.25)", carriageway: "rgba(128,128,128,0.10)"};
+function drawTraffic(f) {
+  let ly = 18;
+  ctx.font = "11px sans-serif";
+  D.zones.forEach((z, i) => {
+    const text = f.z && f.z[i] !== undefined ? f.z[i] : "";
+    if (z.k === "approach") { ctx.fillStyle = "#446"; ctx.fillText(text, 8, ly); ly += 14; return; }
+    if (z.v.length < 2) return;
+    ctx.beginPath();
+    let cx = 0, cy = 0;
+    z.v.forEach((p, k) => { const q = P(p[0], p[1]); if (k) ctx.lineTo(q[0], q[1]); else ctx.moveTo(q[0], q[1]); cx += p[0]; cy += p[1]; });
+    cx /= z.v.length; cy /= z.v.length;
+    if (z.k === "line") { ctx.strokeStyle = "#1a4dd9"; ctx.lineWidth = 3; ctx.stroke(); }
+    else { ctx.closePath(); ctx.fillStyle = ZFILL[z.k] || ZFILL.lane; ctx.fill(); ctx.strokeStyle = "rgba(50,80,150,0.6)"; ctx.lineWidth = 1; ctx.stroke(); }
+    if (z.d) {
+      const a = P(cx - 0.75 * Math.cos(z.h), cy - 0.75 * Math.sin(z.h)), b = P(cx + 0.75 * Math.cos(z.h), cy + 0.75 * Math.sin(z.h));
+      ctx.strokeStyle = "#1a4dd9"; ctx.lineWidth = 1.5; ctx.beginPath(); ctx.moveTo(a[0], a[1]); ctx.lineTo(b[0], b[1]); ctx.stroke();
+      ctx.beginPath(); ctx.arc(b[0], b[1], 2.5, 0, 2 * Math.PI); ctx.fillStyle = "#1a4dd9"; ctx.fill();
+    }
+    const c = P(cx, cy);
+    ctx.fillStyle = "#1a2a80"; ctx.fillText(text, c[0] + 6, c[1] + (z.k === "line" ? -6 : 12));
+  });
+  for (const e of D.events) {
+    if (e.t > f.s + 1e-6) continue;
+    const q = P(e.x, e.y);
+    ctx.strokeStyle = ctx.fillStyle = f.s - e.t <= 3 ? "rgba(220,10,10,1)" : "rgba(220,10,10,0.35)";
+    ctx.lineWidth = 2.5; ctx.beginPath();
+    ctx.moveTo(q[0] - 7, q[1] - 7); ctx.lineTo(q[0] + 7, q[1] + 7); ctx.moveTo(q[0] + 7, q[1] - 7); ctx.lineTo(q[0] - 7, q[1] + 7); ctx.stroke();
+    ctx.fillText(e.l, q[0] + 9, q[1] + 4);
+  }
+}
 function draw(i) {
   const f = D.frames[i];
   ctx.clearRect(0, 0, cv.width, cv.height);
@@ -55,6 +88,7 @@ function draw(i) {
   let o = P(0, 0); ctx.moveTo(o[0], o[1]);
   for (let k = 0; k <= 60; k++) { const a = -Math.PI / 3 + k * (2 * Math.PI / 3) / 60; const q = P(30 * Math.cos(a), 30 * Math.sin(a)); ctx.lineTo(q[0], q[1]); }
   ctx.closePath(); ctx.stroke();
+  if (D.zones) drawTraffic(f);
   if (f.g) {
     ctx.setLineDash([5, 4]); ctx.strokeStyle = "#2a2"; ctx.lineWidth = 1.5;
     for (const g of f.g) box(g[2], g[3], g[4], g[5], g[6]);
@@ -101,7 +135,7 @@ void replace(std::string& s, const std::string& key, const std::string& value) {
 }  // namespace
 
 std::string recording_html(const std::vector<TrackFrame>& tracks, const std::vector<TruthFrame>& truth,
-                           const std::string& title) {
+                           const std::string& title, const TrafficTimeline* traffic) {
   using nlohmann::json;
   json frames = json::array();
   std::size_t j = 0;
@@ -124,9 +158,22 @@ std::string recording_html(const std::vector<TrackFrame>& tracks, const std::vec
         o["g"] = std::move(g);
       }
     }
+    if (traffic != nullptr && frames.size() < traffic->labels.size()) o["z"] = traffic->labels[frames.size()];
     frames.push_back(std::move(o));
   }
   json data{{"frames", frames}, {"period_ms", static_cast<int>(std::lround(period * 1000))}};
+  if (traffic != nullptr) {
+    json zones = json::array(), events = json::array();
+    for (const TrafficZoneView& z : traffic->zones) {
+      json v = json::array();
+      for (const auto& p : z.vertices) v.push_back({r2(p[0]), r2(p[1])});
+      zones.push_back({{"k", z.kind}, {"v", v}, {"h", r2(z.heading)}, {"d", z.directed}});
+    }
+    for (const TrafficEventView& e : traffic->events)
+      events.push_back({{"t", e.t}, {"x", r2(e.x)}, {"y", r2(e.y)}, {"l", e.label}});
+    data["zones"] = std::move(zones);
+    data["events"] = std::move(events);
+  }
   std::string dump = data.dump();
   // "</" cannot appear inside a script element.
   replace(dump, "</", "<\\/");

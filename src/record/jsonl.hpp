@@ -25,7 +25,9 @@ void append_json_line(const ObjectList& list, const std::string& sensor_id, doub
 // The traffic recording (docs/traffic.md), one line per closed interval of a
 // zone and one per event:
 //   {"zone_stats": {"sensor_id", "zone", "kind", "frame", "interval_s", "start", "end",
-//                   "frames", "occupied_frames", "occupancy",
+//                   "frames", "occupied_frames", "occupancy", "queue_mean_m", "queue_max_m",
+//                   "queue_mean_vehicles", "queue_max_vehicles", "headways", "headway_mean_s",
+//                   "headway_min_s", "gap_mean_s", "gap_min_s",
 //                   "classes": {"<class>": {"count", "count_against", "speed_samples",
 //                                           "mean_speed", "p85_speed"}, ...}}}
 //   {"event": {"sensor_id", "seq", "kind", "stamp", "zone", "frame", "x", "y", "value",

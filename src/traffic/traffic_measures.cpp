@@ -1,6 +1,7 @@
 #include "traffic/traffic_measures.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numbers>
 
@@ -61,6 +62,10 @@ struct TrafficMeasures::Track {
   bool wrong_reported = false;
   std::int64_t ped_since_ns = 0;
   bool ped_reported = false;
+  // TTC: the box as up to three circles along its length (this frame's).
+  std::array<std::array<double, 2>, 3> circles{};
+  double radius = 0.0;
+  int n_circles = 1;
 
   TrackSnapshot snapshot(std::int64_t now) const noexcept {
     return {id, object_class, x, y, vx, vy, yaw, length, width, now};
@@ -106,8 +111,19 @@ TrafficMeasures::TrafficMeasures(const TrafficConfig& config) : config_(config) 
     if (o >= 0) origin_mask_ |= std::uint64_t{1} << o;
   }
 
+  for (std::size_t z = 0; z < n_zones_; ++z) {
+    const TrafficZone& zone = config_.zones[z];
+    double front = -1e300;
+    for (const auto& p : zone.vertices) front = std::max(front, p[0] * zone_dir_[z][0] + p[1] * zone_dir_[z][1]);
+    zone_front_.push_back(front);
+    if (zone.kind == TrafficZone::Kind::kStopArea || (zone.kind == TrafficZone::Kind::kLane && zone.directed))
+      queue_mask_ |= std::uint64_t{1} << z;
+  }
+  line_last_.assign(n_lines_, LineLast{});
+
   const std::size_t max_tracks = static_cast<std::size_t>(std::max(config_.max_tracks, 1));
   tracks_.reserve(max_tracks);
+  queue_scratch_.reserve(4 * max_tracks);
   std::size_t cap = 1;
   while (cap < 2 * max_tracks) cap <<= 1;
   index_.assign(cap, -1);
@@ -158,6 +174,11 @@ TrafficMeasures::TrafficMeasures(const TrafficConfig& config) : config_(config) 
 }
 
 TrafficMeasures::~TrafficMeasures() = default;
+
+const std::vector<ZoneStats>& TrafficMeasures::open_stats(std::size_t i) const noexcept {
+  static const std::vector<ZoneStats> none;
+  return i < bins_.size() && bins_[i].open ? bins_[i].stats : none;
+}
 
 int TrafficMeasures::zone_at(double x, double y) const noexcept {
   for (std::size_t z = 0; z < n_zones_; ++z) {
@@ -269,6 +290,14 @@ void TrafficMeasures::close_bin(std::size_t i, std::int64_t end_ns) {
     ZoneStats& s = b.stats[st];
     s.end_ns = end_ns;
     s.occupancy = s.frames > 0 ? static_cast<double>(s.occupied_frames) / s.frames : 0.0;
+    if (s.frames > 0) {  // sums until the interval closes
+      s.queue_mean_m /= s.frames;
+      s.queue_mean_vehicles /= s.frames;
+    }
+    if (s.headways > 0) {
+      s.headway_mean_s /= s.headways;
+      s.gap_mean_s /= s.headways;
+    }
     for (std::size_t c = 0; c < static_cast<std::size_t>(kNumClasses); ++c) {
       const std::size_t n = s.speed_samples[c];
       if (n == 0) continue;
@@ -290,8 +319,87 @@ void TrafficMeasures::close_bin(std::size_t i, std::int64_t end_ns) {
     s.speed_samples = {};
     s.mean_speed = {};
     s.p85_speed = {};
+    s.queue_mean_m = s.queue_max_m = s.queue_mean_vehicles = 0.0;
+    s.queue_max_vehicles = 0;
+    s.headways = 0;
+    s.headway_mean_s = s.headway_min_s = s.gap_mean_s = s.gap_min_s = 0.0;
   }
   b.open = false;
+}
+
+// A vehicle counted on a line: when its centre crossed (between the last
+// frame and this one, linearly), its front and rear a half length before and
+// after; the headway and gap to the vehicle counted before it.
+void TrafficMeasures::count_crossing(std::size_t l, const Track& t, double px, double py, std::int64_t now) {
+  const CountLine& line = config_.lines[l];
+  const double nx = -(line.to[1] - line.from[1]), ny = line.to[0] - line.from[0];
+  const double d0 = (px - line.from[0]) * nx + (py - line.from[1]) * ny;
+  const double d1 = (t.x - line.from[0]) * nx + (t.y - line.from[1]) * ny;
+  const double f = d0 != d1 ? std::clamp(d0 / (d0 - d1), 0.0, 1.0) : 1.0;
+  const double centre_ns = static_cast<double>(last_ns_) + f * static_cast<double>(now - last_ns_);
+  const double half_ns = t.speed > 0.1 ? 0.5 * t.length / t.speed * 1e9 : 0.0;
+  const auto front_ns = static_cast<std::int64_t>(centre_ns - half_ns);
+  const auto rear_ns = static_cast<std::int64_t>(centre_ns + half_ns);
+  LineLast& last = line_last_[l];
+  if (last.valid) {
+    const double headway = static_cast<double>(front_ns - last.front_ns) * 1e-9;
+    const double gap = static_cast<double>(front_ns - last.rear_ns) * 1e-9;
+    for (Bin& b : bins_) {
+      ZoneStats& s = b.stats[l];
+      s.headway_min_s = s.headways == 0 ? headway : std::min(s.headway_min_s, headway);
+      s.gap_min_s = s.headways == 0 ? gap : std::min(s.gap_min_s, gap);
+      s.headway_mean_s += headway;
+      s.gap_mean_s += gap;
+      ++s.headways;
+    }
+  }
+  last = {true, front_ns, rear_ns};
+}
+
+// The queue of each stop area and directed lane: its vehicles slower than
+// queue_speed, from the zone's front edge back, as long as the space from the
+// edge (then from a queued vehicle's rear) to the next front is at most queue_gap.
+void TrafficMeasures::measure_queues() {
+  if (queue_mask_ == 0) return;
+  queue_scratch_.clear();
+  for (const Track& t : tracks_) {
+    std::uint64_t zones = t.inside & queue_mask_;
+    if (zones == 0 || !is_vehicle(t.object_class) || t.speed >= config_.queue_speed) continue;
+    while (zones != 0 && queue_scratch_.size() < queue_scratch_.capacity()) {
+      const auto z = static_cast<std::size_t>(std::countr_zero(zones));
+      zones &= zones - 1;
+      const double along = t.x * zone_dir_[z][0] + t.y * zone_dir_[z][1];
+      // The box's extent along the lane.
+      const double dyaw = t.yaw - std::atan2(zone_dir_[z][1], zone_dir_[z][0]);
+      const double half = 0.5 * (std::abs(std::cos(dyaw)) * t.length + std::abs(std::sin(dyaw)) * t.width);
+      queue_scratch_.push_back({static_cast<std::uint32_t>(z), along + half, along - half});
+    }
+  }
+  std::sort(queue_scratch_.begin(), queue_scratch_.end(), [](const QueueEntry& a, const QueueEntry& b) {
+    return a.zone != b.zone ? a.zone < b.zone : a.front > b.front;
+  });
+  for (std::size_t i = 0; i < queue_scratch_.size();) {
+    const std::uint32_t z = queue_scratch_[i].zone;
+    double edge = zone_front_[z];
+    std::uint32_t n = 0;
+    for (; i < queue_scratch_.size() && queue_scratch_[i].zone == z; ++i) {
+      if (edge - queue_scratch_[i].front > config_.queue_gap) {
+        while (i < queue_scratch_.size() && queue_scratch_[i].zone == z) ++i;
+        break;
+      }
+      edge = std::min(edge, queue_scratch_[i].rear);
+      ++n;
+    }
+    if (n == 0) continue;
+    const double metres = zone_front_[z] - edge;
+    for (Bin& b : bins_) {
+      ZoneStats& s = b.stats[n_lines_ + z];
+      s.queue_mean_m += metres;
+      s.queue_mean_vehicles += n;
+      s.queue_max_m = std::max(s.queue_max_m, metres);
+      s.queue_max_vehicles = std::max(s.queue_max_vehicles, n);
+    }
+  }
 }
 
 void TrafficMeasures::update_track(Track& t, const TrackedObject& o, std::int64_t now) {
@@ -308,7 +416,7 @@ void TrafficMeasures::update_track(Track& t, const TrackedObject& o, std::int64_
   const double px = t.x, py = t.y;
   const bool had_prev = t.has_prev;
   t.x = x; t.y = y; t.vx = vx; t.vy = vy; t.yaw = yaw;
-  t.speed = std::hypot(vx, vy);
+  t.speed = std::sqrt(vx * vx + vy * vy);
   t.length = o.dims[0];
   t.width = o.dims[1];
   t.object_class = o.object_class;
@@ -331,6 +439,7 @@ void TrafficMeasures::update_track(Track& t, const TrackedObject& o, std::int64_
         t.counted_with |= bit;
         for (Bin& b : bins_) ++b.stats[l].count[ci];
         add_speed_sample(l, t.object_class, t.speed);
+        if (is_vehicle(t.object_class)) count_crossing(l, t, px, py, now);
       } else if (!with && (t.counted_against & bit) == 0) {
         t.counted_against |= bit;
         for (Bin& b : bins_) ++b.stats[l].count_against[ci];
@@ -494,6 +603,19 @@ void TrafficMeasures::pet_cells(Track& t, std::int64_t now, double dt) {
 // three circles along its length (radius: the half diagonal of its third).
 void TrafficMeasures::ttc_pairs(std::int64_t now) {
   const double horizon = config_.ttc_threshold_s;
+  // Each track's circles, once per frame.
+  for (Track& t : tracks_) {
+    const double w = std::max(t.width, 0.1), l = std::max(t.length, w);
+    const int k = std::clamp(static_cast<int>(std::ceil(l / w - 1e-9)), 1, 3);
+    const double seg = l / k;
+    t.radius = 0.5 * std::sqrt(seg * seg + w * w);
+    t.n_circles = k;
+    const double cs = std::cos(t.yaw), sn = std::sin(t.yaw);
+    for (int m = 0; m < k; ++m) {
+      const double off = (m + 0.5) * seg - 0.5 * l;
+      t.circles[static_cast<std::size_t>(m)] = {t.x + cs * off, t.y + sn * off};
+    }
+  }
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     const Track& a = tracks_[i];
     for (std::size_t j = i + 1; j < tracks_.size(); ++j) {
@@ -506,22 +628,10 @@ void TrafficMeasures::ttc_pairs(std::int64_t now) {
       const double rvx = b.vx - a.vx, rvy = b.vy - a.vy;
       const double qa = rvx * rvx + rvy * rvy;
       if (qa < 1e-6) continue;
-      auto circles = [](const Track& t, std::array<std::array<double, 2>, 3>& c, double& r) {
-        const double w = std::max(t.width, 0.1), l = std::max(t.length, w);
-        const int k = std::clamp(static_cast<int>(std::ceil(l / w - 1e-9)), 1, 3);
-        const double seg = l / k;
-        r = std::hypot(0.5 * seg, 0.5 * w);
-        const double cs = std::cos(t.yaw), sn = std::sin(t.yaw);
-        for (int m = 0; m < k; ++m) {
-          const double off = (m + 0.5) * seg - 0.5 * l;
-          c[static_cast<std::size_t>(m)] = {t.x + cs * off, t.y + sn * off};
-        }
-        return k;
-      };
-      std::array<std::array<double, 2>, 3> ca{}, cb{};
-      double ra = 0.0, rb = 0.0;
-      const int ka = circles(a, ca, ra), kb = circles(b, cb, rb);
-      const double r = ra + rb;
+      const auto& ca = a.circles;
+      const auto& cb = b.circles;
+      const int ka = a.n_circles, kb = b.n_circles;
+      const double r = a.radius + b.radius;
       double best = horizon;
       bool overlapping = false, found = false;
       for (int m = 0; m < ka && !overlapping; ++m) {
@@ -571,6 +681,7 @@ void TrafficMeasures::step(const ObjectList& list) {
     tracks_.clear();
     rebuild_index();
     std::fill(grid_.begin(), grid_.end(), Cell{});
+    std::fill(line_last_.begin(), line_last_.end(), LineLast{});
   }
   const double dt = last_ns_ != 0 && now > last_ns_ ? std::min(1.0, static_cast<double>(now - last_ns_) * 1e-9) : 0.1;
   roll_bins(now);
@@ -612,6 +723,7 @@ void TrafficMeasures::step(const ObjectList& list) {
     removed = true;
   }
   if (removed) rebuild_index();
+  measure_queues();
   ttc_pairs(now);
   last_ns_ = now;
 }

@@ -5,6 +5,8 @@
 //   turning movements per approach   a track's first origin zone -> the destination it enters
 //   speeds per zone and class        mean and 85th percentile over the interval
 //   occupancy per zone               share of frames with a track's centre inside
+//   queues per stop area and lane    stopped vehicles from the front edge back [m, vehicles]
+//   headways and gaps per line       between successive vehicles counted [s]
 //   events, the frame they are found wrong way, pedestrian on the carriageway, PET, TTC
 //
 // Fed once per frame on the tracking thread. Everything is reserved in the
@@ -44,6 +46,19 @@ struct ZoneStats {
   std::array<std::uint32_t, kNumClasses> speed_samples{};
   std::array<double, kNumClasses> mean_speed{};
   std::array<double, kNumClasses> p85_speed{};
+  // Stop areas and directed lanes: the queue from the zone's front edge back,
+  // averaged over the interval's frames and at its longest.
+  double queue_mean_m = 0.0;
+  double queue_max_m = 0.0;
+  double queue_mean_vehicles = 0.0;
+  std::uint32_t queue_max_vehicles = 0;
+  // Lines: successive vehicles counted in the line's direction. Headway: front
+  // crossing to front crossing; gap: the first one's rear to the next one's front [s].
+  std::uint32_t headways = 0;
+  double headway_mean_s = 0.0;
+  double headway_min_s = 0.0;
+  double gap_mean_s = 0.0;
+  double gap_min_s = 0.0;
 };
 
 enum class EventKind : std::uint8_t { kPet = 0, kTtc = 1, kWrongWay = 2, kPedestrianOnCarriageway = 3 };
@@ -98,6 +113,10 @@ class TrafficMeasures {
   const std::vector<ZoneStats>& stats() const noexcept { return stats_out_; }
   const std::vector<TrafficEvent>& events() const noexcept { return events_out_; }
   const TrafficStepStats& step_stats() const noexcept { return step_stats_; }
+  // The open interval of intervals_s[i] so far: its counts (count,
+  // count_against, frames, occupied_frames) are up to date; its means are not
+  // taken yet. Empty before the first step.
+  const std::vector<ZoneStats>& open_stats(std::size_t i) const noexcept;
   const TrafficConfig& config() const noexcept { return config_; }
 
   static constexpr std::size_t kMaxEventsPerFrame = 256;
@@ -130,6 +149,8 @@ class TrafficMeasures {
   bool seen_pair(std::uint32_t a, std::uint32_t b, EventKind kind, std::int64_t now);
   void emit(const TrafficEvent& e);
   void emit_single(EventKind kind, const Track& t, int zone, double value, std::int64_t now);
+  void count_crossing(std::size_t line, const Track& t, double px, double py, std::int64_t now);
+  void measure_queues();
   void roll_bins(std::int64_t now);
   void close_bin(std::size_t interval, std::int64_t end_ns);
   int zone_at(double x, double y) const noexcept;
@@ -141,6 +162,18 @@ class TrafficMeasures {
   std::vector<std::array<double, 4>> zone_box_;
   std::vector<std::array<double, 2>> line_dir_;
   std::vector<std::array<int, 2>> approach_ends_;  // origin, destination zone
+  std::uint64_t queue_mask_ = 0;             // zones with a queue (stop areas, directed lanes)
+  std::vector<double> zone_front_;           // per zone: its front edge along its heading [m]
+  struct QueueEntry {
+    std::uint32_t zone = 0;
+    double front = 0.0, rear = 0.0;  // along the zone's heading [m]
+  };
+  std::vector<QueueEntry> queue_scratch_;    // capacity 4 max_tracks
+  struct LineLast {
+    bool valid = false;
+    std::int64_t front_ns = 0, rear_ns = 0;  // the last counted vehicle's crossings
+  };
+  std::vector<LineLast> line_last_;
   std::uint64_t origin_mask_ = 0;  // zones that are some approach's origin
 
   std::vector<Track> tracks_;            // capacity max_tracks

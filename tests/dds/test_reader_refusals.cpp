@@ -5,6 +5,8 @@
 #include <dds/dds.h>
 
 #include <chrono>
+#include <cstdio>
+#include <csignal>
 #include <cstdlib>
 #include <string>
 #include <thread>
@@ -69,8 +71,66 @@ TEST_CASE("dds: a reader asking for more than the writer offers is a counted ref
     CHECK_FALSE(durable.matched());
     // The other partition's reader met the writer too (its own status says so), and is not counted.
     REQUIRE(eventually([&] { return other_partition.refused() > 0; }));
-    CHECK(pub.reader_refusals() == durable.refused());
+    CHECK(pub.reader_refusals() == 1);
+    CHECK(pub.reader_refusal_reports() >= 1);
   }
+}
+
+TEST_CASE("dds: the diagnostics' reader_refusals counts distinct refused readers, not Cyclone's reports",
+          "[dds][refusals]") {
+  const rt::DdsConfig cfg = loopback_config(43);
+  rt::DdsPublisher pub(cfg, "distinct-node", 4);
+  const auto durable = [](dds_qos_t* q) { dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL); };
+  const Reader first(cfg, durable);
+  const Reader second(cfg, durable);
+  REQUIRE(first.reader > 0);
+  REQUIRE(second.reader > 0);
+  REQUIRE(eventually([&] { return first.refused() > 0 && second.refused() > 0; }));
+  REQUIRE(eventually([&] { return pub.reader_refusals() == 2; }));
+  const Reader matching(cfg, [](dds_qos_t*) {});
+  REQUIRE(eventually([&] { return matching.matched(); }));
+  CHECK(pub.reader_refusals() == 2);
+  CHECK_FALSE(first.matched());
+  CHECK_FALSE(second.matched());
+}
+
+// The reader's process stops for longer than its lease: the node drops it,
+// rediscovers it (the same GUID) when it continues, and Cyclone reports the
+// refusal again. Still one refused reader.
+TEST_CASE("dds: a refused reader rediscovered after its lease expired is still one refused reader",
+          "[dds][refusals]") {
+  const rt::DdsConfig cfg = loopback_config(44);
+  rt::DdsPublisher pub(cfg, "retry-node", 4);
+  auto env = rt::test::loopback_dds_env();
+  env["CYCLONEDDS_URI"] += ",<Discovery><LeaseDuration>1 s</LeaseDuration></Discovery>";
+  // tests/dds/refused_reader.cpp: a transient-local reader of the object lists, on a lease of 1 s.
+  rt::test::Child child({rt::test::binary("tests/dds/refused_reader"), std::to_string(cfg.domain_id), cfg.objects_topic}, env);
+  REQUIRE(child.wait_for_line("refused", std::chrono::seconds(30)));
+  REQUIRE(eventually([&] { return pub.reader_refusals() == 1; }));
+  REQUIRE(pub.reader_refusal_reports() == 1);
+  // The node's view of the child's participant: gone after the lease, back after SIGCONT.
+  const dds_entity_t participants = dds_create_reader(
+      dds_create_participant(static_cast<dds_domainid_t>(cfg.domain_id), nullptr, nullptr), DDS_BUILTIN_TOPIC_DCPSPARTICIPANT,
+      nullptr, nullptr);
+  REQUIRE(participants > 0);
+  const auto alive = [&] {
+    void* samples[16] = {};
+    dds_sample_info_t infos[16];
+    const dds_return_t n = dds_read(participants, samples, infos, 16, 16);
+    int count = 0;
+    for (dds_return_t i = 0; i < n; ++i) count += infos[i].valid_data && infos[i].instance_state == DDS_IST_ALIVE ? 1 : 0;
+    if (n > 0) dds_return_loan(participants, samples, n);
+    return count;
+  };
+  const int with_child = alive();
+  REQUIRE(kill(child.pid(), SIGSTOP) == 0);
+  const bool dropped = eventually([&] { return alive() < with_child; }, 15000);
+  REQUIRE(kill(child.pid(), SIGCONT) == 0);
+  REQUIRE(dropped);
+  REQUIRE(eventually([&] { return pub.reader_refusal_reports() >= 2; }, 20000));
+  WARN("Cyclone's reports of the refusal: " << pub.reader_refusal_reports() << "; refused readers: " << pub.reader_refusals());
+  CHECK(pub.reader_refusals() == 1);
+  dds_delete(dds_get_participant(participants));
 }
 
 TEST_CASE("dds: DdsSubscriber names the topic and the policy when a writer refuses its reader", "[dds][refusals]") {

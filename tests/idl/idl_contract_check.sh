@@ -179,14 +179,25 @@ if wait_for "$tmp/daemon2.err" 'refused a reader of roadside_objects: incompatib
 else
   fail "the daemon does not log the refused readers: $(cat "$tmp/daemon2.err")"
 fi
-if wait_for "$tmp/echo_diag.out" '"sensor_id":"mismatch-node".*"reader_refusals":([4-9]|[1-9][0-9])' 10; then
-  pass "the diagnostics count the refused readers: $(grep -o '"reader_refusals":[0-9]*' "$tmp/echo_diag.out" | tail -1)"
+# Two subscribers, two readers each: 4 distinct refused readers, however often
+# Cyclone reports each.
+if wait_for "$tmp/echo_diag.out" '"sensor_id":"mismatch-node".*"reader_refusals":4[,}]' 10; then
+  pass "the diagnostics count the 4 refused readers: $(grep -o '"reader_refusals":[0-9]*' "$tmp/echo_diag.out" | tail -1)"
 else
   fail "the diagnostics do not count 4 refused readers: $(grep -o '"reader_refusals":[0-9]*' "$tmp/echo_diag.out" | tail -1)"
 fi
+# Three diagnostics samples later (1 Hz), still 4.
+seen=$(count "$tmp/echo_diag.out" '"sensor_id":"mismatch-node"')
+end=$(( $(date +%s%N) + 10 * 1000000000 ))
+while [ "$(count "$tmp/echo_diag.out" '"sensor_id":"mismatch-node"')" -lt $(( seen + 3 )) ] && [ "$(date +%s%N)" -lt "$end" ]; do
+  sleep 0.1
+done
+last=$(grep '"sensor_id":"mismatch-node"' "$tmp/echo_diag.out" | grep -o '"reader_refusals":[0-9]*' | tail -1)
+[ "$(count "$tmp/echo_diag.out" '"sensor_id":"mismatch-node"')" -ge $(( seen + 3 )) ] && [ "$last" = '"reader_refusals":4' ] \
+  && pass "three diagnostics later: still 4 refused readers" || fail "three diagnostics later: $last, not 4"
 # Rate-limited: two subscribers, four readers, one line per topic in the log period.
 lines=$(count "$tmp/daemon2.err" 'refused a reader of')
-[ "$lines" = 2 ] && pass "rate-limited: 2 log lines for 4 refused readers ($(grep -o '"reader_refusals":[0-9]*' "$tmp/echo_diag.out" | tail -1 | cut -d: -f2) refusals)" || fail "$lines log lines for the refused readers, not 2"
+[ "$lines" = 2 ] && pass "rate-limited: 2 log lines for 4 refused readers" || fail "$lines log lines for the refused readers, not 2"
 for w in wrong1 wrong2; do
   [ "$(count "$tmp/$w.out" '^objects')" = 0 ] || fail "$w received object lists of a type it cannot read"
 done

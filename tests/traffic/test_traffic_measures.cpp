@@ -339,3 +339,86 @@ TEST_CASE("Map frame: zones drawn east-north take the georeferenced positions", 
   CHECK(tm.stats()[0].count[kCar] == 1);
   CHECK(tm.stats()[0].mean_speed[kCar] == Approx(10.0));
 }
+
+TEST_CASE("Queue: the stopped vehicles from a stop area's front edge back, in metres and vehicles", "[traffic]") {
+  rt::TrafficConfig c;
+  c.intervals_s = {60.0};
+  c.zones.push_back(zone("stop", rt::TrafficZone::Kind::kStopArea, rect(0.0, -2.0, 30.0, 2.0)));  // front edge x = 30
+  const std::vector<Mover> movers = {
+      straight(1, ObjectClass::kCar, 27.0, 0.0, 0.0, 0.0, 0.0, 10.0),   // front 29.25: 0.75 m behind the edge
+      straight(2, ObjectClass::kCar, 21.5, 0.0, 0.0, 0.0, 0.0, 10.0),   // 1 m behind car 1
+      straight(3, ObjectClass::kCar, 16.0, 0.0, 0.0, 0.0, 0.0, 5.0),    // 1 m behind car 2, leaves at 5 s
+      straight(4, ObjectClass::kCar, 2.0, 0.0, 0.0, 0.0, 0.0, 10.0),    // 9.5 m behind car 3: not in the queue
+      straight(5, ObjectClass::kCar, -10.0, 1.0, 10.0, 0.0, 0.0, 4.0),  // drives through: not queued
+  };
+  SECTION("queue_gap 8 m") {
+    rt::TrafficMeasures tm(c);
+    const Run r = run(tm, movers, 10.0);
+    const rt::ZoneStats* s = find_stats(r, "stop");
+    REQUIRE(s != nullptr);
+    CHECK(s->queue_max_vehicles == 3);
+    CHECK(s->queue_max_m == Approx(30.0 - 13.75));
+    // 51 frames with three (to 13.75 m), 50 with two (to 19.25 m).
+    CHECK(s->queue_mean_m == Approx((51 * 16.25 + 50 * 10.75) / 101.0).margin(1e-6));
+    CHECK(s->queue_mean_vehicles == Approx((51 * 3 + 50 * 2) / 101.0).margin(1e-6));
+  }
+  SECTION("control: queue_gap 10 m takes the fourth car in") {
+    c.queue_gap = 10.0;
+    rt::TrafficMeasures tm(c);
+    const Run r = run(tm, movers, 10.0);
+    const rt::ZoneStats* s = find_stats(r, "stop");
+    REQUIRE(s != nullptr);
+    CHECK(s->queue_max_vehicles == 4);
+    CHECK(s->queue_max_m == Approx(30.0 - (2.0 - 2.25)));
+  }
+  SECTION("control: the same cars rolling at 3 m/s make no queue") {
+    std::vector<Mover> rolling;
+    for (std::uint32_t id = 1; id <= 4; ++id) {
+      const Mover& m = movers[id - 1];
+      const Pose p = m.pose(0.0);
+      rolling.push_back(straight(id, ObjectClass::kCar, p.x - 30.0, p.y, 3.0, 0.0, 0.0, 10.0));
+    }
+    rt::TrafficMeasures tm(c);
+    const Run r = run(tm, rolling, 10.0);
+    const rt::ZoneStats* s = find_stats(r, "stop");
+    REQUIRE(s != nullptr);
+    CHECK(s->count[kCar] == 4);
+    CHECK(s->queue_max_vehicles == 0);
+    CHECK(s->queue_max_m == 0.0);
+  }
+}
+
+TEST_CASE("Headways and gaps between successive vehicles counted on a line", "[traffic]") {
+  // Cars of 4.5 m at 10 m/s: centres cross x = 10 at 1, 3 and 6 s; fronts 0.225 s before, rears 0.225 s after.
+  std::vector<Mover> movers = {
+      straight(1, ObjectClass::kCar, 0.0, 0.0, 10.0, 0.0, 0.0, 2.0),
+      straight(2, ObjectClass::kCar, 0.0, 0.0, 10.0, 0.0, 2.0, 4.0),
+      straight(3, ObjectClass::kCar, 0.0, 0.0, 10.0, 0.0, 5.0, 7.0),
+      straight(4, ObjectClass::kPedestrian, 9.0, 2.0, 1.4, 0.0, 4.0, 6.0),  // not a vehicle
+      straight(5, ObjectClass::kCar, 20.0, -2.0, -10.0, 0.0, 3.5, 5.0),     // the other way
+  };
+  SECTION("three cars: two headways") {
+    rt::TrafficMeasures tm(one_line(0.0));
+    const Run r = run(tm, movers, 8.0);
+    const rt::ZoneStats* s = find_stats(r, "L");
+    REQUIRE(s != nullptr);
+    CHECK(s->count[kCar] == 3);
+    CHECK(s->headways == 2);
+    CHECK(s->headway_mean_s == Approx(2.5).margin(1e-3));
+    CHECK(s->headway_min_s == Approx(2.0).margin(1e-3));
+    CHECK(s->gap_mean_s == Approx(2.05).margin(1e-3));
+    CHECK(s->gap_min_s == Approx(1.55).margin(1e-3));
+  }
+  SECTION("control: a truck of 10 m first: a longer headway and a shorter gap behind it") {
+    movers[0] = straight(1, ObjectClass::kTruck, 0.0, 0.0, 10.0, 0.0, 0.0, 2.0);
+    rt::TrafficMeasures tm(one_line(0.0));
+    const Run r = run(tm, movers, 8.0);
+    const rt::ZoneStats* s = find_stats(r, "L");
+    REQUIRE(s != nullptr);
+    CHECK(s->headways == 2);
+    // Truck front 1 - 0.5, rear 1 + 0.5; car 2 front 3 - 0.225, rear 3 + 0.225; car 3 front 6 - 0.225.
+    CHECK(s->headway_min_s == Approx(2.775 - 0.5).margin(1e-3));
+    CHECK(s->gap_min_s == Approx(2.775 - 1.5).margin(1e-3));
+    CHECK(s->gap_mean_s == Approx((2.775 - 1.5 + 5.775 - 3.225) / 2.0).margin(1e-3));
+  }
+}

@@ -1,12 +1,14 @@
 // roadside-view: one frame of a recording from above as PNG (points from an
 // optional PCD file, track boxes with ids and velocity arrows, optional truth),
-// or with --html a self-contained animated page of the whole recording.
+// or with --html a self-contained animated page of the whole recording; with
+// --traffic, the traffic stage's zones, counts and events over both.
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <yaml-cpp/yaml.h>
 
+#include "config/config_loader.hpp"
 #include "core/mounting.hpp"
 #include "eval/plots.hpp"
 #include "eval/recording_page.hpp"
@@ -44,6 +46,9 @@ int main(int argc, char** argv) {
   std::string lanes_path;
   app.add_option("--lanes", lanes_path,
                  "lanes to draw under the frame: a configuration or a learned-lanes file (its tracking.lanes)");
+  std::string traffic_path;
+  app.add_option("--traffic", traffic_path,
+                 "draw the traffic stage's zones, counts and events: a configuration with a traffic section (docs/traffic.md)");
   CLI11_PARSE(app, argc, argv);
   try {
     if (png_path.empty() && html_path.empty()) throw std::runtime_error("give -o out.png and/or --html out.html");
@@ -51,9 +56,16 @@ int main(int argc, char** argv) {
     if (tracks.empty()) throw std::runtime_error(tracks_path + ": no frames");
     std::vector<rt::eval::TruthFrame> truth;
     if (!truth_path.empty()) truth = rt::eval::read_truth_jsonl(truth_path);
+    rt::eval::TrafficTimeline traffic;
+    if (!traffic_path.empty()) {
+      const rt::TrafficConfig tc = rt::load_config(traffic_path).traffic;
+      if (!tc.enabled()) throw std::runtime_error(traffic_path + ": key 'traffic': expected lines or zones, got none");
+      traffic = rt::eval::traffic_timeline(tc, tracks, rt::eval::EvalOptions{});
+    }
+    const rt::eval::TrafficTimeline* tl = traffic_path.empty() ? nullptr : &traffic;
     if (!html_path.empty()) {
       std::ofstream out(html_path);
-      out << rt::eval::recording_html(tracks, truth, "roadside-view: " + tracks_path);
+      out << rt::eval::recording_html(tracks, truth, "roadside-view: " + tracks_path, tl);
       if (!out) throw std::runtime_error(html_path + ": cannot write");
       std::printf("wrote %s (%zu frames)\n", html_path.c_str(), tracks.size());
     }
@@ -83,6 +95,9 @@ int main(int argc, char** argv) {
         }
       }
       if (!lanes_path.empty()) v.lanes = read_lanes(lanes_path);
+      v.traffic = tl;
+      v.traffic_frame = k;
+      v.stamp = tracks[k].stamp;
       char title[160];
       std::snprintf(title, sizeof title, "frame %lld, stamp %.3f s, %zu tracks", static_cast<long long>(tracks[k].frame),
                     tracks[k].stamp, tracks[k].objects.size());

@@ -62,10 +62,6 @@ struct TrafficMeasures::Track {
   bool wrong_reported = false;
   std::int64_t ped_since_ns = 0;
   bool ped_reported = false;
-  // TTC: the box as up to three circles along its length (this frame's).
-  std::array<std::array<double, 2>, 3> circles{};
-  double radius = 0.0;
-  int n_circles = 1;
 
   TrackSnapshot snapshot(std::int64_t now) const noexcept {
     return {id, object_class, x, y, vx, vy, yaw, length, width, now};
@@ -123,6 +119,8 @@ TrafficMeasures::TrafficMeasures(const TrafficConfig& config) : config_(config) 
 
   const std::size_t max_tracks = static_cast<std::size_t>(std::max(config_.max_tracks, 1));
   tracks_.reserve(max_tracks);
+  bodies_.reserve(max_tracks);
+  by_x_.reserve(max_tracks);
   queue_scratch_.reserve(4 * max_tracks);
   std::size_t cap = 1;
   while (cap < 2 * max_tracks) cap <<= 1;
@@ -603,35 +601,64 @@ void TrafficMeasures::pet_cells(Track& t, std::int64_t now, double dt) {
 // three circles along its length (radius: the half diagonal of its third).
 void TrafficMeasures::ttc_pairs(std::int64_t now) {
   const double horizon = config_.ttc_threshold_s;
-  // Each track's circles, once per frame.
-  for (Track& t : tracks_) {
+  // Each track's circles and reach (how far it can get within the horizon,
+  // plus half its size), once per frame, in a compact array sorted by x: a
+  // pair farther apart in x than both reaches cannot touch in time.
+  bodies_.clear();
+  by_x_.clear();
+  double max_reach = 0.0;
+  for (std::size_t i = 0; i < tracks_.size(); ++i) {
+    const Track& t = tracks_[i];
+    TtcBody b;
+    b.slot = static_cast<std::uint32_t>(i);
+    b.x = t.x; b.y = t.y; b.vx = t.vx; b.vy = t.vy;
+    b.moving = t.speed >= config_.min_speed;
+    b.pedestrian = t.object_class == ObjectClass::kPedestrian;
+    b.reach = t.speed * horizon + 0.5 * (t.length + t.width);
     const double w = std::max(t.width, 0.1), l = std::max(t.length, w);
     const int k = std::clamp(static_cast<int>(std::ceil(l / w - 1e-9)), 1, 3);
     const double seg = l / k;
-    t.radius = 0.5 * std::sqrt(seg * seg + w * w);
-    t.n_circles = k;
+    b.radius = 0.5 * std::sqrt(seg * seg + w * w);
+    b.bound = 0.5 * (l - seg) + b.radius;
+    b.n = k;
     const double cs = std::cos(t.yaw), sn = std::sin(t.yaw);
     for (int m = 0; m < k; ++m) {
       const double off = (m + 0.5) * seg - 0.5 * l;
-      t.circles[static_cast<std::size_t>(m)] = {t.x + cs * off, t.y + sn * off};
+      b.c[static_cast<std::size_t>(m)] = {t.x + cs * off, t.y + sn * off};
     }
+    max_reach = std::max(max_reach, b.reach);
+    by_x_.push_back({b.x, static_cast<std::uint32_t>(bodies_.size())});
+    bodies_.push_back(b);
   }
-  for (std::size_t i = 0; i < tracks_.size(); ++i) {
-    const Track& a = tracks_[i];
-    for (std::size_t j = i + 1; j < tracks_.size(); ++j) {
-      const Track& b = tracks_[j];
-      if (a.speed < config_.min_speed && b.speed < config_.min_speed) continue;
-      if (a.object_class == ObjectClass::kPedestrian && b.object_class == ObjectClass::kPedestrian) continue;
-      const double dx = b.x - a.x, dy = b.y - a.y;
-      const double reach = (a.speed + b.speed) * horizon + 0.5 * (a.length + a.width + b.length + b.width);
+  std::sort(by_x_.begin(), by_x_.end(), [](const auto& p, const auto& q) { return p.first < q.first; });
+  for (std::size_t i = 0; i < by_x_.size(); ++i) {
+    const TtcBody& p = bodies_[by_x_[i].second];
+    const double x_limit = p.x + p.reach + max_reach;
+    for (std::size_t j = i + 1; j < by_x_.size() && by_x_[j].first <= x_limit; ++j) {
+      const TtcBody& q = bodies_[by_x_[j].second];
+      if (!p.moving && !q.moving) continue;
+      if (p.pedestrian && q.pedestrian) continue;
+      const double dx = q.x - p.x, dy = q.y - p.y;
+      const double reach = p.reach + q.reach;
       if (dx * dx + dy * dy > reach * reach) continue;
-      const double rvx = b.vx - a.vx, rvy = b.vy - a.vy;
+      // The party earlier in the track list is the first (as the list order goes).
+      const TtcBody& ba = p.slot < q.slot ? p : q;
+      const TtcBody& bb = p.slot < q.slot ? q : p;
+      const Track& a = tracks_[ba.slot];
+      const Track& b = tracks_[bb.slot];
+      const double rvx = bb.vx - ba.vx, rvy = bb.vy - ba.vy;
       const double qa = rvx * rvx + rvy * rvy;
       if (qa < 1e-6) continue;
-      const auto& ca = a.circles;
-      const auto& cb = b.circles;
-      const int ka = a.n_circles, kb = b.n_circles;
-      const double r = a.radius + b.radius;
+      // The bounding circles' closest approach within the horizon: farther
+      // apart than their radii, no circles of theirs touch.
+      const double ddx = bb.x - ba.x, ddy = bb.y - ba.y;
+      const double t_near = std::clamp(-(ddx * rvx + ddy * rvy) / qa, 0.0, horizon);
+      const double nx = ddx + rvx * t_near, ny = ddy + rvy * t_near, bound = ba.bound + bb.bound;
+      if (nx * nx + ny * ny > bound * bound) continue;
+      const auto& ca = ba.c;
+      const auto& cb = bb.c;
+      const int ka = ba.n, kb = bb.n;
+      const double r = ba.radius + bb.radius;
       double best = horizon;
       bool overlapping = false, found = false;
       for (int m = 0; m < ka && !overlapping; ++m) {

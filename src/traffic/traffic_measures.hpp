@@ -16,6 +16,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/object_list.hpp"
@@ -174,6 +175,18 @@ class TrafficMeasures {
     std::int64_t front_ns = 0, rear_ns = 0;  // the last counted vehicle's crossings
   };
   std::vector<LineLast> line_last_;
+  struct TtcBody {  // a track as the TTC search sees it (this frame)
+    double x = 0.0, y = 0.0, vx = 0.0, vy = 0.0;
+    double reach = 0.0;   // [m] travel within the horizon + half its length and width
+    double radius = 0.0;  // [m] of its circles
+    double bound = 0.0;   // [m] radius of a circle around all of them
+    std::array<std::array<double, 2>, 3> c{};
+    int n = 1;            // circles
+    std::uint32_t slot = 0;  // in tracks_
+    bool moving = false, pedestrian = false;
+  };
+  std::vector<TtcBody> bodies_;                                // capacity max_tracks
+  std::vector<std::pair<double, std::uint32_t>> by_x_;         // (x, index into bodies_), sorted
   std::uint64_t origin_mask_ = 0;  // zones that are some approach's origin
 
   std::vector<Track> tracks_;            // capacity max_tracks

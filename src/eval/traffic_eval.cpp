@@ -88,6 +88,12 @@ TrackedObject tracked(std::int64_t id, ObjectClass cls, double x, double y, doub
   return o;
 }
 
+std::string parties(const TrafficEvent& e) {
+  std::string s = class_name(e.a.object_class);
+  if (e.has_b) s += std::string("+") + class_name(e.b.object_class);
+  return s;
+}
+
 bool is_vehicle(const std::string& cls) { return cls == "car" || cls == "truck" || cls == "motorcycle"; }
 
 }  // namespace
@@ -218,6 +224,7 @@ TrafficScore score_traffic(const TrafficRun& truth, const TrafficRun& measured) 
     r.truth_value = t.value;
     r.x = t.x;
     r.y = t.y;
+    r.parties = parties(t);
     const bool timed = t.kind == EventKind::kPet || t.kind == EventKind::kTtc;
     r.tolerance = t.kind == EventKind::kPet ? 0.2 : t.kind == EventKind::kTtc ? 0.3 : 1.0;
     int best = -1;
@@ -255,6 +262,7 @@ TrafficScore score_traffic(const TrafficRun& truth, const TrafficRun& measured) 
     r.measured_value = m.value;
     r.x = m.x;
     r.y = m.y;
+    r.parties = parties(m);
     r.ok = false;
     ++s.events_false;
     ++s.checked;
@@ -278,8 +286,8 @@ std::string traffic_table(const TrafficScore& s) {
     out += buf;
   }
   for (const TrafficEventRow& e : s.events) {
-    std::snprintf(buf, sizeof buf, "event %-26s truth t=%.2f value=%.3f  measured t=%.2f value=%.3f  at (%.1f, %.1f)  %s\n",
-                  e.kind.c_str(), e.truth_t, e.truth_value, e.measured_t, e.measured_value, e.x, e.y,
+    std::snprintf(buf, sizeof buf, "event %-26s %-20s truth t=%.2f value=%.3f  measured t=%.2f value=%.3f  at (%.1f, %.1f)  %s\n",
+                  e.kind.c_str(), e.parties.c_str(), e.truth_t, e.truth_value, e.measured_t, e.measured_value, e.x, e.y,
                   e.ok ? "ok" : std::isnan(e.truth_t) ? "FALSE" : std::isnan(e.measured_t) ? "MISSED" : "OFF");
     out += buf;
   }
@@ -298,7 +306,7 @@ std::string traffic_json(const TrafficScore& s) {
                     {"measured", num(r.measured)}, {"tolerance", r.tolerance < 0.0 ? json(nullptr) : json(r.tolerance)},
                     {"ok", r.ok}});
   for (const TrafficEventRow& e : s.events)
-    events.push_back({{"kind", e.kind}, {"truth_t", num(e.truth_t)}, {"measured_t", num(e.measured_t)},
+    events.push_back({{"kind", e.kind}, {"parties", e.parties}, {"truth_t", num(e.truth_t)}, {"measured_t", num(e.measured_t)},
                       {"truth_value", num(e.truth_value)}, {"measured_value", num(e.measured_value)}, {"x", num(e.x)},
                       {"y", num(e.y)}, {"ok", e.ok}});
   return json{{"rows", rows}, {"events", events}, {"checked", s.checked}, {"met", s.met},

@@ -57,6 +57,7 @@ struct TrafficEventRow {
   double truth_t = kNaN, measured_t = kNaN;  // [s] sensor time; NaN: none
   double truth_value = kNaN, measured_value = kNaN;
   double x = kNaN, y = kNaN;
+  std::string parties;      // the classes of the parties: "car", "car+pedestrian"
   double tolerance = -1.0;  // on the value (PET, TTC) [s]
   bool ok = true;           // matched and within tolerance
 };

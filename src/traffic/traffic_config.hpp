@@ -83,6 +83,7 @@ struct TrafficConfig {
   double pet_cell = 1.0;            // [m] ground cell of the PET grid
   double pet_min_angle_deg = 30.0;  // [deg] paths closer in direction than this follow each other
   double ttc_threshold_s = 1.5;     // [s]
+  double ttc_min_closing_speed = 1.5;  // [m/s] pairs moving relative to each other slower than this make no TTC
   double min_speed = 0.5;           // [m/s] parties slower than this raise no PET and no TTC
   double wrong_way_speed = 2.0;     // [m/s] speed against the lane's direction
   double wrong_way_duration_s = 0.5;  // [s]
@@ -105,6 +106,7 @@ struct TrafficConfig {
     v.field("pet_cell", pet_cell, {.unit = "m", .min = 0.2, .max = 5.0, .doc = "ground cell of the post-encroachment grid"});
     v.field("pet_min_angle_deg", pet_min_angle_deg, {.unit = "deg", .min = 0.0, .max = 180.0, .doc = "two tracks whose directions differ by less than this follow each other (no PET)"});
     v.field("ttc_threshold_s", ttc_threshold_s, {.unit = "s", .min = 0.1, .max = 10.0, .doc = "times to collision below this are events"});
+    v.field("ttc_min_closing_speed", ttc_min_closing_speed, {.unit = "m/s", .min = 0.0, .max = 20.0, .doc = "two tracks whose relative speed is below this make no TTC (the jitter of standing or parked tracks)"});
     v.field("min_speed", min_speed, {.unit = "m/s", .min = 0.0, .max = 20.0, .doc = "a party slower than this raises no PET and no TTC (both standing: none)"});
     v.field("wrong_way_speed", wrong_way_speed, {.unit = "m/s", .min = 0.1, .max = 50.0, .doc = "speed against a directed lane above which a vehicle drives the wrong way"});
     v.field("wrong_way_duration_s", wrong_way_duration_s, {.unit = "s", .min = 0.0, .max = 10.0, .doc = "how long a vehicle drives the wrong way before the event"});

@@ -648,7 +648,7 @@ void TrafficMeasures::ttc_pairs(std::int64_t now) {
       const Track& b = tracks_[bb.slot];
       const double rvx = bb.vx - ba.vx, rvy = bb.vy - ba.vy;
       const double qa = rvx * rvx + rvy * rvy;
-      if (qa < 1e-6) continue;
+      if (qa < 1e-6 || qa < config_.ttc_min_closing_speed * config_.ttc_min_closing_speed) continue;
       // The bounding circles' closest approach within the horizon: farther
       // apart than their radii, no circles of theirs touch.
       const double ddx = bb.x - ba.x, ddy = bb.y - ba.y;

@@ -15,8 +15,8 @@ site:
   traffic:
     intervals_s: [60]
     lines:
-      - {name: lane_a, from: [13.25, 0], to: [16.75, 0], heading_deg: 90}
-      - {name: lane_b, from: [21.25, 0], to: [24.75, 0], heading_deg: 90}
+      - {name: lane_a, from: [13.25, -4], to: [16.75, -4], heading_deg: 90}
+      - {name: lane_b, from: [21.25, -4], to: [24.75, -4], heading_deg: 90}
     zones:
       - {name: road_a, kind: lane, directed: true, heading_deg: 90, vertices: [[13.25, -16], [16.75, -16], [16.75, 16], [13.25, 16]]}
       - {name: road_b, kind: lane, directed: true, heading_deg: 90, vertices: [[21.25, -16], [24.75, -16], [24.75, 16], [21.25, 16]]}

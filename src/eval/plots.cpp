@@ -358,6 +358,7 @@ void draw_traffic(cairo_t* cr, Proj P, const TrafficTimeline& tl, std::size_t fr
   cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
   cairo_set_font_size(cr, 11);
   double legend_y = 66;
+  std::vector<std::pair<double, double>> placed;  // label anchors so far [px]
   for (std::size_t i = 0; i < tl.zones.size(); ++i) {
     const TrafficZoneView& z = tl.zones[i];
     const std::string text = label_of(i);
@@ -411,8 +412,13 @@ void draw_traffic(cairo_t* cr, Proj P, const TrafficTimeline& tl, std::size_t fr
       cairo_fill(cr);
     }
     auto [lx, ly] = P(cx, cy);
+    // Zones sharing a centre (a stop area in its lane): each label a line lower.
+    double shift = 0.0;
+    for (const auto& q : placed)
+      if (std::abs(q.first - lx) < 160.0 && std::abs(q.second - ly) < 8.0) shift += 13.0;
+    placed.emplace_back(lx, ly);
     cairo_set_source_rgb(cr, 0.1, 0.2, 0.5);
-    cairo_move_to(cr, lx + 6, ly + (z.kind == "line" ? -6 : 12));
+    cairo_move_to(cr, lx + 6, ly + shift + (z.kind == "line" ? -6 : 12));
     cairo_show_text(cr, text.c_str());
   }
   for (const TrafficEventView& e : tl.events) {

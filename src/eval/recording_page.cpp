@@ -53,6 +53,7 @@ function box(x, y, l, w, yaw) {
 const ZFILL = {lane: "rgba(50,100,230,0.10)", stop_area: "rgba(230,80,20,0.15)", crosswalk: "rgba(230,230,50,0.25)", carriageway: "rgba(128,128,128,0.10)"};
 function drawTraffic(f) {
   let ly = 18;
+  const placed = [];
   ctx.font = "11px sans-serif";
   D.zones.forEach((z, i) => {
     const text = f.z && f.z[i] !== undefined ? f.z[i] : "";
@@ -70,7 +71,10 @@ function drawTraffic(f) {
       ctx.beginPath(); ctx.arc(b[0], b[1], 2.5, 0, 2 * Math.PI); ctx.fillStyle = "#1a4dd9"; ctx.fill();
     }
     const c = P(cx, cy);
-    ctx.fillStyle = "#1a2a80"; ctx.fillText(text, c[0] + 6, c[1] + (z.k === "line" ? -6 : 12));
+    let shift = 0;
+    for (const q of placed) if (Math.abs(q[0] - c[0]) < 160 && Math.abs(q[1] - c[1]) < 8) shift += 13;
+    placed.push(c);
+    ctx.fillStyle = "#1a2a80"; ctx.fillText(text, c[0] + 6, c[1] + shift + (z.k === "line" ? -6 : 12));
   });
   for (const e of D.events) {
     if (e.t > f.s + 1e-6) continue;

@@ -5,6 +5,7 @@
 
 #include <string>
 
+#include "eval/recording_page.hpp"
 #include "eval/traffic_eval.hpp"
 #include "eval/traffic_view.hpp"
 
@@ -170,4 +171,17 @@ TEST_CASE("traffic view: the labels count as the recording goes, the events keep
   REQUIRE(tl.events.size() == 1);
   CHECK(tl.events[0].kind == "wrong_way");
   CHECK(tl.events[0].t >= gt[90].stamp);
+}
+
+TEST_CASE("traffic view: the replay page carries the zones, each frame's counts and the events", "[eval][traffic]") {
+  const auto gt = truth(true);
+  const auto tracks = recording(gt, [](auto&) { return true; });
+  const auto tl = rt::eval::traffic_timeline(site(), tracks, rt::eval::EvalOptions{});
+  const std::string with = rt::eval::recording_html(tracks, {}, "t", &tl);
+  const std::string without = rt::eval::recording_html(tracks, {}, "t");
+  CHECK(with.find("\"zones\":[{") != std::string::npos);
+  CHECK(with.find("L: 3 (0 against)") != std::string::npos);
+  CHECK(with.find("wrong_way 9.00 m/s") != std::string::npos);
+  CHECK(without.find("\"zones\":") == std::string::npos);
+  CHECK(without.find("L: 3 (0 against)") == std::string::npos);
 }

@@ -89,6 +89,7 @@ struct TrafficConfig {
   double wrong_way_duration_s = 0.5;  // [s]
   double pedestrian_duration_s = 0.5; // [s]
   double event_repeat_s = 5.0;      // [s] the same pair and kind is reported once within this
+  double event_min_age_s = 0.3;     // [s] a track takes part in PET and TTC once followed this long
   double queue_speed = 1.5;         // [m/s] a vehicle slower than this can be queued
   double queue_gap = 8.0;           // [m] largest space in a queue (stop line -> first front, rear -> next front)
 
@@ -111,6 +112,7 @@ struct TrafficConfig {
     v.field("wrong_way_speed", wrong_way_speed, {.unit = "m/s", .min = 0.1, .max = 50.0, .doc = "speed against a directed lane above which a vehicle drives the wrong way"});
     v.field("wrong_way_duration_s", wrong_way_duration_s, {.unit = "s", .min = 0.0, .max = 10.0, .doc = "how long a vehicle drives the wrong way before the event"});
     v.field("pedestrian_duration_s", pedestrian_duration_s, {.unit = "s", .min = 0.0, .max = 10.0, .doc = "how long a pedestrian is on the carriageway outside a crosswalk before the event"});
+    v.field("event_min_age_s", event_min_age_s, {.unit = "s", .min = 0.0, .max = 10.0, .doc = "a track takes part in PET and TTC events once the stage has followed it this long (its first velocities are unsettled)"});
     v.field("queue_speed", queue_speed, {.unit = "m/s", .min = 0.1, .max = 10.0, .doc = "a vehicle slower than this in a stop area or directed lane can be part of its queue"});
     v.field("queue_gap", queue_gap, {.unit = "m", .min = 0.5, .max = 50.0, .doc = "largest space in a queue: from the stop line to the first vehicle's front, and from a queued vehicle's rear to the next one's front"});
     v.field("event_repeat_s", event_repeat_s, {.unit = "s", .min = 0.0, .max = 3600.0, .doc = "the same kind of event for the same parties is reported once within this"});

@@ -48,6 +48,7 @@ const char* stats_kind_name(StatsKind k) noexcept {
 struct TrafficMeasures::Track {
   std::uint32_t id = 0;
   std::uint64_t seen_frame = 0;
+  std::int64_t first_ns = 0;       // first frame it was seen
   bool has_prev = false;
   double x = 0.0, y = 0.0, vx = 0.0, vy = 0.0, speed = 0.0, yaw = 0.0, length = 0.0, width = 0.0;
   ObjectClass object_class = ObjectClass::kOther;
@@ -224,6 +225,11 @@ void TrafficMeasures::add_speed_sample(std::size_t stat, ObjectClass c, double s
     s.speed_samples[ci] = n + 1;
     s.mean_speed[ci] += speed;  // a sum until the interval closes
   }
+}
+
+// Followed for less than event_min_age_s: its velocity has not settled, it takes no part in PET and TTC.
+bool TrafficMeasures::young(const Track& t, std::int64_t now) const noexcept {
+  return static_cast<double>(now - t.first_ns) * 1e-9 < config_.event_min_age_s - 1e-6;
 }
 
 void TrafficMeasures::end_visit(Track& t, std::size_t z) {
@@ -540,7 +546,7 @@ void TrafficMeasures::update_track(Track& t, const TrackedObject& o, std::int64_
 // reaches a cell centre that another left less than pet_threshold_s before
 // makes a PET: arrival of the second minus departure of the first.
 void TrafficMeasures::pet_cells(Track& t, std::int64_t now, double dt) {
-  if (grid_.empty()) return;
+  if (grid_.empty() || young(t, now)) return;
   const double cell = config_.pet_cell;
   const bool moving = t.speed >= config_.min_speed;
   // The motion's axes (the box's own while standing).
@@ -609,6 +615,7 @@ void TrafficMeasures::ttc_pairs(std::int64_t now) {
   double max_reach = 0.0;
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
     const Track& t = tracks_[i];
+    if (young(t, now)) continue;
     TtcBody b;
     b.slot = static_cast<std::uint32_t>(i);
     b.x = t.x; b.y = t.y; b.vx = t.vx; b.vy = t.vy;
@@ -724,6 +731,7 @@ void TrafficMeasures::step(const ObjectList& list) {
     }
     update_track(*t, o, now);
     occupied |= t->inside;
+    if (t->first_ns == 0) t->first_ns = now;
     pet_cells(*t, now, dt);
   }
   for (Bin& b : bins_) {

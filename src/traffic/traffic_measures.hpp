@@ -145,6 +145,7 @@ class TrafficMeasures {
   void update_track(Track& t, const TrackedObject& o, std::int64_t now);
   void end_visit(Track& t, std::size_t zone);
   void add_speed_sample(std::size_t stat, ObjectClass c, double speed);
+  bool young(const Track& t, std::int64_t now) const noexcept;
   void pet_cells(Track& t, std::int64_t now, double dt);
   void ttc_pairs(std::int64_t now);
   bool seen_pair(std::uint32_t a, std::uint32_t b, EventKind kind, std::int64_t now);

@@ -285,13 +285,12 @@ TEST_CASE("TTC: constant-velocity paths of two tracks meeting within ttc_thresho
   rt::TrafficConfig c;
   c.intervals_s = {60.0};
   c.zones.push_back(zone("road", rt::TrafficZone::Kind::kCarriageway, rect(-10.0, -10.0, 60.0, 10.0)));
+  const std::vector<Mover> head_on = {straight(1, ObjectClass::kCar, 0.0, 0.0, 10.0, 0.0, 0.0, 1.0),
+                                      straight(2, ObjectClass::kCar, 40.0, 0.0, -10.0, 0.0, 0.0, 1.0)};
   SECTION("head-on at 2 x 10 m/s from 40 m apart") {
     c.event_min_age_s = 0.0;  // from their first frame
     rt::TrafficMeasures tm(c);
-    const Run r = run(tm,
-                      {straight(1, ObjectClass::kCar, 0.0, 0.0, 10.0, 0.0, 0.0, 1.0),
-                       straight(2, ObjectClass::kCar, 40.0, 0.0, -10.0, 0.0, 0.0, 1.0)},
-                      1.0);
+    const Run r = run(tm, head_on, 1.0);
     REQUIRE(count_events(r, EventKind::kTtc) == 1);
     const rt::TrafficEvent& e = r.events[0];
     // Boxes touch when the 35.5 m between their fronts are closed at 20 m/s.
@@ -307,10 +306,7 @@ TEST_CASE("TTC: constant-velocity paths of two tracks meeting within ttc_thresho
   SECTION("control: event_min_age_s 0.5 s, the same pair once both are followed 0.5 s") {
     c.event_min_age_s = 0.5;
     rt::TrafficMeasures tm(c);
-    const Run r = run(tm,
-                      {straight(1, ObjectClass::kCar, 0.0, 0.0, 10.0, 0.0, 0.0, 1.0),
-                       straight(2, ObjectClass::kCar, 40.0, 0.0, -10.0, 0.0, 0.0, 1.0)},
-                      1.0);
+    const Run r = run(tm, head_on, 1.0);
     REQUIRE(count_events(r, EventKind::kTtc) == 1);
     CHECK(r.event_t[0] == Approx(0.5).margin(1e-9));
     CHECK(r.events[0].value == Approx((40.0 - 3.0 - 2.0 * std::hypot(0.75, 0.9) - 20.0 * 0.5) / 20.0).margin(1e-3));

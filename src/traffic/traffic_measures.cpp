@@ -1,6 +1,7 @@
 #include "traffic/traffic_measures.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numbers>
 
@@ -47,6 +48,7 @@ const char* stats_kind_name(StatsKind k) noexcept {
 struct TrafficMeasures::Track {
   std::uint32_t id = 0;
   std::uint64_t seen_frame = 0;
+  std::int64_t first_ns = 0;       // first frame it was seen
   bool has_prev = false;
   double x = 0.0, y = 0.0, vx = 0.0, vy = 0.0, speed = 0.0, yaw = 0.0, length = 0.0, width = 0.0;
   ObjectClass object_class = ObjectClass::kOther;
@@ -106,8 +108,21 @@ TrafficMeasures::TrafficMeasures(const TrafficConfig& config) : config_(config) 
     if (o >= 0) origin_mask_ |= std::uint64_t{1} << o;
   }
 
+  for (std::size_t z = 0; z < n_zones_; ++z) {
+    const TrafficZone& zone = config_.zones[z];
+    double front = -1e300;
+    for (const auto& p : zone.vertices) front = std::max(front, p[0] * zone_dir_[z][0] + p[1] * zone_dir_[z][1]);
+    zone_front_.push_back(front);
+    if (zone.kind == TrafficZone::Kind::kStopArea || (zone.kind == TrafficZone::Kind::kLane && zone.directed))
+      queue_mask_ |= std::uint64_t{1} << z;
+  }
+  line_last_.assign(n_lines_, LineLast{});
+
   const std::size_t max_tracks = static_cast<std::size_t>(std::max(config_.max_tracks, 1));
   tracks_.reserve(max_tracks);
+  bodies_.reserve(max_tracks);
+  by_x_.reserve(max_tracks);
+  queue_scratch_.reserve(4 * max_tracks);
   std::size_t cap = 1;
   while (cap < 2 * max_tracks) cap <<= 1;
   index_.assign(cap, -1);
@@ -159,6 +174,11 @@ TrafficMeasures::TrafficMeasures(const TrafficConfig& config) : config_(config) 
 
 TrafficMeasures::~TrafficMeasures() = default;
 
+const std::vector<ZoneStats>& TrafficMeasures::open_stats(std::size_t i) const noexcept {
+  static const std::vector<ZoneStats> none;
+  return i < bins_.size() && bins_[i].open ? bins_[i].stats : none;
+}
+
 int TrafficMeasures::zone_at(double x, double y) const noexcept {
   for (std::size_t z = 0; z < n_zones_; ++z) {
     const auto& b = zone_box_[z];
@@ -205,6 +225,11 @@ void TrafficMeasures::add_speed_sample(std::size_t stat, ObjectClass c, double s
     s.speed_samples[ci] = n + 1;
     s.mean_speed[ci] += speed;  // a sum until the interval closes
   }
+}
+
+// Followed for less than event_min_age_s: its velocity has not settled, it takes no part in PET and TTC.
+bool TrafficMeasures::young(const Track& t, std::int64_t now) const noexcept {
+  return static_cast<double>(now - t.first_ns) * 1e-9 < config_.event_min_age_s - 1e-6;
 }
 
 void TrafficMeasures::end_visit(Track& t, std::size_t z) {
@@ -269,6 +294,14 @@ void TrafficMeasures::close_bin(std::size_t i, std::int64_t end_ns) {
     ZoneStats& s = b.stats[st];
     s.end_ns = end_ns;
     s.occupancy = s.frames > 0 ? static_cast<double>(s.occupied_frames) / s.frames : 0.0;
+    if (s.frames > 0) {  // sums until the interval closes
+      s.queue_mean_m /= s.frames;
+      s.queue_mean_vehicles /= s.frames;
+    }
+    if (s.headways > 0) {
+      s.headway_mean_s /= s.headways;
+      s.gap_mean_s /= s.headways;
+    }
     for (std::size_t c = 0; c < static_cast<std::size_t>(kNumClasses); ++c) {
       const std::size_t n = s.speed_samples[c];
       if (n == 0) continue;
@@ -290,8 +323,87 @@ void TrafficMeasures::close_bin(std::size_t i, std::int64_t end_ns) {
     s.speed_samples = {};
     s.mean_speed = {};
     s.p85_speed = {};
+    s.queue_mean_m = s.queue_max_m = s.queue_mean_vehicles = 0.0;
+    s.queue_max_vehicles = 0;
+    s.headways = 0;
+    s.headway_mean_s = s.headway_min_s = s.gap_mean_s = s.gap_min_s = 0.0;
   }
   b.open = false;
+}
+
+// A vehicle counted on a line: when its centre crossed (between the last
+// frame and this one, linearly), its front and rear a half length before and
+// after; the headway and gap to the vehicle counted before it.
+void TrafficMeasures::count_crossing(std::size_t l, const Track& t, double px, double py, std::int64_t now) {
+  const CountLine& line = config_.lines[l];
+  const double nx = -(line.to[1] - line.from[1]), ny = line.to[0] - line.from[0];
+  const double d0 = (px - line.from[0]) * nx + (py - line.from[1]) * ny;
+  const double d1 = (t.x - line.from[0]) * nx + (t.y - line.from[1]) * ny;
+  const double f = d0 != d1 ? std::clamp(d0 / (d0 - d1), 0.0, 1.0) : 1.0;
+  const double centre_ns = static_cast<double>(last_ns_) + f * static_cast<double>(now - last_ns_);
+  const double half_ns = t.speed > 0.1 ? 0.5 * t.length / t.speed * 1e9 : 0.0;
+  const auto front_ns = static_cast<std::int64_t>(centre_ns - half_ns);
+  const auto rear_ns = static_cast<std::int64_t>(centre_ns + half_ns);
+  LineLast& last = line_last_[l];
+  if (last.valid) {
+    const double headway = static_cast<double>(front_ns - last.front_ns) * 1e-9;
+    const double gap = static_cast<double>(front_ns - last.rear_ns) * 1e-9;
+    for (Bin& b : bins_) {
+      ZoneStats& s = b.stats[l];
+      s.headway_min_s = s.headways == 0 ? headway : std::min(s.headway_min_s, headway);
+      s.gap_min_s = s.headways == 0 ? gap : std::min(s.gap_min_s, gap);
+      s.headway_mean_s += headway;
+      s.gap_mean_s += gap;
+      ++s.headways;
+    }
+  }
+  last = {true, front_ns, rear_ns};
+}
+
+// The queue of each stop area and directed lane: its vehicles slower than
+// queue_speed, from the zone's front edge back, as long as the space from the
+// edge (then from a queued vehicle's rear) to the next front is at most queue_gap.
+void TrafficMeasures::measure_queues() {
+  if (queue_mask_ == 0) return;
+  queue_scratch_.clear();
+  for (const Track& t : tracks_) {
+    std::uint64_t zones = t.inside & queue_mask_;
+    if (zones == 0 || !is_vehicle(t.object_class) || t.speed >= config_.queue_speed) continue;
+    while (zones != 0 && queue_scratch_.size() < queue_scratch_.capacity()) {
+      const auto z = static_cast<std::size_t>(std::countr_zero(zones));
+      zones &= zones - 1;
+      const double along = t.x * zone_dir_[z][0] + t.y * zone_dir_[z][1];
+      // The box's extent along the lane.
+      const double dyaw = t.yaw - std::atan2(zone_dir_[z][1], zone_dir_[z][0]);
+      const double half = 0.5 * (std::abs(std::cos(dyaw)) * t.length + std::abs(std::sin(dyaw)) * t.width);
+      queue_scratch_.push_back({static_cast<std::uint32_t>(z), along + half, along - half});
+    }
+  }
+  std::sort(queue_scratch_.begin(), queue_scratch_.end(), [](const QueueEntry& a, const QueueEntry& b) {
+    return a.zone != b.zone ? a.zone < b.zone : a.front > b.front;
+  });
+  for (std::size_t i = 0; i < queue_scratch_.size();) {
+    const std::uint32_t z = queue_scratch_[i].zone;
+    double edge = zone_front_[z];
+    std::uint32_t n = 0;
+    for (; i < queue_scratch_.size() && queue_scratch_[i].zone == z; ++i) {
+      if (edge - queue_scratch_[i].front > config_.queue_gap) {
+        while (i < queue_scratch_.size() && queue_scratch_[i].zone == z) ++i;
+        break;
+      }
+      edge = std::min(edge, queue_scratch_[i].rear);
+      ++n;
+    }
+    if (n == 0) continue;
+    const double metres = zone_front_[z] - edge;
+    for (Bin& b : bins_) {
+      ZoneStats& s = b.stats[n_lines_ + z];
+      s.queue_mean_m += metres;
+      s.queue_mean_vehicles += n;
+      s.queue_max_m = std::max(s.queue_max_m, metres);
+      s.queue_max_vehicles = std::max(s.queue_max_vehicles, n);
+    }
+  }
 }
 
 void TrafficMeasures::update_track(Track& t, const TrackedObject& o, std::int64_t now) {
@@ -308,7 +420,7 @@ void TrafficMeasures::update_track(Track& t, const TrackedObject& o, std::int64_
   const double px = t.x, py = t.y;
   const bool had_prev = t.has_prev;
   t.x = x; t.y = y; t.vx = vx; t.vy = vy; t.yaw = yaw;
-  t.speed = std::hypot(vx, vy);
+  t.speed = std::sqrt(vx * vx + vy * vy);
   t.length = o.dims[0];
   t.width = o.dims[1];
   t.object_class = o.object_class;
@@ -331,6 +443,7 @@ void TrafficMeasures::update_track(Track& t, const TrackedObject& o, std::int64_
         t.counted_with |= bit;
         for (Bin& b : bins_) ++b.stats[l].count[ci];
         add_speed_sample(l, t.object_class, t.speed);
+        if (is_vehicle(t.object_class)) count_crossing(l, t, px, py, now);
       } else if (!with && (t.counted_against & bit) == 0) {
         t.counted_against |= bit;
         for (Bin& b : bins_) ++b.stats[l].count_against[ci];
@@ -433,7 +546,7 @@ void TrafficMeasures::update_track(Track& t, const TrackedObject& o, std::int64_
 // reaches a cell centre that another left less than pet_threshold_s before
 // makes a PET: arrival of the second minus departure of the first.
 void TrafficMeasures::pet_cells(Track& t, std::int64_t now, double dt) {
-  if (grid_.empty()) return;
+  if (grid_.empty() || young(t, now)) return;
   const double cell = config_.pet_cell;
   const bool moving = t.speed >= config_.min_speed;
   // The motion's axes (the box's own while standing).
@@ -494,34 +607,65 @@ void TrafficMeasures::pet_cells(Track& t, std::int64_t now, double dt) {
 // three circles along its length (radius: the half diagonal of its third).
 void TrafficMeasures::ttc_pairs(std::int64_t now) {
   const double horizon = config_.ttc_threshold_s;
+  // Each track's circles and reach (how far it can get within the horizon,
+  // plus half its size), once per frame, in a compact array sorted by x: a
+  // pair farther apart in x than both reaches cannot touch in time.
+  bodies_.clear();
+  by_x_.clear();
+  double max_reach = 0.0;
   for (std::size_t i = 0; i < tracks_.size(); ++i) {
-    const Track& a = tracks_[i];
-    for (std::size_t j = i + 1; j < tracks_.size(); ++j) {
-      const Track& b = tracks_[j];
-      if (a.speed < config_.min_speed && b.speed < config_.min_speed) continue;
-      if (a.object_class == ObjectClass::kPedestrian && b.object_class == ObjectClass::kPedestrian) continue;
-      const double dx = b.x - a.x, dy = b.y - a.y;
-      const double reach = (a.speed + b.speed) * horizon + 0.5 * (a.length + a.width + b.length + b.width);
+    const Track& t = tracks_[i];
+    if (young(t, now)) continue;
+    TtcBody b;
+    b.slot = static_cast<std::uint32_t>(i);
+    b.x = t.x; b.y = t.y; b.vx = t.vx; b.vy = t.vy;
+    b.moving = t.speed >= config_.min_speed;
+    b.pedestrian = t.object_class == ObjectClass::kPedestrian;
+    b.reach = t.speed * horizon + 0.5 * (t.length + t.width);
+    const double w = std::max(t.width, 0.1), l = std::max(t.length, w);
+    const int k = std::clamp(static_cast<int>(std::ceil(l / w - 1e-9)), 1, 3);
+    const double seg = l / k;
+    b.radius = 0.5 * std::sqrt(seg * seg + w * w);
+    b.bound = 0.5 * (l - seg) + b.radius;
+    b.n = k;
+    const double cs = std::cos(t.yaw), sn = std::sin(t.yaw);
+    for (int m = 0; m < k; ++m) {
+      const double off = (m + 0.5) * seg - 0.5 * l;
+      b.c[static_cast<std::size_t>(m)] = {t.x + cs * off, t.y + sn * off};
+    }
+    max_reach = std::max(max_reach, b.reach);
+    by_x_.push_back({b.x, static_cast<std::uint32_t>(bodies_.size())});
+    bodies_.push_back(b);
+  }
+  std::sort(by_x_.begin(), by_x_.end(), [](const auto& p, const auto& q) { return p.first < q.first; });
+  for (std::size_t i = 0; i < by_x_.size(); ++i) {
+    const TtcBody& p = bodies_[by_x_[i].second];
+    const double x_limit = p.x + p.reach + max_reach;
+    for (std::size_t j = i + 1; j < by_x_.size() && by_x_[j].first <= x_limit; ++j) {
+      const TtcBody& q = bodies_[by_x_[j].second];
+      if (!p.moving && !q.moving) continue;
+      if (p.pedestrian && q.pedestrian) continue;
+      const double dx = q.x - p.x, dy = q.y - p.y;
+      const double reach = p.reach + q.reach;
       if (dx * dx + dy * dy > reach * reach) continue;
-      const double rvx = b.vx - a.vx, rvy = b.vy - a.vy;
+      // The party earlier in the track list is the first (as the list order goes).
+      const TtcBody& ba = p.slot < q.slot ? p : q;
+      const TtcBody& bb = p.slot < q.slot ? q : p;
+      const Track& a = tracks_[ba.slot];
+      const Track& b = tracks_[bb.slot];
+      const double rvx = bb.vx - ba.vx, rvy = bb.vy - ba.vy;
       const double qa = rvx * rvx + rvy * rvy;
-      if (qa < 1e-6) continue;
-      auto circles = [](const Track& t, std::array<std::array<double, 2>, 3>& c, double& r) {
-        const double w = std::max(t.width, 0.1), l = std::max(t.length, w);
-        const int k = std::clamp(static_cast<int>(std::ceil(l / w - 1e-9)), 1, 3);
-        const double seg = l / k;
-        r = std::hypot(0.5 * seg, 0.5 * w);
-        const double cs = std::cos(t.yaw), sn = std::sin(t.yaw);
-        for (int m = 0; m < k; ++m) {
-          const double off = (m + 0.5) * seg - 0.5 * l;
-          c[static_cast<std::size_t>(m)] = {t.x + cs * off, t.y + sn * off};
-        }
-        return k;
-      };
-      std::array<std::array<double, 2>, 3> ca{}, cb{};
-      double ra = 0.0, rb = 0.0;
-      const int ka = circles(a, ca, ra), kb = circles(b, cb, rb);
-      const double r = ra + rb;
+      if (qa < 1e-6 || qa < config_.ttc_min_closing_speed * config_.ttc_min_closing_speed) continue;
+      // The bounding circles' closest approach within the horizon: farther
+      // apart than their radii, no circles of theirs touch.
+      const double ddx = bb.x - ba.x, ddy = bb.y - ba.y;
+      const double t_near = std::clamp(-(ddx * rvx + ddy * rvy) / qa, 0.0, horizon);
+      const double nx = ddx + rvx * t_near, ny = ddy + rvy * t_near, bound = ba.bound + bb.bound;
+      if (nx * nx + ny * ny > bound * bound) continue;
+      const auto& ca = ba.c;
+      const auto& cb = bb.c;
+      const int ka = ba.n, kb = bb.n;
+      const double r = ba.radius + bb.radius;
       double best = horizon;
       bool overlapping = false, found = false;
       for (int m = 0; m < ka && !overlapping; ++m) {
@@ -571,6 +715,7 @@ void TrafficMeasures::step(const ObjectList& list) {
     tracks_.clear();
     rebuild_index();
     std::fill(grid_.begin(), grid_.end(), Cell{});
+    std::fill(line_last_.begin(), line_last_.end(), LineLast{});
   }
   const double dt = last_ns_ != 0 && now > last_ns_ ? std::min(1.0, static_cast<double>(now - last_ns_) * 1e-9) : 0.1;
   roll_bins(now);
@@ -586,6 +731,7 @@ void TrafficMeasures::step(const ObjectList& list) {
     }
     update_track(*t, o, now);
     occupied |= t->inside;
+    if (t->first_ns == 0) t->first_ns = now;
     pet_cells(*t, now, dt);
   }
   for (Bin& b : bins_) {
@@ -612,6 +758,7 @@ void TrafficMeasures::step(const ObjectList& list) {
     removed = true;
   }
   if (removed) rebuild_index();
+  measure_queues();
   ttc_pairs(now);
   last_ns_ = now;
 }

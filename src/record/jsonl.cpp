@@ -126,19 +126,19 @@ void append_zone_stats_json(const ZoneStats& s, const std::string& sensor_id, co
           static_cast<double>(s.start_ns) * 1e-9, static_cast<double>(s.end_ns) * 1e-9, s.frames, s.occupied_frames);
   append_number(out, s.occupancy);
   out += ",\"queue_mean_m\":";
-  append_number(out, s.queue_mean_m, "%.2f");
+  append_number(out, s.queue_mean_m, 2);
   out += ",\"queue_max_m\":";
-  append_number(out, s.queue_max_m, "%.2f");
+  append_number(out, s.queue_max_m, 2);
   out += ",\"queue_mean_vehicles\":";
-  append_number(out, s.queue_mean_vehicles, "%.2f");
+  append_number(out, s.queue_mean_vehicles, 2);
   appendf(out, ",\"queue_max_vehicles\":%u,\"headways\":%u,\"headway_mean_s\":", s.queue_max_vehicles, s.headways);
-  append_number(out, s.headway_mean_s, "%.3f");
+  append_number(out, s.headway_mean_s, 3);
   out += ",\"headway_min_s\":";
-  append_number(out, s.headway_min_s, "%.3f");
+  append_number(out, s.headway_min_s, 3);
   out += ",\"gap_mean_s\":";
-  append_number(out, s.gap_mean_s, "%.3f");
+  append_number(out, s.gap_mean_s, 3);
   out += ",\"gap_min_s\":";
-  append_number(out, s.gap_min_s, "%.3f");
+  append_number(out, s.gap_min_s, 3);
   out += ",\"classes\":{";
   for (std::size_t c = 0; c < static_cast<std::size_t>(kNumClasses); ++c) {
     appendf(out, "%s\"%s\":{\"count\":%u,\"count_against\":%u,\"speed_samples\":%u,\"mean_speed\":", c ? "," : "",

@@ -13,7 +13,6 @@ endif()
 option(RT_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 set(RT_SANITIZE "" CACHE STRING "Sanitizers: empty, 'address,undefined' or 'thread'")
 option(RT_BUILD_TESTS "Build the tests" ON)
-option(RT_BUILD_TOOLS "Build the tools (echo, sim, eval, bench, ...)" ON)
 option(RT_BUILD_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 
 # Keep to the baseline ISA: Debian's PCL crashes when mixed with AVX code.
@@ -64,13 +63,9 @@ endfunction()
 
 add_subdirectory(idl)
 add_subdirectory(src)
-if(RT_BUILD_TOOLS)
-  add_subdirectory(tools)
-endif()
+add_subdirectory(tools)
 # Packaging (CPack .deb) and install rules live beside the tools.
-if(EXISTS ${PROJECT_SOURCE_DIR}/tools/packaging/packaging.cmake)
-  include(${PROJECT_SOURCE_DIR}/tools/packaging/packaging.cmake)
-endif()
+include(${PROJECT_SOURCE_DIR}/tools/packaging/packaging.cmake)
 
 if(RT_BUILD_TESTS)
   enable_testing()

@@ -10,7 +10,8 @@ target_compile_definitions(rt_test_main PUBLIC
 # rt_test(NAME SOURCES ... LIBS ... [LABELS label]): one Catch2 binary, each
 # TEST_CASE registered with CTest so the runner's summary shows them.
 # One label per binary: unit, pipeline (also run under TSan), e2e (separate
-# processes over DDS), package. A TEST_CASE tagged [data] reads ../shared/data:
+# processes over DDS), package. A TEST_CASE tagged [data] reads $RT_DATA_DIR
+# (by default ../shared/data):
 # it also carries the `data` label, and exits kSkipReturnCode (77) when the
 # data is absent, which CTest reports as "Skipped" (RT_REQUIRE_DATA=1 makes
 # that a failure instead; RT_REQUIRE_DATA refuses to run in an untagged test).
@@ -63,8 +64,6 @@ function(rt_test name)
   endif()
 endfunction()
 
-foreach(room core calibrate preprocess detect track traffic geo ingest sim eval config dds idl pipeline daemon faults ops accuracy bench)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/CMakeLists.txt)
-    add_subdirectory(${room})
-  endif()
+foreach(room core calibrate preprocess detect track traffic geo ingest sim eval config dds idl pipeline app daemon faults ops accuracy bench)
+  add_subdirectory(${room})
 endforeach()

@@ -10,11 +10,11 @@
 
 namespace rt::test {
 
-// The real captures beside the repository (../shared/data), read in place.
-// RT_SHARED_DATA overrides the place (an empty or missing folder shows the
-// skips without moving the real one).
+// The real captures, read in place: $RT_DATA_DIR, by default ../shared/data
+// relative to the repository root (an empty or missing folder shows the skips
+// without moving the real one).
 inline std::filesystem::path shared_data() {
-  if (const char* p = std::getenv("RT_SHARED_DATA"); p != nullptr && *p != '\0') return p;
+  if (const char* p = std::getenv("RT_DATA_DIR"); p != nullptr && *p != '\0') return p;
   return std::filesystem::path(RT_SOURCE_DIR) / ".." / "shared" / "data";
 }
 

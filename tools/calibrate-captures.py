@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""roadside-calibrate on every real capture in ../shared/data (read in place).
+"""roadside-calibrate on every real capture in $RT_DATA_DIR, by default ../shared/data (read in place).
 
 One line per recording: the fitted mounting and the residuals, or why it was
 not levelled (the tool's reason). The decoder parameters are those of the
@@ -63,7 +63,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--build", default="build/release")
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    ap.add_argument("--data", default=os.path.join(root, "..", "shared", "data"))
+    ap.add_argument("--data", default=os.environ.get("RT_DATA_DIR") or os.path.join(root, "..", "shared", "data"))
     ap.add_argument("--full", action="store_true", help="print every fragment")
     a = ap.parse_args()
     if not os.path.isdir(a.data):

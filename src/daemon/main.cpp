@@ -8,6 +8,8 @@
 #include <iostream>
 #include <optional>
 
+#include "app/cli.hpp"
+#include "app/signals.hpp"
 #include "calibrate/level_source.hpp"
 #include "config/config_loader.hpp"
 #include "daemon/logging.hpp"
@@ -15,10 +17,6 @@
 #include "daemon/systemd_notifier.hpp"
 #include "ingest/frame_source_factory.hpp"
 #include "pipeline/pipeline.hpp"
-
-#ifndef RT_VERSION
-#define RT_VERSION "0.0.0"
-#endif
 
 namespace {
 
@@ -84,19 +82,18 @@ void apply_levelled(rt::DaemonConfig& c, const std::optional<rt::MountingConfig>
 
 int main(int argc, char** argv) {
   CLI::App app{"roadside-tracker: tracks traffic participants with one roadside lidar and publishes them over DDS"};
-  std::string config_path;
-  std::vector<std::string> overrides;
+  rt::app::ConfigArgs args;
   bool check_only = false, print_config = false, reference = false, version = false;
-  app.add_option("-c,--config", config_path, "YAML configuration file (default: the embedded simulated demo)");
-  app.add_option("--set", overrides, "override a key: --set preprocess.voxel_leaf=0.2 (repeatable)");
+  rt::app::add_config_option(app, args, "YAML configuration file (default: the embedded simulated demo)");
+  rt::app::add_set_option(app, args);
   app.add_flag("--check-config", check_only, "validate the configuration and exit");
   app.add_flag("--print-config", print_config, "print the effective configuration (every key) and exit");
   app.add_flag("--config-reference", reference, "print the configuration reference (Markdown) and exit");
-  app.add_flag("--version", version, "print the version and exit");
+  rt::app::add_version_flag(app, version);
   CLI11_PARSE(app, argc, argv);
 
   if (version) {
-    std::cout << "roadside-tracker " << RT_VERSION << "\n";
+    std::cout << "roadside-tracker " << rt::app::version() << "\n";
     return 0;
   }
   if (reference) {
@@ -104,14 +101,10 @@ int main(int argc, char** argv) {
     return 0;
   }
 
-  rt::DaemonConfig config;
-  const std::string config_name = config_path.empty() ? rt::kEmbeddedConfigName : config_path;
-  try {
-    config = rt::load_config(config_path, overrides);
-  } catch (const rt::ConfigError& e) {
-    std::cerr << "roadside-tracker: " << e.what() << "\n";
-    return kExitConfig;
-  }
+  const std::string config_name = args.path.empty() ? rt::kEmbeddedConfigName : args.path;
+  auto loaded = rt::app::load_config_or_report("roadside-tracker", args);
+  if (!loaded) return kExitConfig;
+  rt::DaemonConfig config = std::move(*loaded);
   if (print_config) {
     std::cout << rt::dump_config(config);
     return 0;
@@ -125,10 +118,7 @@ int main(int argc, char** argv) {
   if (!rt::set_log_level(config.log.level)) spdlog::warn("log.level '{}' is unknown; using info", config.log.level);
 
   // Every thread inherits this mask; the main thread takes the signals synchronously.
-  sigset_t signals;
-  sigemptyset(&signals);
-  for (const int s : {SIGTERM, SIGINT, SIGHUP, SIGUSR1}) sigaddset(&signals, s);
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  const rt::app::SignalSet signals({SIGTERM, SIGINT, SIGHUP, SIGUSR1});
   signal(SIGPIPE, SIG_IGN);
 
   rt::SystemdNotifier systemd;
@@ -142,13 +132,13 @@ int main(int argc, char** argv) {
     }
     auto source = rt::make_frame_source(config.source);
     output = std::make_unique<rt::DaemonOutput>(config);
-    pipeline = std::make_unique<rt::Pipeline>(config, std::move(source), *output, RT_VERSION, rt::config_hash(config));
+    pipeline = std::make_unique<rt::Pipeline>(config, std::move(source), *output, rt::app::version(), rt::config_hash(config));
   } catch (const std::exception& e) {
     spdlog::critical("cannot start: {}", e.what());
     return kExitStart;
   }
   pipeline->start();
-  spdlog::info("roadside-tracker {} started: node {}, source {}, config {} (hash {}), DDS domain {}", RT_VERSION,
+  spdlog::info("roadside-tracker {} started: node {}, source {}, config {} (hash {}), DDS domain {}", rt::app::version(),
                config.node.id, pipeline->source_description(), config_name, rt::config_hash(config),
                config.dds.domain_id);
   systemd.ready("starting: " + pipeline->source_description());
@@ -169,9 +159,8 @@ int main(int argc, char** argv) {
   bool no_frame_said = false;
 
   while (!pipeline->finished()) {
-    timespec wait{0, 100 * 1000 * 1000};
-    const int sig = sigtimedwait(&signals, nullptr, &wait);
-    if (sig == SIGTERM || sig == SIGINT) {
+    const int sig = signals.wait(std::chrono::milliseconds(100));
+    if (rt::app::is_stop_signal(sig)) {
       spdlog::info("{} received: draining and stopping", sig == SIGTERM ? "SIGTERM" : "SIGINT");
       systemd.stopping();
       stopping = true;
@@ -181,7 +170,7 @@ int main(int argc, char** argv) {
     if (sig == SIGHUP) {
       systemd.reloading();
       try {
-        auto next = rt::load_config(config_path, overrides);
+        auto next = rt::load_config(args.path, args.overrides);
         apply_levelled(next, levelled);
         const auto restart_keys = rt::restart_only_changes(config, next);
         for (const auto& k : restart_keys) spdlog::warn("reload: {} changed but needs a restart; keeping the running value", k);

@@ -8,9 +8,7 @@
 #include "ingest/pcap_stream.hpp"
 #include "ingest/pcd_source.hpp"
 #include "ingest/udp_stream.hpp"
-#ifdef RT_HAVE_SIM
 #include "sim/simulated_stream.hpp"
-#endif
 
 namespace rt {
 namespace {
@@ -67,15 +65,11 @@ std::unique_ptr<FrameSource> make_frame_source(const SourceConfig& config) {
                                    config.receive_hold);
     }
     case SourceType::kSimulated: {
-#ifdef RT_HAVE_SIM
       SimulatedStream sim = make_simulated_stream(config.scenario, /*realtime=*/config.replay_speed > 0, /*loop=*/true);
       auto decoder = std::make_unique<OusterDecoder>(parse_ouster_metadata(sim.metadata_json, "<simulator metadata>"),
                                                      OusterDecodeOptions{.second_return = config.ouster_second_return});
       return std::make_unique<DecodingFrameSource>(std::move(sim.packets), std::move(decoder),
                                                    source_options(config, "simulator", false));
-#else
-      throw std::runtime_error("source type 'simulated': this build has no simulator (src/sim not built)");
-#endif
     }
   }
   throw std::runtime_error("unknown source type");

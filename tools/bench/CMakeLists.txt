@@ -1,6 +1,6 @@
 # roadside-bench and the micro-benchmarks. Figures are printed, never asserted.
 add_executable(roadside-bench-backbone backbone_bench.cpp)
-target_link_libraries(roadside-bench-backbone PRIVATE rt_daemon rt_config CLI11::CLI11)
+target_link_libraries(roadside-bench-backbone PRIVATE rt_app rt_daemon)
 rt_warnings(roadside-bench-backbone)
 
 find_package(benchmark REQUIRED)
@@ -19,17 +19,12 @@ rt_warnings(rt_bench_pcl)
 
 # alloc_counter.cpp interposes malloc: benchmark executables only, never a library.
 add_executable(roadside-bench roadside_bench.cpp bench_scenarios.cpp traffic_bench.cpp alloc_counter.cpp)
-target_link_libraries(roadside-bench PRIVATE rt_bench_pcl rt_preprocess rt_track rt_traffic rt_geo rt_dds rt_config rt_ingest
+target_link_libraries(roadside-bench PRIVATE rt_app rt_bench_pcl rt_preprocess rt_track rt_traffic rt_geo rt_dds rt_config rt_ingest
                                              rt_sim CLI11::CLI11 nlohmann_json::nlohmann_json)
 rt_warnings(roadside-bench)
 
-# Sub-folders with their own CMakeLists.txt (per-room micro-benchmarks).
-file(GLOB children LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
-foreach(child ${children})
-  if(IS_DIRECTORY ${child} AND EXISTS ${child}/CMakeLists.txt)
-    add_subdirectory(${child})
-  endif()
-endforeach()
+# Per-room micro-benchmarks.
+add_subdirectory(ingest)
 
 # The live UDP figures: a sender that feeds the daemon's UDP receive path.
 add_executable(roadside-udp-replay udp_replay.cpp bench_scenarios.cpp)

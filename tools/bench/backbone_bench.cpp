@@ -8,6 +8,7 @@
 #include <thread>
 #include <vector>
 
+#include "app/cli.hpp"
 #include "config/config_loader.hpp"
 #include "daemon/output_sink.hpp"
 #include "dds/dds_publisher.hpp"
@@ -71,7 +72,7 @@ int main(int argc, char** argv) {
   int writes = 2000, frames = 500, domain = 77;
   app.add_option("--writes", writes, "DDS writes of the 100-object list");
   app.add_option("--frames", frames, "frames through the empty pipeline (100 Hz)");
-  app.add_option("--domain", domain, "DDS domain id");
+  rt::app::add_domain_option(app, domain, "DDS domain id");
   CLI11_PARSE(app, argc, argv);
 
   rt::DaemonConfig config = rt::load_config("");

@@ -28,6 +28,7 @@
 
 #include "traffic_bench.hpp"
 #include "alloc_counter.hpp"
+#include "app/cli.hpp"
 #include "bench_scenarios.hpp"
 #include "config/config_loader.hpp"
 #include "dds/dds_publisher.hpp"
@@ -726,7 +727,7 @@ int main(int argc, char** argv) {
   app.add_option("--distinct", opt.distinct, "distinct frames kept in memory and replayed (0 = from --store-mb)");
   app.add_option("--store-mb", opt.store_mb, "memory budget of the frame store [MB]");
   app.add_option("--pcl-frames", opt.pcl_frames, "frames for the PCL comparison (0 = off)")->check(CLI::NonNegativeNumber);
-  app.add_option("--domain", opt.domain, "DDS domain id of the publisher");
+  rt::app::add_domain_option(app, opt.domain, "DDS domain id of the publisher");
   app.add_option("--config", config_path, "daemon config file (default: the built-in defaults)");
   app.add_flag("--subscriber", opt.subscriber, "match a DDS reader in this process (the write then delivers locally)");
   app.add_flag("--digest", opt.digest, "digest of every frame's outputs (points, tracks), to compare builds");

@@ -1,3 +1,3 @@
 add_executable(roadside-calibrate main.cpp)
-target_link_libraries(roadside-calibrate PRIVATE rt_calibrate_source rt_config CLI11::CLI11)
+target_link_libraries(roadside-calibrate PRIVATE rt_app rt_calibrate_source)
 rt_warnings(roadside-calibrate)

@@ -14,14 +14,15 @@
 #include <iostream>
 #include <optional>
 
+#include "app/cli.hpp"
 #include "calibrate/level_source.hpp"
 #include "config/config_loader.hpp"
 #include "ingest/frame_source_factory.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"roadside-calibrate: the mounting's height, roll and pitch from the ground"};
-  std::string config_path, pcap, pcd_folder, metadata, family, velodyne_model, hesai_model, out_path;
-  std::vector<std::string> overrides;
+  rt::app::ConfigArgs config_args;
+  std::string pcap, pcd_folder, metadata, family, velodyne_model, hesai_model, out_path;
   int udp_port = -1, port = -1;
   std::string bind_address;
   double seconds = 10.0, min_range = -1, max_range = -1, cut_azimuth = -1;
@@ -29,8 +30,8 @@ int main(int argc, char** argv) {
   bool no_hint = false, ros_azimuth = false;
   std::size_t max_frames = 0;
   rt::calibrate::GroundFitOptions fit;
-  app.add_option("--config", config_path, "daemon configuration: its source is read, its mounting's roll is the 0/180 hint and its yaw is kept");
-  app.add_option("--set", overrides, "override a configuration key, key.path=value (with --config or the embedded default)");
+  rt::app::add_config_option(app, config_args, "daemon configuration: its source is read, its mounting's roll is the 0/180 hint and its yaw is kept");
+  rt::app::add_set_option(app, config_args);
   app.add_option("--pcap", pcap, "capture file (pcap or pcapng)");
   app.add_option("--pcd-folder", pcd_folder, "folder of PCD files in the sensor frame");
   app.add_option("--udp", udp_port, "read the live sensor on this UDP port");
@@ -57,8 +58,8 @@ int main(int argc, char** argv) {
   app.add_option("-o,--out", out_path, "write the fragment here as well as to stdout");
   CLI11_PARSE(app, argc, argv);
   try {
-    const bool from_config = !config_path.empty() || !overrides.empty();
-    rt::DaemonConfig cfg = rt::load_config(config_path, overrides);
+    const bool from_config = !config_args.path.empty() || !config_args.overrides.empty();
+    rt::DaemonConfig cfg = rt::load_config(config_args.path, config_args.overrides);
     rt::SourceConfig& src = cfg.source;
     if (!from_config) src = rt::SourceConfig{};
     if (!pcap.empty()) {

@@ -1,24 +1,19 @@
 // roadside-echo: what a traffic centre sees of a node. Subscribes to the
 // object lists and diagnostics and prints them as a live table, or as JSON
 // lines (--json) in the same schema as the daemon's recording.
-#include <signal.h>
-
 #include <CLI/CLI.hpp>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <string>
 
-#include "config/config_loader.hpp"
+#include "app/cli.hpp"
+#include "app/signals.hpp"
 #include "dds/dds_subscriber.hpp"
 #include "record/jsonl.hpp"
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop = true; }
 
 const char* state_name(roadside_SensorState s) {
   switch (s) {
@@ -106,14 +101,14 @@ int main(int argc, char** argv) {
   CLI::App app{"roadside-echo: prints what a roadside-tracker node publishes over DDS"};
   bool json = false, diagnostics = false, best_effort = false, no_clear = false, points = false, traffic = false;
   double list_topics_s = 0.0;
-  std::string config_path;
+  rt::app::ConfigArgs args;
   int domain = -1;
   long long count = 0;
   double timeout_s = 0.0;
   app.add_flag("--json", json, "JSON lines (the recording's schema) instead of a table");
   app.add_flag("--diagnostics", diagnostics, "with --json: also print diagnostics lines ({\"diagnostics\": ...})");
-  app.add_option("--config", config_path, "take domain, topic names and security from this daemon config");
-  app.add_option("--domain", domain, "DDS domain id (overrides the config)");
+  rt::app::add_config_option(app, args, "take domain, topic names and security from this daemon config");
+  rt::app::add_domain_option(app, domain);
   app.add_option("-n,--count", count, "exit after this many object lists");
   app.add_option("--timeout", timeout_s, "exit after this many seconds");
   app.add_flag("--best-effort", best_effort, "request best-effort object lists (lossy links)");
@@ -123,16 +118,14 @@ int main(int argc, char** argv) {
   app.add_option("--list-topics", list_topics_s, "list the topics of every writer discovered within this many seconds, then exit");
   CLI11_PARSE(app, argc, argv);
 
-  rt::DaemonConfig config;
-  try {
-    config = config_path.empty() ? rt::DaemonConfig{} : rt::load_config(config_path);
-  } catch (const rt::ConfigError& e) {
-    std::cerr << "roadside-echo: " << e.what() << "\n";
-    return 2;
-  }
-  if (domain >= 0) config.dds.domain_id = domain;
-  signal(SIGINT, on_signal);
-  signal(SIGTERM, on_signal);
+  // Without --config, the DDS defaults (not the embedded demo's configuration).
+  auto loaded = args.path.empty() ? std::optional<rt::DaemonConfig>(rt::DaemonConfig{})
+                                  : rt::app::load_config_or_report("roadside-echo", args);
+  if (!loaded) return 2;
+  rt::DaemonConfig config = std::move(*loaded);
+  rt::app::apply_domain(config, domain);
+  const rt::app::SignalSet signals({SIGINT, SIGTERM});
+  bool stop = false;
 
   try {
     if (list_topics_s > 0) {
@@ -168,7 +161,7 @@ int main(int argc, char** argv) {
     long long received = 0;
     std::string diag_line, line;
     rt::ObjectList list;
-    while (!g_stop && (count <= 0 || received < count) &&
+    while (!stop && (count <= 0 || received < count) &&
            (timeout_s <= 0 || std::chrono::steady_clock::now() < deadline)) {
       sub.poll(
           std::chrono::milliseconds(100),
@@ -205,6 +198,7 @@ int main(int argc, char** argv) {
             std::fflush(stdout);
           });
       for (const auto& refusal : sub.new_refusals()) std::cerr << "roadside-echo: " << refusal << std::endl;
+      stop = rt::app::is_stop_signal(signals.wait(std::chrono::milliseconds(0)));
     }
   } catch (const std::exception& e) {
     std::cerr << "roadside-echo: " << e.what() << "\n";

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Seed corpus for the fuzz targets, cut at fuzz time from the shared captures
-(../shared/data) -- nothing is copied into the repository.
+($RT_DATA_DIR, by default ../shared/data) -- nothing is copied into the repository.
 
 usage: make-seeds.py OUT_DIR [DATA_DIR]
 Each seed starts with the selector byte its target reads (profile / model),
@@ -45,7 +45,7 @@ def pcap_head(path, records):
 
 def main():
     out = sys.argv[1]
-    root = sys.argv[2] if len(sys.argv) > 2 else os.path.join(os.path.dirname(__file__), "..", "..", "..", "shared", "data")
+    root = sys.argv[2] if len(sys.argv) > 2 else os.environ.get("RT_DATA_DIR") or os.path.join(os.path.dirname(__file__), "..", "..", "..", "shared", "data")
     if not os.path.isdir(root):
         print(f"make-seeds: no shared data at {root}; targets start from an empty corpus")
         return

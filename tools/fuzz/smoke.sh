@@ -10,7 +10,7 @@ corpus=$build/fuzz-corpus
 # The seeds are cut from the shared captures. Without them every decoder
 # target would start from an empty corpus: said loudly, and a failure under
 # RT_REQUIRE_DATA=1 (CI has the data).
-seeds_log=$(python3 "$here/make-seeds.py" "$corpus" ${RT_SHARED_DATA:+"$RT_SHARED_DATA"}) || {
+seeds_log=$(python3 "$here/make-seeds.py" "$corpus" ${RT_DATA_DIR:+"$RT_DATA_DIR"}) || {
   echo "FAILED: make-seeds.py"; exit 1; }
 no_data=0
 if grep -q 'no shared data' <<< "$seeds_log"; then

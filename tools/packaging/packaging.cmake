@@ -5,18 +5,13 @@
 #
 # gives roadside-tracker_<version>_<arch>.deb for the host architecture
 # (dpkg --print-architecture); an arm64 package comes from building on arm64
-# (the Docker route, docker/README section of the README). Targets that do not
-# exist (RT_BUILD_TOOLS=OFF, or not written yet) are skipped, not errors.
+# (the Docker route, docker/README section of the README).
 include(GNUInstallDirs)
 
 # --- programs -------------------------------------------------------------------
 set(RT_INSTALLED_PROGRAMS roadside-tracker roadside-echo roadside-sim roadside-eval
                           roadside-view roadside-decode roadside-calibrate roadside-bench)
-foreach(program IN LISTS RT_INSTALLED_PROGRAMS)
-  if(TARGET ${program})
-    install(TARGETS ${program} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-  endif()
-endforeach()
+install(TARGETS ${RT_INSTALLED_PROGRAMS} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # --- service, configuration, interface, docs ------------------------------------
 # Debian's systemd looks in /lib/systemd/system for package units (not /usr/lib
@@ -26,28 +21,13 @@ install(FILES ${PROJECT_SOURCE_DIR}/systemd/roadside-tracker.service
 
 # The default config becomes /etc/roadside-tracker/roadside-tracker.yaml, a
 # conffile: an upgrade keeps the operator's edits (dpkg asks when both changed).
-set(RT_DEFAULT_CONFIG ${PROJECT_SOURCE_DIR}/config/default.yaml)
-if(NOT EXISTS ${RT_DEFAULT_CONFIG})
-  file(GLOB RT_ANY_CONFIG ${PROJECT_SOURCE_DIR}/config/*.yaml)
-  set(RT_DEFAULT_CONFIG "")
-  if(RT_ANY_CONFIG)
-    list(SORT RT_ANY_CONFIG)
-    list(GET RT_ANY_CONFIG 0 RT_DEFAULT_CONFIG)
-  endif()
-endif()
-if(EXISTS "${RT_DEFAULT_CONFIG}")
-  install(FILES ${RT_DEFAULT_CONFIG} DESTINATION /etc/roadside-tracker RENAME roadside-tracker.yaml)
-  set(RT_CONFFILES "/etc/roadside-tracker/roadside-tracker.yaml\n")
-else()
-  message(WARNING "packaging: no config/*.yaml, the package ships no default config")
-  set(RT_CONFFILES "")
-endif()
+install(FILES ${PROJECT_SOURCE_DIR}/config/default.yaml DESTINATION /etc/roadside-tracker RENAME roadside-tracker.yaml)
+set(RT_CONFFILES "/etc/roadside-tracker/roadside-tracker.yaml\n")
 
 install(FILES ${PROJECT_SOURCE_DIR}/idl/roadside.idl DESTINATION ${CMAKE_INSTALL_DATADIR}/roadside-tracker)
 install(FILES ${PROJECT_SOURCE_DIR}/tools/security/make-test-pki.sh
         DESTINATION ${CMAKE_INSTALL_DATADIR}/roadside-tracker/security
-        PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE
-        OPTIONAL)
+        PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 file(GLOB RT_SECURITY_TEMPLATES ${PROJECT_SOURCE_DIR}/tools/security/*.xml)
 install(FILES ${RT_SECURITY_TEMPLATES} DESTINATION ${CMAKE_INSTALL_DATADIR}/roadside-tracker/security)
 

@@ -369,7 +369,8 @@ void bench_live(const Case& c, double seconds, int runs, bool decode, const Live
 }  // namespace
 
 int main(int argc, char** argv) {
-  fs::path data = fs::path(RT_SOURCE_DIR) / ".." / "shared" / "data";
+  const char* data_env = std::getenv("RT_DATA_DIR");
+  fs::path data = data_env != nullptr && *data_env != '\0' ? fs::path(data_env) : fs::path(RT_SOURCE_DIR) / ".." / "shared" / "data";
   double udp_seconds = 10.0;
   int runs = 3, decode_passes = 0;
   bool do_decode = true, do_live = true;

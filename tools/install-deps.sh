@@ -10,7 +10,7 @@ packages=(
   libpcap-dev nlohmann-json3-dev libgeographiclib-dev libcli11-dev
   libbenchmark-dev libcairo2-dev libpcl-dev
   chromium
-  clang libfuzzer-14-dev libclang-rt-14-dev
+  clang libfuzzer-14-dev libclang-rt-14-dev clang-format-14 clang-tidy-14
   openssl systemd strace
   python3 python3-yaml
 )

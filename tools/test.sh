@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # The test command (README quick start, and what CI runs): installs what the
-# tests need, then builds and runs every test three ways:
-#   1. release build (warnings are errors): every test;
+# tests need, checks the sources' format, then builds and runs every test
+# four ways:
+#   0. format: every tracked C/C++ file matches .clang-format (tools/format.sh --check);
+#   1. release build (warnings are errors): every test, then clang-tidy with
+#      .clang-tidy over src/ and tools/ on its compile database (tools/tidy.sh);
 #   2. ASan + UBSan build: the unit and end-to-end tests;
 #   3. TSan build: the pipeline tests (the only code with threads);
 #   4. libFuzzer build: a short fuzz smoke of every decoder, the pcap path and the config parser.
@@ -13,6 +16,9 @@ start=$(date +%s)
 tools/install-deps.sh
 
 summary=()
+echo "=== format: tools/format.sh --check"
+tools/format.sh --check
+summary+=("format: every tracked C/C++ file matches .clang-format")
 run_pass() {  # name, preset, build targets ("" = all), ctest args...
   local name=$1 preset=$2 targets=$3; shift 3
   echo "=== $name: configure and build (preset $preset)"
@@ -30,6 +36,9 @@ run_pass() {  # name, preset, build targets ("" = all), ctest args...
 }
 
 run_pass release release ""
+echo "=== tidy: tools/tidy.sh build/release (clang-tidy over src/ and tools/)"
+tools/tidy.sh build/release 2 || { echo "=== tidy: FAILED"; exit 1; }
+summary+=("tidy: no finding over src/ and tools/")
 if [ "${RT_TEST_QUICK:-0}" != 1 ]; then
   run_pass asan asan "" -LE 'ops|soak'
   run_pass tsan tsan "test_spsc_ring test_pipeline" -L pipeline

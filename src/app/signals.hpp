@@ -1,9 +1,8 @@
 // Signals taken synchronously, in the program's main loop.
 #pragma once
 
-#include <signal.h>
-
 #include <chrono>
+#include <csignal>
 #include <initializer_list>
 
 namespace rt::app {

@@ -221,7 +221,7 @@ std::optional<RefusalReason> HesaiDecoder::feed(const std::uint8_t* d, std::size
   }
   const std::size_t flag = lay_.block_flag ? 2 : 0;
   const std::size_t block_bytes = flag + 2 + static_cast<std::size_t>(lay_.lasers) * lay_.unit;
-  int az[16];
+  int az[16] = {};
   for (int b = 0; b < lay_.blocks; ++b) {
     const std::uint8_t* blk = d + lay_.body + static_cast<std::size_t>(b) * block_bytes;
     if (lay_.block_flag && (blk[0] != 0xFF || blk[1] != 0xEE)) return RefusalReason::kBadHeader;

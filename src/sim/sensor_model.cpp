@@ -139,7 +139,7 @@ Ray pixel_ray_sensor(const SensorModel& m, int measurement_id, int beam) noexcep
   const auto& t = m.lidar_to_sensor;
   Ray r{};
   for (int i = 0; i < 3; ++i) {
-    const auto row = static_cast<std::size_t>(i * 4);
+    const auto row = static_cast<std::size_t>(i) * 4;
     r.origin[static_cast<std::size_t>(i)] = (t[row] * o[0] + t[row + 1] * o[1] + t[row + 2] * o[2] + t[row + 3]) * 1e-3;
     r.dir[static_cast<std::size_t>(i)] = t[row] * d[0] + t[row + 1] * d[1] + t[row + 2] * d[2];
   }

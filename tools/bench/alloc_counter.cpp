@@ -16,12 +16,15 @@
 #endif
 
 #if RT_ALLOC_HOOK
+// glibc's own allocator entry points, which the counting functions below forward to.
+// NOLINTBEGIN(bugprone-reserved-identifier): these are glibc's names.
 extern "C" {
 void* __libc_malloc(std::size_t size);
 void* __libc_calloc(std::size_t n, std::size_t size);
 void* __libc_realloc(void* p, std::size_t size);
 void* __libc_memalign(std::size_t alignment, std::size_t size);
 }
+// NOLINTEND(bugprone-reserved-identifier)
 #endif
 
 namespace {
@@ -46,13 +49,13 @@ void* malloc(std::size_t size) noexcept {
   count();
   return __libc_malloc(size);
 }
-void* calloc(std::size_t n, std::size_t size) noexcept {
+void* calloc(std::size_t nmemb, std::size_t size) noexcept {
   count();
-  return __libc_calloc(n, size);
+  return __libc_calloc(nmemb, size);
 }
-void* realloc(void* p, std::size_t size) noexcept {
+void* realloc(void* ptr, std::size_t size) noexcept {
   count();
-  return __libc_realloc(p, size);
+  return __libc_realloc(ptr, size);
 }
 void* memalign(std::size_t alignment, std::size_t size) noexcept {
   count();
@@ -62,11 +65,11 @@ void* aligned_alloc(std::size_t alignment, std::size_t size) noexcept {
   count();
   return __libc_memalign(alignment, size);
 }
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) noexcept {
+int posix_memalign(void** memptr, std::size_t alignment, std::size_t size) noexcept {
   count();
   void* p = __libc_memalign(alignment, size);
   if (p == nullptr) return 12;  // ENOMEM
-  *out = p;
+  *memptr = p;
   return 0;
 }
 }

@@ -50,6 +50,7 @@ sim::ActorSpec base_actor(int id, ObjectClass c) {
 // A closed loop through `corners`, entered at arc length s0, for `laps` laps.
 std::vector<sim::Waypoint> loop_path(const std::vector<std::array<double, 2>>& corners, double s0, int laps) {
   const std::size_t n = corners.size();
+  if (n < 2) throw std::invalid_argument("loop_path: a loop needs two corners or more");
   std::vector<double> len(n);
   double perim = 0;
   for (std::size_t i = 0; i < n; ++i) {

@@ -9,9 +9,7 @@
 #include "ingest/hesai_decoder.hpp"
 #include "ingest/ouster_metadata.hpp"
 #include "ingest/velodyne_decoder.hpp"
-#ifdef RT_HAVE_SIM
 #include "sim/simulated_stream.hpp"
-#endif
 
 namespace rt {
 namespace {
@@ -69,12 +67,8 @@ SensorView sensor_view(const SourceConfig& c) {
   switch (c.type) {
     case SourceType::kPcd: return {};
     case SourceType::kSimulated: {
-#ifdef RT_HAVE_SIM
       const SimulatedStream sim = make_simulated_stream(c.scenario, false, false);
       return ouster_view(parse_ouster_metadata(sim.metadata_json, "<simulator metadata>"), "the simulator's Ouster metadata");
-#else
-      return {};
-#endif
     }
     case SourceType::kUdp:
     case SourceType::kPcap: break;

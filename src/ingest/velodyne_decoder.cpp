@@ -29,43 +29,6 @@ constexpr int kFull = SpinScan::kFull;
 
 int wrap(int a) noexcept { return SpinScan::wrap(a); }
 
-// Firing time of slot j (0..31) of a block after the block's start [us], and
-// the time between firing sequences [us] (user manuals' timing tables).
-struct Timing {
-  double slot_us[32];
-  double sequence_us;  // one firing sequence = the azimuth step between (distinct) blocks
-  bool two_sequences;  // VLP-16: a block holds two 16-laser sequences
-};
-
-Timing timing_of(VelodyneModel m) noexcept {
-  Timing t{};
-  switch (m) {
-    case VelodyneModel::kVLP16:
-      // 16 lasers every 2.304 us, a sequence every 55.296 us, two sequences per block.
-      for (int j = 0; j < 32; ++j) t.slot_us[j] = (j / 16) * 55.296 + (j % 16) * 2.304;
-      t.sequence_us = 110.592;
-      t.two_sequences = true;
-      break;
-    case VelodyneModel::kVLP32C:
-      // Lasers fire in pairs every 2.304 us; a sequence takes 55.296 us.
-      for (int j = 0; j < 32; ++j) t.slot_us[j] = (j / 2) * 2.304;
-      t.sequence_us = 55.296;
-      break;
-    case VelodyneModel::kHDL32E:
-      // One laser every 1.152 us; a sequence takes 46.080 us.
-      for (int j = 0; j < 32; ++j) t.slot_us[j] = j * 1.152;
-      t.sequence_us = 46.08;
-      break;
-    case VelodyneModel::kVLS128:
-      // 8 lasers per firing group, a group every 2.665 us, a sequence every 53.3 us;
-      // the bank offset (32 lasers per bank) is added by the caller.
-      for (int j = 0; j < 32; ++j) t.slot_us[j] = (j / 8) * 2.665;
-      t.sequence_us = 53.3;
-      break;
-  }
-  return t;
-}
-
 }  // namespace
 
 VelodyneModel velodyne_model_from(const std::string& name) {
@@ -91,6 +54,40 @@ const char* velodyne_model_name(VelodyneModel m) noexcept {
 
 int velodyne_lasers(VelodyneModel m) noexcept {
   return m == VelodyneModel::kVLP16 ? 16 : (m == VelodyneModel::kVLS128 ? 128 : 32);
+}
+
+// The user manuals' timing tables.
+double velodyne_slot_time_us(VelodyneModel m, int slot) noexcept {
+  switch (m) {
+    case VelodyneModel::kVLP16:
+      // 16 lasers every 2.304 us, a sequence every 55.296 us, two sequences per block.
+      return (slot / 16) * 55.296 + (slot % 16) * 2.304;
+    case VelodyneModel::kVLP32C:
+      // VLP-32C manual: the 32 lasers fire in 16 pairs (packet channels 2k and
+      // 2k+1 together), a pair every 2.304 us, then 18.432 us of recharge: a
+      // firing sequence of 16 x 2.304 + 18.432 = 55.296 us, one per block.
+      return (slot / 2) * 2.304;
+    case VelodyneModel::kHDL32E:
+      // One laser every 1.152 us; a sequence takes 46.080 us.
+      return slot * 1.152;
+    case VelodyneModel::kVLS128: {
+      // 8 lasers per firing group, a group every 2.665 us; groups 8..15 (banks
+      // 2 and 3) follow a one-group maintenance gap.
+      const int g = slot / 8;
+      return (g + g / 8) * 2.665;
+    }
+  }
+  return 0.0;
+}
+
+double velodyne_block_period_us(VelodyneModel m) noexcept {
+  switch (m) {
+    case VelodyneModel::kVLP16: return 110.592;
+    case VelodyneModel::kVLP32C: return 55.296;
+    case VelodyneModel::kHDL32E: return 46.08;
+    case VelodyneModel::kVLS128: return 53.3;
+  }
+  return 0.0;
 }
 
 VelodyneCalibration parse_velodyne_calibration(const std::string& text, const std::string& origin) {
@@ -187,18 +184,13 @@ VelodyneDecoder::VelodyneDecoder(VelodyneModel model, VelodyneCalibration calibr
   const auto span = static_cast<std::size_t>(spin_.channel_offset_span()) + 100U;
   acc_.set_capacity(max_points_, std::min(max_points_, max_points_ * span / static_cast<std::size_t>(kFull) + 2U * 128U * 12U));
   ros_rot_ = opt_.ros_compatible_azimuth && model_ == VelodyneModel::kVLS128;
+  ros_block_az_ = opt_.ros_compatible_azimuth && (model_ == VelodyneModel::kVLP32C || model_ == VelodyneModel::kHDL32E);
   // Firing time of each slot after its block [us], and as a share of a firing sequence.
-  const Timing tm = timing_of(model_);
-  sequence_us_ = tm.sequence_us;
+  sequence_us_ = velodyne_block_period_us(model_);
   for (int k = 0; k < 128; ++k) {
-    double slot = tm.slot_us[k % 32];
-    if (model_ == VelodyneModel::kVLS128) {
-      // Firing group g = laser / 8; groups 8..15 follow a one-group maintenance gap.
-      const int g = k / 8;
-      slot = (g + g / 8) * 2.665;
-    }
+    const double slot = velodyne_slot_time_us(model_, model_ == VelodyneModel::kVLS128 ? k : k % 32);
     slot_us_[static_cast<std::size_t>(k)] = static_cast<float>(slot);
-    slot_frac_[static_cast<std::size_t>(k)] = static_cast<float>(slot / tm.sequence_us);
+    slot_frac_[static_cast<std::size_t>(k)] = static_cast<float>(slot / sequence_us_);
   }
   // Firing time of each slot after the packet stamp, by the block's firing sequence [us, truncated].
   for (std::size_t q = 0; q < static_cast<std::size_t>(kBlocks); ++q) {
@@ -230,6 +222,7 @@ VelodyneDecoder::VelodyneDecoder(VelodyneModel model, VelodyneCalibration calibr
 void VelodyneDecoder::restart(const SpinOptions& options) noexcept {
   opt_ = options;
   ros_rot_ = opt_.ros_compatible_azimuth && model_ == VelodyneModel::kVLS128;
+  ros_block_az_ = opt_.ros_compatible_azimuth && (model_ == VelodyneModel::kVLP32C || model_ == VelodyneModel::kHDL32E);
   spin_.restart(options);
   acc_.reset();
   last_az0_ = -1;
@@ -578,7 +571,8 @@ std::optional<RefusalReason> VelodyneDecoder::feed(const std::uint8_t* d, std::s
   // references): single return, the step to the raw next block and none for
   // the last block; dual return, even blocks interpolate to the next pair,
   // odd blocks take the next pair's azimuth with no interpolation, and the
-  // last pair gets none.
+  // last pair gets none; VLP-32C and HDL-32E, none at all (every laser at
+  // its block's azimuth).
   const bool dual = d[1204] == 0x39;
   int ros_last = 0;
   int seq = 0;  // firing sequences before block b (blocks with another azimuth than the one before)
@@ -594,7 +588,7 @@ std::optional<RefusalReason> VelodyneDecoder::feed(const std::uint8_t* d, std::s
       } else {
         diff = (!dual && b == kBlocks - 1) ? 0 : ros_last;
       }
-      if (diff > 500) diff = 0;  // a gap or restart inside the packet
+      if (diff > 500 || ros_block_az_) diff = 0;  // a gap or restart inside the packet; or no interpolation
     } else {
       int nb = b + 1;
       while (nb < kBlocks && az[nb] == az[b]) ++nb;

@@ -11,7 +11,10 @@
 //   x = xy cos a + horiz_offset sin a,  y = -(xy sin a - horiz_offset cos a),
 //   z = r sin w + vert_offset cos w      (x forward, y left, z up)
 // The azimuth of each firing is interpolated between blocks by its firing
-// time (manual's timing tables).
+// time (manual's timing tables). With SpinOptions::ros_compatible_azimuth the
+// azimuths follow the ROS driver and nebula instead: VLP-16 and VLS-128
+// interpolate as they do; VLP-32C and HDL-32E take the block's azimuth for
+// every laser of the block (their decoders do not interpolate).
 #pragma once
 
 #include <array>
@@ -29,6 +32,13 @@ enum class VelodyneModel : std::uint8_t { kVLP16, kVLP32C, kHDL32E, kVLS128 };
 VelodyneModel velodyne_model_from(const std::string& name);
 const char* velodyne_model_name(VelodyneModel m) noexcept;
 int velodyne_lasers(VelodyneModel m) noexcept;
+
+// Firing time of a block's slot after the block's first firing [us], by the
+// user manual's timing table: slot 0..31 of a block (VLS-128: bank * 32 + j,
+// 0..127; VLP-16: two 16-laser sequences), and the time from one block's
+// firings to the next block's (a new azimuth) [us].
+double velodyne_slot_time_us(VelodyneModel m, int slot) noexcept;
+double velodyne_block_period_us(VelodyneModel m) noexcept;
 
 struct VelodyneLaser {
   double rot_correction = 0.0;    // [rad]
@@ -125,6 +135,7 @@ class VelodyneDecoder final : public ScanDecoder {
   SlotTable st_{};
   SpinScan spin_;
   bool ros_rot_ = false;  // fold rot_correction into the rounded azimuth (nebula VLS-128)
+  bool ros_block_az_ = false;  // every laser at its block's azimuth (ROS driver / nebula VLP-32C, HDL-32E)
   int last_az0_ = -1;              // first azimuth and stamp of the previous packet (duplicate check)
   std::uint32_t last_ts_us_ = 0;
   std::uint64_t ignored_ = 0;

@@ -342,3 +342,177 @@ TEST_CASE("velodyne refusals", "[ingest][velodyne]") {
   q[3] = 0xFF;  // azimuth 655.35 deg
   CHECK(d.feed(q.data(), q.size(), 0) == RefusalReason::kBadField);
 }
+
+TEST_CASE("velodyne timing tables: the VLP-32C manual's firing sequence", "[ingest][velodyne]") {
+  // VLP-32C user manual (firing sequence timing): the lasers fire in pairs,
+  // packet channels 2k and 2k+1 together; a pair every 2.304 us; 16 pairs
+  // and an 18.432 us recharge make the 55.296 us firing sequence of a block.
+  constexpr auto m = VelodyneModel::kVLP32C;
+  CHECK(velodyne_block_period_us(m) == Approx(55.296).margin(1e-9));
+  for (int k = 0; k < 16; ++k) {
+    INFO("pair " << k);
+    CHECK(velodyne_slot_time_us(m, 2 * k) == velodyne_slot_time_us(m, 2 * k + 1));
+    CHECK(velodyne_slot_time_us(m, 2 * k) == Approx(2.304 * k).margin(1e-9));
+  }
+  CHECK(velodyne_slot_time_us(m, 0) == 0.0);
+  const double recharge = velodyne_block_period_us(m) - (velodyne_slot_time_us(m, 31) + 2.304);
+  CHECK(recharge == Approx(18.432).margin(1e-9));
+  // The other manuals' tables, by their stated figures.
+  CHECK(velodyne_slot_time_us(VelodyneModel::kVLP16, 15) == Approx(15 * 2.304).margin(1e-9));
+  CHECK(velodyne_slot_time_us(VelodyneModel::kVLP16, 16) == Approx(55.296).margin(1e-9));  // the block's second sequence
+  CHECK(velodyne_block_period_us(VelodyneModel::kVLP16) == Approx(2 * 55.296).margin(1e-9));
+  CHECK(velodyne_slot_time_us(VelodyneModel::kHDL32E, 31) == Approx(31 * 1.152).margin(1e-9));
+  CHECK(velodyne_block_period_us(VelodyneModel::kHDL32E) == Approx(46.08).margin(1e-9));
+  CHECK(velodyne_slot_time_us(VelodyneModel::kVLS128, 63) == Approx(7 * 2.665).margin(1e-9));
+  CHECK(velodyne_slot_time_us(VelodyneModel::kVLS128, 64) == Approx(9 * 2.665).margin(1e-9));  // after the maintenance gap
+}
+
+namespace {
+VelodyneCalibration flat32() {
+  VelodyneCalibration c;
+  c.origin = "test";
+  for (int i = 0; i < 32; ++i) c.lasers.push_back({.vert_correction = (i - 16) * 0.01});
+  return c;
+}
+}  // namespace
+
+TEST_CASE("velodyne VLP-32C: point times and azimuths follow the firing table", "[ingest][velodyne]") {
+  for (const bool ros : {false, true}) {
+    INFO((ros ? "ROS azimuths" : "manual azimuths"));
+    SpinOptions so;
+    so.ros_compatible_azimuth = ros;
+    so.cut_azimuth_deg = 180;
+    VelodyneDecoder d(VelodyneModel::kVLP32C, flat32(), so);
+    // One revolution of 0.4 deg blocks (75 packets of 4.8 deg), then the cut.
+    std::uint32_t ts = 1000;
+    Frame f;
+    bool got = false;
+    for (int k = 0; k < 160 && !got; ++k) {
+      auto p = rt::test::vlp16_packet((18000 + k * 480) % 36000, ts += 663);
+      p[1205] = 0x28;
+      REQUIRE_FALSE(d.feed(p.data(), p.size(), 1).has_value());
+      got = d.pop_frame(f);
+    }
+    REQUIRE(got);
+    REQUIRE(f.points.size() > 32U * 12U);
+    // The frame's first block: 32 points, one a channel, in channel order.
+    const double period = velodyne_block_period_us(VelodyneModel::kVLP32C);
+    const double step_deg = 0.4;  // between blocks
+    const double az0 = std::atan2(f.points.y[0], f.points.x[0]);
+    for (std::size_t j = 0; j < 32; ++j) {
+      INFO("channel " << j);
+      REQUIRE(f.points.ring[j] == j);
+      const double t_us = velodyne_slot_time_us(VelodyneModel::kVLP32C, static_cast<int>(j));
+      // Point times in whole microseconds after the frame's first point.
+      CHECK(f.points.t_offset_ns[j] == static_cast<std::uint32_t>(t_us) * 1000U);
+      // The azimuth: the block's, plus the firing time's share of the step to
+      // the next block by the manual; none in the ROS drivers' convention.
+      const double shift_deg = std::remainder(std::atan2(f.points.y[j], f.points.x[j]) - az0, 2 * 3.14159265358979323846) * 180.0 /
+                               3.14159265358979323846;
+      CHECK(-shift_deg == Approx(ros ? 0.0 : step_deg * t_us / period).margin(0.006));  // azimuths rounded to 0.01 deg
+    }
+  }
+}
+
+namespace {
+// An independent reference decode of a VLP-32C single-return capture, point
+// by point in double precision, in the convention of nebula's VLP-32C decoder
+// (the decoder the recording's SOURCE.txt names): every laser at its block's
+// azimuth, minus the laser's rot_correction; range gate min < r < max; the
+// field of view tested on the block's azimuth. One cloud per scan: with
+// `by_packet`, a new scan begins with the packet whose first block has
+// crossed the scan phase (nebula's cut: the packet that crosses it stays
+// whole in the old scan); otherwise with the first block past the phase.
+std::vector<PointCloud> reference_vlp32c(const std::filesystem::path& pcap, const VelodyneCalibration& cal, double min_r,
+                                         double max_r, int fov_lo, int fov_hi, int phase, bool by_packet) {
+  constexpr double kRad = 3.14159265358979323846 / 18000.0;  // per 0.01 deg
+  std::vector<PointCloud> scans(1);
+  PcapPacketStream s(PcapReplayOptions{.path = pcap.string(), .port = 2368, .speed = 0, .loop = false});
+  Packet p;
+  int last_az = -1;
+  while (s.next(p, std::chrono::milliseconds(0)) == PacketStatus::kPacket) {
+    if (p.size != 1206) continue;
+    // Past the phase since the last packet or block (angles measured from the phase).
+    auto crossed = [&](int az) {
+      const bool c = last_az >= 0 && (az - phase + 36000) % 36000 < (last_az - phase + 36000) % 36000 && !scans.back().empty();
+      last_az = az;
+      return c;
+    };
+    if (by_packet && crossed(p.data[2] | (p.data[3] << 8))) scans.emplace_back();
+    for (int b = 0; b < 12; ++b) {
+      const std::uint8_t* blk = p.data + b * 100;
+      const int az = blk[2] | (blk[3] << 8);
+      if (!by_packet && crossed(az)) scans.emplace_back();
+      const bool in_fov = fov_lo <= fov_hi ? (az >= fov_lo && az <= fov_hi) : (az >= fov_lo || az <= fov_hi);
+      for (int j = 0; j < 32; ++j) {
+        const std::uint8_t* q = blk + 4 + j * 3;
+        const int raw = q[0] | (q[1] << 8);
+        if (raw == 0 || !in_fov) continue;
+        const VelodyneLaser& L = cal.lasers[static_cast<std::size_t>(j)];
+        const double r = raw * 0.004 + L.dist_correction;
+        if (!(r > min_r && r < max_r)) continue;
+        const double a = az * kRad - L.rot_correction;
+        const double xy = r * std::cos(L.vert_correction) - L.vert_offset * std::sin(L.vert_correction);
+        // Velodyne's frame (x right, y forward) turned to x forward, y left.
+        const double vx = xy * std::sin(a) - L.horiz_offset * std::cos(a);
+        const double vy = xy * std::cos(a) + L.horiz_offset * std::sin(a);
+        scans.back().push_back(static_cast<float>(vy), static_cast<float>(-vx),
+                               static_cast<float>(r * std::sin(L.vert_correction) + L.vert_offset * std::cos(L.vert_correction)));
+      }
+    }
+  }
+  return scans;
+}
+}  // namespace
+
+TEST_CASE("velodyne nebula VLP-32C: matches an independent reference decode", "[ingest][velodyne][data]") {
+  const auto dir = rt::test::shared_data() / "nebula/velodyne_vlp32c";
+  RT_REQUIRE_DATA(dir);
+  const auto pcap = dir / "DERIVED_velodyne_vlp32c_from_bag.pcap";
+  // SOURCE.txt: the reference's test parameters: VLP32.yaml, scan_phase 180,
+  // min_range 0.4, max_range 50, cloud angles 270..90, single strongest.
+  auto cfg = velodyne_pcap(pcap, dir / "VLP32.yaml", "VLP32C");
+  cfg.cut_azimuth_deg = 180;
+  cfg.min_range_m = 0.4;
+  cfg.max_range_m = 50;
+  cfg.fov_min_deg = 270;
+  cfg.fov_max_deg = 90;
+  const auto cal = load_velodyne_calibration((dir / "VLP32.yaml").string());
+  // The reference cloud of SOURCE.txt (nebula's first scan) holds 26216
+  // points: so does this decode of it, cut as nebula cuts.
+  const auto nebula_cut = reference_vlp32c(pcap, cal, 0.4, 50.0, 27000, 9000, 18000, true);
+  REQUIRE(!nebula_cut.empty());
+  CHECK(nebula_cut.front().size() == 26216);
+  // The recording holds the front half only (270..90 deg), so the packet that
+  // crosses the phase jumps from ~90 to ~270 deg inside it: nebula keeps its
+  // blocks past 270 deg in the old scan, we (cut per laser at its azimuth)
+  // put them in the next. The points are compared with each block in the
+  // scan of its own azimuth: 5 scans in the recording.
+  const auto ref = reference_vlp32c(pcap, cal, 0.4, 50.0, 27000, 9000, 18000, false);
+  REQUIRE(ref.size() >= 4);
+  cfg.velodyne_ros_azimuth = true;
+  const auto frames = decode_all(cfg);
+  REQUIRE(!frames.empty());
+  int compared = 0;
+  for (const auto& scan : ref) {
+    if (scan.size() < 20000) continue;  // a partial scan at either end of the recording
+    ++compared;
+    const auto [a, b] = best_match(frames, scan);
+    std::printf("VLP-32C, ROS azimuths, scan of %zu points: ours in reference %.4f, reference in ours %.4f\n",
+                scan.size(), a, b);
+    CHECK(a >= 0.999);
+    CHECK(b >= 0.999);
+    bool same_count = false;
+    for (const auto& f : frames) same_count = same_count || f.points.size() == scan.size();
+    CHECK(same_count);
+  }
+  CHECK(compared >= 3);
+  // The manual's firing times move each laser along the azimuth by its firing
+  // time's share of the block step (up to 0.625 of it: channels 30 and 31),
+  // so the far points of the late-firing (upper) lasers leave the 1 cm radius.
+  cfg.velodyne_ros_azimuth = false;
+  const auto manual = decode_all(cfg);
+  const auto [ma, mb] = best_match(manual, ref[1]);
+  std::printf("VLP-32C, manual azimuths, against the same reference: %.4f, %.4f\n", ma, mb);
+  CHECK(ma < 0.999);
+}

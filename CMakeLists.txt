@@ -21,6 +21,11 @@ if(CMAKE_CXX_FLAGS MATCHES "march=native|mavx")
   message(FATAL_ERROR "Do not build with -march=native or AVX flags (Debian's PCL breaks)")
 endif()
 
+# No floating-point contraction (fused multiply-add) on any ISA: GCC fuses
+# a * b + c on arm64 by default and not on baseline x86-64, so unpinned the
+# two builds round differently (tools/arm64 compares their outputs).
+add_compile_options(-ffp-contract=off)
+
 if(RT_SANITIZE)
   add_compile_options(-fsanitize=${RT_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${RT_SANITIZE})

@@ -12,6 +12,14 @@
 #   deb      only the .deb: --target deb --output type=local,dest=out/
 #   runtime  Debian 12 slim plus that .deb, whose Depends (from dpkg-shlibdeps)
 #            pull exactly the runtime libraries: no compiler, no -dev package.
+#   cross    the arm64 .deb cross-built on the build machine's own platform
+#            (tools/arm64/run.sh: Debian's cross toolchain and an arm64
+#            sysroot of Debian 12 packages, the package checked by
+#            tools/arm64/check-deb.sh), no emulated compiler:
+#              docker buildx build -f docker/Dockerfile --target crossdeb --output type=local,dest=out/ .
+#            The runtime stage for linux/arm64 installs either .deb: the same
+#            CPack rules, Depends from the same runtime library packages.
+#   crossdeb only that .deb.
 ARG DEBIAN_IMAGE=debian:12
 ARG RUNTIME_IMAGE=debian:12-slim
 
@@ -29,6 +37,18 @@ RUN cmake --preset release -DRT_BUILD_TESTS=OFF \
 
 FROM scratch AS deb
 COPY --from=build /out/*.deb /
+
+FROM --platform=$BUILDPLATFORM ${DEBIAN_IMAGE} AS cross
+ENV DEBIAN_FRONTEND=noninteractive
+WORKDIR /src
+COPY tools/install-deps.sh tools/install-deps.sh
+RUN tools/install-deps.sh
+COPY . .
+RUN RT_ARM64_STEPS="deps sysroot build package" tools/arm64/run.sh \
+ && mkdir -p /out && cp build/arm64/package/roadside-tracker_*_arm64.deb /out/
+
+FROM scratch AS crossdeb
+COPY --from=cross /out/*.deb /
 
 FROM ${RUNTIME_IMAGE} AS runtime
 ENV DEBIAN_FRONTEND=noninteractive

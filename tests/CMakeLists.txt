@@ -14,6 +14,13 @@ target_compile_definitions(rt_test_main PUBLIC
 # it also carries the `data` label, and exits kSkipReturnCode (77) when the
 # data is absent, which CTest reports as "Skipped" (RT_REQUIRE_DATA=1 makes
 # that a failure instead; RT_REQUIRE_DATA refuses to run in an untagged test).
+# Under an emulator (the arm64 build under qemu-user, tools/arm64) a test runs
+# 5-30 times slower: a longer timeout.
+set(RT_TEST_TIMEOUT 300)
+if(CMAKE_CROSSCOMPILING_EMULATOR)
+  set(RT_TEST_TIMEOUT 3000)
+endif()
+
 function(rt_test name)
   cmake_parse_arguments(ARG "" "LABELS" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
@@ -44,7 +51,7 @@ function(rt_test name)
   if(n_all GREATER n_data)
     catch_discover_tests(${name} TEST_SPEC "~[data]" WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                          EXTRA_ARGS --warn NoAssertions
-                         PROPERTIES LABELS ${ARG_LABELS} TIMEOUT 300)
+                         PROPERTIES LABELS ${ARG_LABELS} TIMEOUT ${RT_TEST_TIMEOUT})
   endif()
   if(n_data GREATER 0)
     # A list cannot pass through catch_discover_tests' PROPERTIES: the second
@@ -53,7 +60,7 @@ function(rt_test name)
     catch_discover_tests(${name} TEST_SPEC "[data]" WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
                          EXTRA_ARGS --warn NoAssertions
                          TEST_LIST ${name}_DATA_TESTS
-                         PROPERTIES TIMEOUT 300)
+                         PROPERTIES TIMEOUT ${RT_TEST_TIMEOUT})
     set(labels_file ${CMAKE_CURRENT_BINARY_DIR}/${name}_data_labels.cmake)
     file(WRITE ${labels_file}
          "if(${name}_DATA_TESTS)\n"

@@ -4,7 +4,10 @@
 #   1. release build (warnings are errors): every test;
 #   2. ASan + UBSan build: the unit and end-to-end tests;
 #   3. TSan build: the pipeline tests (the only code with threads);
-#   4. libFuzzer build: a short fuzz smoke of every decoder, the pcap path and the config parser.
+#   4. libFuzzer build: a short fuzz smoke of every decoder, the pcap path and the config parser;
+#   5. arm64 cross build: the decoder (ingest) and pipeline tests under qemu-user
+#      (tools/arm64/run.sh with RT_ARM64_QUICK=1; the whole arm64 pass takes longer
+#      than this command may, see docs/development.md).
 # Set RT_TEST_QUICK=1 to run the release pass only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -38,6 +41,9 @@ if [ "${RT_TEST_QUICK:-0}" != 1 ]; then
   cmake --build --preset fuzz --target fuzz_ouster fuzz_velodyne fuzz_hesai fuzz_pcap fuzz_metadata fuzz_config
   tools/fuzz/smoke.sh build/fuzz
   summary+=("fuzz: smoke over every target passed")
+  echo "=== arm64: cross build, decoder and pipeline tests under qemu-user"
+  RT_ARM64_QUICK=1 RT_ARM64_STEPS="deps sysroot build test" tools/arm64/run.sh
+  summary+=("arm64: decoder and pipeline tests passed under qemu-user")
 fi
 
 echo "=== summary ($(( $(date +%s) - start )) s)"

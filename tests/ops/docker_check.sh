@@ -16,7 +16,7 @@ fail() { echo "FAIL: $*"; status=1; }
 grep -q '^ARG DEBIAN_IMAGE=debian:12$' "$df" || fail "build stage is not Debian 12"
 grep -q '^ARG RUNTIME_IMAGE=debian:12-slim$' "$df" || fail "runtime stage is not Debian 12 slim"
 stages=$(sed -nE 's/^FROM .* AS ([a-z]+)$/\1/p' "$df" | tr '\n' ' ')
-[ "$stages" = "build deb runtime " ] || fail "stages are '$stages'"
+[ "$stages" = "build deb cross crossdeb runtime " ] || fail "stages are '$stages'"
 echo "stages: $stages"
 
 # Scripts run by the image, and who else runs them.

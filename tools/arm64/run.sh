@@ -9,11 +9,16 @@
 #      run (tools/arm64/compare-digests.sh; the release preset's build);
 #   6. builds the arm64 .deb with CPack and checks it (tools/arm64/check-deb.sh).
 # RT_ARM64_STEPS (default "deps sysroot build test digest package") picks steps.
+# RT_ARM64_QUICK=1 builds and runs only the decoder (ingest) and pipeline tests
+# (the part tools/test.sh runs: see docs/development.md, "arm64").
+# The sysroot is kept in RT_ARM64_SYSROOT (default ~/.cache/roadside-tracker/
+# arm64-sysroot) and made again only when tools/arm64/packages.txt changes.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root=$PWD
 steps=${RT_ARM64_STEPS:-deps sysroot build test digest package}
-sysroot=${RT_ARM64_SYSROOT:-$root/build/arm64-sysroot}
+sysroot=${RT_ARM64_SYSROOT:-${XDG_CACHE_HOME:-$HOME/.cache}/roadside-tracker/arm64-sysroot}
+quick=${RT_ARM64_QUICK:-0}
 build=${RT_ARM64_BUILD:-$root/build/arm64}
 export RT_ARM64_SYSROOT=$sysroot
 has() { [[ " $steps " == *" $1 "* ]]; }
@@ -38,14 +43,16 @@ if has sysroot; then
   lap sysroot
 fi
 
-# The test binaries of the unit, pipeline and ingest labels (tests/*/CMakeLists.txt).
+labels='unit|pipeline|ingest'
+[ "$quick" = 1 ] && labels='pipeline|ingest'
+# The test binaries of those labels (tests/*/CMakeLists.txt).
 test_targets() {
-  python3 - "$root/tests" <<'EOF'
+  python3 - "$root/tests" "$labels" <<'EOF'
 import pathlib, re, sys
 for f in sorted(pathlib.Path(sys.argv[1]).glob("*/CMakeLists.txt")):
     for m in re.finditer(r"rt_test\(\s*(\w+)(.*?)\)\s*$", f.read_text(), re.S | re.M):
         label = re.search(r"LABELS\s+(\w+)", m.group(2))
-        if (label.group(1) if label else "unit") in ("unit", "pipeline", "ingest"):
+        if (label.group(1) if label else "unit") in sys.argv[2].split("|"):
             print(m.group(1))
 EOF
 }
@@ -54,15 +61,18 @@ if has build; then
   launcher=()
   command -v ccache >/dev/null && launcher=(-DCMAKE_C_COMPILER_LAUNCHER=ccache -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
   cmake -S . -B "$build" -G Ninja -DCMAKE_TOOLCHAIN_FILE="$root/tools/arm64/toolchain.cmake" \
-    -DRT_ARM64_SYSROOT="$sysroot" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRT_WERROR=ON "${launcher[@]}" >/dev/null
+    -DRT_ARM64_SYSROOT="$sysroot" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRT_WERROR=ON -DCMAKE_SKIP_INSTALL_ALL_DEPENDENCY=ON \
+    "${launcher[@]}" >/dev/null
+  programs=(roadside-tracker roadside-decode roadside-bench)
+  [ "$quick" = 1 ] && programs=()
   # shellcheck disable=SC2046
-  cmake --build "$build" --target roadside-tracker roadside-decode roadside-bench $(test_targets)
+  cmake --build "$build" --target "${programs[@]}" $(test_targets)
   lap build
 fi
 
 if has test; then
   # Each binary under qemu-aarch64 (the toolchain's CMAKE_CROSSCOMPILING_EMULATOR).
-  ctest --test-dir "$build" -L 'unit|pipeline|ingest' --output-on-failure
+  ctest --test-dir "$build" -L "$labels" --output-on-failure
   lap test
 fi
 

@@ -4,9 +4,10 @@
 #   cpack -G DEB --config build/release/CPackConfig.cmake -B build/release/package
 #
 # gives roadside-tracker_<version>_<arch>.deb for the host architecture
-# (dpkg --print-architecture); an arm64 package comes from building on arm64
-# (the Docker route, docker/README section of the README). Targets that do not
-# exist (RT_BUILD_TOOLS=OFF, or not written yet) are skipped, not errors.
+# (dpkg --print-architecture). A cross build (tools/arm64/toolchain.cmake)
+# packages for its target architecture, and its Depends come from
+# tools/arm64/check-deb.sh (dpkg-shlibdeps cannot search a sysroot). Targets
+# that do not exist (RT_BUILD_TOOLS=OFF, or not written yet) are skipped, not errors.
 include(GNUInstallDirs)
 
 # --- programs -------------------------------------------------------------------
@@ -85,6 +86,12 @@ set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 # an init system. On a host, the unit needs systemd >= 247 (ProtectProc=).
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "systemd (>= 247), cyclonedds-tools, openssl")
 set(CPACK_DEBIAN_PACKAGE_GENERATE_SHLIBS OFF)
+if(CMAKE_CROSSCOMPILING)
+  if(CMAKE_SYSTEM_PROCESSOR STREQUAL "aarch64")
+    set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE arm64)
+  endif()
+  set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS OFF)  # cpack -D CPACK_DEBIAN_PACKAGE_DEPENDS=... (check-deb.sh)
+endif()
 
 set(RT_DEBIAN_DIR ${PROJECT_BINARY_DIR}/debian-control)
 file(MAKE_DIRECTORY ${RT_DEBIAN_DIR})

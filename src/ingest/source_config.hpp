@@ -66,7 +66,7 @@ struct SourceConfig {
     v.field("min_range_m", min_range_m, {.unit = "m", .min = 0.0, .max = 1000.0, .doc = "Velodyne/Hesai: drop nearer returns"});
     v.field("max_range_m", max_range_m, {.unit = "m", .min = 0.0, .max = 10000.0, .doc = "Velodyne/Hesai: drop farther returns"});
     v.field("fov_min_deg", fov_min_deg, {.unit = "deg", .min = 0.0, .max = 360.0, .doc = "Velodyne/Hesai: first azimuth kept"});
-    v.field("velodyne_ros_azimuth", velodyne_ros_azimuth, {.doc = "Velodyne: interpolate firing azimuths as the ROS driver and nebula do (no interpolation inside dual-return pairs and VLS-128 bank groups) instead of by the manual's firing times"});
+    v.field("velodyne_ros_azimuth", velodyne_ros_azimuth, {.doc = "Velodyne: firing azimuths as the ROS driver and nebula compute them (VLP-16, VLS-128: no interpolation inside dual-return pairs and VLS-128 bank groups; VLP-32C, HDL-32E: every laser at its block's azimuth) instead of by the manual's firing times"});
     v.field("fov_max_deg", fov_max_deg, {.unit = "deg", .min = 0.0, .max = 360.0, .doc = "Velodyne/Hesai: last azimuth kept (wraps when below fov_min_deg)"});
   }
 };

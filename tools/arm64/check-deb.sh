@@ -10,7 +10,7 @@
 #   tools/arm64/check-deb.sh ARM64_BUILD SYSROOT
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-build=$1 sysroot=$2
+build=$(cd "$1" && pwd) sysroot=$(cd "$2" && pwd)
 debs=$sysroot/var/cache/apt/archives
 programs=(roadside-tracker roadside-echo roadside-sim roadside-eval roadside-view roadside-decode roadside-calibrate roadside-bench)
 cmake --build "$build" --target "${programs[@]}"

@@ -75,12 +75,7 @@ done
 
 # Cyclone DDS on loopback without multicast for both runs: qemu-user does not
 # emulate IP_MULTICAST_IF (the outputs digested do not depend on DDS).
-cat >"$work/cyclonedds.xml" <<'EOF'
-<CycloneDDS xmlns="https://cdds.io/config"><Domain id="any"><General>
-  <Interfaces><NetworkInterface name="lo"/></Interfaces><AllowMulticast>false</AllowMulticast>
-</General><Discovery><ParticipantIndex>auto</ParticipantIndex><Peers><Peer address="127.0.0.1"/></Peers></Discovery></Domain></CycloneDDS>
-EOF
-export CYCLONEDDS_URI=file://$work/cyclonedds.xml
+export CYCLONEDDS_URI=file://$PWD/tools/arm64/cyclonedds-unicast.xml
 bench=(--digest --frames "$frames" --warmup 5 --repeat 1 --distinct 10 --pcl-frames 0)
 "$amd/tools/bench/roadside-bench" "${bench[@]}" --domain 91 --json "$work/amd64.json" >/dev/null 2>"$work/bench.amd64.log" ||
   { cat "$work/bench.amd64.log"; exit 1; }

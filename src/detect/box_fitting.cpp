@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 namespace rt {
@@ -120,12 +121,11 @@ bool boxes_overlap(const Box2& a, const Box2& b, double margin) noexcept {
   const double ca = std::cos(a.yaw), sa = std::sin(a.yaw), cb = std::cos(b.yaw), sb = std::sin(b.yaw);
   const double ha[2] = {0.5 * a.l + margin, 0.5 * a.w + margin}, hb[2] = {0.5 * b.l + margin, 0.5 * b.w + margin};
   const double axes[4][2] = {{ca, sa}, {-sa, ca}, {cb, sb}, {-sb, cb}};
-  for (const auto& n : axes) {
+  return std::none_of(std::begin(axes), std::end(axes), [&](const auto& n) {
     const double ra = ha[0] * std::abs(n[0] * ca + n[1] * sa) + ha[1] * std::abs(-n[0] * sa + n[1] * ca);
     const double rb = hb[0] * std::abs(n[0] * cb + n[1] * sb) + hb[1] * std::abs(-n[0] * sb + n[1] * cb);
-    if (std::abs(dx * n[0] + dy * n[1]) > ra + rb) return false;
-  }
-  return true;
+    return std::abs(dx * n[0] + dy * n[1]) > ra + rb;
+  });
 }
 
 }  // namespace rt

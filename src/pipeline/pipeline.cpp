@@ -408,7 +408,7 @@ void Pipeline::preprocess_loop() {
   finished_threads_.fetch_add(1, std::memory_order_acq_rel);
 }
 
-void Pipeline::load_background(BackgroundModel& model) {
+void Pipeline::load_background(BackgroundModel& model) const {
   const std::string& dir = config_.preprocess.background.state_dir;
   if (!model.enabled()) return;
   if (dir.empty()) {
@@ -426,7 +426,7 @@ void Pipeline::load_background(BackgroundModel& model) {
   }
 }
 
-void Pipeline::load_learned_lanes(LearnedLanes& lanes) {
+void Pipeline::load_learned_lanes(LearnedLanes& lanes) const {
   const LearnedLanesConfig& c = config_.tracking.learned_lanes;
   if (!c.enabled) return;
   if (c.file.empty()) {
@@ -443,7 +443,7 @@ void Pipeline::load_learned_lanes(LearnedLanes& lanes) {
   }
 }
 
-void Pipeline::save_learned_lanes(const LearnedLanes& lanes, bool& failed_before) {
+void Pipeline::save_learned_lanes(const LearnedLanes& lanes, bool& failed_before) const {
   const std::string& file = config_.tracking.learned_lanes.file;
   if (file.empty()) return;
   std::string error;
@@ -456,7 +456,7 @@ void Pipeline::save_learned_lanes(const LearnedLanes& lanes, bool& failed_before
   }
 }
 
-void Pipeline::load_held_tracks_into(Tracker& tracker) {
+void Pipeline::load_held_tracks_into(Tracker& tracker) const {
   const std::string& dir = config_.preprocess.background.state_dir;
   if (!config_.preprocess.background.enabled || dir.empty()) return;
   std::vector<Tracker::HeldTrack> held;
@@ -469,7 +469,7 @@ void Pipeline::load_held_tracks_into(Tracker& tracker) {
   }
 }
 
-void Pipeline::save_held(const Tracker& tracker) {
+void Pipeline::save_held(const Tracker& tracker) const {
   const std::string& dir = config_.preprocess.background.state_dir;
   if (dir.empty()) return;
   std::vector<Tracker::HeldTrack> held;
@@ -478,7 +478,7 @@ void Pipeline::save_held(const Tracker& tracker) {
   if (!save_held_tracks(dir, config_.mounting, held, error)) spdlog::warn("background model: held tracks not saved: {}", error);
 }
 
-void Pipeline::save_background(const BackgroundModel& model, bool& failed_before) {
+void Pipeline::save_background(const BackgroundModel& model, bool& failed_before) const {
   const std::string& dir = config_.preprocess.background.state_dir;
   if (dir.empty()) return;
   std::string error;

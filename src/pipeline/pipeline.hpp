@@ -133,13 +133,13 @@ class Pipeline {
   void ingest_loop();
   void preprocess_loop();
   // The background model's file in preprocess.background.state_dir (preprocess thread).
-  void load_background(BackgroundModel& model);
-  void save_background(const BackgroundModel& model, bool& failed_before);
-  void load_learned_lanes(LearnedLanes& lanes);
-  void save_learned_lanes(const LearnedLanes& lanes, bool& failed_before);
+  void load_background(BackgroundModel& model) const;
+  void save_background(const BackgroundModel& model, bool& failed_before) const;
+  void load_learned_lanes(LearnedLanes& lanes) const;
+  void save_learned_lanes(const LearnedLanes& lanes, bool& failed_before) const;
   // The tracks held by the background, saved next to the model and restored at start.
-  void load_held_tracks_into(Tracker& tracker);
-  void save_held(const Tracker& tracker);
+  void load_held_tracks_into(Tracker& tracker) const;
+  void save_held(const Tracker& tracker) const;
   void track_loop();
   void beat(Thread t) noexcept { heartbeats_[static_cast<std::size_t>(t)].fetch_add(1, std::memory_order_relaxed); }
   bool stalled(Thread t) noexcept;

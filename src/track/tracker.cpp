@@ -210,7 +210,7 @@ Tracker::Measurement Tracker::measure(const Track& t, const Detection& d) const 
   const bool moving = !standing(t);
   bool with_yaw = true;
   double r_yaw = tracking_.r_yaw_deg * kDeg;
-  double yaw_meas = b.yaw;
+  double yaw_meas = 0.0;  // set by either branch below
   std::array<bool, 2> cut{false, false};  // l and w axis: an end cut by the edge of the view
   bool merged = false;                     // the length has a neighbour merged in (seen_l keeps it out)
   double grow_x = 0.0, grow_y = 0.0;       // [m] growth of a cut box into its cut side
@@ -515,12 +515,12 @@ bool Tracker::travel_direction_along(double x, double y, double axis, double& he
 void Tracker::publish_heading(Track& t) const noexcept {
   const double speed = std::hypot(t.x(2), t.x(3));
   const bool on_foot = t.cylinder || argmax_class(t.cls_smoothed) == ObjectClass::kPedestrian;
-  if (!on_foot || tracking_.walking_heading_speed <= 0.0) {
-    t.heading_out = t.x(4);
-  } else if (speed > tracking_.walking_heading_speed) {
+  // On foot and standing, young: nothing known yet, the state's (the paper's 0 deg, or its lane's).
+  const bool walking = on_foot && tracking_.walking_heading_speed > 0.0;
+  if (walking && speed > tracking_.walking_heading_speed) {
     t.heading_out = std::atan2(t.x(3), t.x(2));
-  } else if (t.age_frames <= 1) {
-    t.heading_out = t.x(4);  // nothing known yet: the state's (the paper's 0 deg, or its lane's)
+  } else if (!walking || t.age_frames <= 1) {
+    t.heading_out = t.x(4);
   }
 }
 
@@ -765,10 +765,8 @@ bool Tracker::overlaps_track(const Box2& b) const noexcept {
   // Tracks born earlier in this frame are in tracks_ too: of several
   // overlapping unassociated boxes only the first in the detector's order
   // starts a track.
-  for (const Track& t : tracks_) {
-    if (boxes_overlap(box_of(t), b, tracking_.birth_overlap_margin)) return true;
-  }
-  return false;
+  return std::any_of(tracks_.begin(), tracks_.end(),
+                     [&](const Track& t) { return boxes_overlap(box_of(t), b, tracking_.birth_overlap_margin); });
 }
 
 void Tracker::write(const Track& t, double now, TrackedObject& o) const noexcept {

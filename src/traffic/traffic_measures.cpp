@@ -634,7 +634,7 @@ void TrafficMeasures::ttc_pairs(std::int64_t now) {
       b.c[static_cast<std::size_t>(m)] = {t.x + cs * off, t.y + sn * off};
     }
     max_reach = std::max(max_reach, b.reach);
-    by_x_.push_back({b.x, static_cast<std::uint32_t>(bodies_.size())});
+    by_x_.emplace_back(b.x, static_cast<std::uint32_t>(bodies_.size()));
     bodies_.push_back(b);
   }
   std::sort(by_x_.begin(), by_x_.end(), [](const auto& p, const auto& q) { return p.first < q.first; });

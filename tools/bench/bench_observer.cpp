@@ -72,7 +72,7 @@ void BM_Preprocess(benchmark::State& state) {
   out.reserve(kMaxPoints);
   rt::PreprocessStats st;
   std::size_t k = 0;
-  for (auto _ : state) {
+  for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): the benchmark loop
     pre.process(s.frames[k++ % kFrames], out, st);
     benchmark::DoNotOptimize(out.x.data());
   }
@@ -104,7 +104,7 @@ void BM_Detect(benchmark::State& state) {
   rt::DetectorStats st;
   const std::vector<rt::TrackHint> none;
   std::size_t k = 0;
-  for (auto _ : state) {
+  for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): the benchmark loop
     det.detect(obj[k++ % kFrames], none, out, st);
     benchmark::DoNotOptimize(out.data());
   }
@@ -120,7 +120,7 @@ void BM_TrackerStep(benchmark::State& state) {
   std::int64_t stamp = 1'000'000'000;
   std::size_t k = 0;
   for (int w = 0; w < 10; ++w) tracker.step(obj[k++ % kFrames], stamp += 100'000'000, out, st);  // warm
-  for (auto _ : state) {
+  for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): the benchmark loop
     tracker.step(obj[k++ % kFrames], stamp += 100'000'000, out, st);
     benchmark::DoNotOptimize(out.objects.data());
   }
@@ -145,7 +145,7 @@ void BM_ObserverFrame(benchmark::State& state) {
     pre.process(s.frames[k++ % kFrames], obj, ps);
     tracker.step(obj, stamp += 100'000'000, out, ts);
   }
-  for (auto _ : state) {
+  for (auto _ : state) {  // NOLINT(clang-analyzer-deadcode.DeadStores): the benchmark loop
     pre.process(s.frames[k++ % kFrames], obj, ps);
     tracker.step(obj, stamp += 100'000'000, out, ts);
     geo.apply(out);

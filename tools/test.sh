@@ -8,9 +8,11 @@
 #   2. ASan + UBSan build: the unit and end-to-end tests;
 #   3. TSan build: the pipeline tests (the only code with threads);
 #   4. libFuzzer build: a short fuzz smoke of every decoder, the pcap path and the config parser;
-#   5. arm64 cross build: the decoder (ingest) and pipeline tests under qemu-user
-#      (tools/arm64/run.sh with RT_ARM64_QUICK=1; the whole arm64 pass takes longer
-#      than this command may, see docs/development.md).
+#   5. with RT_TEST_ARM64=1, the arm64 cross build: the decoder (ingest) and
+#      pipeline tests under qemu-user (tools/arm64/run.sh with RT_ARM64_QUICK=1).
+#      It is off by default: on the 2-core machine it takes about 25 minutes the
+#      first time (the arm64 sysroot 9, the build 8, the tests 9) and would put
+#      this command over its 60 minutes (docs/development.md, "arm64").
 # Set RT_TEST_QUICK=1 to run the release pass only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -50,9 +52,11 @@ if [ "${RT_TEST_QUICK:-0}" != 1 ]; then
   cmake --build --preset fuzz --target fuzz_ouster fuzz_velodyne fuzz_hesai fuzz_pcap fuzz_metadata fuzz_config
   tools/fuzz/smoke.sh build/fuzz
   summary+=("fuzz: smoke over every target passed")
-  echo "=== arm64: cross build, decoder and pipeline tests under qemu-user"
-  RT_ARM64_QUICK=1 RT_ARM64_STEPS="deps sysroot build test" tools/arm64/run.sh
-  summary+=("arm64: decoder and pipeline tests passed under qemu-user")
+  if [ "${RT_TEST_ARM64:-0}" = 1 ]; then
+    echo "=== arm64: cross build, decoder and pipeline tests under qemu-user"
+    RT_ARM64_QUICK=1 RT_ARM64_STEPS="deps sysroot build test" tools/arm64/run.sh
+    summary+=("arm64: decoder and pipeline tests passed under qemu-user")
+  fi
 fi
 
 echo "=== summary ($(( $(date +%s) - start )) s)"

@@ -36,17 +36,20 @@ function(rt_test name)
   # instead of passing with nothing run) and NoAssertions (a test case that
   # checked nothing fails) are set by test_main.cpp for every run: Catch2 2
   # takes a single --warn, and the one on the CTest command line shows it.
-  # Which kinds of TEST_CASE the sources hold (the [data] tag on the
-  # TEST_CASE's first line); a source edit re-reads them.
+  # Which kinds of TEST_CASE the sources hold: its name and tags, two
+  # string literals (on one line or two), the tags with [data] or not; a
+  # source edit re-reads them.
   set(n_all 0)
   set(n_data 0)
   foreach(src ${ARG_SOURCES})
-    file(STRINGS ${src} all_cases REGEX "^TEST_CASE\\(")
-    file(STRINGS ${src} data_cases REGEX "^TEST_CASE\\(.*\\[data\\]")
-    list(LENGTH all_cases n)
-    math(EXPR n_all "${n_all} + ${n}")
-    list(LENGTH data_cases n)
-    math(EXPR n_data "${n_data} + ${n}")
+    file(READ ${src} text)
+    string(REGEX MATCHALL "\nTEST_CASE\\(\"[^\"]*\"[ \t\r\n]*,[ \t\r\n]*\"[^\"]*\"" cases "\n${text}")
+    foreach(c IN LISTS cases)
+      math(EXPR n_all "${n_all} + 1")
+      if(c MATCHES "\\[data\\]")
+        math(EXPR n_data "${n_data} + 1")
+      endif()
+    endforeach()
     set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${src})
   endforeach()
   if(n_all GREATER n_data)

@@ -25,8 +25,8 @@ inline std::string source(const std::string& relative) { return std::string(RT_S
 // both) on a pipe that read_line reads.
 class Child {
  public:
-  Child(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env = {},
-        bool capture_stdout = true, bool capture_stderr = false) {
+  Child(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env = {}, bool capture_stdout = true,
+        bool capture_stderr = false) {
     std::vector<std::string> envs;
     for (char** e = environ; *e != nullptr; ++e) {
       const std::string kv = *e;

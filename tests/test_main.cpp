@@ -14,8 +14,7 @@ int main(int argc, char* argv[]) {
   Catch::Session runner;
   if (const int rc = runner.applyCommandLine(argc, argv); rc != 0) return rc;
   auto& cd = runner.configData();
-  cd.warnings = static_cast<Catch::WarnAbout::What>(cd.warnings | Catch::WarnAbout::NoAssertions |
-                                                    Catch::WarnAbout::NoTests);
+  cd.warnings = static_cast<Catch::WarnAbout::What>(cd.warnings | Catch::WarnAbout::NoAssertions | Catch::WarnAbout::NoTests);
   const int rc = runner.run();
   if (rc == 0 && rt::test::g_skipped) return rt::test::kSkipReturnCode;
   return rc;

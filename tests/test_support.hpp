@@ -43,14 +43,13 @@ inline bool current_test_tagged_data() {
 
 // Skips the current test (CTest: "Skipped") when a shared data folder is absent,
 // or fails it under RT_REQUIRE_DATA=1. The test must carry the [data] tag.
-#define RT_REQUIRE_DATA(path)                                                                  \
-  do {                                                                                         \
-    REQUIRE(::rt::test::current_test_tagged_data());                                           \
-    if (!std::filesystem::exists(path)) {                                                      \
-      if (::rt::test::data_required())                                                         \
-        FAIL("shared data not found at " << (path).string() << " and RT_REQUIRE_DATA=1");      \
-      std::cout << "RT_SKIPPED: shared data not found at " << (path).string() << std::endl;    \
-      ::rt::test::g_skipped = true;                                                            \
-      return;                                                                                  \
-    }                                                                                          \
+#define RT_REQUIRE_DATA(path)                                                                                            \
+  do {                                                                                                                   \
+    REQUIRE(::rt::test::current_test_tagged_data());                                                                     \
+    if (!std::filesystem::exists(path)) {                                                                                \
+      if (::rt::test::data_required()) FAIL("shared data not found at " << (path).string() << " and RT_REQUIRE_DATA=1"); \
+      std::cout << "RT_SKIPPED: shared data not found at " << (path).string() << std::endl;                              \
+      ::rt::test::g_skipped = true;                                                                                      \
+      return;                                                                                                            \
+    }                                                                                                                    \
   } while (0)

@@ -18,7 +18,10 @@
 #include "roadside.h"
 
 static volatile sig_atomic_t stop = 0;
-static void on_signal(int sig) { (void)sig; stop = 1; }
+static void on_signal(int sig) {
+  (void)sig;
+  stop = 1;
+}
 
 static dds_entity_t make_reader(dds_entity_t pp, const dds_topic_descriptor_t* desc, const char* name,
                                 dds_durability_kind_t durability) {
@@ -59,8 +62,7 @@ int main(int argc, char** argv) {
     fprintf(stderr, "roadside_subscriber: participant: %s\n", dds_strretcode(pp));
     return 1;
   }
-  const dds_entity_t objects =
-      make_reader(pp, &roadside_ObjectList_desc, "roadside_objects", DDS_DURABILITY_VOLATILE);
+  const dds_entity_t objects = make_reader(pp, &roadside_ObjectList_desc, "roadside_objects", DDS_DURABILITY_VOLATILE);
   const dds_entity_t diagnostics =
       make_reader(pp, &roadside_Diagnostics_desc, "roadside_diagnostics", DDS_DURABILITY_TRANSIENT_LOCAL);
   const dds_entity_t waitset = dds_create_waitset(pp);

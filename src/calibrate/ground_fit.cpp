@@ -259,7 +259,9 @@ LevelResult GroundLeveller::result() const {
                   "%.1f m below the sensor, within %.0f deg of its z axis%s, holding %.0f %% of the returns in range with at "
                   "most %.0f %% of them beyond it)",
                   frames_, r.rejected.too_few_points, o_.min_inliers, r.rejected.no_ground, o_.min_height_m, o_.max_tilt_deg,
-                  o_.roll_hint_deg ? (std::abs(wrap_deg(*o_.roll_hint_deg)) >= 90.0 ? " pointing down (roll hint)" : " pointing up (roll hint)") : "",
+                  o_.roll_hint_deg
+                      ? (std::abs(wrap_deg(*o_.roll_hint_deg)) >= 90.0 ? " pointing down (roll hint)" : " pointing up (roll hint)")
+                      : "",
                   100.0 * o_.min_inlier_fraction, 100.0 * o_.max_below_fraction);
     r.reason = frames_ == 0 ? "no frames" : buf;
     return r;
@@ -387,13 +389,16 @@ LevelResult GroundLeveller::result() const {
   }
   if (r.ground_r90_m < o_.warn_extent_m) {
     char buf[200];
-    std::snprintf(buf, sizeof buf, "the plane reaches only %.1f m from the pole (90 %% of its points): a near-field scene "
-                  "(a room's floor or ceiling, a table?): check that it is the ground", r.ground_r90_m);
+    std::snprintf(buf, sizeof buf,
+                  "the plane reaches only %.1f m from the pole (90 %% of its points): a near-field scene "
+                  "(a room's floor or ceiling, a table?): check that it is the ground",
+                  r.ground_r90_m);
     r.warnings.emplace_back(buf);
   }
   if (r.ambiguous) {
-    r.warnings.emplace_back("the other hemisphere holds a plane too (a ceiling over a floor, or the other way round): pass the "
-                            "configured roll (--roll-hint, --config) to choose");
+    r.warnings.emplace_back(
+        "the other hemisphere holds a plane too (a ceiling over a floor, or the other way round): pass the "
+        "configured roll (--roll-hint, --config) to choose");
   }
   r.ok = true;
   return r;
@@ -411,35 +416,33 @@ std::string level_report_yaml(const LevelResult& r, const std::string& source, c
     s << "# NOT LEVELLED: " << r.reason << "\n";
     return s.str();
   }
-  put("# frames %zu, fitted %zu, outliers %zu, without ground %zu (too few returns %zu)\n",
-      r.frames, r.frames_fitted, r.frames_outliers, r.rejected.no_ground + r.rejected.too_few_points,
-      r.rejected.too_few_points);
+  put("# frames %zu, fitted %zu, outliers %zu, without ground %zu (too few returns %zu)\n", r.frames, r.frames_fitted,
+      r.frames_outliers, r.rejected.no_ground + r.rejected.too_few_points, r.rejected.too_few_points);
   for (const auto& w : r.warnings) s << "# WARNING: " << w << "\n";
   if (r.opposite_frames > 0) {
-    put("# the other hemisphere: a plane %.3f m from the sensor with %zu points in %zu frames\n",
-        r.opposite_height_m, r.opposite_points, r.opposite_frames);
+    put("# the other hemisphere: a plane %.3f m from the sensor with %zu points in %zu frames\n", r.opposite_height_m,
+        r.opposite_points, r.opposite_frames);
   }
   s << "# yaw is not observable from the ground: yaw_deg is the configured value, kept\n";
   s << "mounting:\n";
-  put("  height: %.4f\n  roll_deg: %.4f\n  pitch_deg: %.4f\n  yaw_deg: %.4f\n", r.mounting.height,
-      r.mounting.roll_deg, r.mounting.pitch_deg, r.mounting.yaw_deg);
+  put("  height: %.4f\n  roll_deg: %.4f\n  pitch_deg: %.4f\n  yaw_deg: %.4f\n", r.mounting.height, r.mounting.roll_deg,
+      r.mounting.pitch_deg, r.mounting.yaw_deg);
   s << "# levelling:\n";
-  put("#   ground_points: %zu\n#   ground_rms_m: %.4f    # inliers to their frame's plane\n",
-      r.ground_points, r.ground_rms_m);
-  put("#   ground_rms_combined_m: %.4f    # inliers to the combined plane (adds shake)\n",
-      r.ground_rms_combined_m);
-  put("#   ground_extent_m: {r50: %.1f, r90: %.1f}    # horizontal distance from the pole's foot of half / 90 %% of the ground points\n",
+  put("#   ground_points: %zu\n#   ground_rms_m: %.4f    # inliers to their frame's plane\n", r.ground_points, r.ground_rms_m);
+  put("#   ground_rms_combined_m: %.4f    # inliers to the combined plane (adds shake)\n", r.ground_rms_combined_m);
+  put("#   ground_extent_m: {r50: %.1f, r90: %.1f}    # horizontal distance from the pole's foot of half / 90 %% of the ground "
+      "points\n",
       r.ground_r50_m, r.ground_r90_m);
   put("#   ground_azimuth_span_deg: %.0f    # 10 deg bins of the view holding 0.5 %% of the ground points or more\n",
       r.ground_azimuth_span_deg);
-  put("#   frame_spread: {height_m: %.4f, roll_deg: %.4f, pitch_deg: %.4f}    # sd of the per-frame fits\n",
-      r.height_sd_m, r.roll_sd_deg, r.pitch_sd_deg);
-  put("#   sectors:    # azimuth in the sensor's view (0 ahead, + left) x distance from the pole; points within %.2f m of the plane\n",
+  put("#   frame_spread: {height_m: %.4f, roll_deg: %.4f, pitch_deg: %.4f}    # sd of the per-frame fits\n", r.height_sd_m,
+      r.roll_sd_deg, r.pitch_sd_deg);
+  put("#   sectors:    # azimuth in the sensor's view (0 ahead, + left) x distance from the pole; points within %.2f m of the "
+      "plane\n",
       o.sector_band_m);
   for (const auto& sr : r.sectors) {
     const std::string rto = sr.r_to_m > 1e6 ? std::string("inf") : std::to_string(static_cast<int>(sr.r_to_m));
-    put("#     - {az: [%.0f, %.0f], r: [%.0f, %s], points: %zu", sr.az_from_deg, sr.az_to_deg, sr.r_from_m, rto.c_str(),
-        sr.points);
+    put("#     - {az: [%.0f, %.0f], r: [%.0f, %s], points: %zu", sr.az_from_deg, sr.az_to_deg, sr.r_from_m, rto.c_str(), sr.points);
     if (sr.enough) {
       put(", mean_m: %+.4f, rms_m: %.4f}\n", sr.mean_m, sr.rms_m);
     } else {
@@ -453,8 +456,8 @@ std::string level_report_yaml(const LevelResult& r, const std::string& source, c
 
 namespace rt::calibrate {
 
-DriftMonitor::DriftMonitor(const MountingConfig& in_use, GroundFitOptions options, double tilt_limit_deg,
-                           double height_limit_m, std::size_t window)
+DriftMonitor::DriftMonitor(const MountingConfig& in_use, GroundFitOptions options, double tilt_limit_deg, double height_limit_m,
+                           std::size_t window)
     : expected_(plane_from_mounting(in_use)),
       o_(std::move(options)),
       tilt_limit_deg_(tilt_limit_deg),
@@ -487,8 +490,8 @@ DriftMonitor::Check DriftMonitor::check(const PointCloud& frame) {
   c.median_tilt_deg = median(tilts_);
   c.median_height_m = median(heights_);
   // Decided on a full window only, so one odd frame at start does not report.
-  const bool now = tilts_.size() == window_ &&
-                   (c.median_tilt_deg > tilt_limit_deg_ || std::abs(c.median_height_m) > height_limit_m_);
+  const bool now =
+      tilts_.size() == window_ && (c.median_tilt_deg > tilt_limit_deg_ || std::abs(c.median_height_m) > height_limit_m_);
   c.changed = now != drifted_;
   if (now && !drifted_) ++events_;
   drifted_ = now;

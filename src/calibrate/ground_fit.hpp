@@ -36,17 +36,17 @@
 namespace rt::calibrate {
 
 struct GroundFitOptions {
-  double min_range_m = 1.0;          // returns nearer are ignored (the pole, the housing)
-  double max_range_m = 80.0;         // returns farther are ignored
-  std::size_t sample_points = 6000;  // MSAC runs on this many points a frame
-  int iterations = 400;              // MSAC hypotheses a frame
-  double inlier_band_m = 0.12;       // MSAC inlier distance
-  double refine_min_band_m = 0.04;   // least-squares band: 3 x RMS clamped to [min, inlier_band]
-  double min_height_m = 1.0;         // a plane nearer the sensor is not the ground (a bench, a table, a roof)
-  double max_tilt_deg = 50.0;        // angle of the ground's normal from the sensor's z axis (+ or -)
-  double below_margin_m = 0.5;       // returns this far beyond the plane count as "below the ground"
-  double max_below_fraction = 0.05;  // a ground has at most this fraction of returns below it
-  double min_inlier_fraction = 0.05; // of the sampled points, for a frame's plane to count
+  double min_range_m = 1.0;           // returns nearer are ignored (the pole, the housing)
+  double max_range_m = 80.0;          // returns farther are ignored
+  std::size_t sample_points = 6000;   // MSAC runs on this many points a frame
+  int iterations = 400;               // MSAC hypotheses a frame
+  double inlier_band_m = 0.12;        // MSAC inlier distance
+  double refine_min_band_m = 0.04;    // least-squares band: 3 x RMS clamped to [min, inlier_band]
+  double min_height_m = 1.0;          // a plane nearer the sensor is not the ground (a bench, a table, a roof)
+  double max_tilt_deg = 50.0;         // angle of the ground's normal from the sensor's z axis (+ or -)
+  double below_margin_m = 0.5;        // returns this far beyond the plane count as "below the ground"
+  double max_below_fraction = 0.05;   // a ground has at most this fraction of returns below it
+  double min_inlier_fraction = 0.05;  // of the sampled points, for a frame's plane to count
   std::size_t min_inliers = 200;
   // The combined plane must agree with (be found in) this fraction of the
   // frames that had enough returns: a ground does not come and go.
@@ -57,12 +57,12 @@ struct GroundFitOptions {
   // none = no hint; otherwise the configured roll [deg]: |hint| < 90 wants the
   // sensor's z axis up, |hint| >= 90 upside down.
   std::optional<double> roll_hint_deg;
-  double yaw_deg = 0.0;              // kept as configured (not observable)
+  double yaw_deg = 0.0;  // kept as configured (not observable)
   // Sectors of the residual report: azimuth in the sensor's view (base frame
   // turned by -yaw, 0 = straight ahead) x horizontal distance from the pole.
   int azimuth_sectors = 8;
   std::vector<double> range_edges_m{0.0, 10.0, 20.0, 40.0, 1e9};
-  double sector_band_m = 0.3;        // points within this of the plane count in a sector
+  double sector_band_m = 0.3;  // points within this of the plane count in a sector
   std::size_t sector_min_points = 50;
   std::uint32_t seed = 1;
 };
@@ -79,8 +79,8 @@ struct Plane {
 
 struct FramePlane {
   Plane plane;
-  std::size_t inliers = 0;   // after the least-squares refinement, of the frame's candidate points
-  double rms_m = 0.0;        // RMS distance of the inliers
+  std::size_t inliers = 0;  // after the least-squares refinement, of the frame's candidate points
+  double rms_m = 0.0;       // RMS distance of the inliers
 };
 
 // Why a frame gave no plane, counted.
@@ -93,23 +93,23 @@ struct SectorResidual {
   double az_from_deg = 0, az_to_deg = 0;  // in the sensor's view; 0 = ahead, + = left
   double r_from_m = 0, r_to_m = 0;        // horizontal distance from the pole's foot
   std::size_t points = 0;
-  double mean_m = 0;  // mean signed offset above the plane
-  double rms_m = 0;   // RMS offset from the plane
+  double mean_m = 0;    // mean signed offset above the plane
+  double rms_m = 0;     // RMS offset from the plane
   bool enough = false;  // points >= sector_min_points
 };
 
 struct LevelResult {
   bool ok = false;
-  std::string reason;            // why not, when !ok
-  MountingConfig mounting;       // height, roll, pitch fitted; yaw as configured
-  Plane plane;                   // the combined plane (sensor frame)
-  std::size_t frames = 0;        // frames offered
-  std::size_t frames_fitted = 0; // frames whose plane entered the mean
+  std::string reason;               // why not, when !ok
+  MountingConfig mounting;          // height, roll, pitch fitted; yaw as configured
+  Plane plane;                      // the combined plane (sensor frame)
+  std::size_t frames = 0;           // frames offered
+  std::size_t frames_fitted = 0;    // frames whose plane entered the mean
   std::size_t frames_outliers = 0;  // planes rejected as far from the median
   FrameRejections rejected;
-  std::size_t ground_points = 0;    // inlier returns over all fitted frames
-  double ground_rms_m = 0;          // RMS of the inliers' distances to their frame's plane
-  double ground_rms_combined_m = 0; // ... to the combined plane (includes shake)
+  std::size_t ground_points = 0;     // inlier returns over all fitted frames
+  double ground_rms_m = 0;           // RMS of the inliers' distances to their frame's plane
+  double ground_rms_combined_m = 0;  // ... to the combined plane (includes shake)
   // Spread of the per-frame fits (standard deviation): shake, a moving sensor.
   double height_sd_m = 0, roll_sd_deg = 0, pitch_sd_deg = 0;
   std::vector<SectorResidual> sectors;
@@ -163,7 +163,7 @@ class GroundLeveller {
     FramePlane fp;
     Moments mo;
     std::vector<SectorSums> sectors;
-    std::vector<float> ground_r;  // horizontal distances of a subsample of the inliers
+    std::vector<float> ground_r;            // horizontal distances of a subsample of the inliers
     std::array<std::size_t, 36> az_bins{};  // inliers per 10 deg of view azimuth
   };
   int sector_of(double xv, double yv) const;

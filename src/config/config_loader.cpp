@@ -45,9 +45,14 @@ template <class T> const char* type_name() {
 // Walks a config struct against a YAML map, collecting every error.
 class YamlReader {
  public:
-  YamlReader(const YAML::Node& node, std::string prefix, const std::string& file,
-             std::vector<std::string>& errors, const std::set<std::string>& overridden, std::set<std::string>& given)
-      : node_(node), prefix_(std::move(prefix)), file_(file), errors_(errors), overridden_(overridden), given_(given),
+  YamlReader(const YAML::Node& node, std::string prefix, const std::string& file, std::vector<std::string>& errors,
+             const std::set<std::string>& overridden, std::set<std::string>& given)
+      : node_(node),
+        prefix_(std::move(prefix)),
+        file_(file),
+        errors_(errors),
+        overridden_(overridden),
+        given_(given),
         errors_before_(errors.size()) {}
 
   template <class T> void field(const char* name, T& value, const FieldInfo& info) {
@@ -64,8 +69,7 @@ class YamlReader {
   }
 
   template <class E>
-  void choice(const char* name, E& value, std::initializer_list<std::pair<std::string_view, E>> options,
-              const FieldInfo& /*info*/) {
+  void choice(const char* name, E& value, std::initializer_list<std::pair<std::string_view, E>> options, const FieldInfo& /*info*/) {
     seen_.insert(name);
     const YAML::Node n = node_[name];
     if (!n) return;
@@ -95,7 +99,7 @@ class YamlReader {
     r.check_unknown();
     // Checks across fields (names that refer to other entries, counts): a
     // section may have validate(errors) giving (key below it, message) pairs.
-    if constexpr (requires(std::vector<std::pair<std::string, std::string>>& e) { sub.validate(e); }) {
+    if constexpr (requires(std::vector<std::pair<std::string, std::string>> & e) { sub.validate(e); }) {
       if (r.errors_before_ == errors_.size()) {
         std::vector<std::pair<std::string, std::string>> problems;
         sub.validate(problems);
@@ -165,8 +169,7 @@ class YamlReader {
     errors_.push_back(s.str());
   }
 
-  bool in_range(const YAML::Node& n, double v, const FieldInfo& info, const std::string& path,
-                const char* type) {
+  bool in_range(const YAML::Node& n, double v, const FieldInfo& info, const std::string& path, const char* type) {
     if (!std::isfinite(v) || v < info.min || v > info.max) {
       fail(n, path, std::string("expected ") + type + range_text(info) + ", got " + text(n));
       return false;
@@ -174,8 +177,7 @@ class YamlReader {
     return true;
   }
 
-  template <class T>
-  void read_value(const YAML::Node& n, T& value, const FieldInfo& info, const std::string& path) {
+  template <class T> void read_value(const YAML::Node& n, T& value, const FieldInfo& info, const std::string& path) {
     if constexpr (std::is_same_v<T, bool>) {
       value = n.as<bool>();
     } else if constexpr (std::is_integral_v<T>) {
@@ -220,8 +222,7 @@ class YamlReader {
       value = std::move(out);
     } else if constexpr (is_std_array<T>::value) {
       if (!n.IsSequence() || n.size() != value.size()) {
-        fail(n, path, "expected a list of " + std::to_string(value.size()) + " numbers" + range_text(info) +
-                          ", got " + text(n));
+        fail(n, path, "expected a list of " + std::to_string(value.size()) + " numbers" + range_text(info) + ", got " + text(n));
         return;
       }
       T out{};
@@ -415,8 +416,8 @@ class Referencer {
       range = "[" + (std::isfinite(info.min) ? yaml_scalar(info.min) : std::string("-inf")) + ", " +
               (std::isfinite(info.max) ? yaml_scalar(info.max) : std::string("inf")) + "]";
     }
-    out_ << "| `" << prefix_ << name << "` | " << type << " | `" << def << "` | " << info.unit << " | " << range
-         << " | " << (info.live ? "yes" : "") << " | " << info.doc << " |\n";
+    out_ << "| `" << prefix_ << name << "` | " << type << " | `" << def << "` | " << info.unit << " | " << range << " | "
+         << (info.live ? "yes" : "") << " | " << info.doc << " |\n";
   }
   std::ostringstream& out_;
   std::string prefix_;
@@ -496,8 +497,7 @@ DaemonConfig parse_config_unguarded(const std::string& yaml_text, const std::str
 
 }  // namespace
 
-DaemonConfig parse_config(const std::string& yaml_text, const std::string& name,
-                          const std::vector<std::string>& overrides) {
+DaemonConfig parse_config(const std::string& yaml_text, const std::string& name, const std::vector<std::string>& overrides) {
   // Whatever yaml-cpp throws on odd input becomes a ConfigError naming the file.
   try {
     return parse_config_unguarded(yaml_text, name, overrides);

@@ -28,8 +28,7 @@ const std::string& embedded_default_config();
 // Parses YAML text. `name` is used in messages (the file path). `overrides`
 // are "key.path=value" strings from --set, applied on top. Throws ConfigError
 // listing every problem found.
-DaemonConfig parse_config(const std::string& yaml_text, const std::string& name,
-                          const std::vector<std::string>& overrides = {});
+DaemonConfig parse_config(const std::string& yaml_text, const std::string& name, const std::vector<std::string>& overrides = {});
 
 // Reads and parses a file (empty path = the embedded default).
 DaemonConfig load_config(const std::string& path, const std::vector<std::string>& overrides = {});

@@ -12,8 +12,7 @@ namespace rt {
 // Closes `f` (written as `tmp`) and renames it to `path` when `ok` (every
 // write succeeded); else, or when closing or renaming fails, removes `tmp`,
 // sets `error` and returns false.
-inline bool finish_atomic_write(std::FILE* f, bool ok, const std::string& tmp, const std::string& path,
-                                std::string& error) {
+inline bool finish_atomic_write(std::FILE* f, bool ok, const std::string& tmp, const std::string& path, std::string& error) {
   ok = (std::fclose(f) == 0) && ok;
   if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
     error = path + ": " + std::strerror(errno);

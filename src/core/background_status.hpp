@@ -23,10 +23,10 @@ inline const char* background_state_name(BackgroundState s) noexcept {
 
 struct BackgroundStatus {
   BackgroundState state = BackgroundState::kOff;
-  double age_s = 0.0;             // since the model began learning (kept across restarts) [s]
-  double share = 0.0;             // of the last frame's returns above the ground: background
-  double learned_share = 0.0;     // of the last frame's returns above the ground: in learned cells
-  std::size_t memory_bytes = 0;   // the model's tables
+  double age_s = 0.0;            // since the model began learning (kept across restarts) [s]
+  double share = 0.0;            // of the last frame's returns above the ground: background
+  double learned_share = 0.0;    // of the last frame's returns above the ground: in learned cells
+  std::size_t memory_bytes = 0;  // the model's tables
 };
 
 }  // namespace rt

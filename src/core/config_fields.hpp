@@ -25,7 +25,7 @@ struct FieldInfo {
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
   const char* doc = "";
-  bool live = false;  // may change on SIGHUP without a restart
+  bool live = false;     // may change on SIGHUP without a restart
   bool polygon = false;  // a list of [x, y]: a simple polygon of at least 3 vertices
 };
 

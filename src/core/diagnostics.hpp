@@ -75,8 +75,8 @@ struct DiagnosticsSnapshot {
   std::uint32_t points_after_static = 0;
   std::uint32_t points_after_background = 0;
   std::uint32_t points_after_voxel = 0;
-  BackgroundStatus background;  // the learned static background
-  std::string lanes_state = "off";    // the learned lanes: off, learning, ready
+  BackgroundStatus background;      // the learned static background
+  std::string lanes_state = "off";  // the learned lanes: off, learning, ready
   std::uint32_t lanes_learned_cells = 0;
   std::uint64_t lanes_votes = 0;
   std::uint32_t clusters = 0;

@@ -16,12 +16,12 @@ namespace rt {
 
 // Why a packet was refused by a decoder. Append new reasons before kCount.
 enum class RefusalReason : std::uint8_t {
-  kTooShort = 0,      // shorter than the smallest packet of the format
-  kWrongSize,         // size does not match the configured format
-  kBadHeader,         // magic bytes / packet type / header fields invalid
-  kBadChecksum,       // CRC or status words invalid
-  kBadField,          // a field out of its valid range (column id, azimuth, ...)
-  kForeign,           // a packet of another sensor or format
+  kTooShort = 0,  // shorter than the smallest packet of the format
+  kWrongSize,     // size does not match the configured format
+  kBadHeader,     // magic bytes / packet type / header fields invalid
+  kBadChecksum,   // CRC or status words invalid
+  kBadField,      // a field out of its valid range (column id, azimuth, ...)
+  kForeign,       // a packet of another sensor or format
   kCount
 };
 inline constexpr std::size_t kNumRefusalReasons = static_cast<std::size_t>(RefusalReason::kCount);
@@ -55,9 +55,7 @@ struct IngestCounters {
   // unreadable record (-1 = none). FrameSource::damage() says more.
   std::atomic<std::int64_t> damaged_at_byte{-1};
 
-  void refuse(RefusalReason r) noexcept {
-    packets_refused[static_cast<std::size_t>(r)].fetch_add(1, std::memory_order_relaxed);
-  }
+  void refuse(RefusalReason r) noexcept { packets_refused[static_cast<std::size_t>(r)].fetch_add(1, std::memory_order_relaxed); }
   std::uint64_t refused_total() const noexcept {
     std::uint64_t n = 0;
     for (const auto& c : packets_refused) n += c.load(std::memory_order_relaxed);

@@ -25,21 +25,39 @@ struct MountingConfig {
   // stays as configured), and every drift_check_s compares one frame's ground
   // with the mounting in use.
   bool auto_level = false;
-  double auto_seconds = 10.0;     // [s] of frames fitted at start
-  double drift_check_s = 10.0;    // [s] between drift checks; 0 = off
-  double drift_tilt_deg = 0.5;    // [deg] tilt of the ground beyond which the mounting has drifted
-  double drift_height_m = 0.1;    // [m] height change beyond which the mounting has drifted
+  double auto_seconds = 10.0;   // [s] of frames fitted at start
+  double drift_check_s = 10.0;  // [s] between drift checks; 0 = off
+  double drift_tilt_deg = 0.5;  // [deg] tilt of the ground beyond which the mounting has drifted
+  double drift_height_m = 0.1;  // [m] height change beyond which the mounting has drifted
 
   template <class V> void visit(V& v) {
     v.field("height", height, {.unit = "m", .min = 0.0, .max = 100.0, .doc = "sensor height above the ground"});
     v.field("roll_deg", roll_deg, {.unit = "deg", .min = -180.0, .max = 180.0, .doc = "roll of the sensor about its x axis"});
     v.field("pitch_deg", pitch_deg, {.unit = "deg", .min = -90.0, .max = 90.0, .doc = "pitch of the sensor; positive looks down"});
     v.field("yaw_deg", yaw_deg, {.unit = "deg", .min = -180.0, .max = 180.0, .doc = "yaw of the sensor in the base frame"});
-    v.field("auto", auto_level, {.doc = "fit height, roll and pitch from the ground over the first auto_seconds before starting (as roadside-calibrate does); the configured roll picks upright or upside down, yaw is kept; when no ground is found the configured values are used"});
-    v.field("auto_seconds", auto_seconds, {.unit = "s", .min = 0.5, .max = 600.0, .doc = "frames fitted at start by mounting.auto"});
-    v.field("drift_check_s", drift_check_s, {.unit = "s", .min = 0.0, .max = 86400.0, .doc = "interval of the drift check: one frame's ground against the mounting in use (a knock, a sagging pole); 0 = off"});
-    v.field("drift_tilt_deg", drift_tilt_deg, {.unit = "deg", .min = 0.01, .max = 90.0, .doc = "ground tilt (median of the last 5 checks) beyond which the mounting is reported drifted"});
-    v.field("drift_height_m", drift_height_m, {.unit = "m", .min = 0.001, .max = 10.0, .doc = "height change (median of the last 5 checks) beyond which the mounting is reported drifted"});
+    v.field("auto", auto_level,
+            {.doc = "fit height, roll and pitch from the ground over the first auto_seconds before starting (as "
+                    "roadside-calibrate does); the configured roll picks upright or upside down, yaw is kept; when no ground is "
+                    "found the configured values are used"});
+    v.field("auto_seconds", auto_seconds,
+            {.unit = "s", .min = 0.5, .max = 600.0, .doc = "frames fitted at start by mounting.auto"});
+    v.field(
+        "drift_check_s", drift_check_s,
+        {.unit = "s",
+         .min = 0.0,
+         .max = 86400.0,
+         .doc =
+             "interval of the drift check: one frame's ground against the mounting in use (a knock, a sagging pole); 0 = off"});
+    v.field("drift_tilt_deg", drift_tilt_deg,
+            {.unit = "deg",
+             .min = 0.01,
+             .max = 90.0,
+             .doc = "ground tilt (median of the last 5 checks) beyond which the mounting is reported drifted"});
+    v.field("drift_height_m", drift_height_m,
+            {.unit = "m",
+             .min = 0.001,
+             .max = 10.0,
+             .doc = "height change (median of the last 5 checks) beyond which the mounting is reported drifted"});
   }
 };
 
@@ -49,8 +67,7 @@ struct RigidTransform {
   std::array<double, 3> t{0, 0, 0};
 
   std::array<double, 3> apply(double x, double y, double z) const noexcept {
-    return {r[0] * x + r[1] * y + r[2] * z + t[0], r[3] * x + r[4] * y + r[5] * z + t[1],
-            r[6] * x + r[7] * y + r[8] * z + t[2]};
+    return {r[0] * x + r[1] * y + r[2] * z + t[0], r[3] * x + r[4] * y + r[5] * z + t[1], r[6] * x + r[7] * y + r[8] * z + t[2]};
   }
   // The inverse transform (base -> sensor).
   RigidTransform inverse() const noexcept {
@@ -70,9 +87,15 @@ inline RigidTransform sensor_to_base(const MountingConfig& m) noexcept {
   const double cy = std::cos(m.yaw_deg * kDeg), sy = std::sin(m.yaw_deg * kDeg);
   // Rz(yaw) * Ry(pitch) * Rx(roll)
   RigidTransform tf;
-  tf.r = {cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,
-          sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,
-          -sp,     cp * sr,                cp * cr};
+  tf.r = {cy * cp,
+          cy * sp * sr - sy * cr,
+          cy * sp * cr + sy * sr,
+          sy * cp,
+          sy * sp * sr + cy * cr,
+          sy * sp * cr - cy * sr,
+          -sp,
+          cp * sr,
+          cp * cr};
   tf.t = {0.0, 0.0, m.height};
   return tf;
 }

@@ -38,30 +38,30 @@ struct TrackedObject {
   std::uint32_t id = 0;
   // State in the base frame: x y [m], vx vy [m/s], yaw [rad, CCW from +x], yaw_rate [rad/s].
   std::array<double, 6> state{};
-  std::array<double, 36> covariance{};  // row-major 6x6, same order as state
-  double z = 0.0;                       // box centre height [m]
-  std::array<double, 3> dims{};         // l w h [m]
-  std::array<double, 3> dims_std{};     // [m]
-  double existence = 0.0;               // [0, 1]
-  bool confirmed = false;               // tracking.confirm_existence reached (else tentative)
-  std::array<double, kNumClasses> class_probs{};  // instantaneous, indexed by ObjectClass
+  std::array<double, 36> covariance{};               // row-major 6x6, same order as state
+  double z = 0.0;                                    // box centre height [m]
+  std::array<double, 3> dims{};                      // l w h [m]
+  std::array<double, 3> dims_std{};                  // [m]
+  double existence = 0.0;                            // [0, 1]
+  bool confirmed = false;                            // tracking.confirm_existence reached (else tentative)
+  std::array<double, kNumClasses> class_probs{};     // instantaneous, indexed by ObjectClass
   std::array<double, kNumClasses> class_smoothed{};  // temporally smoothed
   ObjectClass object_class = ObjectClass::kOther;    // argmax of class_smoothed
-  double age_s = 0.0;                   // time since birth [s]
-  double since_update_s = 0.0;          // time since last associated detection [s]
-  std::uint32_t num_points = 0;         // points of the last associated cluster
+  double age_s = 0.0;                                // time since birth [s]
+  double since_update_s = 0.0;                       // time since last associated detection [s]
+  std::uint32_t num_points = 0;                      // points of the last associated cluster
   std::uint32_t age_frames = 0;
   // Georeferenced position.
-  double map_x = 0.0;  // east [m]
-  double map_y = 0.0;  // north [m]
+  double map_x = 0.0;    // east [m]
+  double map_y = 0.0;    // north [m]
   double map_yaw = 0.0;  // [rad, CCW from east]
-  double lat = 0.0;    // [deg]
-  double lon = 0.0;    // [deg]
+  double lat = 0.0;      // [deg]
+  double lon = 0.0;      // [deg]
 };
 
 struct ObjectList {
   std::uint64_t frame_seq = 0;
-  std::int64_t sensor_stamp_ns = 0;  // sensor time of the frame (UNIX epoch) [ns]
+  std::int64_t sensor_stamp_ns = 0;    // sensor time of the frame (UNIX epoch) [ns]
   std::vector<TrackedObject> objects;  // capacity reserved once
 };
 

@@ -13,8 +13,8 @@ namespace rt {
 struct Packet {
   const std::uint8_t* data = nullptr;  // valid until the next call to next()
   std::size_t size = 0;
-  std::int64_t host_time_ns = 0;       // receive time, CLOCK_REALTIME [ns]
-  std::uint16_t dst_port = 0;          // UDP destination port, 0 if unknown
+  std::int64_t host_time_ns = 0;  // receive time, CLOCK_REALTIME [ns]
+  std::uint16_t dst_port = 0;     // UDP destination port, 0 if unknown
 };
 
 enum class PacketStatus : std::uint8_t { kPacket = 0, kTimeout, kEnd };

@@ -12,11 +12,11 @@
 namespace rt {
 
 struct PointCloud {
-  std::vector<float> x;             // [m] in the frame named by the owner
-  std::vector<float> y;             // [m]
-  std::vector<float> z;             // [m]
-  std::vector<float> intensity;     // sensor units (reflectivity / signal); 0 when absent
-  std::vector<std::uint16_t> ring;  // beam / channel index
+  std::vector<float> x;                    // [m] in the frame named by the owner
+  std::vector<float> y;                    // [m]
+  std::vector<float> z;                    // [m]
+  std::vector<float> intensity;            // sensor units (reflectivity / signal); 0 when absent
+  std::vector<std::uint16_t> ring;         // beam / channel index
   std::vector<std::uint32_t> t_offset_ns;  // time of the point after the frame's stamp [ns]
 
   std::size_t size() const noexcept { return x.size(); }
@@ -42,8 +42,7 @@ struct PointCloud {
     t_offset_ns.clear();
   }
 
-  void push_back(float px, float py, float pz, float i = 0.0F, std::uint16_t r = 0,
-                 std::uint32_t t_ns = 0) {
+  void push_back(float px, float py, float pz, float i = 0.0F, std::uint16_t r = 0, std::uint32_t t_ns = 0) {
     x.push_back(px);
     y.push_back(py);
     z.push_back(pz);

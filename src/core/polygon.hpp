@@ -24,14 +24,13 @@ inline bool point_in_polygon(const std::vector<std::array<double, 2>>& poly, dou
 // Signed area (counter-clockwise positive).
 inline double polygon_area(const std::vector<std::array<double, 2>>& poly) noexcept {
   double a = 0.0;
-  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++)
-    a += poly[j][0] * poly[i][1] - poly[i][0] * poly[j][1];
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) a += poly[j][0] * poly[i][1] - poly[i][0] * poly[j][1];
   return 0.5 * a;
 }
 
 // True when the closed segments p-q and r-s share a point.
-inline bool segments_intersect(const std::array<double, 2>& p, const std::array<double, 2>& q,
-                               const std::array<double, 2>& r, const std::array<double, 2>& s) noexcept {
+inline bool segments_intersect(const std::array<double, 2>& p, const std::array<double, 2>& q, const std::array<double, 2>& r,
+                               const std::array<double, 2>& s) noexcept {
   auto orient = [](const std::array<double, 2>& a, const std::array<double, 2>& b, const std::array<double, 2>& c) {
     const double v = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
     return (v > 0.0) - (v < 0.0);
@@ -42,8 +41,7 @@ inline bool segments_intersect(const std::array<double, 2>& p, const std::array<
   };
   const int o1 = orient(p, q, r), o2 = orient(p, q, s), o3 = orient(r, s, p), o4 = orient(r, s, q);
   if (o1 != o2 && o3 != o4) return true;
-  return (o1 == 0 && on(p, q, r)) || (o2 == 0 && on(p, q, s)) || (o3 == 0 && on(r, s, p)) ||
-         (o4 == 0 && on(r, s, q));
+  return (o1 == 0 && on(p, q, r)) || (o2 == 0 && on(p, q, s)) || (o3 == 0 && on(r, s, p)) || (o4 == 0 && on(r, s, q));
 }
 
 // Empty when poly is a simple polygon (at least 3 vertices, an area, no two

@@ -14,10 +14,10 @@ struct PlanarMotion {
 };
 
 struct RelativeMotion {
-  double speed = 0.0;       // [m/s] of the mean velocity
-  double dv = 0.0;          // [m/s] |v_a - v_b|
-  double along = 0.0;       // [m] |centre distance| along the mean velocity
-  double lateral = 0.0;     // [m] |centre distance| across it
+  double speed = 0.0;    // [m/s] of the mean velocity
+  double dv = 0.0;       // [m/s] |v_a - v_b|
+  double along = 0.0;    // [m] |centre distance| along the mean velocity
+  double lateral = 0.0;  // [m] |centre distance| across it
 };
 
 // Along and lateral are 0 when the mean velocity is 0 (no motion, no axis).

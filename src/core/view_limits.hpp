@@ -17,13 +17,13 @@
 namespace rt {
 
 struct ViewLimits {
-  bool known = false;              // false: everything counts as visible
+  bool known = false;  // false: everything counts as visible
   RigidTransform base_to_sensor;
-  double height = 0.0;             // [m] of the sensor above the base origin
-  double min_range = 0.0, max_range = 0.0;  // [m] 3D range in the sensor frame
-  double half_fov = 0.0;           // [rad] horizontal half field of view about the sensor's x axis
+  double height = 0.0;                              // [m] of the sensor above the base origin
+  double min_range = 0.0, max_range = 0.0;          // [m] 3D range in the sensor frame
+  double half_fov = 0.0;                            // [rad] horizontal half field of view about the sensor's x axis
   double min_elevation = 0.0, max_elevation = 0.0;  // [rad] vertical field of view
-  double beam_spacing = 0.0;       // [rad] vertical angle between adjacent beams; 0 = unknown
+  double beam_spacing = 0.0;                        // [rad] vertical angle between adjacent beams; 0 = unknown
   // Footprints of the static objects the preprocessor removes (x0, y0, x1,
   // y1 in the base frame): they still hide what lies behind them.
   std::vector<std::array<double, 4>> occluders;
@@ -73,8 +73,7 @@ struct ViewLimits {
 };
 
 inline ViewLimits make_view_limits(const MountingConfig& m, double min_range, double max_range, double fov_deg,
-                                   double min_elevation_deg, double max_elevation_deg,
-                                   double beam_spacing_deg) noexcept {
+                                   double min_elevation_deg, double max_elevation_deg, double beam_spacing_deg) noexcept {
   constexpr double kDeg = 3.14159265358979323846 / 180.0;
   ViewLimits v;
   v.known = true;

@@ -26,9 +26,8 @@ constexpr int kExitStart = 1;
 
 std::string status_line(const rt::Pipeline::Status& s) {
   char buf[160];
-  std::snprintf(buf, sizeof buf, "%.1f fps, latency %.1f ms, %u tracks, sensor %s, %llu deadline misses", s.fps,
-                s.latency_ms, s.tracks, rt::sensor_state_name(s.sensor_state),
-                static_cast<unsigned long long>(s.deadline_misses));
+  std::snprintf(buf, sizeof buf, "%.1f fps, latency %.1f ms, %u tracks, sensor %s, %llu deadline misses", s.fps, s.latency_ms,
+                s.tracks, rt::sensor_state_name(s.sensor_state), static_cast<unsigned long long>(s.deadline_misses));
   std::string line = buf;
   if (s.mounting_drift_events > 0) {
     std::snprintf(buf, sizeof buf, ", mounting drifted (%llu times; ground %.2f deg, %+.3f m off)",
@@ -60,10 +59,11 @@ std::optional<rt::MountingConfig> auto_level(const rt::DaemonConfig& config) {
   }
   for (const auto& w : r.warnings) spdlog::warn("mounting.auto: {}", w);
   const auto& m = config.mounting;
-  spdlog::info("mounting.auto: height {:.3f} m, roll {:.3f} deg, pitch {:.3f} deg from {} of {} frames (configured {:.3f} m, "
-               "{:.3f}, {:.3f}); ground rms {:.3f} m, per-frame spread roll {:.3f} pitch {:.3f} deg; yaw kept at {:.3f} deg",
-               r.mounting.height, r.mounting.roll_deg, r.mounting.pitch_deg, r.frames_fitted, r.frames, m.height, m.roll_deg,
-               m.pitch_deg, r.ground_rms_m, r.roll_sd_deg, r.pitch_sd_deg, m.yaw_deg);
+  spdlog::info(
+      "mounting.auto: height {:.3f} m, roll {:.3f} deg, pitch {:.3f} deg from {} of {} frames (configured {:.3f} m, "
+      "{:.3f}, {:.3f}); ground rms {:.3f} m, per-frame spread roll {:.3f} pitch {:.3f} deg; yaw kept at {:.3f} deg",
+      r.mounting.height, r.mounting.roll_deg, r.mounting.pitch_deg, r.frames_fitted, r.frames, m.height, m.roll_deg, m.pitch_deg,
+      r.ground_rms_m, r.roll_sd_deg, r.pitch_sd_deg, m.yaw_deg);
   rt::MountingConfig out = m;
   out.height = r.mounting.height;
   out.roll_deg = r.mounting.roll_deg;
@@ -151,8 +151,7 @@ int main(int argc, char** argv) {
   }
   pipeline->start();
   spdlog::info("roadside-tracker {} started: node {}, source {}, config {} (hash {}), DDS domain {}", rt::app::version(),
-               config.node.id, pipeline->source_description(), config_name, rt::config_hash(config),
-               config.dds.domain_id);
+               config.node.id, pipeline->source_description(), config_name, rt::config_hash(config), config.dds.domain_id);
   systemd.ready("starting: " + pipeline->source_description());
 
   // Watchdog: ping at half the interval, and only while every thread's

@@ -39,8 +39,7 @@ DaemonOutput::DaemonOutput(const DaemonConfig& config)
   if (publish_points_) spdlog::warn("dds.publish_points is on: raw points leave the node (debug only)");
 }
 
-void DaemonOutput::publish_objects(const ObjectList& list, const PointCloud& base_points,
-                                   const FrameTiming& timing) noexcept {
+void DaemonOutput::publish_objects(const ObjectList& list, const PointCloud& base_points, const FrameTiming& timing) noexcept {
   const std::int64_t now = realtime_ns();
   const double latency_ms = static_cast<double>(now - timing.reference_ns) * 1e-6;
   dds_.publish_objects(list, now, latency_ms);
@@ -56,8 +55,7 @@ void DaemonOutput::publish_objects(const ObjectList& list, const PointCloud& bas
     if (waits != recording_waits_logged_) {
       const std::int64_t t = steady_now_ns();
       if (recording_waits_log_ns_ == 0 || static_cast<double>(t - recording_waits_log_ns_) * 1e-9 >= log_period_s_) {
-        spdlog::warn("recording {} behind: the tracking thread waited for the writer {} times so far", recording_path_,
-                     waits);
+        spdlog::warn("recording {} behind: the tracking thread waited for the writer {} times so far", recording_path_, waits);
         recording_waits_logged_ = waits;
         recording_waits_log_ns_ = t;
       }
@@ -69,8 +67,8 @@ DaemonOutput::~DaemonOutput() {
   if (!recorder_) return;
   try {
     recorder_->drain();  // writes what is still queued
-    spdlog::info("recording {}: {} object lists written; the tracking thread waited for the writer {} times",
-                 recording_path_, recorder_->lines(), recorder_->waits());
+    spdlog::info("recording {}: {} object lists written; the tracking thread waited for the writer {} times", recording_path_,
+                 recorder_->lines(), recorder_->waits());
   } catch (const std::exception&) {
     // The destructor below still writes what is queued.
   }
@@ -88,8 +86,8 @@ void DaemonOutput::publish_traffic(const TrafficMeasures& traffic) noexcept {
   for (const TrafficEvent& e : traffic.events()) {
     ++event_seq_;
     dds_.publish_event(e, traffic_frame_);
-    spdlog::info("traffic event {}: tracks {} and {}, value {:.2f}, zone '{}'", event_name(e.kind), e.a.id,
-                 e.has_b ? e.b.id : 0U, e.value, e.zone_name);
+    spdlog::info("traffic event {}: tracks {} and {}, value {:.2f}, zone '{}'", event_name(e.kind), e.a.id, e.has_b ? e.b.id : 0U,
+                 e.value, e.zone_name);
   }
   for (const ZoneStats& s : traffic.stats()) dds_.publish_zone_stats(s, traffic_frame_);
   if (traffic_recorder_ && traffic_recorder_->ok()) {
@@ -105,9 +103,7 @@ void DaemonOutput::publish_traffic(const TrafficMeasures& traffic) noexcept {
   }
 }
 
-void DaemonOutput::publish_diagnostics(const DiagnosticsSnapshot& diagnostics) noexcept {
-  dds_.publish_diagnostics(diagnostics);
-}
+void DaemonOutput::publish_diagnostics(const DiagnosticsSnapshot& diagnostics) noexcept { dds_.publish_diagnostics(diagnostics); }
 
 std::string DaemonOutput::recording_error() const {
   std::lock_guard<std::mutex> lock(error_mutex_);

@@ -23,8 +23,7 @@ class DaemonOutput final : public OutputSink {
   DaemonOutput(const DaemonOutput&) = delete;
   DaemonOutput& operator=(const DaemonOutput&) = delete;
 
-  void publish_objects(const ObjectList& list, const PointCloud& base_points,
-                       const FrameTiming& timing) noexcept override;
+  void publish_objects(const ObjectList& list, const PointCloud& base_points, const FrameTiming& timing) noexcept override;
   void publish_diagnostics(const DiagnosticsSnapshot& diagnostics) noexcept override;
   void publish_traffic(const TrafficMeasures& traffic) noexcept override;
   std::string recording_error() const override;

@@ -16,15 +16,27 @@ std::string security_xml(const DdsSecurityConfig& s) {
   return "<Domain id=\"any\"><Security>"
          "<Authentication>"
          "<Library path=\"dds_security_auth\" initFunction=\"init_authentication\" finalizeFunction=\"finalize_authentication\"/>"
-         "<IdentityCA>" + file(s.identity_ca) + "</IdentityCA>"
-         "<IdentityCertificate>" + file(s.identity_certificate) + "</IdentityCertificate>"
-         "<PrivateKey>" + file(s.identity_key) + "</PrivateKey>"
+         "<IdentityCA>" +
+         file(s.identity_ca) +
+         "</IdentityCA>"
+         "<IdentityCertificate>" +
+         file(s.identity_certificate) +
+         "</IdentityCertificate>"
+         "<PrivateKey>" +
+         file(s.identity_key) +
+         "</PrivateKey>"
          "</Authentication>"
          "<AccessControl>"
          "<Library path=\"dds_security_ac\" initFunction=\"init_access_control\" finalizeFunction=\"finalize_access_control\"/>"
-         "<PermissionsCA>" + file(s.permissions_ca) + "</PermissionsCA>"
-         "<Governance>" + file(s.governance) + "</Governance>"
-         "<Permissions>" + file(s.permissions) + "</Permissions>"
+         "<PermissionsCA>" +
+         file(s.permissions_ca) +
+         "</PermissionsCA>"
+         "<Governance>" +
+         file(s.governance) +
+         "</Governance>"
+         "<Permissions>" +
+         file(s.permissions) +
+         "</Permissions>"
          "</AccessControl>"
          "<Cryptographic>"
          "<Library path=\"dds_security_crypto\" initFunction=\"init_crypto\" finalizeFunction=\"finalize_crypto\"/>"

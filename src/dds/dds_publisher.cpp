@@ -61,8 +61,7 @@ template <std::size_t N> void copy_cstr(char (&dst)[N], const char* src) noexcep
 roadside_LatencyStats to_dds(const LatencySummary& l) noexcept { return {l.last_ms, l.mean_ms, l.p99_ms}; }
 
 std::int64_t steady_ns() noexcept {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 std::int64_t period_ns(double seconds) noexcept { return static_cast<std::int64_t>(seconds * 1e9); }
@@ -75,9 +74,9 @@ struct DdsPublisher::RefusalLog {
   std::string topic;
   std::mutex mutex;
   bool logged = false;
-  std::int64_t last_log_ns = 0;  // steady clock
-  std::uint64_t unreported = 0;  // refused since the last line
-  std::uint64_t total = 0;       // refused since start
+  std::int64_t last_log_ns = 0;         // steady clock
+  std::uint64_t unreported = 0;         // refused since the last line
+  std::uint64_t total = 0;              // refused since start
   std::atomic<dds_entity_t> writer{0};  // set by the first refusal
 };
 
@@ -93,10 +92,11 @@ void DdsPublisher::on_reader_refused(dds_entity_t writer, dds_offered_incompatib
   const std::int64_t now = steady_ns();
   if (log.logged && now - log.last_log_ns < log.owner->log_period_ns_.load(std::memory_order_relaxed)) return;
   const bool type = status.last_policy_id == DDS_TYPE_CONSISTENCY_ENFORCEMENT_QOS_POLICY_ID;
-  spdlog::warn("dds: refused a reader of {}: incompatible QoS policy {}{} (refusals: {} since the last report, {} "
-               "since start; docs/dds-interface.md)",
-               log.topic, qos_policy_name(status.last_policy_id),
-               type ? ", its type is not the one of idl/roadside.idl" : "", log.unreported, log.total);
+  spdlog::warn(
+      "dds: refused a reader of {}: incompatible QoS policy {}{} (refusals: {} since the last report, {} "
+      "since start; docs/dds-interface.md)",
+      log.topic, qos_policy_name(status.last_policy_id), type ? ", its type is not the one of idl/roadside.idl" : "",
+      log.unreported, log.total);
   log.logged = true;
   log.last_log_ns = now;
   log.unreported = 0;
@@ -133,14 +133,14 @@ void DdsPublisher::note_refused_readers(RefusalLog& log) const noexcept {
   void** samples = subscription_samples_.data();
   std::fill(subscription_samples_.begin(), subscription_samples_.end(), nullptr);  // Cyclone lends them
   const auto batch = subscription_samples_.size();
-  const dds_return_t n = dds_read(subscriptions_reader_, samples, subscription_infos_.data(), batch,
-                                  static_cast<std::uint32_t>(batch));
+  const dds_return_t n =
+      dds_read(subscriptions_reader_, samples, subscription_infos_.data(), batch, static_cast<std::uint32_t>(batch));
   if (n < 0) return;
   for (dds_return_t i = 0; i < n; ++i) {
     const auto& info = subscription_infos_[static_cast<std::size_t>(i)];
     const auto* ep = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
-    if (!info.valid_data || info.instance_state != DDS_IST_ALIVE || ep->topic_name == nullptr ||
-        log.topic != ep->topic_name || !in_default_partition(ep->qos))
+    if (!info.valid_data || info.instance_state != DDS_IST_ALIVE || ep->topic_name == nullptr || log.topic != ep->topic_name ||
+        !in_default_partition(ep->qos))
       continue;
     if (std::find(matched, matched + n_matched, info.instance_handle) != matched + n_matched) continue;
     const auto same = [&](const dds_guid_t& g) { return std::memcmp(g.v, ep->key.v, sizeof g.v) == 0; };
@@ -171,8 +171,8 @@ void DdsPublisher::set_log_period(double seconds) noexcept {
   log_period_ns_.store(period_ns(seconds), std::memory_order_relaxed);
 }
 
-DdsPublisher::DdsPublisher(const DdsConfig& config, const std::string& node_id, std::size_t max_objects,
-                           double log_period_s, bool traffic)
+DdsPublisher::DdsPublisher(const DdsConfig& config, const std::string& node_id, std::size_t max_objects, double log_period_s,
+                           bool traffic)
     : log_period_ns_(period_ns(log_period_s)), node_id_(node_id), objects_buf_(max_objects) {
   participant_ = create_participant(config.domain_id, config.security);
   refused_readers_.reserve(kMaxRefusedReaders);
@@ -234,9 +234,8 @@ DdsPublisher::DdsPublisher(const DdsConfig& config, const std::string& node_id, 
   objects_prototype_->objects._length = static_cast<std::uint32_t>(objects_buf_.size());
   objects_prototype_->objects._maximum = static_cast<std::uint32_t>(objects_buf_.size());
   objects_prototype_->objects._release = false;
-  objects_pool_ = std::make_unique<SerdataPool>(participant_, objects_topic, objects_writer_,
-                                                roadside_ObjectList_desc.m_typename, objects_prototype_.get(),
-                                                kObjectsPoolInitial, kObjectsPoolMax);
+  objects_pool_ = std::make_unique<SerdataPool>(participant_, objects_topic, objects_writer_, roadside_ObjectList_desc.m_typename,
+                                                objects_prototype_.get(), kObjectsPoolInitial, kObjectsPoolMax);
   if (!objects_pool_->active()) {
     spdlog::warn("dds: object lists are written with plain dds_write (heap allocations per write): {}",
                  objects_pool_->inactive_reason());
@@ -346,8 +345,8 @@ bool DdsPublisher::publish_points(const PointCloud& pts, std::uint64_t frame_seq
   copy_string(msg.sensor_id, node_id_);
   msg.frame_seq = frame_seq;
   msg.sensor_stamp_ns = stamp_ns;
-  msg.xyz = {static_cast<std::uint32_t>(points_buf_.size()), static_cast<std::uint32_t>(points_buf_.size()),
-             points_buf_.data(), false};
+  msg.xyz = {static_cast<std::uint32_t>(points_buf_.size()), static_cast<std::uint32_t>(points_buf_.size()), points_buf_.data(),
+             false};
   const bool ok = dds_write(points_writer_, &msg) >= 0;
   if (!ok) ++write_errors_;
   return ok;

@@ -28,8 +28,8 @@ class DdsPublisher {
  public:
   // max_objects: the object-list buffer is sized once; longer lists are cut and counted.
   // log_period_s: a refused reader (below) is logged at most once per period and topic.
-  DdsPublisher(const DdsConfig& config, const std::string& node_id, std::size_t max_objects,
-               double log_period_s = 5.0, bool traffic = false);
+  DdsPublisher(const DdsConfig& config, const std::string& node_id, std::size_t max_objects, double log_period_s = 5.0,
+               bool traffic = false);
   ~DdsPublisher();
   DdsPublisher(const DdsPublisher&) = delete;
   DdsPublisher& operator=(const DdsPublisher&) = delete;

@@ -82,8 +82,7 @@ void event_from_dds(const roadside_TrafficEvent& msg, TrafficEvent& out) {
 }
 
 dds_entity_t DdsSubscriber::make_reader(const dds_topic_descriptor_t* desc, const std::string& name, dds_qos_t* qos) {
-  const dds_entity_t topic =
-      dds_check(dds_create_topic(participant_, desc, name.c_str(), qos, nullptr), "creating topic " + name);
+  const dds_entity_t topic = dds_check(dds_create_topic(participant_, desc, name.c_str(), qos, nullptr), "creating topic " + name);
   const dds_entity_t r = dds_check(dds_create_reader(participant_, topic, qos, nullptr), "creating reader " + name);
   dds_delete_qos(qos);
   const dds_entity_t cond = dds_check(dds_create_readcondition(r, DDS_ANY_STATE), "creating read condition");
@@ -147,8 +146,7 @@ std::vector<std::string> DdsSubscriber::new_refusals() const {
     }
     const bool type = st.last_policy_id == DDS_TYPE_CONSISTENCY_ENFORCEMENT_QOS_POLICY_ID;
     out.push_back("a writer of " + r.topic + " refused this reader: incompatible QoS policy " +
-                  qos_policy_name(st.last_policy_id) +
-                  (type ? ", its type is not the one of idl/roadside.idl" : ""));
+                  qos_policy_name(st.last_policy_id) + (type ? ", its type is not the one of idl/roadside.idl" : ""));
   }
   return out;
 }

@@ -43,8 +43,8 @@ class DdsSubscriber {
   DdsSubscriber& operator=(const DdsSubscriber&) = delete;
 
   // Waits up to `timeout` for data and hands every received sample to the handlers.
-  void poll(std::chrono::milliseconds timeout, const ObjectsHandler& on_objects,
-            const DiagnosticsHandler& on_diagnostics, const PointsHandler& on_points = {});
+  void poll(std::chrono::milliseconds timeout, const ObjectsHandler& on_objects, const DiagnosticsHandler& on_diagnostics,
+            const PointsHandler& on_points = {});
 
   // Also subscribes to the traffic topics (docs/traffic.md); poll() hands
   // their samples to these handlers.

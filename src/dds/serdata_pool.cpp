@@ -116,8 +116,7 @@ const ddsi_sertype* SerdataPool::find_writer_type(dds_entity_t participant, dds_
   dds_qset_reliability(rqos.q, rel, max_blocking);
   dds_qset_history(rqos.q, DDS_HISTORY_KEEP_LAST, 1);
 
-  const std::string partition = "roadside-tracker.serdata-pool-probe." + std::to_string(getpid()) + "." +
-                                std::to_string(writer_);
+  const std::string partition = "roadside-tracker.serdata-pool-probe." + std::to_string(getpid()) + "." + std::to_string(writer_);
   Qos pqos;
   dds_qset_partition1(pqos.q, partition.c_str());
   Entity pub, sub;

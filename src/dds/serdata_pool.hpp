@@ -38,8 +38,8 @@ class SerdataPool {
   // made now, more (up to max_slots) when Cyclone still holds all of them.
   // Never throws for lack of the pool: active() is then false and write()
   // is plain dds_write.
-  SerdataPool(dds_entity_t participant, dds_entity_t topic, dds_entity_t writer, const char* type_name,
-              const void* prototype, std::size_t initial_slots, std::size_t max_slots);
+  SerdataPool(dds_entity_t participant, dds_entity_t topic, dds_entity_t writer, const char* type_name, const void* prototype,
+              std::size_t initial_slots, std::size_t max_slots);
   // Drops the pool's references; must run before the writer is deleted
   // (Cyclone frees a serdata it still holds when it lets go of it).
   ~SerdataPool();
@@ -68,7 +68,7 @@ class SerdataPool {
   const ddsi_sertype* type_ = nullptr;
   std::vector<ddsi_serdata*> slots_;  // one reference each is the pool's
   std::size_t max_slots_;
-  std::size_t next_ = 0;               // round robin: the slot written last is tried last
+  std::size_t next_ = 0;  // round robin: the slot written last is tried last
   std::string inactive_reason_;
   std::uint64_t pooled_writes_ = 0;
   std::uint64_t fallback_writes_ = 0;

@@ -49,7 +49,11 @@ template <class Plain, class Idl, class F> void zone_stats_fields(Plain& s, Idl&
 }
 
 // The two directions of a field.
-inline constexpr auto kToIdl = [](const auto& plain, auto& idl) { idl = static_cast<std::remove_reference_t<decltype(idl)>>(plain); };
-inline constexpr auto kFromIdl = [](auto& plain, const auto& idl) { plain = static_cast<std::remove_reference_t<decltype(plain)>>(idl); };
+inline constexpr auto kToIdl = [](const auto& plain, auto& idl) {
+  idl = static_cast<std::remove_reference_t<decltype(idl)>>(plain);
+};
+inline constexpr auto kFromIdl = [](auto& plain, const auto& idl) {
+  plain = static_cast<std::remove_reference_t<decltype(plain)>>(idl);
+};
 
 }  // namespace rt

@@ -55,8 +55,8 @@ Box2 box_at_yaw(const float* x, const float* y, std::size_t n, double cx, double
   return box;
 }
 
-Box2 fit_lshape(const float* fx, const float* fy, std::size_t n_fit, const float* ax, const float* ay,
-                std::size_t n_all, double cx, double cy, const LShapeParams& p) noexcept {
+Box2 fit_lshape(const float* fx, const float* fy, std::size_t n_fit, const float* ax, const float* ay, std::size_t n_all,
+                double cx, double cy, const LShapeParams& p) noexcept {
   if (n_fit < 2) return box_at_yaw(ax, ay, n_all, cx, cy, p.theta_min);
   const float d0 = static_cast<float>(p.d0);
   const float nf = static_cast<float>(n_fit);

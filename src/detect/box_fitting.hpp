@@ -28,8 +28,8 @@ struct LShapeParams {
 // The rectangle's extents are then taken from all `n_all` points (`ax`, `ay`,
 // also relative), so a subsampled search still gives the full box.
 // The box's `l` edge is along the returned yaw, whatever its size.
-Box2 fit_lshape(const float* fx, const float* fy, std::size_t n_fit, const float* ax, const float* ay,
-                std::size_t n_all, double cx, double cy, const LShapeParams& p) noexcept;
+Box2 fit_lshape(const float* fx, const float* fy, std::size_t n_fit, const float* ax, const float* ay, std::size_t n_all,
+                double cx, double cy, const LShapeParams& p) noexcept;
 
 // The rectangle of the points at a fixed yaw (relative coordinates, as above).
 Box2 box_at_yaw(const float* x, const float* y, std::size_t n, double cx, double cy, double yaw) noexcept;

@@ -16,21 +16,21 @@ struct DetectionConfig {
   // separated on the ground, while the rings on a far object are more than the
   // tolerance apart in z (e1r: 0.7° between beams is 0.35 m at 29 m), so 3D
   // clustering (1) cuts a far truck into a stack of slices.
-  double cluster_z_weight = 0.0;    // [1] 0 = BEV, 1 = 3D Euclidean
-  int min_cluster_points = 5;       // [points] smaller clusters are noise (after the 0.1 m voxel grid)
+  double cluster_z_weight = 0.0;  // [1] 0 = BEV, 1 = 3D Euclidean
+  int min_cluster_points = 5;     // [points] smaller clusters are noise (after the 0.1 m voxel grid)
   // Huge clusters (a bus beside the pole): the project's choice is to KEEP them
   // whole (dropping or splitting a real vehicle loses or duplicates a track).
   // Only the box fit is bounded: a cluster above this size is fitted on an
   // evenly strided subsample of this many points; the box extents still come
   // from every point. drop_huge_clusters = true restores PCL's behaviour.
-  int max_cluster_points = 20000;   // [points]
+  int max_cluster_points = 20000;  // [points]
   bool drop_huge_clusters = false;
-  int fit_max_points = 120;         // [points] cap of points fed to the L-shape search (a car at 10 m has ~400 after the voxel grid)
+  int fit_max_points = 120;  // [points] cap of points fed to the L-shape search (a car at 10 m has ~400 after the voxel grid)
   // Merging (paper: all clusters inside a predicted box become one cluster).
   // A cluster belongs to a predicted box when its centroid lies inside the box
   // grown by this margin on every side (a margin, because the prediction is
   // one frame old and boxes under-estimate size).
-  double merge_margin = 0.3;        // [m]
+  double merge_margin = 0.3;  // [m]
   // A fragment (a group with at most a quarter of the track's points: a roof
   // line or a side's column beyond the predicted box) merges when it comes
   // within this of either end of the track's reach (the predicted box, at
@@ -54,7 +54,7 @@ struct DetectionConfig {
   // Two claimants moving alike (speed and velocity difference against this)
   // one behind the other along their motion are one body (a cyclist tracked
   // twice): no sharing, the group goes to one track as usual.
-  double split_same_motion = 0.5;     // [m/s]
+  double split_same_motion = 0.5;  // [m/s]
   // Sharing between boxes (the project's addition): a group with at least
   // share_min_points inside each of two or more settled tracks' predicted
   // boxes (grown by merge_margin), boxes that do not overlap each other, is
@@ -75,9 +75,9 @@ struct DetectionConfig {
   // preprocess.beam_spacing_deg), and never more than fragment_max_gap.
   // A pedestrian (points down to the ground) never joins; a tree crown above
   // a pedestrian does not reach down to the head. 0 switches joining off.
-  double fragment_min_z = 1.0;            // [m]
-  double fragment_z_tolerance = 0.3;      // [m]
-  double fragment_max_gap = 5.0;          // [m]
+  double fragment_min_z = 1.0;        // [m]
+  double fragment_z_tolerance = 0.3;  // [m]
+  double fragment_max_gap = 5.0;      // [m]
   // A roof line beside a side column: at the range limit a vehicle shows its
   // face, the last beam on its roof, and one column down its side seen at a
   // grazing angle; the column holds the roof line down to the ground, so the
@@ -91,9 +91,9 @@ struct DetectionConfig {
   // narrower than that), and the cluster in front is a face turned to the
   // sensor, its points at most side_support_depth deep along the line of
   // sight (a whole vehicle in front is another vehicle). 0 = off.
-  double side_column_width = 0.1;         // [m]
-  double side_roof_width = 1.0;           // [m]
-  double side_support_depth = 0.4;        // [m]
+  double side_column_width = 0.1;   // [m]
+  double side_roof_width = 1.0;     // [m]
+  double side_support_depth = 0.4;  // [m]
   // A standing vehicle seen from a pole is often two clusters: its roof rows
   // lie a beam spacing apart (1.2 m on a car roof at 19 m) and its side is
   // hidden by the car parked next to it. A group in line with a standing
@@ -102,8 +102,8 @@ struct DetectionConfig {
   // long (one car; two queued cars are longer). The tracker deletes the
   // smaller of two standing tracks that stand so (README, "Births and
   // fragments").
-  double standing_join_gap = 1.2;      // [m] 0 = off
-  double standing_join_length = 5.5;   // [m]
+  double standing_join_gap = 1.2;     // [m] 0 = off
+  double standing_join_length = 5.5;  // [m]
   // A standing track with a settled size (not a pedestrian) keeps only what
   // lies within carve_margin of its box: the rest of its group becomes a
   // detection of its own (a pedestrian passing a parked truck closer than
@@ -111,21 +111,21 @@ struct DetectionConfig {
   // it). A standing vehicle (classed car, truck or motorcycle) also keeps the
   // points inside its box when they fell into another track's group (a car
   // manoeuvring into the slot beside it). 0 = off.
-  double carve_margin = 0.25;          // [m]
+  double carve_margin = 0.25;  // [m]
   // A cluster whose ground footprint is at most radial_line_width across the
   // line of sight and at least radial_line_length (and 3 times its width)
   // along it is a radial line (Detection::radial_line). 0 = off.
-  double radial_line_width = 0.25;   // [m]
-  double radial_line_length = 0.5;   // [m]
+  double radial_line_width = 0.25;  // [m]
+  double radial_line_length = 0.5;  // [m]
   // L-shape fitting (Zhang et al. 2017, closeness criterion).
-  double lshape_step_deg = 1.0;     // [deg] angular step of the search
-  int lshape_coarse_factor = 4;     // coarse-to-fine: first pass at 4 steps, then the step around the best (1 = exhaustive)
-  double delta_theta_deg = 15.0;    // [deg] Δθ_detection: search θ_track ± Δθ for associated clusters
-  double closeness_d0 = 0.01;       // [m] d0 of the closeness criterion (Zhang et al., Alg. 4)
+  double lshape_step_deg = 1.0;   // [deg] angular step of the search
+  int lshape_coarse_factor = 4;   // coarse-to-fine: first pass at 4 steps, then the step around the best (1 = exhaustive)
+  double delta_theta_deg = 15.0;  // [deg] Δθ_detection: search θ_track ± Δθ for associated clusters
+  double closeness_d0 = 0.01;     // [m] d0 of the closeness criterion (Zhang et al., Alg. 4)
   // Cylinder fitting for pedestrians and small clusters.
   // 0.7 m: a pedestrian's xy bounding box (<= 0.63 m square at any yaw) is
   // below it, a cyclist seen from the side (1.7 x 0.5 m) is above it.
-  double d_min = 0.7;               // [m] square-equivalent circle diameter below which a cylinder is fitted
+  double d_min = 0.7;  // [m] square-equivalent circle diameter below which a cylinder is fitted
   // People walking together (the measurement model's "group of people"
   // case, detect/person_split.hpp): a cluster as tall as a person and wider
   // than one, not merged into a vehicle's box, whose points fall apart at
@@ -142,41 +142,165 @@ struct DetectionConfig {
   double person_max_bottom = 0.5;        // [m]
 
   template <class V> void visit(V& v) {
-    v.field("cluster_tolerance", cluster_tolerance, {.unit = "m", .min = 0.05, .max = 5.0, .doc = "Euclidean clustering tolerance (in the ground plane unless cluster_z_weight > 0)", .live = true});
-    v.field("cluster_z_weight", cluster_z_weight, {.min = 0.0, .max = 1.0, .doc = "weight of the height difference in the clustering distance (0 = ground plane, 1 = 3D)", .live = true});
+    v.field("cluster_tolerance", cluster_tolerance,
+            {.unit = "m",
+             .min = 0.05,
+             .max = 5.0,
+             .doc = "Euclidean clustering tolerance (in the ground plane unless cluster_z_weight > 0)",
+             .live = true});
+    v.field("cluster_z_weight", cluster_z_weight,
+            {.min = 0.0,
+             .max = 1.0,
+             .doc = "weight of the height difference in the clustering distance (0 = ground plane, 1 = 3D)",
+             .live = true});
     v.field("min_cluster_points", min_cluster_points, {.min = 1, .max = 1e6, .doc = "smallest cluster kept", .live = true});
-    v.field("max_cluster_points", max_cluster_points, {.min = 1, .max = 1e7, .doc = "clusters above this size are huge: kept whole (box fit on a subsample) unless drop_huge_clusters", .live = true});
-    v.field("drop_huge_clusters", drop_huge_clusters, {.doc = "drop clusters above max_cluster_points instead of keeping them", .live = true});
-    v.field("fit_max_points", fit_max_points, {.min = 10, .max = 1e6, .doc = "points fed to the L-shape search at most (strided subsample)", .live = true});
-    v.field("fragment_merge_margin", fragment_merge_margin, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "a fragment merges when within this of either end of a track's reach (its box, at least its last measured length)", .live = true});
-    v.field("in_line_merge_margin", in_line_merge_margin, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "a group in line with a moving track merges when within this of either end of its reach", .live = true});
-    v.field("in_line_max_points_ratio", in_line_max_points_ratio, {.min = 0.0, .max = 100.0, .doc = "a group in line with a moving track joins it only with at most this many times the track's last points", .live = true});
-    v.field("merge_margin", merge_margin, {.unit = "m", .min = 0.0, .max = 3.0, .doc = "margin around a predicted box inside which clusters are merged", .live = true});
-    v.field("split_min_separation", split_min_separation, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "a group holding the predicted centres of several pedestrian tracks this far apart is shared out among them, point by point (0 = off)", .live = true});
-    v.field("share_min_points", share_min_points, {.unit = "points", .min = 0, .max = 100000, .doc = "a group with this many points inside each of two or more settled, non-overlapping predicted boxes is shared out among them, each point to the box it lies deepest in (0 = off)", .live = true});
-    v.field("split_same_motion", split_same_motion, {.unit = "m/s", .min = 0.0, .max = 10.0, .doc = "claimants moving alike within this, one behind the other, are one body and do not share", .live = true});
-    v.field("fragment_min_z", fragment_min_z, {.unit = "m", .min = 0.0, .max = 10.0, .doc = "a cluster whose lowest point is this high is an elevated fragment (roof line) and joins the cluster in front of it; 0 = off", .live = true});
-    v.field("fragment_z_tolerance", fragment_z_tolerance, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "the cluster in front must reach up to the fragment's bottom less this", .live = true});
-    v.field("carve_margin", carve_margin, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "a standing vehicle owns the points within this of its settled box, and only those: the rest of its group becomes a detection of its own (0 = off)", .live = true});
-    v.field("standing_join_gap", standing_join_gap, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "a group in line with a standing track within this of its box joins it (two parts of one parked vehicle); 0 = off", .live = true});
-    v.field("standing_join_length", standing_join_length, {.unit = "m", .min = 0.0, .max = 30.0, .doc = "longest track and group together that still join as one standing vehicle", .live = true});
-    v.field("side_column_width", side_column_width, {.unit = "m", .min = 0.0, .max = 1.0, .doc = "a cluster whose points below fragment_min_z are one column this narrow across the line of sight, beside a roof line, joins the face in front of it like an elevated fragment (0 = off)", .live = true});
-    v.field("side_roof_width", side_roof_width, {.unit = "m", .min = 0.0, .max = 10.0, .doc = "... when its points above fragment_min_z span at least this across the line of sight", .live = true});
-    v.field("side_support_depth", side_support_depth, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "... and the cluster in front is at most this deep along the line of sight (a face turned to the sensor)", .live = true});
-    v.field("fragment_max_gap", fragment_max_gap, {.unit = "m", .min = 0.0, .max = 20.0, .doc = "largest ground gap a fragment joins across", .live = true});
-    v.field("radial_line_width", radial_line_width, {.unit = "m", .min = 0.0, .max = 2.0, .doc = "a footprint at most this wide across the line of sight (and long along it) is a radial line: no detection on its own (0 = off)", .live = true});
-    v.field("radial_line_length", radial_line_length, {.unit = "m", .min = 0.0, .max = 20.0, .doc = "shortest radial line", .live = true});
-    v.field("lshape_step_deg", lshape_step_deg, {.unit = "deg", .min = 0.1, .max = 10.0, .doc = "angular step of the L-shape search", .live = true});
-    v.field("lshape_coarse_factor", lshape_coarse_factor, {.min = 1, .max = 30, .doc = "coarse-to-fine factor of the L-shape search (1 = exhaustive)", .live = true});
-    v.field("delta_theta_deg", delta_theta_deg, {.unit = "deg", .min = 0.0, .max = 44.0, .doc = "L-shape search half-window around the track's heading", .live = true});
-    v.field("closeness_d0", closeness_d0, {.unit = "m", .min = 1e-4, .max = 1.0, .doc = "minimum distance d0 of the closeness criterion", .live = true});
-    v.field("person_split_tolerance", person_split_tolerance, {.unit = "m", .min = 0.0, .max = 2.0, .doc = "a person-tall cluster that falls apart at this ground-plane gap into parts that are each one person is one detection per person (0 = off)", .live = true});
-    v.field("person_max_width", person_max_width, {.unit = "m", .min = 0.1, .max = 5.0, .doc = "widest footprint side of one person", .live = true});
-    v.field("person_min_across", person_min_across, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "a person is at least this wide across the line of sight (a side's column is narrower)", .live = true});
-    v.field("person_min_height", person_min_height, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "lowest top of one person above the ground", .live = true});
-    v.field("person_max_height", person_max_height, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "highest top of one person above the ground", .live = true});
-    v.field("person_max_bottom", person_max_bottom, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "a person's lowest point is at most this high", .live = true});
-    v.field("d_min", d_min, {.unit = "m", .min = 0.0, .max = 5.0, .doc = "square-equivalent diameter below which a cylinder is fitted", .live = true});
+    v.field("max_cluster_points", max_cluster_points,
+            {.min = 1,
+             .max = 1e7,
+             .doc = "clusters above this size are huge: kept whole (box fit on a subsample) unless drop_huge_clusters",
+             .live = true});
+    v.field("drop_huge_clusters", drop_huge_clusters,
+            {.doc = "drop clusters above max_cluster_points instead of keeping them", .live = true});
+    v.field("fit_max_points", fit_max_points,
+            {.min = 10, .max = 1e6, .doc = "points fed to the L-shape search at most (strided subsample)", .live = true});
+    v.field(
+        "fragment_merge_margin", fragment_merge_margin,
+        {.unit = "m",
+         .min = 0.0,
+         .max = 5.0,
+         .doc =
+             "a fragment merges when within this of either end of a track's reach (its box, at least its last measured length)",
+         .live = true});
+    v.field("in_line_merge_margin", in_line_merge_margin,
+            {.unit = "m",
+             .min = 0.0,
+             .max = 5.0,
+             .doc = "a group in line with a moving track merges when within this of either end of its reach",
+             .live = true});
+    v.field("in_line_max_points_ratio", in_line_max_points_ratio,
+            {.min = 0.0,
+             .max = 100.0,
+             .doc = "a group in line with a moving track joins it only with at most this many times the track's last points",
+             .live = true});
+    v.field(
+        "merge_margin", merge_margin,
+        {.unit = "m", .min = 0.0, .max = 3.0, .doc = "margin around a predicted box inside which clusters are merged", .live = true});
+    v.field("split_min_separation", split_min_separation,
+            {.unit = "m",
+             .min = 0.0,
+             .max = 5.0,
+             .doc = "a group holding the predicted centres of several pedestrian tracks this far apart is shared out among them, "
+                    "point by point (0 = off)",
+             .live = true});
+    v.field("share_min_points", share_min_points,
+            {.unit = "points",
+             .min = 0,
+             .max = 100000,
+             .doc = "a group with this many points inside each of two or more settled, non-overlapping predicted boxes is shared "
+                    "out among them, each point to the box it lies deepest in (0 = off)",
+             .live = true});
+    v.field("split_same_motion", split_same_motion,
+            {.unit = "m/s",
+             .min = 0.0,
+             .max = 10.0,
+             .doc = "claimants moving alike within this, one behind the other, are one body and do not share",
+             .live = true});
+    v.field("fragment_min_z", fragment_min_z,
+            {.unit = "m",
+             .min = 0.0,
+             .max = 10.0,
+             .doc = "a cluster whose lowest point is this high is an elevated fragment (roof line) and joins the cluster in "
+                    "front of it; 0 = off",
+             .live = true});
+    v.field("fragment_z_tolerance", fragment_z_tolerance,
+            {.unit = "m",
+             .min = 0.0,
+             .max = 5.0,
+             .doc = "the cluster in front must reach up to the fragment's bottom less this",
+             .live = true});
+    v.field("carve_margin", carve_margin,
+            {.unit = "m",
+             .min = 0.0,
+             .max = 5.0,
+             .doc = "a standing vehicle owns the points within this of its settled box, and only those: the rest of its group "
+                    "becomes a detection of its own (0 = off)",
+             .live = true});
+    v.field(
+        "standing_join_gap", standing_join_gap,
+        {.unit = "m",
+         .min = 0.0,
+         .max = 5.0,
+         .doc =
+             "a group in line with a standing track within this of its box joins it (two parts of one parked vehicle); 0 = off",
+         .live = true});
+    v.field("standing_join_length", standing_join_length,
+            {.unit = "m",
+             .min = 0.0,
+             .max = 30.0,
+             .doc = "longest track and group together that still join as one standing vehicle",
+             .live = true});
+    v.field("side_column_width", side_column_width,
+            {.unit = "m",
+             .min = 0.0,
+             .max = 1.0,
+             .doc = "a cluster whose points below fragment_min_z are one column this narrow across the line of sight, beside a "
+                    "roof line, joins the face in front of it like an elevated fragment (0 = off)",
+             .live = true});
+    v.field("side_roof_width", side_roof_width,
+            {.unit = "m",
+             .min = 0.0,
+             .max = 10.0,
+             .doc = "... when its points above fragment_min_z span at least this across the line of sight",
+             .live = true});
+    v.field("side_support_depth", side_support_depth,
+            {.unit = "m",
+             .min = 0.0,
+             .max = 5.0,
+             .doc = "... and the cluster in front is at most this deep along the line of sight (a face turned to the sensor)",
+             .live = true});
+    v.field("fragment_max_gap", fragment_max_gap,
+            {.unit = "m", .min = 0.0, .max = 20.0, .doc = "largest ground gap a fragment joins across", .live = true});
+    v.field("radial_line_width", radial_line_width,
+            {.unit = "m",
+             .min = 0.0,
+             .max = 2.0,
+             .doc = "a footprint at most this wide across the line of sight (and long along it) is a radial line: no detection "
+                    "on its own (0 = off)",
+             .live = true});
+    v.field("radial_line_length", radial_line_length,
+            {.unit = "m", .min = 0.0, .max = 20.0, .doc = "shortest radial line", .live = true});
+    v.field("lshape_step_deg", lshape_step_deg,
+            {.unit = "deg", .min = 0.1, .max = 10.0, .doc = "angular step of the L-shape search", .live = true});
+    v.field("lshape_coarse_factor", lshape_coarse_factor,
+            {.min = 1, .max = 30, .doc = "coarse-to-fine factor of the L-shape search (1 = exhaustive)", .live = true});
+    v.field("delta_theta_deg", delta_theta_deg,
+            {.unit = "deg", .min = 0.0, .max = 44.0, .doc = "L-shape search half-window around the track's heading", .live = true});
+    v.field("closeness_d0", closeness_d0,
+            {.unit = "m", .min = 1e-4, .max = 1.0, .doc = "minimum distance d0 of the closeness criterion", .live = true});
+    v.field("person_split_tolerance", person_split_tolerance,
+            {.unit = "m",
+             .min = 0.0,
+             .max = 2.0,
+             .doc = "a person-tall cluster that falls apart at this ground-plane gap into parts that are each one person is one "
+                    "detection per person (0 = off)",
+             .live = true});
+    v.field("person_max_width", person_max_width,
+            {.unit = "m", .min = 0.1, .max = 5.0, .doc = "widest footprint side of one person", .live = true});
+    v.field("person_min_across", person_min_across,
+            {.unit = "m",
+             .min = 0.0,
+             .max = 5.0,
+             .doc = "a person is at least this wide across the line of sight (a side's column is narrower)",
+             .live = true});
+    v.field("person_min_height", person_min_height,
+            {.unit = "m", .min = 0.0, .max = 5.0, .doc = "lowest top of one person above the ground", .live = true});
+    v.field("person_max_height", person_max_height,
+            {.unit = "m", .min = 0.0, .max = 5.0, .doc = "highest top of one person above the ground", .live = true});
+    v.field("person_max_bottom", person_max_bottom,
+            {.unit = "m", .min = 0.0, .max = 5.0, .doc = "a person's lowest point is at most this high", .live = true});
+    v.field(
+        "d_min", d_min,
+        {.unit = "m", .min = 0.0, .max = 5.0, .doc = "square-equivalent diameter below which a cylinder is fitted", .live = true});
   }
 };
 

@@ -24,8 +24,7 @@ bool inside_box(const Box2& b, double margin, double x, double y) noexcept {
 }
 }  // namespace
 
-Detector::Detector(const DetectionConfig& config, std::size_t max_points, std::size_t max_detections,
-                   const ViewLimits& view)
+Detector::Detector(const DetectionConfig& config, std::size_t max_points, std::size_t max_detections, const ViewLimits& view)
     : config_(config), max_detections_(max_detections), view_(view) {
   clusterer_.reserve(max_points);
   info_.reserve(max_points);
@@ -175,8 +174,9 @@ void Detector::join_fragments() noexcept {
     for (std::size_t s = 0; s < nc; ++s) {
       const ClusterInfo& si = info_[s];
       if (s == f || !si.usable || si.r_near >= fi.r_near) continue;  // the support is nearer to the sensor
-      if (si.z1 + config_.fragment_z_tolerance < bottom) continue;    // and reaches up to the fragment
-      if (side_column && si.depth > config_.side_support_depth) continue;  // and, for a side column's, is a face turned to the sensor
+      if (si.z1 + config_.fragment_z_tolerance < bottom) continue;   // and reaches up to the fragment
+      if (side_column && si.depth > config_.side_support_depth)
+        continue;  // and, for a side column's, is a face turned to the sensor
       // The ground gap between the two extents (0 when they overlap).
       const double gx = std::max({0.0, static_cast<double>(si.x0 - fi.x1), static_cast<double>(fi.x0 - si.x1)});
       const double gy = std::max({0.0, static_cast<double>(si.y0 - fi.y1), static_cast<double>(fi.y0 - si.y1)});
@@ -265,8 +265,8 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
     const Box2 extent = extent_of(g.x0, g.x1, g.y0, g.y1);
     double best = 1e300;
     const double g_radius = 0.5 * std::hypot(extent.l, extent.w);
-    const double reach_margin = std::max({config_.fragment_merge_margin, config_.in_line_merge_margin,
-                                          config_.standing_join_gap}) + config_.merge_margin;
+    const double reach_margin =
+        std::max({config_.fragment_merge_margin, config_.in_line_merge_margin, config_.standing_join_gap}) + config_.merge_margin;
     for (std::size_t h = 0; h < nh; ++h) {
       const Box2& b = hints[h].box;
       // Far from this track: none of the tests below can hold (they reach at
@@ -304,7 +304,8 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
       carve(pts, hints[h], info_[parent_[static_cast<std::size_t>(c)]], start);
     }
     if (held_head_[h] >= 0) {
-      for (std::int32_t p = held_head_[h]; p >= 0; p = held_next_[static_cast<std::size_t>(p)]) points_.push_back(static_cast<std::uint32_t>(p));
+      for (std::int32_t p = held_head_[h]; p >= 0; p = held_next_[static_cast<std::size_t>(p)])
+        points_.push_back(static_cast<std::uint32_t>(p));
       ++members;
     }
     if (claim_[h] >= 0) {
@@ -331,7 +332,8 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
     for (std::int32_t c = group_head_[r]; c >= 0; c = next_[static_cast<std::size_t>(c)], ++members) {
       add_unheld_points(static_cast<std::uint32_t>(c));
     }
-    if (points_.size() < static_cast<std::size_t>(std::max(1, config_.min_cluster_points))) continue;  // held by standing vehicles
+    if (points_.size() < static_cast<std::size_t>(std::max(1, config_.min_cluster_points)))
+      continue;  // held by standing vehicles
     emit(pts, nullptr, -1, members, out, stats);
   }
   stats.detections = static_cast<std::uint32_t>(out.size());
@@ -434,7 +436,7 @@ void Detector::hold_points(const PointCloud& pts, const std::vector<TrackHint>& 
   const auto& clusters = clusterer_.clusters();
   const auto& idx = clusterer_.indices();
   for (std::size_t r = 0; r < nc; ++r) {
-    if (parent_[r] != r || owner_[r] < -1) continue;  // no box, or shared out by claims
+    if (parent_[r] != r || owner_[r] < -1) continue;                                    // no box, or shared out by claims
     if (owner_[r] >= 0 && holds(hints[static_cast<std::size_t>(owner_[r])])) continue;  // a holder's own group: carve()
     const ClusterInfo& g = info_[r];
     const Box2 extent = extent_of(g.x0, g.x1, g.y0, g.y1);

@@ -146,8 +146,8 @@ void EuclideanClusterer::cluster(const PointCloud& pts, double tolerance, std::u
   const float tol2 = static_cast<float>(tolerance * tolerance);
   auto close = [&](std::uint32_t i, std::uint32_t j) noexcept {
     const float ddx = px[j] - px[i], ddy = py[j] - py[i];
-    const float ddz = general_w && coarse_key_[i] == coarse_key_[j] ? pz[j] * z_weight - pz[i] * z_weight
-                                                                     : (pz[j] - pz[i]) * z_weight;
+    const float ddz =
+        general_w && coarse_key_[i] == coarse_key_[j] ? pz[j] * z_weight - pz[i] * z_weight : (pz[j] - pz[i]) * z_weight;
     return ddx * ddx + ddy * ddy + ddz * ddz <= tol2;
   };
   auto unite = [&](std::uint32_t i, std::uint32_t j) noexcept {

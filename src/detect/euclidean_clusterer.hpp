@@ -45,8 +45,8 @@ class EuclideanClusterer {
   std::int32_t lookup(std::uint64_t key) const noexcept;
 
   struct Slot {
-    std::uint64_t key;     // packed cell + 1, 0 = empty
-    std::int32_t cell;     // cell index
+    std::uint64_t key;  // packed cell + 1, 0 = empty
+    std::int32_t cell;  // cell index
   };
   struct CellBox {
     float x0, x1, y0, y1, z0, z1;  // bounds of the cell's points (z weighted)

@@ -24,8 +24,7 @@ std::uint32_t PersonSplitter::find(std::uint32_t a) noexcept {
   return a;
 }
 
-std::size_t PersonSplitter::split(const PointCloud& pts, const std::vector<std::uint32_t>& ids,
-                                  const ViewLimits& view) noexcept {
+std::size_t PersonSplitter::split(const PointCloud& pts, const std::vector<std::uint32_t>& ids, const ViewLimits& view) noexcept {
   const std::size_t n = ids.size();
   if (p_.tolerance <= 0.0 || n < 2 * static_cast<std::size_t>(p_.min_points) || n > p_.max_points) return 0;
   // A candidate: as tall as a person, wider than one.

@@ -29,13 +29,13 @@
 namespace rt {
 
 struct PersonSplitParams {
-  double tolerance = 0.25;       // [m] ground-plane gap that separates two people (0 = off)
-  double max_width = 1.0;        // [m] widest footprint side of one person
-  double min_across = 0.2;       // [m] a person is at least this wide across the line of sight
-  double min_height = 1.2;       // [m] lowest top of one person above the ground
-  double max_height = 2.2;       // [m] highest top of one person
-  double max_bottom = 0.5;       // [m] a person's lowest point is at most this high (feet, legs)
-  std::uint32_t min_points = 5;  // [points] a part with fewer is a stray, given to the nearest part
+  double tolerance = 0.25;         // [m] ground-plane gap that separates two people (0 = off)
+  double max_width = 1.0;          // [m] widest footprint side of one person
+  double min_across = 0.2;         // [m] a person is at least this wide across the line of sight
+  double min_height = 1.2;         // [m] lowest top of one person above the ground
+  double max_height = 2.2;         // [m] highest top of one person
+  double max_bottom = 0.5;         // [m] a person's lowest point is at most this high (feet, legs)
+  std::uint32_t min_points = 5;    // [points] a part with fewer is a stray, given to the nearest part
   std::uint32_t max_points = 800;  // [points] larger candidates are not people
 };
 

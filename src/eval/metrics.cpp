@@ -169,8 +169,8 @@ std::vector<EvalFrame> align_frames(const std::vector<TruthFrame>& truth_in, con
 ClearMot clear_mot(const std::vector<EvalFrame>& frames, const EvalOptions& opt, FrameMatches* matches_out) {
   ClearMot r;
   FrameMatches all(frames.size());
-  std::unordered_map<std::int64_t, std::int64_t> prev;       // gt id -> track id in the previous frame
-  std::unordered_map<std::int64_t, std::int64_t> last;       // gt id -> track id of its last match
+  std::unordered_map<std::int64_t, std::int64_t> prev;  // gt id -> track id in the previous frame
+  std::unordered_map<std::int64_t, std::int64_t> last;  // gt id -> track id of its last match
   struct GtLife {
     int present = 0, matched = 0, runs = 0;
     bool was_matched = false;
@@ -379,7 +379,8 @@ Deviations deviations(const std::vector<EvalFrame>& frames, const FrameMatches& 
         } else {
           ++unmoved;
           reversed += std::abs(yaw_err) > 90.0 ? 1 : 0;
-          d.orientation_vehicle_unmoved_axis_deg.push_back(std::abs(yaw_err) > 90.0 ? yaw_err - std::copysign(180.0, yaw_err) : yaw_err);
+          d.orientation_vehicle_unmoved_axis_deg.push_back(std::abs(yaw_err) > 90.0 ? yaw_err - std::copysign(180.0, yaw_err)
+                                                                                    : yaw_err);
         }
       } else if ((g.cls == ObjectClass::kPedestrian || g.cls == ObjectClass::kCyclist) && std::hypot(g.vx, g.vy) > 0.5) {
         d.orientation_vru_deg.push_back(yaw_err);
@@ -410,8 +411,8 @@ Deviations deviations(const std::vector<EvalFrame>& frames, const FrameMatches& 
 
 ClassStats classes(const std::vector<EvalFrame>& frames, const FrameMatches& m) {
   ClassStats c;
-  std::map<std::int64_t, std::map<std::int64_t, int>> gt_of_track;                    // track -> gt id -> frames
-  std::map<std::int64_t, std::array<int, kNumClasses>> pred_of_track;                 // track -> class votes
+  std::map<std::int64_t, std::map<std::int64_t, int>> gt_of_track;     // track -> gt id -> frames
+  std::map<std::int64_t, std::array<int, kNumClasses>> pred_of_track;  // track -> class votes
   std::map<std::int64_t, ObjectClass> cls_of_gt;
   int pairs = 0, pairs_ok = 0;
   for (std::size_t f = 0; f < frames.size() && f < m.size(); ++f) {
@@ -503,8 +504,7 @@ ConfirmationStats confirmation(const std::vector<EvalFrame>& frames, const Frame
 
 std::vector<EvalFrame> confirmed_only(std::vector<EvalFrame> frames, const EvalOptions& opt) {
   for (auto& f : frames)
-    f.trk.erase(std::remove_if(f.trk.begin(), f.trk.end(), [&](const TrackObject& o) { return !confirmed(o, opt); }),
-                f.trk.end());
+    f.trk.erase(std::remove_if(f.trk.begin(), f.trk.end(), [&](const TrackObject& o) { return !confirmed(o, opt); }), f.trk.end());
   return frames;
 }
 

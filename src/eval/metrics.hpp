@@ -59,19 +59,19 @@ struct TrackObject {
 };
 struct TrackFrame {
   std::int64_t frame = 0;
-  double stamp = 0;         // [s]
-  double latency_ms = kNaN; // NaN when the recording has none
+  double stamp = 0;          // [s]
+  double latency_ms = kNaN;  // NaN when the recording has none
   std::vector<TrackObject> objects;
 };
 
 struct EvalOptions {
-  double gate_m = 2.0;          // [m] centre-distance gate
-  int min_hits = 1;             // ground truth with fewer returns is ignored
-  int visible_hits = 20;        // "missed object": visible with >= this many returns ...
-  double visible_s = 1.0;       // ... for at least this long [s] (summed over frames) ...
-  double mostly_tracked = 0.8;  // MT threshold (fraction of frames matched)
-  double mostly_lost = 0.2;     // ML threshold
-  double true_track_ratio = 0.5;  // a track matched in >= this fraction of its frames is "true"
+  double gate_m = 2.0;               // [m] centre-distance gate
+  int min_hits = 1;                  // ground truth with fewer returns is ignored
+  int visible_hits = 20;             // "missed object": visible with >= this many returns ...
+  double visible_s = 1.0;            // ... for at least this long [s] (summed over frames) ...
+  double mostly_tracked = 0.8;       // MT threshold (fraction of frames matched)
+  double mostly_lost = 0.2;          // ML threshold
+  double true_track_ratio = 0.5;     // a track matched in >= this fraction of its frames is "true"
   double confirmed_existence = 0.5;  // a track without a recorded flag is confirmed at this existence
 };
 
@@ -101,8 +101,8 @@ std::vector<EvalFrame> align_frames(const std::vector<TruthFrame>& truth, const 
 std::vector<int> assign_min_cost(const std::vector<double>& cost, int rows, int cols, double forbidden);
 
 struct Match {
-  int gt = 0;   // index into EvalFrame::gt
-  int trk = 0;  // index into EvalFrame::trk
+  int gt = 0;       // index into EvalFrame::gt
+  int trk = 0;      // index into EvalFrame::trk
   double dist = 0;  // [m]
 };
 using FrameMatches = std::vector<std::vector<Match>>;  // per frame
@@ -126,8 +126,8 @@ struct Deviations {
   // Per match (track - truth): forward / lateral in the truth's heading frame [m],
   // orientation [deg] (pedestrians excluded: no heading from a cylinder), dims [m].
   std::vector<double> forward, lateral, orientation_deg, dl, dw, dh, speed;
-  double pose_rmse = kNaN;         // [m] centre distance
-  double dimension_rmse = kNaN;    // [m] over l, w, h together
+  double pose_rmse = kNaN;       // [m] centre distance
+  double dimension_rmse = kNaN;  // [m] over l, w, h together
   double length_rmse = kNaN, width_rmse = kNaN, height_rmse = kNaN;
   double orientation_rmse_deg = kNaN;
   // Orientation by kind: vehicles (car, truck, motorcycle), moving or not;
@@ -141,22 +141,22 @@ struct Deviations {
   std::vector<double> orientation_vehicle_moved_deg, orientation_vehicle_unmoved_axis_deg;
   double orientation_vehicle_moved_rmse_deg = kNaN, orientation_vehicle_unmoved_axis_rmse_deg = kNaN;
   double vehicle_unmoved_reversed_share = kNaN;
-  double velocity_rmse = kNaN;     // [m/s] |v_track - v_truth|
+  double velocity_rmse = kNaN;  // [m/s] |v_track - v_truth|
 };
 Deviations deviations(const std::vector<EvalFrame>& frames, const FrameMatches& m);
 
 struct ClassStats {
-  int tracks = 0, correct = 0;   // per-track majority class vs the class of the majority truth
+  int tracks = 0, correct = 0;  // per-track majority class vs the class of the majority truth
   double accuracy = kNaN;
-  double frame_accuracy = kNaN;  // per matched pair
+  double frame_accuracy = kNaN;                                       // per matched pair
   std::array<std::array<int, kNumClasses>, kNumClasses> confusion{};  // [true][predicted], per track
 };
 ClassStats classes(const std::vector<EvalFrame>& frames, const FrameMatches& m);
 
 struct ExistenceStats {
   int true_tracks = 0, false_tracks = 0;
-  int false_confirmed = 0;  // false tracks confirmed (EvalOptions::confirmed_existence) in some frame
-  double mean_true = kNaN, mean_false = kNaN;      // mean over tracks of their mean existence
+  int false_confirmed = 0;                     // false tracks confirmed (EvalOptions::confirmed_existence) in some frame
+  double mean_true = kNaN, mean_false = kNaN;  // mean over tracks of their mean existence
   std::vector<double> per_track_true, per_track_false;
 };
 ExistenceStats existence(const std::vector<EvalFrame>& frames, const FrameMatches& m, const EvalOptions& opt);
@@ -180,7 +180,7 @@ std::vector<EvalFrame> confirmed_only(std::vector<EvalFrame> frames, const EvalO
 struct LatencyStats {
   int frames = 0;
   double mean = kNaN, p50 = kNaN, p90 = kNaN, p95 = kNaN, p99 = kNaN, max = kNaN;  // [ms]
-  double under_50 = kNaN, under_100 = kNaN;  // fractions
+  double under_50 = kNaN, under_100 = kNaN;                                        // fractions
   std::vector<double> values;
 };
 LatencyStats latency(const std::vector<TrackFrame>& tracks);

@@ -58,7 +58,8 @@ class Canvas {
   Canvas& operator=(const Canvas&) = delete;
   cairo_t* cr() { return cr_; }
   void save(const std::string& path) {
-    if (cairo_surface_write_to_png(surf_, path.c_str()) != CAIRO_STATUS_SUCCESS) throw std::runtime_error(path + ": cannot write the PNG");
+    if (cairo_surface_write_to_png(surf_, path.c_str()) != CAIRO_STATUS_SUCCESS)
+      throw std::runtime_error(path + ": cannot write the PNG");
   }
   void text(double x, double y, const std::string& s, double size, double align = 0.0, double r = 0, double g = 0, double b = 0) {
     cairo_set_font_size(cr_, size);
@@ -189,7 +190,8 @@ void deviation_panel(Canvas& c, double px, double pw, const std::string& title, 
   cairo_line_to(c.cr(), ax.px0 + pw, ax.Y(0));
   cairo_stroke(c.cr());
   const Rgb cols[] = {{0.2, 0.45, 0.8}, {0.85, 0.45, 0.1}, {0.2, 0.65, 0.3}};
-  for (std::size_t i = 0; i < series.size(); ++i) box_plot(ax, static_cast<double>(i) + 0.5, 0.28, *series[i].second, cols[i % 3]);
+  for (std::size_t i = 0; i < series.size(); ++i)
+    box_plot(ax, static_cast<double>(i) + 0.5, 0.28, *series[i].second, cols[i % 3]);
   ax.unclip();
   for (std::size_t i = 0; i < series.size(); ++i) {
     char b[96];
@@ -296,7 +298,8 @@ std::vector<std::string> write_plots(const std::string& dir, const std::vector<T
     Canvas c(1200, 560);
     deviation_panel(c, 80, 300, "Position (track - truth)", "[m]", {{"forward", &r.dev.forward}, {"lateral", &r.dev.lateral}});
     deviation_panel(c, 470, 200, "Orientation", "[deg]", {{"yaw", &r.dev.orientation_deg}});
-    deviation_panel(c, 760, 400, "Dimensions (track - truth)", "[m]", {{"length", &r.dev.dl}, {"width", &r.dev.dw}, {"height", &r.dev.dh}});
+    deviation_panel(c, 760, 400, "Dimensions (track - truth)", "[m]",
+                    {{"length", &r.dev.dl}, {"width", &r.dev.dw}, {"height", &r.dev.dh}});
     files.push_back(dir + "/deviations.png");
     c.save(files.back());
   }
@@ -351,8 +354,7 @@ namespace {
 // Zones tinted by kind, lines with their counted direction, a label each
 // (name and counts); events as crosses with their value; approaches listed
 // top left.
-template <class Proj>
-void draw_traffic(cairo_t* cr, Proj P, const TrafficTimeline& tl, std::size_t frame, double stamp) {
+template <class Proj> void draw_traffic(cairo_t* cr, Proj P, const TrafficTimeline& tl, std::size_t frame, double stamp) {
   const std::vector<std::string>* labels = frame < tl.labels.size() ? &tl.labels[frame] : nullptr;
   auto label_of = [&](std::size_t i) { return labels != nullptr && i < labels->size() ? (*labels)[i] : tl.zones[i].name; };
   cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
@@ -566,7 +568,10 @@ void draw_frame_png(const std::string& path, const FrameView& v, int width_px) {
     }
   }
   ax.unclip();
-  c.text(80, ph + 100, "points: ground blue-grey, above 0.25 m orange (low) to red (3 m); solid: tracks (id, class, velocity arrow = 1 s); dashed green: truth", 12);
+  c.text(80, ph + 100,
+         "points: ground blue-grey, above 0.25 m orange (low) to red (3 m); solid: tracks (id, class, velocity arrow = 1 s); "
+         "dashed green: truth",
+         12);
   c.save(path);
 }
 

@@ -26,11 +26,11 @@ struct LaneView {
 };
 
 struct FrameView {
-  std::vector<float> points;        // x y z interleaved, base frame [m] (may be empty)
+  std::vector<float> points;  // x y z interleaved, base frame [m] (may be empty)
   const TrackFrame* tracks = nullptr;
   const TruthFrame* truth = nullptr;
   double x_min = -2, x_max = 32, y_min = -26, y_max = 26;  // [m] shown area
-  double fov_deg = 120, range_m = 30;                       // the sensor's wedge, drawn faintly
+  double fov_deg = 120, range_m = 30;                      // the sensor's wedge, drawn faintly
   std::string title;
   std::vector<LaneView> lanes;  // drawn under the points, with an arrow each
   // The traffic stage's zones, their counts after frame traffic_frame and the

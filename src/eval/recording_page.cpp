@@ -138,20 +138,22 @@ void replace(std::string& s, const std::string& key, const std::string& value) {
 
 }  // namespace
 
-std::string recording_html(const std::vector<TrackFrame>& tracks, const std::vector<TruthFrame>& truth,
-                           const std::string& title, const TrafficTimeline* traffic) {
+std::string recording_html(const std::vector<TrackFrame>& tracks, const std::vector<TruthFrame>& truth, const std::string& title,
+                           const TrafficTimeline* traffic) {
   using nlohmann::json;
   json frames = json::array();
   std::size_t j = 0;
   double period = 0.1;
-  if (tracks.size() > 1) period = std::clamp((tracks.back().stamp - tracks.front().stamp) / static_cast<double>(tracks.size() - 1), 0.02, 1.0);
+  if (tracks.size() > 1)
+    period = std::clamp((tracks.back().stamp - tracks.front().stamp) / static_cast<double>(tracks.size() - 1), 0.02, 1.0);
   for (const auto& f : tracks) {
     json o;
     o["n"] = f.frame;
     o["s"] = f.stamp;
     json t = json::array();
     for (const auto& a : f.objects)
-      t.push_back({a.id, static_cast<int>(a.cls), r2(a.x), r2(a.y), r2(a.l), r2(a.w), r2(a.yaw), r2(a.vx), r2(a.vy), r2(a.existence)});
+      t.push_back(
+          {a.id, static_cast<int>(a.cls), r2(a.x), r2(a.y), r2(a.l), r2(a.w), r2(a.yaw), r2(a.vx), r2(a.vy), r2(a.existence)});
     o["t"] = std::move(t);
     if (!truth.empty()) {
       while (j + 1 < truth.size() && std::abs(truth[j + 1].stamp - f.stamp) <= std::abs(truth[j].stamp - f.stamp)) ++j;

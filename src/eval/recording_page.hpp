@@ -12,7 +12,7 @@ namespace rt::eval {
 
 // Returns the page. `truth` may be empty. With `traffic` (made from the same
 // tracks) the page draws its zones, each frame's counts and the events.
-std::string recording_html(const std::vector<TrackFrame>& tracks, const std::vector<TruthFrame>& truth,
-                           const std::string& title, const TrafficTimeline* traffic = nullptr);
+std::string recording_html(const std::vector<TrackFrame>& tracks, const std::vector<TruthFrame>& truth, const std::string& title,
+                           const TrafficTimeline* traffic = nullptr);
 
 }  // namespace rt::eval

@@ -19,8 +19,7 @@ double num(const json& o, const char* k, double def = 0.0) {
   return it->get<double>();
 }
 
-template <class F>
-void each_line(const std::string& path, F&& fn) {
+template <class F> void each_line(const std::string& path, F&& fn) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open");
   std::string line;
@@ -37,8 +36,7 @@ void each_line(const std::string& path, F&& fn) {
 }
 
 // The fields truth and tracks share: id, class, box centre, size, yaw, velocity.
-template <class Obj>
-void read_box(const json& a, Obj& o) {
+template <class Obj> void read_box(const json& a, Obj& o) {
   o.id = static_cast<std::int64_t>(num(a, "id"));
   o.cls = class_from_name(a.value("class", std::string("other")));
   o.x = num(a, "x");
@@ -107,27 +105,43 @@ std::string result_json(const EvalResult& r) {
   j["frames_without_tracks"] = r.frames_without_tracks;
   j["period_s"] = r.period_s;
   const auto& c = r.clear;
-  j["clear_mot"] = {{"mota", nan_null(c.mota)}, {"motp_m", nan_null(c.motp)}, {"gt", c.gt}, {"tp", c.tp},
-                    {"fp", c.fp}, {"fn", c.fn}, {"id_switches", c.idsw}, {"fragmentations", c.frag},
-                    {"gt_objects", c.gt_ids}, {"tracks", c.track_ids}, {"mostly_tracked", c.mostly_tracked},
-                    {"partially_tracked", c.partially_tracked}, {"mostly_lost", c.mostly_lost}};
+  j["clear_mot"] = {{"mota", nan_null(c.mota)},
+                    {"motp_m", nan_null(c.motp)},
+                    {"gt", c.gt},
+                    {"tp", c.tp},
+                    {"fp", c.fp},
+                    {"fn", c.fn},
+                    {"id_switches", c.idsw},
+                    {"fragmentations", c.frag},
+                    {"gt_objects", c.gt_ids},
+                    {"tracks", c.track_ids},
+                    {"mostly_tracked", c.mostly_tracked},
+                    {"partially_tracked", c.partially_tracked},
+                    {"mostly_lost", c.mostly_lost}};
   const auto& cc = r.clear_confirmed;
-  j["clear_mot_confirmed"] = {{"mota", nan_null(cc.mota)}, {"gt", cc.gt}, {"tp", cc.tp}, {"fp", cc.fp},
-                              {"fn", cc.fn}, {"id_switches", cc.idsw}, {"tracks", cc.track_ids}};
-  j["confirmation"] = {{"objects", r.confirm.objects}, {"confirmed", r.confirm.confirmed},
-                       {"frames", r.confirm.frames}, {"median_frames", nan_null(r.confirm.median)},
+  j["clear_mot_confirmed"] = {{"mota", nan_null(cc.mota)}, {"gt", cc.gt},           {"tp", cc.tp}, {"fp", cc.fp}, {"fn", cc.fn},
+                              {"id_switches", cc.idsw},    {"tracks", cc.track_ids}};
+  j["confirmation"] = {{"objects", r.confirm.objects},
+                       {"confirmed", r.confirm.confirmed},
+                       {"frames", r.confirm.frames},
+                       {"median_frames", nan_null(r.confirm.median)},
                        {"p90_frames", nan_null(r.confirm.p90)}};
   const auto& h = r.hota;
   j["hota"] = {{"hota", nan_null(h.hota)}, {"deta", nan_null(h.deta)}, {"assa", nan_null(h.assa)},
-               {"loca", nan_null(h.loca)}, {"alpha", h.alpha}, {"hota_alpha", h.hota_a}};
+               {"loca", nan_null(h.loca)}, {"alpha", h.alpha},         {"hota_alpha", h.hota_a}};
   const auto& d = r.dev;
   auto stats = [](const std::vector<double>& v) {
-    return json{{"n", v.size()}, {"median", nan_null(percentile(v, 0.5))}, {"q25", nan_null(percentile(v, 0.25))},
+    return json{{"n", v.size()},
+                {"median", nan_null(percentile(v, 0.5))},
+                {"q25", nan_null(percentile(v, 0.25))},
                 {"q75", nan_null(percentile(v, 0.75))}};
   };
-  j["errors"] = {{"pose_rmse_m", nan_null(d.pose_rmse)}, {"dimension_rmse_m", nan_null(d.dimension_rmse)},
-                 {"length_rmse_m", nan_null(d.length_rmse)}, {"width_rmse_m", nan_null(d.width_rmse)},
-                 {"height_rmse_m", nan_null(d.height_rmse)}, {"orientation_rmse_deg", nan_null(d.orientation_rmse_deg)},
+  j["errors"] = {{"pose_rmse_m", nan_null(d.pose_rmse)},
+                 {"dimension_rmse_m", nan_null(d.dimension_rmse)},
+                 {"length_rmse_m", nan_null(d.length_rmse)},
+                 {"width_rmse_m", nan_null(d.width_rmse)},
+                 {"height_rmse_m", nan_null(d.height_rmse)},
+                 {"orientation_rmse_deg", nan_null(d.orientation_rmse_deg)},
                  {"orientation_vehicle_rmse_deg", nan_null(d.orientation_vehicle_rmse_deg)},
                  {"orientation_vru_moving_rmse_deg", nan_null(d.orientation_vru_rmse_deg)},
                  {"orientation_vehicle_deg", stats(d.orientation_vehicle_deg)},
@@ -138,23 +152,37 @@ std::string result_json(const EvalResult& r) {
                  {"orientation_vehicle_unmoved_axis_deg", stats(d.orientation_vehicle_unmoved_axis_deg)},
                  {"vehicle_unmoved_reversed_share", nan_null(d.vehicle_unmoved_reversed_share)},
                  {"velocity_rmse_mps", nan_null(d.velocity_rmse)},
-                 {"forward_m", stats(d.forward)}, {"lateral_m", stats(d.lateral)},
-                 {"orientation_deg", stats(d.orientation_deg)}, {"length_m", stats(d.dl)}, {"width_m", stats(d.dw)},
+                 {"forward_m", stats(d.forward)},
+                 {"lateral_m", stats(d.lateral)},
+                 {"orientation_deg", stats(d.orientation_deg)},
+                 {"length_m", stats(d.dl)},
+                 {"width_m", stats(d.dw)},
                  {"height_m", stats(d.dh)}};
   json conf = json::object();
   for (int t = 0; t < kNumClasses; ++t) {
     json row = json::object();
-    for (int p = 0; p < kNumClasses; ++p) row[class_name(static_cast<ObjectClass>(p))] = r.cls.confusion[static_cast<std::size_t>(t)][static_cast<std::size_t>(p)];
+    for (int p = 0; p < kNumClasses; ++p)
+      row[class_name(static_cast<ObjectClass>(p))] = r.cls.confusion[static_cast<std::size_t>(t)][static_cast<std::size_t>(p)];
     conf[class_name(static_cast<ObjectClass>(t))] = row;
   }
-  j["classification"] = {{"tracks", r.cls.tracks}, {"correct", r.cls.correct}, {"track_accuracy", nan_null(r.cls.accuracy)},
-                         {"frame_accuracy", nan_null(r.cls.frame_accuracy)}, {"confusion_true_by_predicted", conf}};
-  j["existence"] = {{"true_tracks", r.ex.true_tracks}, {"false_tracks", r.ex.false_tracks},
+  j["classification"] = {{"tracks", r.cls.tracks},
+                         {"correct", r.cls.correct},
+                         {"track_accuracy", nan_null(r.cls.accuracy)},
+                         {"frame_accuracy", nan_null(r.cls.frame_accuracy)},
+                         {"confusion_true_by_predicted", conf}};
+  j["existence"] = {{"true_tracks", r.ex.true_tracks},
+                    {"false_tracks", r.ex.false_tracks},
                     {"false_confirmed", r.ex.false_confirmed},
-                    {"mean_true", nan_null(r.ex.mean_true)}, {"mean_false", nan_null(r.ex.mean_false)}};
-  j["latency_ms"] = {{"frames", r.lat.frames}, {"mean", nan_null(r.lat.mean)}, {"p50", nan_null(r.lat.p50)},
-                     {"p90", nan_null(r.lat.p90)}, {"p95", nan_null(r.lat.p95)}, {"p99", nan_null(r.lat.p99)},
-                     {"max", nan_null(r.lat.max)}, {"under_50ms", nan_null(r.lat.under_50)},
+                    {"mean_true", nan_null(r.ex.mean_true)},
+                    {"mean_false", nan_null(r.ex.mean_false)}};
+  j["latency_ms"] = {{"frames", r.lat.frames},
+                     {"mean", nan_null(r.lat.mean)},
+                     {"p50", nan_null(r.lat.p50)},
+                     {"p90", nan_null(r.lat.p90)},
+                     {"p95", nan_null(r.lat.p95)},
+                     {"p99", nan_null(r.lat.p99)},
+                     {"max", nan_null(r.lat.max)},
+                     {"under_50ms", nan_null(r.lat.under_50)},
                      {"under_100ms", nan_null(r.lat.under_100)}};
   j["objects"] = {{"missed", r.ids.missed_objects}, {"missed_ids", r.ids.missed_ids}, {"broken", r.ids.broken}};
   return j.dump(2);

@@ -74,8 +74,8 @@ template <class Frames, class Fill> TrafficRun run_stage(const TrafficConfig& co
   return run;
 }
 
-TrackedObject tracked(std::int64_t id, ObjectClass cls, double x, double y, double vx, double vy, double yaw, double l,
-                      double w, double h) {
+TrackedObject tracked(std::int64_t id, ObjectClass cls, double x, double y, double vx, double vy, double yaw, double l, double w,
+                      double h) {
   TrackedObject o;
   o.id = static_cast<std::uint32_t>(id);
   o.confirmed = true;
@@ -105,16 +105,14 @@ TrafficRun traffic_of_truth(const TrafficConfig& config, const std::vector<Truth
   });
 }
 
-TrafficRun traffic_of_tracks(const TrafficConfig& config, const std::vector<TrackFrame>& tracks,
-                             const EvalOptions& opt) {
+TrafficRun traffic_of_tracks(const TrafficConfig& config, const std::vector<TrackFrame>& tracks, const EvalOptions& opt) {
   return run_stage(config, tracks, [&](const TrackFrame& f, ObjectList& list) {
     for (const TrackObject& o : f.objects)
       if (confirmed(o, opt)) list.objects.push_back(tracked(o.id + 1, o.cls, o.x, o.y, o.vx, o.vy, o.yaw, o.l, o.w, o.h));
   });
 }
 
-TrafficTimeline traffic_timeline(const TrafficConfig& config, const std::vector<TrackFrame>& tracks,
-                                 const EvalOptions& opt) {
+TrafficTimeline traffic_timeline(const TrafficConfig& config, const std::vector<TrackFrame>& tracks, const EvalOptions& opt) {
   constexpr double kDeg = 3.14159265358979323846 / 180.0;
   TrafficTimeline tl;
   const TrafficConfig c = single_interval(config);
@@ -138,7 +136,10 @@ TrafficTimeline traffic_timeline(const TrafficConfig& config, const std::vector<
     tm.step(list);
     for (const TrafficEvent& e : tm.events()) {
       const bool timed = e.kind == EventKind::kPet || e.kind == EventKind::kTtc;
-      std::snprintf(b, sizeof b, "%s %.2f %s", event_name(e.kind), e.value, timed ? "s" : e.kind == EventKind::kWrongWay ? "m/s" : "s on it");
+      std::snprintf(b, sizeof b, "%s %.2f %s", event_name(e.kind), e.value,
+                    timed                            ? "s"
+                    : e.kind == EventKind::kWrongWay ? "m/s"
+                                                     : "s on it");
       tl.events.push_back({f.stamp, event_name(e.kind), e.x, e.y, b});
     }
     const auto& open = tm.open_stats(0);
@@ -170,8 +171,8 @@ TrafficTimeline traffic_timeline(const TrafficConfig& config, const std::vector<
 
 TrafficScore score_traffic(const TrafficRun& truth, const TrafficRun& measured) {
   TrafficScore s;
-  auto add = [&](const std::string& zone, const char* kind, const char* measure, const std::string& cls, double t,
-                 double m, double tol) {
+  auto add = [&](const std::string& zone, const char* kind, const char* measure, const std::string& cls, double t, double m,
+                 double tol) {
     TrafficRow r{zone, kind, measure, cls, t, m, tol, true};
     if (tol >= 0.0) {
       r.ok = std::abs(m - t) <= tol + 1e-9;
@@ -182,8 +183,7 @@ TrafficScore score_traffic(const TrafficRun& truth, const TrafficRun& measured) 
   };
   const ZoneStats none{};
   for (const NamedStats& ts : truth.stats) {
-    auto it = std::find_if(measured.stats.begin(), measured.stats.end(),
-                           [&](const NamedStats& n) { return n.name == ts.name; });
+    auto it = std::find_if(measured.stats.begin(), measured.stats.end(), [&](const NamedStats& n) { return n.name == ts.name; });
     const ZoneStats& t = ts.stats;
     const ZoneStats& m = it != measured.stats.end() ? it->stats : none;
     const char* kind = stats_kind_name(t.kind);
@@ -282,13 +282,18 @@ std::string traffic_table(const TrafficScore& s) {
     if (r.tolerance >= 0.0) std::snprintf(target, sizeof target, "±%g", r.tolerance);
     std::snprintf(buf, sizeof buf, "%-22s %-9s %-19s %-11s %10.2f %10.2f %8s  %s\n", r.zone.c_str(), r.kind.c_str(),
                   r.measure.c_str(), r.cls.c_str(), r.truth, r.measured, target,
-                  r.tolerance < 0.0 ? "" : r.ok ? "ok" : "MISSED");
+                  r.tolerance < 0.0 ? ""
+                  : r.ok            ? "ok"
+                                    : "MISSED");
     out += buf;
   }
   for (const TrafficEventRow& e : s.events) {
     std::snprintf(buf, sizeof buf, "event %-26s %-20s truth t=%.2f value=%.3f  measured t=%.2f value=%.3f  at (%.1f, %.1f)  %s\n",
                   e.kind.c_str(), e.parties.c_str(), e.truth_t, e.truth_value, e.measured_t, e.measured_value, e.x, e.y,
-                  e.ok ? "ok" : std::isnan(e.truth_t) ? "FALSE" : std::isnan(e.measured_t) ? "MISSED" : "OFF");
+                  e.ok                       ? "ok"
+                  : std::isnan(e.truth_t)    ? "FALSE"
+                  : std::isnan(e.measured_t) ? "MISSED"
+                                             : "OFF");
     out += buf;
   }
   std::snprintf(buf, sizeof buf, "traffic targets met: %d of %d; events: %d true, %d missed, %d false\n", s.met, s.checked,
@@ -302,15 +307,31 @@ std::string traffic_json(const TrafficScore& s) {
   auto num = [](double v) { return std::isnan(v) ? json(nullptr) : json(v); };
   json rows = json::array(), events = json::array();
   for (const TrafficRow& r : s.rows)
-    rows.push_back({{"zone", r.zone}, {"kind", r.kind}, {"measure", r.measure}, {"class", r.cls}, {"truth", num(r.truth)},
-                    {"measured", num(r.measured)}, {"tolerance", r.tolerance < 0.0 ? json(nullptr) : json(r.tolerance)},
+    rows.push_back({{"zone", r.zone},
+                    {"kind", r.kind},
+                    {"measure", r.measure},
+                    {"class", r.cls},
+                    {"truth", num(r.truth)},
+                    {"measured", num(r.measured)},
+                    {"tolerance", r.tolerance < 0.0 ? json(nullptr) : json(r.tolerance)},
                     {"ok", r.ok}});
   for (const TrafficEventRow& e : s.events)
-    events.push_back({{"kind", e.kind}, {"parties", e.parties}, {"truth_t", num(e.truth_t)}, {"measured_t", num(e.measured_t)},
-                      {"truth_value", num(e.truth_value)}, {"measured_value", num(e.measured_value)}, {"x", num(e.x)},
-                      {"y", num(e.y)}, {"ok", e.ok}});
-  return json{{"rows", rows}, {"events", events}, {"checked", s.checked}, {"met", s.met},
-              {"events_true", s.events_true}, {"events_missed", s.events_missed}, {"events_false", s.events_false}}
+    events.push_back({{"kind", e.kind},
+                      {"parties", e.parties},
+                      {"truth_t", num(e.truth_t)},
+                      {"measured_t", num(e.measured_t)},
+                      {"truth_value", num(e.truth_value)},
+                      {"measured_value", num(e.measured_value)},
+                      {"x", num(e.x)},
+                      {"y", num(e.y)},
+                      {"ok", e.ok}});
+  return json{{"rows", rows},
+              {"events", events},
+              {"checked", s.checked},
+              {"met", s.met},
+              {"events_true", s.events_true},
+              {"events_missed", s.events_missed},
+              {"events_false", s.events_false}}
       .dump();
 }
 

@@ -43,8 +43,7 @@ struct TrafficRun {
 // frames (the confirmed tracks), with `config`'s zones and thresholds and a
 // single interval.
 TrafficRun traffic_of_truth(const TrafficConfig& config, const std::vector<TruthFrame>& truth);
-TrafficRun traffic_of_tracks(const TrafficConfig& config, const std::vector<TrackFrame>& tracks,
-                             const EvalOptions& opt);
+TrafficRun traffic_of_tracks(const TrafficConfig& config, const std::vector<TrackFrame>& tracks, const EvalOptions& opt);
 
 struct TrafficRow {
   std::string zone, kind, measure, cls;  // cls "" when the measure is not per class
@@ -64,7 +63,7 @@ struct TrafficEventRow {
 struct TrafficScore {
   std::vector<TrafficRow> rows;
   std::vector<TrafficEventRow> events;
-  int checked = 0, met = 0;              // targets
+  int checked = 0, met = 0;  // targets
   int events_true = 0, events_missed = 0, events_false = 0;
 };
 

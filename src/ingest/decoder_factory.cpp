@@ -8,8 +8,11 @@
 namespace rt {
 
 SpinOptions spin_options(const SourceConfig& c) {
-  return SpinOptions{.cut_azimuth_deg = c.cut_azimuth_deg, .min_range_m = c.min_range_m, .max_range_m = c.max_range_m,
-                     .fov_min_deg = c.fov_min_deg, .fov_max_deg = c.fov_max_deg,
+  return SpinOptions{.cut_azimuth_deg = c.cut_azimuth_deg,
+                     .min_range_m = c.min_range_m,
+                     .max_range_m = c.max_range_m,
+                     .fov_min_deg = c.fov_min_deg,
+                     .fov_max_deg = c.fov_max_deg,
                      .ros_compatible_azimuth = c.velodyne_ros_azimuth};
 }
 
@@ -23,8 +26,7 @@ std::unique_ptr<ScanDecoder> make_decoder(const SourceConfig& c) {
       return std::make_unique<VelodyneDecoder>(velodyne_model_from(c.velodyne_model), load_velodyne_calibration(c.metadata),
                                                spin_options(c));
     case SensorFamily::kHesai:
-      return std::make_unique<HesaiDecoder>(hesai_model_from(c.hesai_model), load_hesai_calibration(c.metadata),
-                                            spin_options(c));
+      return std::make_unique<HesaiDecoder>(hesai_model_from(c.hesai_model), load_hesai_calibration(c.metadata), spin_options(c));
   }
   throw std::runtime_error("source: unknown sensor family");
 }

@@ -78,8 +78,7 @@ SourceStatus DecodingFrameSource::next(Frame& frame, std::chrono::milliseconds t
         continue;
       }
       // One writer (this thread): a load and a store, no locked read-modify-write.
-      counters_.packets_received.store(counters_.packets_received.load(std::memory_order_relaxed) + 1,
-                                       std::memory_order_relaxed);
+      counters_.packets_received.store(counters_.packets_received.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
       counters_.last_packet_host_ns.store(opt_.replay ? realtime_ns() : p.host_time_ns, std::memory_order_relaxed);
       if (const auto r = decoder_->feed(p.data, p.size, p.host_time_ns)) {
         counters_.refuse(*r);

@@ -32,8 +32,7 @@ struct DecodingSourceOptions {
 
 class DecodingFrameSource final : public FrameSource {
  public:
-  DecodingFrameSource(std::unique_ptr<PacketStream> stream, std::unique_ptr<ScanDecoder> decoder,
-                      DecodingSourceOptions options);
+  DecodingFrameSource(std::unique_ptr<PacketStream> stream, std::unique_ptr<ScanDecoder> decoder, DecodingSourceOptions options);
 
   SourceStatus next(Frame& frame, std::chrono::milliseconds timeout) override;
   const IngestCounters& counters() const noexcept override { return counters_; }

@@ -25,8 +25,8 @@ DecodingSourceOptions source_options(const SourceConfig& c, std::string descript
 }  // namespace
 
 std::unique_ptr<DecodingFrameSource> make_udp_frame_source(std::unique_ptr<UdpPacketStream> stream,
-                                                           std::unique_ptr<ScanDecoder> decoder,
-                                                           DecodingSourceOptions options, bool hold) {
+                                                           std::unique_ptr<ScanDecoder> decoder, DecodingSourceOptions options,
+                                                           bool hold) {
   UdpPacketStream* raw = stream.get();
   options.stream_drops = [raw] { return raw->kernel_drops(); };
   auto src = std::make_unique<DecodingFrameSource>(std::move(stream), std::move(decoder), std::move(options));
@@ -45,8 +45,8 @@ std::unique_ptr<FrameSource> make_frame_source(const SourceConfig& config) {
       auto decoder = make_decoder(config);
       // The source filters the port (not the stream), so that packets to
       // other ports are counted: a replay with the wrong port says so.
-      auto stream = std::make_unique<PcapPacketStream>(PcapReplayOptions{
-          .path = config.pcap, .port = 0, .speed = config.replay_speed, .loop = config.loop});
+      auto stream = std::make_unique<PcapPacketStream>(
+          PcapReplayOptions{.path = config.pcap, .port = 0, .speed = config.replay_speed, .loop = config.loop});
       DecodingSourceOptions options = source_options(config, "replay " + config.pcap, true);
       options.port = config.port;
       return std::make_unique<DecodingFrameSource>(std::move(stream), std::move(decoder), std::move(options));

@@ -17,7 +17,7 @@ std::unique_ptr<FrameSource> make_frame_source(const SourceConfig& config);
 // decoder's losses, and with `hold` its waits held while the frame under
 // assembly cannot be complete (UdpPacketStream::set_hold).
 std::unique_ptr<DecodingFrameSource> make_udp_frame_source(std::unique_ptr<UdpPacketStream> stream,
-                                                           std::unique_ptr<ScanDecoder> decoder,
-                                                           DecodingSourceOptions options, bool hold);
+                                                           std::unique_ptr<ScanDecoder> decoder, DecodingSourceOptions options,
+                                                           bool hold);
 
 }  // namespace rt

@@ -33,25 +33,57 @@ HesaiDecoder::Layout layout_of(HesaiModel m) noexcept {
   switch (m) {
     case HesaiModel::kPandar40P:
       // 10 x (FF EE, azimuth, 40 x 3 B), tail: 5 reserved, temp, 2 reserved, motor, u32 us, return, factory, UTC.
-      l = {.size = 1262, .body = 0, .lasers = 40, .blocks = 10, .unit = 3, .block_flag = true,
-           .ret_mode = 1254, .utc = 1256, .stamp = 1250, .year_base = 2000};
+      l = {.size = 1262,
+           .body = 0,
+           .lasers = 40,
+           .blocks = 10,
+           .unit = 3,
+           .block_flag = true,
+           .ret_mode = 1254,
+           .utc = 1256,
+           .stamp = 1250,
+           .year_base = 2000};
       break;
     case HesaiModel::kPandar64:
       // 8 B header, 6 x (azimuth, 64 x 3 B), tail as the 40P's plus a u32 sequence.
-      l = {.size = 1198, .body = 8, .lasers = 64, .blocks = 6, .unit = 3, .block_flag = false,
-           .ret_mode = 1186, .utc = 1188, .stamp = 1182, .year_base = 1900};
+      l = {.size = 1198,
+           .body = 8,
+           .lasers = 64,
+           .blocks = 6,
+           .unit = 3,
+           .block_flag = false,
+           .ret_mode = 1186,
+           .utc = 1188,
+           .stamp = 1182,
+           .year_base = 1900};
       break;
     case HesaiModel::kPandarQT64:
       // 12 B pre-header + header, 4 x (azimuth, 64 x 4 B), tail: 10 reserved, motor, u32 us, return, factory, UTC, sequence.
-      l = {.size = 1072, .body = 12, .lasers = 64, .blocks = 4, .unit = 4, .block_flag = false,
-           .ret_mode = 1060, .utc = 1062, .stamp = 1056, .year_base = 1900};
+      l = {.size = 1072,
+           .body = 12,
+           .lasers = 64,
+           .blocks = 4,
+           .unit = 4,
+           .block_flag = false,
+           .ret_mode = 1060,
+           .utc = 1062,
+           .stamp = 1056,
+           .year_base = 1900};
       break;
     case HesaiModel::kPandarQT128:
       // 12 B pre-header + header, 2 x (azimuth, 128 x 4 B), u32 CRC, 17 B functional safety, then
       // the tail: 5 reserved, mode flag, 6 reserved, return mode (offset 1073), motor speed, UTC, ...
       // Only the return mode is read (frames use host time).
-      l = {.size = 1127, .body = 12, .lasers = 128, .blocks = 2, .unit = 4, .block_flag = false,
-           .ret_mode = 1073, .utc = 0, .stamp = 0, .year_base = 1900};
+      l = {.size = 1127,
+           .body = 12,
+           .lasers = 128,
+           .blocks = 2,
+           .unit = 4,
+           .block_flag = false,
+           .ret_mode = 1073,
+           .utc = 0,
+           .stamp = 0,
+           .year_base = 1900};
       break;
     case HesaiModel::kPandarXT16: xt(16, 8); break;
     case HesaiModel::kPandarXT32: xt(32, 8); break;
@@ -125,7 +157,8 @@ HesaiCalibration parse_hesai_calibration(const std::string& text, const std::str
     std::istringstream ls(line);
     std::string id, el, az;
     if (!std::getline(ls, id, ',') || !std::getline(ls, el, ',') || !std::getline(ls, az, ',')) {
-      throw std::runtime_error("Hesai calibration " + origin + ": line " + std::to_string(row) + " is not 'channel,elevation,azimuth'");
+      throw std::runtime_error("Hesai calibration " + origin + ": line " + std::to_string(row) +
+                               " is not 'channel,elevation,azimuth'");
     }
     char* end = nullptr;
     const long ch = std::strtol(id.c_str(), &end, 10);
@@ -170,7 +203,8 @@ HesaiDecoder::HesaiDecoder(HesaiModel model, HesaiCalibration calibration, SpinO
   const auto [lo, hi] = std::minmax_element(az_off_.begin(), az_off_.end());
   spin_.set_channel_offsets(*lo, *hi);
   const auto span = static_cast<std::size_t>(spin_.channel_offset_span()) + 100U;
-  acc_.set_capacity(max_points_, std::min(max_points_, max_points_ * span / static_cast<std::size_t>(kFull) + 2U * static_cast<std::size_t>(lay_.lasers) * 16U));
+  acc_.set_capacity(max_points_, std::min(max_points_, max_points_ * span / static_cast<std::size_t>(kFull) +
+                                                           2U * static_cast<std::size_t>(lay_.lasers) * 16U));
 }
 
 void HesaiDecoder::restart(const SpinOptions& options) noexcept {

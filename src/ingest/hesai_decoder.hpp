@@ -55,15 +55,15 @@ class HesaiDecoder final : public ScanDecoder {
   std::int64_t frame_due_host_ns() const noexcept override { return spin_.frame_due_host_ns(); }
 
   struct Layout {
-    std::size_t size = 0;          // packet size [B] (without the optional 4 B sequence of the 40P)
-    std::size_t body = 0;          // offset of the first block
+    std::size_t size = 0;  // packet size [B] (without the optional 4 B sequence of the 40P)
+    std::size_t body = 0;  // offset of the first block
     int lasers = 0, blocks = 0;
-    std::size_t unit = 3;          // bytes per channel
-    bool block_flag = false;       // blocks start with FF EE (Pandar40P)
-    std::size_t ret_mode = 0;      // tail offsets [B from packet start]
+    std::size_t unit = 3;      // bytes per channel
+    bool block_flag = false;   // blocks start with FF EE (Pandar40P)
+    std::size_t ret_mode = 0;  // tail offsets [B from packet start]
     std::size_t utc = 0, stamp = 0;
     int year_base = 1900;
-    float dist_unit_m = 0.004F;    // default when the header does not say
+    float dist_unit_m = 0.004F;  // default when the header does not say
   };
 
  private:
@@ -76,9 +76,9 @@ class HesaiDecoder final : public ScanDecoder {
   Layout lay_;
   std::size_t max_points_ = 0;
   std::vector<float> cos_el_, sin_el_;
-  std::vector<int> az_off_;            // [0.01 deg]
+  std::vector<int> az_off_;  // [0.01 deg]
   SpinScan spin_;
-  int last_az0_ = -1;              // first azimuth and stamp of the previous packet (duplicate check)
+  int last_az0_ = -1;  // first azimuth and stamp of the previous packet (duplicate check)
   std::uint32_t last_stamp_ = 0;
   std::uint64_t ignored_ = 0;
 

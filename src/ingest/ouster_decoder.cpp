@@ -11,17 +11,32 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr std::uint32_t kLegacyValid = 0xFFFFFFFFU;  // legacy column status word: all bits set = valid
 }  // namespace
 
-OusterDecoder::OusterDecoder(OusterMetadata metadata, OusterDecodeOptions options)
-    : md_(std::move(metadata)), opt_(options) {
+OusterDecoder::OusterDecoder(OusterMetadata metadata, OusterDecodeOptions options) : md_(std::move(metadata)), opt_(options) {
   w_ = md_.columns_per_frame;
   h_ = md_.pixels_per_column;
   cpp_ = md_.columns_per_packet;
   const auto h = static_cast<std::size_t>(h_);
   switch (md_.profile) {
-    case OusterProfile::kLegacy: px_bytes_ = 12; header_bytes_ = 0; col_bytes_ = 16 + h * 12 + 4; break;
-    case OusterProfile::kRng19Rfl8Sig16Nir16: px_bytes_ = 12; header_bytes_ = 32; col_bytes_ = 12 + h * 12; break;
-    case OusterProfile::kRng19Rfl8Sig16Nir16Dual: px_bytes_ = 16; header_bytes_ = 32; col_bytes_ = 12 + h * 16; break;
-    case OusterProfile::kRng15Rfl8Nir8: px_bytes_ = 4; header_bytes_ = 32; col_bytes_ = 12 + h * 4; break;
+    case OusterProfile::kLegacy:
+      px_bytes_ = 12;
+      header_bytes_ = 0;
+      col_bytes_ = 16 + h * 12 + 4;
+      break;
+    case OusterProfile::kRng19Rfl8Sig16Nir16:
+      px_bytes_ = 12;
+      header_bytes_ = 32;
+      col_bytes_ = 12 + h * 12;
+      break;
+    case OusterProfile::kRng19Rfl8Sig16Nir16Dual:
+      px_bytes_ = 16;
+      header_bytes_ = 32;
+      col_bytes_ = 12 + h * 16;
+      break;
+    case OusterProfile::kRng15Rfl8Nir8:
+      px_bytes_ = 4;
+      header_bytes_ = 32;
+      col_bytes_ = 12 + h * 4;
+      break;
   }
   packet_bytes_ = md_.packet_size();
   const int returns = (md_.returns() == 2 && opt_.second_return) ? 2 : 1;
@@ -172,8 +187,7 @@ void OusterDecoder::finish_frame() noexcept {
 
 void OusterDecoder::flush() noexcept { finish_frame(); }
 
-std::optional<RefusalReason> OusterDecoder::feed(const std::uint8_t* data, std::size_t size,
-                                                 std::int64_t host_ns) noexcept {
+std::optional<RefusalReason> OusterDecoder::feed(const std::uint8_t* data, std::size_t size, std::int64_t host_ns) noexcept {
   if (data == nullptr || size < std::min<std::size_t>(packet_bytes_, 64)) return RefusalReason::kTooShort;
   if (size != packet_bytes_) return RefusalReason::kWrongSize;
   const bool legacy = md_.profile == OusterProfile::kLegacy;

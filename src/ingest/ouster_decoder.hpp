@@ -48,8 +48,7 @@ class OusterDecoder final : public ScanDecoder {
  private:
   void finish_frame() noexcept;
   // The points of one column (pixels at px, returns per pixel), by the per-beam tables below.
-  template <int Returns, class Pixel>
-  void column(const std::uint8_t* px, int mid, std::uint32_t t_ns, Pixel pixel) noexcept;
+  template <int Returns, class Pixel> void column(const std::uint8_t* px, int mid, std::uint32_t t_ns, Pixel pixel) noexcept;
 
   OusterMetadata md_;
   OusterDecodeOptions opt_;
@@ -70,13 +69,13 @@ class OusterDecoder final : public ScanDecoder {
   FrameAccumulator acc_;
   std::vector<std::uint8_t> seen_;  // measurement ids received in the current frame
   int received_ = 0;
-  std::int64_t first_ts_ = 0;       // sensor stamp of the frame's first column [ns]
+  std::int64_t first_ts_ = 0;  // sensor stamp of the frame's first column [ns]
   bool have_finished_ = false;
-  std::uint16_t finished_id_ = 0;   // frame id of the last finished frame
+  std::uint16_t finished_id_ = 0;  // frame id of the last finished frame
   std::uint64_t lost_ = 0, ignored_ = 0;
-  int last_mid_ = -1;                 // measurement id of the last column taken
-  std::int64_t last_host_ns_ = 0;     // its packet's host time
-  std::int64_t column_ns_ = 0;        // nominal time between columns [ns]
+  int last_mid_ = -1;              // measurement id of the last column taken
+  std::int64_t last_host_ns_ = 0;  // its packet's host time
+  std::int64_t column_ns_ = 0;     // nominal time between columns [ns]
 };
 
 }  // namespace rt

@@ -149,7 +149,8 @@ OusterMetadata parse_ouster_metadata(const std::string& json_text, const std::st
       m.column_window = {int_element(l[0], origin, "column_window"), int_element(l[1], origin, "column_window")};
     }
     if (const json* v = find(root, fmt, "pixel_shift_by_row")) {
-      for (double d : number_list(*v, origin, "pixel_shift_by_row")) m.pixel_shift_by_row.push_back(int_element(d, origin, "pixel_shift_by_row"));
+      for (double d : number_list(*v, origin, "pixel_shift_by_row"))
+        m.pixel_shift_by_row.push_back(int_element(d, origin, "pixel_shift_by_row"));
     }
     // Absent profile = LEGACY (firmware before 2.2 has no udp_profile_lidar).
     if (const json* v = find(root, {"data_format", "lidar_data_format", "config_params"}, "udp_profile_lidar")) {
@@ -198,8 +199,7 @@ OusterMetadata parse_ouster_metadata(const std::string& json_text, const std::st
   const auto h = static_cast<std::size_t>(m.pixels_per_column);
   if (m.beam_altitude_deg.size() != h || m.beam_azimuth_deg.size() != h) {
     fail(origin, "beam_altitude_angles has " + std::to_string(m.beam_altitude_deg.size()) + " and beam_azimuth_angles " +
-                     std::to_string(m.beam_azimuth_deg.size()) + " entries, expected pixels_per_column = " +
-                     std::to_string(h));
+                     std::to_string(m.beam_azimuth_deg.size()) + " entries, expected pixels_per_column = " + std::to_string(h));
   }
   for (std::size_t i = 0; i < h; ++i) {
     if (!(std::abs(m.beam_altitude_deg[i]) <= 90.0) || !(std::abs(m.beam_azimuth_deg[i]) <= 180.0)) {

@@ -16,24 +16,24 @@
 namespace rt {
 
 enum class OusterProfile : std::uint8_t {
-  kLegacy = 0,              // fw <= 2.1 layout: no packet header, 12 B pixels, status word per column
-  kRng19Rfl8Sig16Nir16,     // single return, 12 B pixels
-  kRng19Rfl8Sig16Nir16Dual, // two returns, 16 B pixels
-  kRng15Rfl8Nir8,           // low data rate, 4 B pixels, range in 8 mm units
+  kLegacy = 0,               // fw <= 2.1 layout: no packet header, 12 B pixels, status word per column
+  kRng19Rfl8Sig16Nir16,      // single return, 12 B pixels
+  kRng19Rfl8Sig16Nir16Dual,  // two returns, 16 B pixels
+  kRng15Rfl8Nir8,            // low data rate, 4 B pixels, range in 8 mm units
 };
 
 const char* ouster_profile_name(OusterProfile p) noexcept;
 
 struct OusterMetadata {
-  std::string origin;                 // file name or "<string>", for messages
-  std::string prod_line;              // e.g. "OS-1-64"
-  std::string serial;                 // prod_sn, may be empty
-  std::uint64_t init_id = 0;          // initialization_id, 0 if absent
+  std::string origin;         // file name or "<string>", for messages
+  std::string prod_line;      // e.g. "OS-1-64"
+  std::string serial;         // prod_sn, may be empty
+  std::uint64_t init_id = 0;  // initialization_id, 0 if absent
   OusterProfile profile = OusterProfile::kLegacy;
-  int columns_per_frame = 1024;       // W (from lidar_mode or data_format)
-  double frame_rate_hz = 10.0;        // from lidar_mode
+  int columns_per_frame = 1024;  // W (from lidar_mode or data_format)
+  double frame_rate_hz = 10.0;   // from lidar_mode
   int columns_per_packet = 16;
-  int pixels_per_column = 64;         // H
+  int pixels_per_column = 64;                 // H
   std::array<int, 2> column_window{0, 1023};  // first, last measurement id sent (inclusive, may wrap)
   std::vector<double> beam_altitude_deg;      // H values [deg]
   std::vector<double> beam_azimuth_deg;       // H values [deg]

@@ -59,8 +59,7 @@ bool link_to_ip(int linktype, const std::uint8_t* f, std::size_t n, std::size_t&
       off = 20;
       ethertype = bytes::u16_be(f);
       break;
-    default:
-      return false;
+    default: return false;
   }
   ipver = ethertype == 0x0800 ? 4 : (ethertype == 0x86DD ? 6 : 0);
   return ipver != 0;
@@ -158,8 +157,8 @@ bool PcapPacketStream::read_next() noexcept {
       // A damaged record (cut off, or a header libpcap refuses): the capture
       // ends there; every record before it was delivered.
       damaged_at_ = at;
-      damage_ = "byte " + (at >= 0 ? std::to_string(at) : std::string("?")) + " (record " +
-                std::to_string(records_ + 1) + "): " + pcap_geterr(impl_->pcap);
+      damage_ = "byte " + (at >= 0 ? std::to_string(at) : std::string("?")) + " (record " + std::to_string(records_ + 1) +
+                "): " + pcap_geterr(impl_->pcap);
     }
     if (rc != 1) return false;  // end of file or a damaged record: the capture ends there
     ++records_;

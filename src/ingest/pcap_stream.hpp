@@ -13,10 +13,10 @@
 namespace rt {
 
 struct PcapReplayOptions {
-  std::string path;          // .pcap / .pcapng file
-  int port = 0;              // UDP destination port to keep; 0 = every UDP packet
-  double speed = 1.0;        // 1 = original pacing, 2 = twice as fast, 0 = as fast as possible
-  bool loop = false;         // start again at the end of the file
+  std::string path;    // .pcap / .pcapng file
+  int port = 0;        // UDP destination port to keep; 0 = every UDP packet
+  double speed = 1.0;  // 1 = original pacing, 2 = twice as fast, 0 = as fast as possible
+  bool loop = false;   // start again at the end of the file
 };
 
 // Where the UDP payload of one captured link-layer frame lies. Returns false

@@ -33,7 +33,16 @@ struct Field {
 
 bool kind_of(char type, std::size_t size, Kind& k) {
   switch (type) {
-    case 'F': if (size == 4) { k = Kind::kF4; return true; } if (size == 8) { k = Kind::kF8; return true; } return false;
+    case 'F':
+      if (size == 4) {
+        k = Kind::kF4;
+        return true;
+      }
+      if (size == 8) {
+        k = Kind::kF8;
+        return true;
+      }
+      return false;
     case 'U':
       switch (size) {
         case 1: k = Kind::kU1; return true;
@@ -101,14 +110,20 @@ bool parse_ascii(const char* b, const char* e, Kind k, double& v) {
   if (k == Kind::kF4) {
     float f = 0;
     const auto r = std::from_chars(b, e, f);
-    if (r.ec == std::errc{} && r.ptr == e) { v = f; return true; }
+    if (r.ec == std::errc{} && r.ptr == e) {
+      v = f;
+      return true;
+    }
   } else if (k == Kind::kF8) {
     const auto r = std::from_chars(b, e, v);
     if (r.ec == std::errc{} && r.ptr == e) return true;
   } else {
     long long i = 0;
     const auto r = std::from_chars(b, e, i);
-    if (r.ec == std::errc{} && r.ptr == e) { v = static_cast<double>(i); return true; }
+    if (r.ec == std::errc{} && r.ptr == e) {
+      v = static_cast<double>(i);
+      return true;
+    }
   }
   // Anything else a number: "+1", "1e3" in an integer field, "nan", "NaN", "-inf".
   std::string tok(b, e);
@@ -240,8 +255,7 @@ void parse_pcd(const std::string& bytes, const std::string& origin, PointCloud& 
         return;
       }
       const Field& f = fields[static_cast<std::size_t>(idx[j])];
-      copy_column(dst, data + (by_field ? f.offset * points : f.offset), by_field ? f.size * f.count : stride, points,
-                  f.kind);
+      copy_column(dst, data + (by_field ? f.offset * points : f.offset), by_field ? f.size * f.count : stride, points, f.kind);
     };
     column(0, out.x.data());
     column(1, out.y.data());
@@ -276,8 +290,8 @@ void parse_pcd(const std::string& bytes, const std::string& origin, PointCloud& 
     std::memcpy(&unpacked, base + 4, 4);
     if (packed > body - 8) fail(origin, "binary_compressed data shorter than its compressed size " + std::to_string(packed));
     if (static_cast<std::size_t>(unpacked) != points * stride)
-      fail(origin, "binary_compressed holds " + std::to_string(unpacked) + " bytes, expected POINTS x point size = " +
-                       std::to_string(points * stride));
+      fail(origin, "binary_compressed holds " + std::to_string(unpacked) +
+                       " bytes, expected POINTS x point size = " + std::to_string(points * stride));
     thread_local std::vector<std::uint8_t> plain;
     plain.resize(std::max<std::size_t>(unpacked, 1));
     if (unpacked > 0 && !lzf_decompress(base + 8, packed, plain.data(), unpacked))
@@ -323,8 +337,7 @@ void parse_pcd(const std::string& bytes, const std::string& origin, PointCloud& 
       if (col == 0) continue;  // a blank line
       if (col < columns) fail(origin, "ascii point " + std::to_string(k) + " has too few values");
       if (std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2])) {
-        out.push_back(static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2]),
-                      static_cast<float>(v[3]),
+        out.push_back(static_cast<float>(v[0]), static_cast<float>(v[1]), static_cast<float>(v[2]), static_cast<float>(v[3]),
                       static_cast<std::uint16_t>(std::isfinite(v[4]) ? std::clamp(v[4], 0.0, 65535.0) : 0.0),
                       static_cast<std::uint32_t>(std::isfinite(v[5]) ? std::clamp(v[5], 0.0, 4294967295.0) : 0.0));
       }

@@ -24,8 +24,7 @@ class ScanDecoder {
   // CLOCK_REALTIME or the capture's record time]. Returns a refusal reason when
   // the packet is not a valid packet of the configured format; nullopt when it
   // was accepted. Never throws, never reads outside [data, data + size).
-  virtual std::optional<RefusalReason> feed(const std::uint8_t* data, std::size_t size,
-                                            std::int64_t host_ns) noexcept = 0;
+  virtual std::optional<RefusalReason> feed(const std::uint8_t* data, std::size_t size, std::int64_t host_ns) noexcept = 0;
   // Moves a finished frame into `out` (swapping buffers, so no allocation once
   // warm). False when none is ready.
   virtual bool pop_frame(Frame& out) noexcept = 0;

@@ -75,8 +75,7 @@ SensorView sensor_view(const SourceConfig& c) {
   }
   if (c.metadata.empty()) return {};
   switch (c.family) {
-    case SensorFamily::kOuster:
-      return ouster_view(load_ouster_metadata(c.metadata), "Ouster metadata " + file_name(c.metadata));
+    case SensorFamily::kOuster: return ouster_view(load_ouster_metadata(c.metadata), "Ouster metadata " + file_name(c.metadata));
     case SensorFamily::kVelodyne: {
       const VelodyneCalibration cal = load_velodyne_calibration(c.metadata);
       std::vector<double> el;

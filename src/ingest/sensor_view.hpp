@@ -21,10 +21,10 @@ struct SensorView {
   std::string from;  // what the values come from, e.g. "Ouster metadata OS-1-128.json"; empty = unknown
   double min_elevation_deg = 0.0;
   double max_elevation_deg = 0.0;
-  double beam_spacing_deg = 0.0;   // median angle between adjacent beams
+  double beam_spacing_deg = 0.0;  // median angle between adjacent beams
   int beams = 0;
-  double horizontal_deg = 360.0;   // azimuth width the sensor sends
-  std::string horizontal_from;     // what the horizontal window comes from
+  double horizontal_deg = 360.0;  // azimuth width the sensor sends
+  std::string horizontal_from;    // what the horizontal window comes from
   bool known() const noexcept { return !from.empty(); }
 };
 
@@ -36,7 +36,7 @@ SensorView view_from_elevations(std::vector<double> elevations_deg, std::string 
 
 // One view key after apply_sensor_view: its value in use and where it came from.
 struct ViewKey {
-  std::string key;     // e.g. "preprocess.min_elevation_deg"
+  std::string key;  // e.g. "preprocess.min_elevation_deg"
   double value = 0.0;
   std::string origin;  // "metadata (...)", "config" or "default"
 };

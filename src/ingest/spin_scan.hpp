@@ -103,7 +103,6 @@ class SpinScan {
   }
 
  public:
-
   // 1 when a in [0, 36000) lies in the field of view: an int throughout, so
   // that loops over arrays of azimuths vectorise at the width of an int.
   static int fov_test(int a, int lo, unsigned len, int out) noexcept {
@@ -313,7 +312,7 @@ class SpinScan {
   // Revolution period (frame_end()): 20-300 ms covers 200-3000 rpm.
   static constexpr std::int64_t kMinPeriodNs = 20000000, kMaxPeriodNs = 300000000;
   std::int64_t last_end_ns_ = 0, period_ns_ = 0;
-  std::int64_t last_host_ns_ = 0;  // host time of the last packet (packet())
+  std::int64_t last_host_ns_ = 0;        // host time of the last packet (packet())
   std::array<std::int64_t, 3> dt_ns_{};  // the last three intervals, newest first
 };
 

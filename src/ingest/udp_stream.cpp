@@ -110,8 +110,8 @@ void UdpPacketStream::measure_rate(int datagrams, std::uint64_t bytes) noexcept 
   }
   const std::int64_t dt = now - rate_since_ns_;
   if (dt < 200000000LL) return;  // 0.2 s: two frames of a 10 Hz sensor
-  const double charge_per_s = (2.0 * static_cast<double>(rate_bytes_) + 1024.0 * static_cast<double>(rate_datagrams_)) * 1e9 /
-                              static_cast<double>(dt);
+  const double charge_per_s =
+      (2.0 * static_cast<double>(rate_bytes_) + 1024.0 * static_cast<double>(rate_datagrams_)) * 1e9 / static_cast<double>(dt);
   max_hold_us_ = charge_per_s > 0 ? static_cast<std::int64_t>(0.5 * rcvbuf_ / charge_per_s * 1e6) : 0;
   rate_since_ns_ = now;
   rate_datagrams_ = rate_bytes_ = 0;

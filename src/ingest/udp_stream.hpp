@@ -57,10 +57,10 @@ class UdpPacketStream final : public PacketStream {
   int fd_ = -1;
   int rcvbuf_ = 0;
   int bound_port_ = 0;
-  std::vector<std::uint8_t> data_;        // batch * max_datagram
-  std::vector<std::uint8_t> control_;     // cmsg space per message
-  std::vector<unsigned char> hdrs_;       // mmsghdr array storage
-  std::vector<unsigned char> iovs_;       // iovec array storage
+  std::vector<std::uint8_t> data_;     // batch * max_datagram
+  std::vector<std::uint8_t> control_;  // cmsg space per message
+  std::vector<unsigned char> hdrs_;    // mmsghdr array storage
+  std::vector<unsigned char> iovs_;    // iovec array storage
   int count_ = 0, index_ = 0;
   int used_ = 0;  // headers the last recvmmsg filled (their control length to reset)
   bool last_batch_full_ = true;

@@ -99,20 +99,23 @@ VelodyneCalibration parse_velodyne_calibration(const std::string& text, const st
   } catch (const std::exception& e) {
     fail(origin, std::string("not valid YAML: ") + e.what());
   }
-  if (!root.IsMap() || !root["lasers"] || !root["lasers"].IsSequence()) fail(origin, "no 'lasers' list (is this a velodyne_pointcloud calibration?)");
+  if (!root.IsMap() || !root["lasers"] || !root["lasers"].IsSequence())
+    fail(origin, "no 'lasers' list (is this a velodyne_pointcloud calibration?)");
   try {
     const auto lasers = root["lasers"];
     int n = static_cast<int>(lasers.size());
     if (root["num_lasers"]) n = root["num_lasers"].as<int>();
     if (n < 1 || n > 128 || static_cast<std::size_t>(n) != lasers.size()) {
-      fail(origin, "num_lasers " + std::to_string(n) + " does not match the " + std::to_string(lasers.size()) + " entries of 'lasers'");
+      fail(origin,
+           "num_lasers " + std::to_string(n) + " does not match the " + std::to_string(lasers.size()) + " entries of 'lasers'");
     }
     cal.lasers.resize(static_cast<std::size_t>(n));
     std::vector<bool> seen(static_cast<std::size_t>(n), false);
     for (const auto& l : lasers) {
       if (!l["laser_id"] || !l["vert_correction"]) fail(origin, "a laser entry lacks laser_id or vert_correction");
       const int id = l["laser_id"].as<int>();
-      if (id < 0 || id >= n || seen[static_cast<std::size_t>(id)]) fail(origin, "laser_id " + std::to_string(id) + " out of range or repeated");
+      if (id < 0 || id >= n || seen[static_cast<std::size_t>(id)])
+        fail(origin, "laser_id " + std::to_string(id) + " out of range or repeated");
       seen[static_cast<std::size_t>(id)] = true;
       auto get = [&](const char* k) { return l[k] ? l[k].as<double>() : 0.0; };
       VelodyneLaser& v = cal.lasers[static_cast<std::size_t>(id)];
@@ -155,17 +158,23 @@ VelodyneDecoder::VelodyneDecoder(VelodyneModel model, VelodyneCalibration calibr
     : model_(model), cal_(std::move(calibration)), opt_(options), spin_(options) {
   lasers_ = velodyne_lasers(model_);
   if (static_cast<int>(cal_.lasers.size()) != lasers_) {
-    fail(cal_.origin, "holds " + std::to_string(cal_.lasers.size()) + " lasers, the " + velodyne_model_name(model_) +
-                          " has " + std::to_string(lasers_));
+    fail(cal_.origin, "holds " + std::to_string(cal_.lasers.size()) + " lasers, the " + velodyne_model_name(model_) + " has " +
+                          std::to_string(lasers_));
   }
   // Distance unit: VLP-16 / HDL-32E 2 mm, VLP-32C and VLS-128 4 mm (manuals). The
   // shipped VLS128.yaml says 0.007, which no firmware uses, so the model decides.
   resolution_ = (model_ == VelodyneModel::kVLS128 || model_ == VelodyneModel::kVLP32C) ? 0.004F : 0.002F;
   for (const auto& l : cal_.lasers) {
-    LaserTable t{static_cast<float>(std::cos(l.rot_correction)), static_cast<float>(std::sin(l.rot_correction)),
-                 static_cast<float>(std::cos(l.vert_correction)), static_cast<float>(std::sin(l.vert_correction)),
-                 static_cast<float>(l.dist_correction), static_cast<float>(l.vert_offset),
-                 static_cast<float>(l.horiz_offset), static_cast<float>(l.rot_correction * 18000.0 / kPi), 0.0F, 0.0F};
+    LaserTable t{static_cast<float>(std::cos(l.rot_correction)),
+                 static_cast<float>(std::sin(l.rot_correction)),
+                 static_cast<float>(std::cos(l.vert_correction)),
+                 static_cast<float>(std::sin(l.vert_correction)),
+                 static_cast<float>(l.dist_correction),
+                 static_cast<float>(l.vert_offset),
+                 static_cast<float>(l.horiz_offset),
+                 static_cast<float>(l.rot_correction * 18000.0 / kPi),
+                 0.0F,
+                 0.0F};
     t.vert_sin = t.vert_off * t.sin_vert;
     t.vert_cos = t.vert_off * t.cos_vert;
     lt_.push_back(t);
@@ -272,7 +281,7 @@ namespace {
 // shuffle. The last load reads 4 bytes past the block's data: the next
 // block's flag, or the packet's stamp after the last block.
 __attribute__((target("avx2"))) void unpack_slots_avx2(const std::uint8_t* data, std::int32_t* raw, std::int32_t* refl) noexcept {
-  constexpr char Z = -128;  // a zero byte
+  constexpr char Z = -128;                                                                  // a zero byte
   const __m256i to_raw = _mm256_setr_epi8(0, 1, Z, Z, 3, 4, Z, Z, 6, 7, Z, Z, 9, 10, Z, Z,  //
                                           0, 1, Z, Z, 3, 4, Z, Z, 6, 7, Z, Z, 9, 10, Z, Z);
   const __m256i to_refl = _mm256_setr_epi8(2, Z, Z, Z, 5, Z, Z, Z, 8, Z, Z, Z, 11, Z, Z, Z,  //
@@ -409,7 +418,7 @@ void VelodyneDecoder::decode_block(const std::uint8_t* data, const std::uint8_t*
 #if RT_VELODYNE_AVX2
 template <bool RosRot>
 __attribute__((target("avx2"))) void VelodyneDecoder::decode_block_avx2(const std::uint8_t* data, const std::uint8_t* twin,
-                                                                         int slot0, int base, int diff, Slots& o) noexcept {
+                                                                        int slot0, int base, int diff, Slots& o) noexcept {
   decode_block_impl<RosRot, true>(data, twin, slot0, base, diff, o);
 }
 #endif
@@ -417,8 +426,8 @@ __attribute__((target("avx2"))) void VelodyneDecoder::decode_block_avx2(const st
 // Slots [j0, j1) of a block, all in the current frame: completeness marks,
 // and every slot written at the next index of the writer's columns, only a
 // kept return advancing it (no branch per slot).
-void VelodyneDecoder::write_run(const Slots& o, int slot0, std::int64_t fire0_us, const std::int32_t* fire_off, int j0,
-                                int j1, FrameAccumulator::Writer& w) noexcept {
+void VelodyneDecoder::write_run(const Slots& o, int slot0, std::int64_t fire0_us, const std::int32_t* fire_off, int j0, int j1,
+                                FrameAccumulator::Writer& w) noexcept {
   std::uint8_t* bins = spin_.hot().bins;
   const auto s0 = static_cast<std::size_t>(slot0);
   const std::uint16_t* ring = st_.ring.data() + s0;
@@ -484,8 +493,8 @@ constexpr std::array<std::uint32_t, 32> kNoOffsets{};  // saturated point times:
 // 8 slots at a time, the kept ones packed to the front of each column with
 // one permutation (the same points at the same indices as write_run).
 __attribute__((target("avx2,popcnt"))) void VelodyneDecoder::write_block_avx2(const Slots& o, int slot0, std::uint32_t tb_ns,
-                                                                        const std::uint32_t* off_ns,
-                                                                        FrameAccumulator::Writer& w) noexcept {
+                                                                              const std::uint32_t* off_ns,
+                                                                              FrameAccumulator::Writer& w) noexcept {
   std::uint8_t* bins = spin_.hot().bins;
   for (int j = 0; j < 32; ++j) bins[o.bin[j]] = 1;
   const std::uint16_t* ring = st_.ring.data() + slot0;
@@ -514,8 +523,8 @@ __attribute__((target("avx2,popcnt"))) void VelodyneDecoder::write_block_avx2(co
 
 // The same near the cut (a frame has begun: each point goes by its corrected
 // azimuth) or near the frame's bound: checked appends.
-void VelodyneDecoder::write_checked(const Slots& o, int slot0, std::int64_t fire0_us, const std::int32_t* fire_off,
-                                    int j0, int j1) noexcept {
+void VelodyneDecoder::write_checked(const Slots& o, int slot0, std::int64_t fire0_us, const std::int32_t* fire_off, int j0,
+                                    int j1) noexcept {
   for (int j = j0; j < j1; ++j) {
     const auto s = static_cast<std::size_t>(slot0 + j);
     const bool next = spin_.in_next(o.ac[j]);

@@ -41,16 +41,16 @@ double velodyne_slot_time_us(VelodyneModel m, int slot) noexcept;
 double velodyne_block_period_us(VelodyneModel m) noexcept;
 
 struct VelodyneLaser {
-  double rot_correction = 0.0;    // [rad]
-  double vert_correction = 0.0;   // [rad]
-  double dist_correction = 0.0;   // [m]
-  double vert_offset = 0.0;       // [m]
-  double horiz_offset = 0.0;      // [m]
+  double rot_correction = 0.0;   // [rad]
+  double vert_correction = 0.0;  // [rad]
+  double dist_correction = 0.0;  // [m]
+  double vert_offset = 0.0;      // [m]
+  double horiz_offset = 0.0;     // [m]
 };
 
 struct VelodyneCalibration {
   std::string origin;
-  std::vector<VelodyneLaser> lasers;  // indexed by laser_id
+  std::vector<VelodyneLaser> lasers;   // indexed by laser_id
   double distance_resolution = 0.002;  // [m] as the file says (VLS-128 files are known to be wrong; see decoder)
 };
 
@@ -105,9 +105,9 @@ class VelodyneDecoder final : public ScanDecoder {
   };
   // A block's 32 slots decoded, before they are assigned to a frame.
   struct Slots {
-    int fire_az[32];    // firing azimuth [0.01 deg]
-    int ac[32];         // corrected azimuth [0.01 deg]: the frame of the point
-    int bin[32];        // its completeness bin (SpinScan::Hot::bin)
+    int fire_az[32];        // firing azimuth [0.01 deg]
+    int ac[32];             // corrected azimuth [0.01 deg]: the frame of the point
+    int bin[32];            // its completeness bin (SpinScan::Hot::bin)
     std::int32_t keep[32];  // 1: a return inside the range and field-of-view gates
     float x[32], y[32], z[32], intensity[32];
   };
@@ -134,9 +134,9 @@ class VelodyneDecoder final : public ScanDecoder {
   };
   SlotTable st_{};
   SpinScan spin_;
-  bool ros_rot_ = false;  // fold rot_correction into the rounded azimuth (nebula VLS-128)
+  bool ros_rot_ = false;       // fold rot_correction into the rounded azimuth (nebula VLS-128)
   bool ros_block_az_ = false;  // every laser at its block's azimuth (ROS driver / nebula VLP-32C, HDL-32E)
-  int last_az0_ = -1;              // first azimuth and stamp of the previous packet (duplicate check)
+  int last_az0_ = -1;          // first azimuth and stamp of the previous packet (duplicate check)
   std::uint32_t last_ts_us_ = 0;
   std::uint64_t ignored_ = 0;
   std::array<float, 128> slot_us_{}, slot_frac_{};  // per (bank, slot): firing time [us], share of a sequence
@@ -148,10 +148,10 @@ class VelodyneDecoder final : public ScanDecoder {
 
   FrameAccumulator acc_;
   std::uint32_t next_frame_id_ = 0;
-  int last_diff_ = 0;            // azimuth step between firing sequences [0.01 deg]
-  std::int64_t frame_t0_us_ = 0; // time of the frame's first point [us, past the hour]
+  int last_diff_ = 0;             // azimuth step between firing sequences [0.01 deg]
+  std::int64_t frame_t0_us_ = 0;  // time of the frame's first point [us, past the hour]
   std::int64_t next_t0_us_ = 0;
-  int last_fire_az_ = -1;        // the firing azimuth last given to spin_.advance()  // the same for the frame begun near the cut
+  int last_fire_az_ = -1;  // the firing azimuth last given to spin_.advance()  // the same for the frame begun near the cut
 };
 
 }  // namespace rt

@@ -29,9 +29,7 @@ namespace {
 constexpr auto kIdleWait = std::chrono::milliseconds(50);  // bounds heartbeat gaps while idle
 constexpr double kNsPerMs = 1e6;
 
-double ms_between(std::int64_t from_ns, std::int64_t to_ns) noexcept {
-  return static_cast<double>(to_ns - from_ns) / kNsPerMs;
-}
+double ms_between(std::int64_t from_ns, std::int64_t to_ns) noexcept { return static_cast<double>(to_ns - from_ns) / kNsPerMs; }
 
 // The deadline counts from the frame's sensor time when that clock agrees with
 // the host's (PTP-synchronised sensor, or the simulator); otherwise (a replayed
@@ -52,8 +50,7 @@ void set_realtime(const char* name, int priority) noexcept {
   p.sched_priority = priority;
   const int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p);
   if (rc != 0) {
-    spdlog::warn("{}: real-time priority {} refused ({}); running on the normal scheduler", name, priority,
-                 std::strerror(rc));
+    spdlog::warn("{}: real-time priority {} refused ({}); running on the normal scheduler", name, priority, std::strerror(rc));
   } else {
     spdlog::info("{}: SCHED_FIFO priority {}", name, priority);
   }
@@ -66,7 +63,7 @@ struct Pipeline::TrackInput {
   std::uint64_t seq = 0;
   std::int64_t stamp_ns = 0;
   float completeness = 1.0F;
-  PointCloud points;  // base frame, object points
+  PointCloud points;             // base frame, object points
   PointCloud background_points;  // base frame, the background's returns above the ground (model on)
   PreprocessStats stats;
   BackgroundStatus background;
@@ -105,8 +102,8 @@ struct Pipeline::TrackState {
   std::int64_t last_frame_assembled_ns = 0;
 };
 
-Pipeline::Pipeline(const DaemonConfig& config, std::unique_ptr<FrameSource> source, OutputSink& sink,
-                   std::string version, std::string config_hash)
+Pipeline::Pipeline(const DaemonConfig& config, std::unique_ptr<FrameSource> source, OutputSink& sink, std::string version,
+                   std::string config_hash)
     : config_(config),
       source_(std::move(source)),
       source_description_(source_->describe()),
@@ -120,9 +117,8 @@ Pipeline::Pipeline(const DaemonConfig& config, std::unique_ptr<FrameSource> sour
   // ring_slots frames may queue per link, plus one held by each side.
   const std::size_t buffers = static_cast<std::size_t>(config.pipeline.ring_slots) + 2;
   // Sized once for the largest frame: the source's own maximum unless configured.
-  const std::size_t max_points = config.pipeline.max_points > 0
-                                     ? static_cast<std::size_t>(config.pipeline.max_points)
-                                     : std::max<std::size_t>(source_->max_points_per_frame(), 1024);
+  const std::size_t max_points = config.pipeline.max_points > 0 ? static_cast<std::size_t>(config.pipeline.max_points)
+                                                                : std::max<std::size_t>(source_->max_points_per_frame(), 1024);
   for (std::size_t i = 0; i < buffers; ++i) {
     frames_.push_back(std::make_unique<Frame>());
     frames_.back()->points.reserve(max_points);
@@ -136,8 +132,7 @@ Pipeline::Pipeline(const DaemonConfig& config, std::unique_ptr<FrameSource> sour
   track_ = std::make_unique<TrackState>(config, max_points);
   track_->config_hash = std::move(config_hash);
   // Before the first frame: learning (or loaded; the first frame says which).
-  track_->last_background.state =
-      config.preprocess.background.enabled ? BackgroundState::kLearning : BackgroundState::kOff;
+  track_->last_background.state = config.preprocess.background.enabled ? BackgroundState::kLearning : BackgroundState::kOff;
   track_->list.objects.reserve(1024);
 }
 
@@ -174,8 +169,7 @@ void Pipeline::set_stalled(Thread t, bool on) noexcept { stall_[static_cast<std:
 
 bool Pipeline::stalled(Thread t) noexcept {
   bool was = false;
-  while (stall_[static_cast<std::size_t>(t)].load(std::memory_order_relaxed) &&
-         !stop_.load(std::memory_order_relaxed)) {
+  while (stall_[static_cast<std::size_t>(t)].load(std::memory_order_relaxed) && !stop_.load(std::memory_order_relaxed)) {
     was = true;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));  // no heartbeat while stalled
   }
@@ -239,15 +233,16 @@ std::string Pipeline::no_frame_reason() const {
     const std::uint64_t other = c.packets_other_port.load(std::memory_order_relaxed);
     if (other == 0) return "no packet received (check source.port, the network and the sensor's destination address)";
     return "no packet to source.port " + std::to_string(config_.source.port) + ", " + std::to_string(other) +
-           " to other ports (the last to port " + std::to_string(c.last_other_port.load(std::memory_order_relaxed)) +
-           ", " + looks_like(c.last_other_bytes.load(std::memory_order_relaxed)) + "; source.family is " +
+           " to other ports (the last to port " + std::to_string(c.last_other_port.load(std::memory_order_relaxed)) + ", " +
+           looks_like(c.last_other_bytes.load(std::memory_order_relaxed)) + "; source.family is " +
            family_name(config_.source.family) + ")";
   }
   std::string why = std::to_string(received) + " packets received, none assembled into a frame";
   std::string refused;
   for (std::size_t i = 0; i < kNumRefusalReasons; ++i) {
     const std::uint64_t n = c.packets_refused[i].load(std::memory_order_relaxed);
-    if (n > 0) refused += std::string(refused.empty() ? "" : ", ") + refusal_name(static_cast<RefusalReason>(i)) + " " + std::to_string(n);
+    if (n > 0)
+      refused += std::string(refused.empty() ? "" : ", ") + refusal_name(static_cast<RefusalReason>(i)) + " " + std::to_string(n);
   }
   if (refused.empty()) return why;
   why += "; refused: " + refused;
@@ -263,7 +258,7 @@ void Pipeline::ingest_loop() {
   set_realtime("rt-ingest", config_.pipeline.realtime_priority);
   std::uint64_t seq = 0;
   Frame* frame = nullptr;
-  Frame spare;  // read into when no buffer is free (the frame is shed)
+  Frame spare;               // read into when no buffer is free (the frame is shed)
   bool damage_said = false;  // a damaged capture is logged once
   spare.points.reserve(frames_.front()->points.capacity());
   while (!stop_.load(std::memory_order_acquire)) {
@@ -374,9 +369,10 @@ void Pipeline::preprocess_loop() {
       }
       mounting_drift_events_.store(drift.events(), std::memory_order_relaxed);
       if (c.changed && c.drifted) {
-        spdlog::warn("mounting drifted: the ground is tilted {:.2f} deg and {:+.3f} m off the configured mounting "
-                     "(median of the last checks): a knock or a sagging pole? level again (roadside-calibrate)",
-                     c.median_tilt_deg, c.median_height_m);
+        spdlog::warn(
+            "mounting drifted: the ground is tilted {:.2f} deg and {:+.3f} m off the configured mounting "
+            "(median of the last checks): a knock or a sagging pole? level again (roadside-calibrate)",
+            c.median_tilt_deg, c.median_height_m);
       } else if (c.changed) {
         spdlog::info("mounting back within the drift limits: ground tilted {:.2f} deg, {:+.3f} m", c.median_tilt_deg,
                      c.median_height_m);
@@ -511,8 +507,8 @@ SensorState Pipeline::evaluate_sensor_state(std::int64_t now_ns, std::string& de
     detail = "packets arrive but no frame completes";
     return SensorState::kStale;
   }
-  const std::uint64_t degraded_events = c.frames_incomplete.load(std::memory_order_relaxed) + c.refused_total() +
-                                        frames_shed_.load(std::memory_order_relaxed);
+  const std::uint64_t degraded_events =
+      c.frames_incomplete.load(std::memory_order_relaxed) + c.refused_total() + frames_shed_.load(std::memory_order_relaxed);
   if (degraded_events != ts.prev_degraded_events) {
     ts.prev_degraded_events = degraded_events;
     ts.last_degraded_ns = now_ns;
@@ -656,8 +652,7 @@ void Pipeline::track_loop() {
     ts.tracker.set_background(nullptr);
     for (std::size_t i = 0; i < kNumMeasurementCases; ++i) ts.measurement_cases[i] += ts.last_track.cases[i];
     if (ts.last_track.time_resets != 0) {
-      spdlog::warn("sensor time stepped by {:.3f} s: tracks reset",
-                   static_cast<double>(in->stamp_ns - ts.last_stamp_ns) * 1e-9);
+      spdlog::warn("sensor time stepped by {:.3f} s: tracks reset", static_cast<double>(in->stamp_ns - ts.last_stamp_ns) * 1e-9);
     }
     ts.list.sensor_stamp_ns = in->stamp_ns;
     ts.last_stamp_ns = in->stamp_ns;

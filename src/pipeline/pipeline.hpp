@@ -54,7 +54,7 @@ struct FrameTiming {
   std::int64_t preprocess_end_ns = 0;
   std::int64_t track_start_ns = 0;
   std::int64_t track_end_ns = 0;
-  std::int64_t publish_end_ns = 0;   // the sink (DDS write) returned
+  std::int64_t publish_end_ns = 0;  // the sink (DDS write) returned
 };
 
 // Where the output goes: DDS and the recording in the daemon, a recorder in tests.
@@ -62,8 +62,7 @@ struct FrameTiming {
 class OutputSink {
  public:
   virtual ~OutputSink() = default;
-  virtual void publish_objects(const ObjectList& list, const PointCloud& base_points,
-                               const FrameTiming& timing) noexcept = 0;
+  virtual void publish_objects(const ObjectList& list, const PointCloud& base_points, const FrameTiming& timing) noexcept = 0;
   virtual void publish_diagnostics(const DiagnosticsSnapshot& diagnostics) noexcept = 0;
   // The traffic stage's output of a frame (traffic.stats() closed intervals,
   // traffic.events() new events); called only when there is some.
@@ -81,8 +80,8 @@ std::int64_t realtime_ns() noexcept;
 class Pipeline {
  public:
   // config_hash: shown in the diagnostics (config_hash() of the config room).
-  Pipeline(const DaemonConfig& config, std::unique_ptr<FrameSource> source, OutputSink& sink,
-           std::string version, std::string config_hash);
+  Pipeline(const DaemonConfig& config, std::unique_ptr<FrameSource> source, OutputSink& sink, std::string version,
+           std::string config_hash);
   ~Pipeline();
   Pipeline(const Pipeline&) = delete;
   Pipeline& operator=(const Pipeline&) = delete;

@@ -6,7 +6,7 @@
 namespace rt {
 
 struct ProcessUsage {
-  double cpu_seconds = 0.0;   // user + system since start
+  double cpu_seconds = 0.0;  // user + system since start
   std::uint64_t rss_bytes = 0;
 };
 

@@ -54,9 +54,7 @@ template <class T> class SpscRing {
   }
 
   // Either side; a snapshot that may be stale by the time it is used.
-  std::size_t size() const noexcept {
-    return head_.load(std::memory_order_acquire) - tail_.load(std::memory_order_acquire);
-  }
+  std::size_t size() const noexcept { return head_.load(std::memory_order_acquire) - tail_.load(std::memory_order_acquire); }
   bool empty() const noexcept { return size() == 0; }
 
  private:

@@ -15,9 +15,9 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 constexpr float kPi = 3.14159265358979323846F;
-constexpr std::int16_t kMatchGain = 2;  // a matching return adds this, one seen through or unmatched takes 1
+constexpr std::int16_t kMatchGain = 2;   // a matching return adds this, one seen through or unmatched takes 1
 constexpr std::int16_t kSeeThrough = 2;  // a return farther than a mode (seen through it) takes this
-constexpr float kRangeGain = 0.125F;    // a mode's range and spread follow its returns at this rate
+constexpr float kRangeGain = 0.125F;     // a mode's range and spread follow its returns at this rate
 
 // The file: a header, then the cells as stored in memory.
 constexpr char kMagic[8] = {'R', 'T', 'B', 'G', 'M', 'D', 'L', '1'};
@@ -381,8 +381,7 @@ bool BackgroundModel::save(const std::string& dir, std::string& error) const {
     error = tmp + ": " + std::strerror(errno);
     return false;
   }
-  bool ok = std::fwrite(&h, sizeof(h), 1, f) == 1 &&
-            std::fwrite(cells_.data(), sizeof(Cell), cells_.size(), f) == cells_.size();
+  bool ok = std::fwrite(&h, sizeof(h), 1, f) == 1 && std::fwrite(cells_.data(), sizeof(Cell), cells_.size(), f) == cells_.size();
   return finish_atomic_write(f, ok, tmp, path, error);
 }
 
@@ -397,22 +396,20 @@ bool BackgroundModel::load(const std::string& dir, std::string& message) {
   }
   FileHeader h{};
   bool ok = std::fread(&h, sizeof(h), 1, f) == 1;
-  if (!ok || std::memcmp(h.magic, kMagic, sizeof(kMagic)) != 0 || h.version != kFileVersion ||
-      h.cell_bytes != sizeof(Cell)) {
+  if (!ok || std::memcmp(h.magic, kMagic, sizeof(kMagic)) != 0 || h.version != kFileVersion || h.cell_bytes != sizeof(Cell)) {
     message = path + ": not a background model of this version: discarded, relearning";
   } else if (!same_mounting(mounting_, h)) {
     char buf[256];
     std::snprintf(buf, sizeof(buf),
                   "the mounting changed (height %.3f m, roll %.2f, pitch %.2f, yaw %.2f deg in the model; %.3f m, "
                   "%.2f, %.2f, %.2f deg now): discarded, relearning",
-                  h.height, h.roll_deg, h.pitch_deg, h.yaw_deg, mounting_.height, mounting_.roll_deg,
-                  mounting_.pitch_deg, mounting_.yaw_deg);
+                  h.height, h.roll_deg, h.pitch_deg, h.yaw_deg, mounting_.height, mounting_.roll_deg, mounting_.pitch_deg,
+                  mounting_.yaw_deg);
     message = path + ": " + buf;
     ok = false;
   } else if (h.rings != rings_ || h.cols != cols_) {
     message = path + ": learned with " + std::to_string(h.rings) + " beams x " + std::to_string(h.cols) +
-              " azimuth cells, configured " + std::to_string(rings_) + " x " + std::to_string(cols_) +
-              ": discarded, relearning";
+              " azimuth cells, configured " + std::to_string(rings_) + " x " + std::to_string(cols_) + ": discarded, relearning";
     ok = false;
   } else {
     ok = std::fread(cells_.data(), sizeof(Cell), cells_.size(), f) == cells_.size();

@@ -67,9 +67,7 @@ class BackgroundModel {
   // Whether the returns of block `block` (a run of consecutive returns of the
   // frame, in the decoder's fixed order: the same cells every frame) learn
   // in this frame: one frame in update_every, staggered by block.
-  bool learns(std::size_t block) const noexcept {
-    return ((static_cast<std::uint32_t>(block) + phase_) & update_mask_) == 0;
-  }
+  bool learns(std::size_t block) const noexcept { return ((static_cast<std::uint32_t>(block) + phase_) & update_mask_) == 0; }
   // The sensor's tilt in this frame against the reference attitude (the pole's
   // shake): the small rotation (sensor frame, rad, about x and y) that takes
   // this frame's rays to the reference's. Each return is then compared with,
@@ -108,10 +106,10 @@ class BackgroundModel {
 
  private:
   struct Cell {
-    float range[2];            // the two modes [m]; 0 = empty slot
-    float spread[2];           // mean absolute deviation of the mode's returns [m]
-    std::int16_t count[2];     // net evidence [updates]
-    std::uint8_t flags;        // kBg0, kBg1 (mode is background), kPark0, kPark1 (appeared nearer than the background)
+    float range[2];         // the two modes [m]; 0 = empty slot
+    float spread[2];        // mean absolute deviation of the mode's returns [m]
+    std::int16_t count[2];  // net evidence [updates]
+    std::uint8_t flags;     // kBg0, kBg1 (mode is background), kPark0, kPark1 (appeared nearer than the background)
     std::uint8_t pad;
     std::uint16_t pad2;
   };
@@ -134,8 +132,8 @@ class BackgroundModel {
   bool tilted_ = false;                    // ring_shift_ is not all 0
   int cols_ = 0, rings_ = 0, col_shift_ = 0;
   float col_scale_ = 0.0F;
-  std::int64_t frames_ = 0;          // frames learned from (kept across restarts)
-  std::int64_t created_ns_ = 0;      // stamp of the first frame learned from
+  std::int64_t frames_ = 0;      // frames learned from (kept across restarts)
+  std::int64_t created_ns_ = 0;  // stamp of the first frame learned from
   std::int64_t last_stamp_ns_ = 0;
   std::int64_t synthetic_ns_ = 0;
   double frame_dt_s_ = 0.1;

@@ -39,8 +39,7 @@ float float_at_or_below(double v) noexcept {
 
 }  // namespace
 
-Preprocessor::Preprocessor(const MountingConfig& mounting, const PreprocessConfig& config,
-                           std::size_t max_points)
+Preprocessor::Preprocessor(const MountingConfig& mounting, const PreprocessConfig& config, std::size_t max_points)
     : mounting_(mounting), config_(config), tf_(sensor_to_base(mounting)) {
   prepare_boxes();
   background_.configure(config_.background, mounting_);
@@ -112,8 +111,7 @@ void Preprocessor::process(const PointCloud& in, PointCloud& out, PreprocessStat
 
 // One pass over the input: every step decides on the point, the survivors go
 // straight into the voxel grid (no intermediate cloud).
-template <int kFov>
-void Preprocessor::filter_points(const PointCloud& in, std::size_t n, PreprocessStats& stats) noexcept {
+template <int kFov> void Preprocessor::filter_points(const PointCloud& in, std::size_t n, PreprocessStats& stats) noexcept {
   // Step 1: range and horizontal FOV, in the sensor frame (where they are
   // defined): the azimuth of the ray about the sensor's own z axis.
   const float rmin2 = static_cast<float>(config_.min_range * config_.min_range);
@@ -352,8 +350,7 @@ void Preprocessor::fit_ground(const PointCloud& in, std::size_t n) noexcept {
     const double a = (sxz * (syy * sn - sy * sy) - sxy * (syz * sn - sy * sz) + sx * (syz * sy - syy * sz)) / det;
     const double b = (sxx * (syz * sn - sz * sy) - sxz * (sxy * sn - sy * sx) + sx * (sxy * sz - syz * sx)) / det;
     const double c = (sxx * (syy * sz - sy * syz) - sxy * (sxy * sz - syz * sx) + sxz * (sxy * sy - syy * sx)) / det;
-    if (!(std::abs(a) <= config_.ground_fit_max_slope && std::abs(b) <= config_.ground_fit_max_slope) ||
-        !std::isfinite(c)) {
+    if (!(std::abs(a) <= config_.ground_fit_max_slope && std::abs(b) <= config_.ground_fit_max_slope) || !std::isfinite(c)) {
       ground_ = {0.0, 0.0, 0.0};
       return false;
     }

@@ -19,8 +19,8 @@ namespace rt {
 // Points left after each step, for the diagnostics.
 struct PreprocessStats {
   std::uint32_t input = 0;
-  std::uint32_t after_range = 0;   // range and field-of-view limits
-  std::uint32_t after_ground = 0;  // also after the max_z ceiling
+  std::uint32_t after_range = 0;       // range and field-of-view limits
+  std::uint32_t after_ground = 0;      // also after the max_z ceiling
   std::uint32_t after_static = 0;      // after the crop boxes
   std::uint32_t after_background = 0;  // after the learned background
   std::uint32_t after_voxel = 0;
@@ -35,8 +35,7 @@ class Preprocessor {
   // `max_points` sizes the internal scratch (the largest frame expected,
   // e.g. FrameSource::max_points_per_frame()); larger frames are processed up
   // to that many points and the rest is counted in stats.dropped_capacity.
-  Preprocessor(const MountingConfig& mounting, const PreprocessConfig& config,
-               std::size_t max_points = kDefaultMaxPoints);
+  Preprocessor(const MountingConfig& mounting, const PreprocessConfig& config, std::size_t max_points = kDefaultMaxPoints);
   // Applies a new configuration (between frames, from the same thread as process()).
   void reconfigure(const MountingConfig& mounting, const PreprocessConfig& config);
   // Re-sizes the scratch for frames of up to `max_points` points (allocates; not per frame).
@@ -69,7 +68,7 @@ class Preprocessor {
   VoxelGrid voxel_;
   BackgroundModel background_;
   std::size_t max_points_ = 0;
-  PointCloud* background_out_ = nullptr;  // process()'s `background`, during the call
+  PointCloud* background_out_ = nullptr;         // process()'s `background`, during the call
   std::array<double, 3> ground_{0.0, 0.0, 0.0};  // a, b [1], c [m]
   std::array<double, 2> ground_ref_{0.0, 0.0};   // the ground's long-term slopes a, b (the reference attitude)
   bool have_ground_ref_ = false;

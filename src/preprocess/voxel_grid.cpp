@@ -51,8 +51,7 @@ void VoxelGrid::grow() noexcept {
 void VoxelGrid::add(float x, float y, float z, float intensity, std::uint16_t ring, std::uint32_t t_ns) noexcept {
   if (table_.empty()) return;
   const auto inv = static_cast<float>(inv_leaf_);
-  const std::uint64_t key =
-      pack_cell(floor_to_int(x * inv), floor_to_int(y * inv), floor_to_int(z * inv)) + 1U;
+  const std::uint64_t key = pack_cell(floor_to_int(x * inv), floor_to_int(y * inv), floor_to_int(z * inv)) + 1U;
   std::uint32_t slot_acc = last_acc_;
   if (key != last_key_) {
     std::size_t s = hash_cell(key) & mask_;
@@ -101,8 +100,7 @@ void VoxelGrid::finish(PointCloud& out) noexcept {
   last_voxels_ = acc_.size();
 }
 
-void VoxelGrid::filter(const PointCloud& in, const std::vector<std::uint32_t>& idx, double leaf,
-                       PointCloud& out) noexcept {
+void VoxelGrid::filter(const PointCloud& in, const std::vector<std::uint32_t>& idx, double leaf, PointCloud& out) noexcept {
   begin(leaf, idx.size());
   for (const std::uint32_t p : idx) add(in.x[p], in.y[p], in.z[p], in.intensity[p], in.ring[p], in.t_offset_ns[p]);
   finish(out);

@@ -28,8 +28,7 @@ class VoxelGrid {
   // Every column is averaged (intensity, time offset); ring is taken from the
   // voxel's first point. Points beyond the reserved capacity are ignored
   // (counted in dropped()). `leaf` [m] > 0.
-  void filter(const PointCloud& in, const std::vector<std::uint32_t>& idx, double leaf,
-              PointCloud& out) noexcept;
+  void filter(const PointCloud& in, const std::vector<std::uint32_t>& idx, double leaf, PointCloud& out) noexcept;
   // The same in three steps, for a caller that filters and bins in one pass:
   // begin() with the number of points to come (at most), add() each point,
   // finish() to append the centroids to `out`.
@@ -52,13 +51,13 @@ class VoxelGrid {
     std::uint64_t key;  // packed voxel index + 1 (0 = empty slot)
     std::uint32_t acc;  // index into acc_
   };
-  std::vector<Slot> table_;           // key and value side by side: one cache miss per probe
-  std::vector<std::uint32_t> used_;   // slots touched in this call
+  std::vector<Slot> table_;          // key and value side by side: one cache miss per probe
+  std::vector<std::uint32_t> used_;  // slots touched in this call
   std::vector<Acc> acc_;
   std::vector<std::uint64_t> keys_;  // per voxel (acc_ index): its key, for rehashing
-  std::size_t mask_ = 0;      // of the part of the table in use
-  std::size_t max_mask_ = 0;  // of the part this call may grow to (sized for its input)
-  std::size_t last_voxels_ = 0;  // voxels of the previous call
+  std::size_t mask_ = 0;             // of the part of the table in use
+  std::size_t max_mask_ = 0;         // of the part this call may grow to (sized for its input)
+  std::size_t last_voxels_ = 0;      // voxels of the previous call
   std::size_t dropped_ = 0;
   double inv_leaf_ = 10.0;
   std::uint64_t last_key_ = 0;  // consecutive points often share a voxel
@@ -71,8 +70,7 @@ class VoxelGrid {
 inline std::uint64_t pack_cell(std::int64_t ix, std::int64_t iy, std::int64_t iz) noexcept {
   constexpr std::int64_t kOff = 1 << 20;
   constexpr std::uint64_t kMask = (1U << 21) - 1U;
-  return ((static_cast<std::uint64_t>(ix + kOff) & kMask) << 42) |
-         ((static_cast<std::uint64_t>(iy + kOff) & kMask) << 21) |
+  return ((static_cast<std::uint64_t>(ix + kOff) & kMask) << 42) | ((static_cast<std::uint64_t>(iy + kOff) & kMask) << 21) |
          (static_cast<std::uint64_t>(iz + kOff) & kMask);
 }
 

@@ -77,11 +77,11 @@ void append_json_line(const ObjectList& list, const std::string& sensor_id, doub
     const struct {
       const char* key;
       double value;
-    } fields[] = {{"x", o.state[0]},         {"y", o.state[1]},        {"z", o.z},
-                  {"l", o.dims[0]},          {"w", o.dims[1]},         {"h", o.dims[2]},
-                  {"yaw", o.state[4]},       {"vx", o.state[2]},       {"vy", o.state[3]},
-                  {"yaw_rate", o.state[5]},  {"l_std", o.dims_std[0]}, {"w_std", o.dims_std[1]},
-                  {"h_std", o.dims_std[2]},  {"age", o.age_s},         {"map_x", o.map_x},
+    } fields[] = {{"x", o.state[0]},        {"y", o.state[1]},        {"z", o.z},
+                  {"l", o.dims[0]},         {"w", o.dims[1]},         {"h", o.dims[2]},
+                  {"yaw", o.state[4]},      {"vx", o.state[2]},       {"vy", o.state[3]},
+                  {"yaw_rate", o.state[5]}, {"l_std", o.dims_std[0]}, {"w_std", o.dims_std[1]},
+                  {"h_std", o.dims_std[2]}, {"age", o.age_s},         {"map_x", o.map_x},
                   {"map_y", o.map_y}};
     for (const auto& f : fields) {
       out += ",\"";
@@ -151,12 +151,11 @@ void append_zone_stats_json(const ZoneStats& s, const std::string& sensor_id, co
   out += "}}}\n";
 }
 
-void append_event_json(const TrafficEvent& e, std::uint64_t seq, const std::string& sensor_id, const char* frame,
-                       std::string& out) {
+void append_event_json(const TrafficEvent& e, std::uint64_t seq, const std::string& sensor_id, const char* frame, std::string& out) {
   out += "{\"event\":{\"sensor_id\":";
   append_escaped(out, sensor_id);
-  appendf(out, ",\"seq\":%llu,\"kind\":\"%s\",\"stamp\":%.6f,\"zone\":", static_cast<unsigned long long>(seq),
-          event_name(e.kind), static_cast<double>(e.stamp_ns) * 1e-9);
+  appendf(out, ",\"seq\":%llu,\"kind\":\"%s\",\"stamp\":%.6f,\"zone\":", static_cast<unsigned long long>(seq), event_name(e.kind),
+          static_cast<double>(e.stamp_ns) * 1e-9);
   append_escaped(out, e.zone_name);
   appendf(out, ",\"frame\":\"%s\",\"x\":", frame);
   append_number(out, e.x);

@@ -35,8 +35,7 @@ void append_json_line(const ObjectList& list, const std::string& sensor_id, doub
 //              "second": {...} or null}}
 // Times in s since epoch, speeds in m/s, positions in the zones' frame [m].
 void append_zone_stats_json(const ZoneStats& s, const std::string& sensor_id, const char* frame, std::string& out);
-void append_event_json(const TrafficEvent& e, std::uint64_t seq, const std::string& sensor_id, const char* frame,
-                       std::string& out);
+void append_event_json(const TrafficEvent& e, std::uint64_t seq, const std::string& sensor_id, const char* frame, std::string& out);
 // The traffic recording beside an object-list recording: "x.jsonl" -> "x.traffic.jsonl".
 std::string traffic_recording_path(const std::string& objects_path);
 

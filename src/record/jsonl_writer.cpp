@@ -4,8 +4,7 @@
 
 namespace rt {
 
-JsonlWriterThread::JsonlWriterThread(const std::string& path, std::string sensor_id, std::size_t slots,
-                                     std::size_t max_objects)
+JsonlWriterThread::JsonlWriterThread(const std::string& path, std::string sensor_id, std::size_t slots, std::size_t max_objects)
     : file_(path), sensor_id_(std::move(sensor_id)), slots_(std::max<std::size_t>(slots, 1)) {
   for (Slot& s : slots_) s.list.objects.reserve(max_objects);
   thread_ = std::thread([this] { run(); });

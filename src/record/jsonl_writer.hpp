@@ -57,10 +57,10 @@ class JsonlWriterThread {
   std::vector<Slot> slots_;
   mutable std::mutex mutex_;
   std::condition_variable queued_, freed_;
-  std::size_t head_ = 0;    // oldest queued slot (mutex_)
+  std::size_t head_ = 0;      // oldest queued slot (mutex_)
   std::size_t queued_n_ = 0;  // slots queued or being written (mutex_)
-  bool stop_ = false;       // (mutex_)
-  std::string error_;       // (mutex_)
+  bool stop_ = false;         // (mutex_)
+  std::string error_;         // (mutex_)
   std::atomic<bool> failed_{false};
   std::atomic<std::uint64_t> waits_{0}, lines_{0};
   std::thread thread_;

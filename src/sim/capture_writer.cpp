@@ -62,11 +62,13 @@ CaptureStats write_capture(const Scenario& scenario, const std::string& outdir, 
     sim.render(k, frame);
     render_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
     encode_frame_packets(sensor, frame, batch);
-    for (std::size_t i = 0; i < batch.count(); ++i) pcap.write_udp(batch.packet(i), batch.packet_size, batch.release_ns[i], port, port);
+    for (std::size_t i = 0; i < batch.count(); ++i)
+      pcap.write_udp(batch.packet(i), batch.packet_size, batch.release_ns[i], port, port);
     st.packets += batch.count();
     for (const auto r : frame.range_mm) returns += r != 0 ? 1U : 0U;
     gt << ground_truth_line(frame) << "\n";
-    if (std::find(pcd_frames.begin(), pcd_frames.end(), k) != pcd_frames.end()) write_pcd(outdir + "/frame_" + std::to_string(k) + ".pcd", frame);
+    if (std::find(pcd_frames.begin(), pcd_frames.end(), k) != pcd_frames.end())
+      write_pcd(outdir + "/frame_" + std::to_string(k) + ".pcd", frame);
   }
   if (!gt) throw std::runtime_error(outdir + "/ground_truth.jsonl: cannot write");
   const auto n = static_cast<double>(std::max<std::int64_t>(1, st.frames));
@@ -83,10 +85,10 @@ PcapWriter::PcapWriter(const std::string& path) : f_(std::fopen(path.c_str(), "w
   le(h, 0xA1B2C3D4U, 4);  // microsecond-resolution pcap
   le(h, 2, 2);
   le(h, 4, 2);
-  le(h, 0, 4);            // thiszone
-  le(h, 0, 4);            // sigfigs
-  le(h, 65535, 4);        // snaplen
-  le(h, 1, 4);            // LINKTYPE_ETHERNET
+  le(h, 0, 4);      // thiszone
+  le(h, 0, 4);      // sigfigs
+  le(h, 65535, 4);  // snaplen
+  le(h, 1, 4);      // LINKTYPE_ETHERNET
   std::fwrite(h.data(), 1, h.size(), f_);
 }
 
@@ -115,8 +117,8 @@ void PcapWriter::write_udp(const std::uint8_t* payload, std::size_t size, std::i
   be(b, ip_id_++, 2);
   be(b, 0x4000, 2);  // don't fragment (the capture holds reassembled datagrams)
   b.push_back(64);
-  b.push_back(17);   // UDP
-  be(b, 0, 2);       // checksum, filled below
+  b.push_back(17);  // UDP
+  be(b, 0, 2);      // checksum, filled below
   for (const int x : {192, 168, 1, 50}) b.push_back(static_cast<std::uint8_t>(x));
   for (const int x : {192, 168, 1, 10}) b.push_back(static_cast<std::uint8_t>(x));
   std::uint32_t sum = 0;

@@ -39,8 +39,7 @@ struct CaptureStats {
 // What roadside-sim does: OUTDIR/capture.pcap, OUTDIR/metadata.json,
 // OUTDIR/ground_truth.jsonl (created), plus OUTDIR/frame_N.pcd (the returns of
 // frame N in the base frame) for each N in pcd_frames. Throws std::runtime_error.
-CaptureStats write_capture(const Scenario& scenario, const std::string& outdir,
-                           const std::vector<std::int64_t>& pcd_frames = {});
+CaptureStats write_capture(const Scenario& scenario, const std::string& outdir, const std::vector<std::int64_t>& pcd_frames = {});
 
 // One ground-truth line (no trailing newline):
 // {"frame": n, "stamp": t_s, "actors": [{"id","class","x","y","z","l","w","h","yaw","vx","vy","hits"}]}

@@ -97,8 +97,8 @@ std::string describe(const Scenario& sc, const Collision& c) {
     return "?";
   };
   char buf[200];
-  std::snprintf(buf, sizeof buf, "actors %d (%s) and %d (%s) overlap by %.2f m from t = %.2f s to %.2f s", c.a,
-                cls(c.a), c.b, cls(c.b), c.depth, c.t_first, c.t_last);
+  std::snprintf(buf, sizeof buf, "actors %d (%s) and %d (%s) overlap by %.2f m from t = %.2f s to %.2f s", c.a, cls(c.a), c.b,
+                cls(c.b), c.depth, c.t_first, c.t_last);
   return buf;
 }
 

@@ -11,10 +11,10 @@
 namespace rt::sim {
 
 struct Collision {
-  int a = 0, b = 0;        // actor ids
-  double t_first = 0.0;    // [s] first sampled time of overlap
-  double t_last = 0.0;     // [s] last one
-  double depth = 0.0;      // [m] deepest penetration of the two footprints
+  int a = 0, b = 0;      // actor ids
+  double t_first = 0.0;  // [s] first sampled time of overlap
+  double t_last = 0.0;   // [s] last one
+  double depth = 0.0;    // [m] deepest penetration of the two footprints
 };
 
 // Samples every actor's footprint (l x w at its pose) at `step_s` over the

@@ -25,28 +25,28 @@ struct SensorSpec {
   // "e1r" (120 x 90 deg directional), or an Ouster: "os1-32", "os1-64",
   // "os1-128" (45 deg vertical), "os0-32", "os0-64", "os0-128" (90 deg vertical).
   std::string preset = "e1r";
-  double window_deg = 120.0;   // [deg] Ouster presets: 120 (column window centred on +x) or 360 (every column)
-  int columns = 0;             // Ouster presets: columns a turn, 512, 1024 or 2048 (the lidar mode);
-                               // 0 = 1024 at 10 Hz, 512 at 20 Hz
-  double max_range_m = 30.0;   // [m] returns beyond are dropped (no return)
-  double min_range_m = 0.5;    // [m] returns closer are dropped
-  double frame_rate_hz = 10.0; // [Hz] 10 or 20
+  double window_deg = 120.0;    // [deg] Ouster presets: 120 (column window centred on +x) or 360 (every column)
+  int columns = 0;              // Ouster presets: columns a turn, 512, 1024 or 2048 (the lidar mode);
+                                // 0 = 1024 at 10 Hz, 512 at 20 Hz
+  double max_range_m = 30.0;    // [m] returns beyond are dropped (no return)
+  double min_range_m = 0.5;     // [m] returns closer are dropped
+  double frame_rate_hz = 10.0;  // [Hz] 10 or 20
   UdpProfile profile = UdpProfile::kRng19Rfl8Sig16Nir16;
   std::uint64_t serial = 992200000123ULL;  // 40-bit serial number in the packet header
   std::uint32_t init_id = 4242;            // 24-bit initialisation id
 };
 
 struct GroundSpec {
-  double slope_x = 0.0;  // dz/dx [m/m]
-  double slope_y = 0.0;  // dz/dy [m/m]
+  double slope_x = 0.0;        // dz/dx [m/m]
+  double slope_y = 0.0;        // dz/dy [m/m]
   double reflectivity = 12.0;  // [0..255] Ouster reflectivity units
   double height(double x, double y) const noexcept { return slope_x * x + slope_y * y; }
 };
 
 struct PoleSpec {
-  double x = 0, y = 0;     // [m] foot
-  double radius = 0.12;    // [m]
-  double height = 6.0;     // [m] above the ground at the foot
+  double x = 0, y = 0;   // [m] foot
+  double radius = 0.12;  // [m]
+  double height = 6.0;   // [m] above the ground at the foot
 };
 
 struct WallSpec {
@@ -74,15 +74,15 @@ struct Waypoint {
 struct ActorSpec {
   int id = 0;
   ObjectClass cls = ObjectClass::kCar;
-  double l = 4.5, w = 1.8, h = 1.5;   // [m]
-  double start_s = 0.0;               // [s] the actor appears at its first waypoint
-  double speed = 8.0;                 // [m/s] initial target speed
-  double yaw_deg = 0.0;               // [deg] heading of a parked actor (one waypoint)
-  double accel = 1.5;                 // [m/s^2] comfortable acceleration
-  double decel = 2.5;                 // [m/s^2] comfortable braking
-  double lateral_accel = 2.0;         // [m/s^2] limits the speed in turns
-  double turn_radius = 6.0;           // [m] corners are rounded with about this radius
-  double reflectivity = 40.0;         // [0..255]
+  double l = 4.5, w = 1.8, h = 1.5;  // [m]
+  double start_s = 0.0;              // [s] the actor appears at its first waypoint
+  double speed = 8.0;                // [m/s] initial target speed
+  double yaw_deg = 0.0;              // [deg] heading of a parked actor (one waypoint)
+  double accel = 1.5;                // [m/s^2] comfortable acceleration
+  double decel = 2.5;                // [m/s^2] comfortable braking
+  double lateral_accel = 2.0;        // [m/s^2] limits the speed in turns
+  double turn_radius = 6.0;          // [m] corners are rounded with about this radius
+  double reflectivity = 40.0;        // [0..255]
   std::vector<Waypoint> waypoints;
 };
 
@@ -104,9 +104,9 @@ struct EffectsSpec {
 
 struct Scenario {
   std::string name = "scenario";
-  std::string source;           // file it came from, for messages ("<built-in>")
+  std::string source;  // file it came from, for messages ("<built-in>")
   std::uint64_t seed = 1;
-  double duration_s = 10.0;     // [s]
+  double duration_s = 10.0;                                   // [s]
   std::int64_t start_epoch_ns = 1700000000LL * 1000000000LL;  // sensor time of scenario t = 0 [ns]
   SensorSpec sensor;
   MountingConfig mounting;

@@ -114,8 +114,9 @@ Waypoint parse_waypoint(const Reader& r, const YAML::Node& n, const std::string&
 }
 
 ActorSpec parse_actor(const Reader& r, const YAML::Node& n, const std::string& key, int index) {
-  r.only_keys(n, key, {"id", "class", "size", "start_s", "speed", "yaw_deg", "accel", "decel", "lateral_accel",
-                       "turn_radius", "reflectivity", "waypoints"});
+  r.only_keys(n, key,
+              {"id", "class", "size", "start_s", "speed", "yaw_deg", "accel", "decel", "lateral_accel", "turn_radius",
+               "reflectivity", "waypoints"});
   ActorSpec a;
   a.id = index + 1;
   if (n["id"]) {
@@ -134,7 +135,8 @@ ActorSpec parse_actor(const Reader& r, const YAML::Node& n, const std::string& k
     a.l = r.number(s[0], key + ".size[0]");
     a.w = r.number(s[1], key + ".size[1]");
     a.h = r.number(s[2], key + ".size[2]");
-    if (a.l <= 0 || a.w <= 0 || a.h <= 0 || a.l > 30 || a.w > 5 || a.h > 6) r.fail(key + ".size", "sizes must be in (0, 30] x (0, 5] x (0, 6] m");
+    if (a.l <= 0 || a.w <= 0 || a.h <= 0 || a.l > 30 || a.w > 5 || a.h > 6)
+      r.fail(key + ".size", "sizes must be in (0, 30] x (0, 5] x (0, 6] m");
   }
   r.get(n, key, "start_s", a.start_s, 0.0, 1e6);
   r.get(n, key, "speed", a.speed, 0.0, 60.0);
@@ -164,8 +166,9 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
   }
   Scenario sc;
   sc.source = source;
-  r.only_keys(root, "", {"name", "seed", "duration_s", "start_epoch_s", "sensor", "mounting", "ground", "effects",
-                         "static", "actors", "site"});
+  r.only_keys(
+      root, "",
+      {"name", "seed", "duration_s", "start_epoch_s", "sensor", "mounting", "ground", "effects", "static", "actors", "site"});
   r.get(root, "", "name", sc.name);
   r.get_u64(root, "", "seed", sc.seed);
   r.get(root, "", "duration_s", sc.duration_s, 0.1, 86400.0);
@@ -175,15 +178,17 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
     sc.start_epoch_ns = static_cast<std::int64_t>(e * 1e9);
   }
   if (const auto s = root["sensor"]) {
-    r.only_keys(s, "sensor", {"preset", "window_deg", "columns", "max_range_m", "min_range_m", "frame_rate_hz", "profile",
-                              "serial", "init_id"});
+    r.only_keys(
+        s, "sensor",
+        {"preset", "window_deg", "columns", "max_range_m", "min_range_m", "frame_rate_hz", "profile", "serial", "init_id"});
     r.get(s, "sensor", "preset", sc.sensor.preset);
     if (!is_sensor_preset(sc.sensor.preset)) r.fail("sensor.preset", "expected one of " + sensor_preset_names());
     r.get(s, "sensor", "window_deg", sc.sensor.window_deg, 120.0, 360.0);
     if (sc.sensor.window_deg != 120.0 && sc.sensor.window_deg != 360.0) r.fail("sensor.window_deg", "expected 120 or 360");
     double columns = 0;
     r.get(s, "sensor", "columns", columns, 512.0, 2048.0);
-    if (columns != 0 && columns != 512 && columns != 1024 && columns != 2048) r.fail("sensor.columns", "expected 512, 1024 or 2048");
+    if (columns != 0 && columns != 512 && columns != 1024 && columns != 2048)
+      r.fail("sensor.columns", "expected 512, 1024 or 2048");
     sc.sensor.columns = static_cast<int>(columns);
     r.get(s, "sensor", "max_range_m", sc.sensor.max_range_m, 1.0, 300.0);
     r.get(s, "sensor", "min_range_m", sc.sensor.min_range_m, 0.0, 10.0);
@@ -293,7 +298,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
     for (std::size_t i = 0; i < a.size(); ++i) {
       const auto key = "actors[" + std::to_string(i) + "]";
       sc.actors.push_back(parse_actor(r, a[i], key, static_cast<int>(i)));
-      if (!ids.insert(sc.actors.back().id).second) r.fail(key + ".id", "duplicate actor id " + std::to_string(sc.actors.back().id));
+      if (!ids.insert(sc.actors.back().id).second)
+        r.fail(key + ".id", "duplicate actor id " + std::to_string(sc.actors.back().id));
     }
   }
   const auto collisions = find_collisions(sc);

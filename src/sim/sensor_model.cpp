@@ -27,7 +27,7 @@ struct OusterPreset {
   const char* name;
   const char* prod_line;
   int beams;
-  double vertical_fov_deg;   // uniform beams from +fov/2 down to -fov/2
+  double vertical_fov_deg;  // uniform beams from +fov/2 down to -fov/2
   double origin_to_beam_mm;
 };
 constexpr std::array<OusterPreset, 6> kOusterPresets{{
@@ -97,13 +97,15 @@ SensorModel make_sensor_model(const SensorSpec& spec) {
       m.altitude_deg.push_back(half - o->vertical_fov_deg * b / (m.pixels_per_column - 1));
       m.azimuth_deg.push_back(kAz[static_cast<std::size_t>(b % 4)]);
       // Destagger shift: the column offset of the beam's azimuth relative to the smallest one.
-      m.pixel_shift_by_row.push_back(static_cast<int>(std::lround((kAz[static_cast<std::size_t>(b % 4)] - kAz[3]) * m.columns_per_frame / 360.0)));
+      m.pixel_shift_by_row.push_back(
+          static_cast<int>(std::lround((kAz[static_cast<std::size_t>(b % 4)] - kAz[3]) * m.columns_per_frame / 360.0)));
     }
   } else if (spec.preset == "e1r") {
     // RoboSense E1R class: 120 x 90 deg, about 26k points a frame. Expressed as
     // an Ouster stream: 128 beams from +45 to -45 deg, 624 columns a turn of which
     // the 120 deg window holds 209 (26,752 pixels), no azimuth stagger.
-    if (spec.window_deg != 120.0) throw std::runtime_error("sensor preset e1r: a 120 deg directional sensor (window_deg 120 only)");
+    if (spec.window_deg != 120.0)
+      throw std::runtime_error("sensor preset e1r: a 120 deg directional sensor (window_deg 120 only)");
     if (spec.columns != 0) throw std::runtime_error("sensor preset e1r: its columns are fixed (no columns key)");
     m.prod_line = "E1R-SIM";
     m.pixels_per_column = 128;
@@ -165,14 +167,9 @@ std::string metadata_json(const SensorModel& m) {
   const std::string profile = m.profile == UdpProfile::kLegacy ? "LEGACY" : "RNG19_RFL8_SIG16_NIR16";
   json j;
   j["sensor_info"] = {
-      {"build_date", "2024-01-01T00:00:00Z"},
-      {"build_rev", "v2.5.3"},
-      {"image_rev", "roadside-sim"},
-      {"initialization_id", m.init_id},
-      {"prod_line", m.prod_line},
-      {"prod_pn", "840-000000-SIM"},
-      {"prod_sn", std::to_string(m.serial)},
-      {"status", "RUNNING"},
+      {"build_date", "2024-01-01T00:00:00Z"}, {"build_rev", "v2.5.3"},    {"image_rev", "roadside-sim"},
+      {"initialization_id", m.init_id},       {"prod_line", m.prod_line}, {"prod_pn", "840-000000-SIM"},
+      {"prod_sn", std::to_string(m.serial)},  {"status", "RUNNING"},
   };
   json beam_to_lidar = json::array({1, 0, 0, m.origin_to_beam_mm, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1});
   j["beam_intrinsics"] = {

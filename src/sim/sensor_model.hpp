@@ -28,13 +28,13 @@ namespace rt::sim {
 
 struct SensorModel {
   std::string preset;
-  std::string prod_line;          // "OS-1-128", "OS-0-32", ... or "E1R-SIM"
-  std::string lidar_mode;         // "1024x10"
+  std::string prod_line;   // "OS-1-128", "OS-0-32", ... or "E1R-SIM"
+  std::string lidar_mode;  // "1024x10"
   int columns_per_frame = 1024;
   int columns_per_packet = 16;
   int pixels_per_column = 128;
-  int window_first = 341;         // first measurement id of the column window (inclusive)
-  int window_last = 682;          // last (inclusive); no wrap-around (360 deg: 0 to columns_per_frame - 1)
+  int window_first = 341;            // first measurement id of the column window (inclusive)
+  int window_last = 682;             // last (inclusive); no wrap-around (360 deg: 0 to columns_per_frame - 1)
   std::vector<double> altitude_deg;  // per beam, top beam first
   std::vector<double> azimuth_deg;   // per beam offset
   std::vector<int> pixel_shift_by_row;

@@ -22,8 +22,7 @@ std::int64_t realtime_ns() noexcept {
 
 class SimulatedPacketStream final : public PacketStream {
  public:
-  SimulatedPacketStream(sim::Scenario sc, bool realtime, bool loop)
-      : sim_(std::move(sc)), realtime_(realtime), loop_(loop) {
+  SimulatedPacketStream(sim::Scenario sc, bool realtime, bool loop) : sim_(std::move(sc)), realtime_(realtime), loop_(loop) {
     port_ = static_cast<std::uint16_t>(sim_.sensor().udp_port_lidar);
   }
 

@@ -28,9 +28,9 @@ enum class Kind : std::uint8_t { kActor, kPole, kWall, kTrunk, kCrown };
 
 struct Candidate {
   Kind kind;
-  int index;          // into the scenario's list of that kind
-  int m_lo, m_hi;     // measurement ids that may see it
-  int b_lo, b_hi;     // beams that may see it
+  int index;       // into the scenario's list of that kind
+  int m_lo, m_hi;  // measurement ids that may see it
+  int b_lo, b_hi;  // beams that may see it
 };
 
 // Per-column geometry of one candidate.
@@ -38,9 +38,9 @@ struct Shape {
   Kind kind;
   int index;
   int b_lo, b_hi;
-  Vec3 c;             // centre (box, sphere) or foot (cylinder)
+  Vec3 c;  // centre (box, sphere) or foot (cylinder)
   double yaw;
-  double a, b, h;     // half sizes (box) | radius, z0, z1 (cylinder) | radius (sphere)
+  double a, b, h;  // half sizes (box) | radius, z0, z1 (cylinder) | radius (sphere)
   double reflectivity;
 };
 
@@ -52,7 +52,8 @@ std::array<double, 9> mat_mul(const std::array<double, 9>& a, const std::array<d
   std::array<double, 9> c{};
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
-      for (int k = 0; k < 3; ++k) c[static_cast<std::size_t>(i * 3 + j)] += a[static_cast<std::size_t>(i * 3 + k)] * b[static_cast<std::size_t>(k * 3 + j)];
+      for (int k = 0; k < 3; ++k)
+        c[static_cast<std::size_t>(i * 3 + j)] += a[static_cast<std::size_t>(i * 3 + k)] * b[static_cast<std::size_t>(k * 3 + j)];
   return c;
 }
 }  // namespace
@@ -60,15 +61,15 @@ std::array<double, 9> mat_mul(const std::array<double, 9>& a, const std::array<d
 struct Simulator::Impl {
   Scenario sc;
   SensorModel sm;
-  RigidTransform mount;       // sensor -> base (core/mounting.hpp)
+  RigidTransform mount;  // sensor -> base (core/mounting.hpp)
   RigidTransform base_to_lidar;
   std::vector<Trajectory> traj;
-  std::vector<Vec3> dir_s;    // [window column * P + beam], sensor frame, unit
-  std::vector<Vec3> origin_s; // [window column], sensor frame [m]
-  std::vector<double> altitude;  // [rad] per beam
-  double max_beam_az = 0;     // [rad]
+  std::vector<Vec3> dir_s;                 // [window column * P + beam], sensor frame, unit
+  std::vector<Vec3> origin_s;              // [window column], sensor frame [m]
+  std::vector<double> altitude;            // [rad] per beam
+  double max_beam_az = 0;                  // [rad]
   double shake_pitch = 0, shake_roll = 0;  // amplitudes [rad]
-  double margin = 0;          // [rad] culling margin
+  double margin = 0;                       // [rad] culling margin
   std::vector<Candidate> statics, cands;
   std::vector<Shape> shapes;
   std::vector<int> truth_of_actor;
@@ -80,7 +81,8 @@ struct Simulator::Impl {
     // lidar -> sensor (mm -> m), then sensor -> base; invert for the culling frame.
     RigidTransform l2s;
     for (int i = 0; i < 3; ++i) {
-      for (int j = 0; j < 3; ++j) l2s.r[static_cast<std::size_t>(i * 3 + j)] = sm.lidar_to_sensor[static_cast<std::size_t>(i * 4 + j)];
+      for (int j = 0; j < 3; ++j)
+        l2s.r[static_cast<std::size_t>(i * 3 + j)] = sm.lidar_to_sensor[static_cast<std::size_t>(i * 4 + j)];
       l2s.t[static_cast<std::size_t>(i)] = sm.lidar_to_sensor[static_cast<std::size_t>(i * 4 + 3)] * 1e-3;
     }
     RigidTransform l2b;
@@ -244,8 +246,8 @@ struct Simulator::Impl {
 
   Shape actor_shape(const Candidate& c, const ActorPose& p) const noexcept {
     const auto& a = sc.actors[static_cast<std::size_t>(c.index)];
-    Shape s{Kind::kActor, c.index, c.b_lo, c.b_hi, {p.x, p.y, sc.ground.height(p.x, p.y) + a.h / 2}, p.yaw,
-            a.l / 2, a.w / 2, a.h / 2, a.reflectivity};
+    Shape s{Kind::kActor, c.index, c.b_lo,  c.b_hi,  {p.x, p.y, sc.ground.height(p.x, p.y) + a.h / 2},
+            p.yaw,        a.l / 2, a.w / 2, a.h / 2, a.reflectivity};
     return s;
   }
 
@@ -326,7 +328,8 @@ struct Simulator::Impl {
       for (const auto& c : cands) {
         if (m < c.m_lo || m > c.m_hi) continue;
         if (c.kind == Kind::kActor) {
-          const ActorPose p = rolling ? traj[static_cast<std::size_t>(c.index)].at(t_col) : stamp_pose[static_cast<std::size_t>(c.index)];
+          const ActorPose p =
+              rolling ? traj[static_cast<std::size_t>(c.index)].at(t_col) : stamp_pose[static_cast<std::size_t>(c.index)];
           if (!p.active) continue;
           shapes.push_back(actor_shape(c, p));
         } else {
@@ -389,9 +392,7 @@ Simulator::Simulator(Scenario scenario) : impl_(std::make_unique<Impl>(std::move
 Simulator::~Simulator() = default;
 const Scenario& Simulator::scenario() const noexcept { return impl_->sc; }
 const SensorModel& Simulator::sensor() const noexcept { return impl_->sm; }
-std::int64_t Simulator::frames_per_run() const noexcept {
-  return impl_->frames_per_run();
-}
+std::int64_t Simulator::frames_per_run() const noexcept { return impl_->frames_per_run(); }
 void Simulator::set_start_epoch_ns(std::int64_t ns) noexcept { impl_->sc.start_epoch_ns = ns; }
 void Simulator::set_keep_points(bool keep) noexcept { impl_->keep_points = keep; }
 void Simulator::render(std::int64_t k, FrameRender& out) noexcept { impl_->render(k, out); }

@@ -36,18 +36,18 @@ inline constexpr std::int32_t kHitGround = -2;
 inline constexpr std::int32_t kHitStatic = -3;
 
 struct FrameRender {
-  std::int64_t frame_index = 0;       // global frame counter
-  std::uint16_t frame_id = 0;         // the packets' 16-bit frame id
-  std::int64_t rotation_start_ns = 0; // sensor time of measurement id 0 [ns]
-  std::int64_t stamp_ns = 0;          // sensor time of the first window column [ns]
+  std::int64_t frame_index = 0;        // global frame counter
+  std::uint16_t frame_id = 0;          // the packets' 16-bit frame id
+  std::int64_t rotation_start_ns = 0;  // sensor time of measurement id 0 [ns]
+  std::int64_t stamp_ns = 0;           // sensor time of the first window column [ns]
   // Per pixel, index = window column * pixels_per_column + beam.
-  std::vector<std::uint32_t> range_mm;     // 0 = no return
+  std::vector<std::uint32_t> range_mm;  // 0 = no return
   std::vector<std::uint8_t> reflectivity;
   std::vector<std::uint16_t> signal;
   std::vector<std::uint16_t> nir;
-  std::vector<std::int32_t> hit;           // actor index into Scenario::actors, or kHit*
-  std::vector<double> point_base;          // xyz of each return in the base frame [m] (when kept)
-  std::vector<ActorTruth> truth;           // active actors at stamp_ns
+  std::vector<std::int32_t> hit;   // actor index into Scenario::actors, or kHit*
+  std::vector<double> point_base;  // xyz of each return in the base frame [m] (when kept)
+  std::vector<ActorTruth> truth;   // active actors at stamp_ns
 };
 
 class Simulator {

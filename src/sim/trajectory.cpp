@@ -79,7 +79,8 @@ Trajectory::Trajectory(const ActorSpec& spec) {
   }
   // 2. Arc length of the dense polyline, resampled at ds_.
   std::vector<double> sd(dense.size(), 0.0);
-  for (std::size_t i = 1; i < dense.size(); ++i) sd[i] = sd[i - 1] + std::hypot(dense[i].x - dense[i - 1].x, dense[i].y - dense[i - 1].y);
+  for (std::size_t i = 1; i < dense.size(); ++i)
+    sd[i] = sd[i - 1] + std::hypot(dense[i].x - dense[i - 1].x, dense[i].y - dense[i - 1].y);
   const double total = sd.back();
   const auto n = static_cast<std::size_t>(std::ceil(total / ds_)) + 1;
   px_.resize(n);
@@ -118,7 +119,8 @@ Trajectory::Trajectory(const ActorSpec& spec) {
         if (k > 1e-4) vlim[i] = std::min(vlim[i], std::sqrt(spec.lateral_accel / k));
       }
     }
-    for (std::size_t i = n - 1; i-- > 0;) vlim[i] = std::min(vlim[i], std::sqrt(vlim[i + 1] * vlim[i + 1] + 2 * spec.decel * ds_));
+    for (std::size_t i = n - 1; i-- > 0;)
+      vlim[i] = std::min(vlim[i], std::sqrt(vlim[i + 1] * vlim[i + 1] + 2 * spec.decel * ds_));
     for (std::size_t i = 1; i < wp.size(); ++i) {
       if (wp[i].stop_s > 0.0) {
         stop_s_at.push_back(sd[wp_dense[i]]);

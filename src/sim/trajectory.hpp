@@ -11,11 +11,11 @@
 namespace rt::sim {
 
 struct ActorPose {
-  bool active = false;   // false before start_s and after the path's end
-  double x = 0, y = 0;   // [m] box centre on the ground plane (z from the ground)
-  double yaw = 0;        // [rad] heading, CCW from +x
-  double vx = 0, vy = 0; // [m/s]
-  double yaw_rate = 0;   // [rad/s]
+  bool active = false;    // false before start_s and after the path's end
+  double x = 0, y = 0;    // [m] box centre on the ground plane (z from the ground)
+  double yaw = 0;         // [rad] heading, CCW from +x
+  double vx = 0, vy = 0;  // [m/s]
+  double yaw_rate = 0;    // [rad/s]
 };
 
 class Trajectory {

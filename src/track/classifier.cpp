@@ -32,8 +32,7 @@ ClassVector classify_dimension(const TrackingConfig& cfg, int dim, double d, dou
     const double mu = dim == 0 ? c.length_mean : (dim == 1 ? c.width_mean : c.height_mean);
     const double sd = dim == 0 ? c.length_std : (dim == 1 ? c.width_std : c.height_std);
     const double var = sd * sd + d_std * d_std;
-    p[static_cast<std::size_t>(j)] =
-        lower_bound ? 0.5 * std::erfc((d - mu) / std::sqrt(2.0 * var)) : normal_pdf(d, mu, var);
+    p[static_cast<std::size_t>(j)] = lower_bound ? 0.5 * std::erfc((d - mu) / std::sqrt(2.0 * var)) : normal_pdf(d, mu, var);
   }
   // Other: uniform over [0, d_max] of that dimension (its density, or P(D >= d)).
   const double d_max = cfg.dim_max[static_cast<std::size_t>(dim)] > 0.0 ? cfg.dim_max[static_cast<std::size_t>(dim)] : 1.0;
@@ -42,8 +41,8 @@ ClassVector classify_dimension(const TrackingConfig& cfg, int dim, double d, dou
   return p;
 }
 
-ClassVector classify(const TrackingConfig& cfg, double l, double l_std, double w, double w_std,
-                     double speed, double h, double h_std, bool length_hidden, bool min_speed_applies) noexcept {
+ClassVector classify(const TrackingConfig& cfg, double l, double l_std, double w, double w_std, double speed, double h,
+                     double h_std, bool length_hidden, bool min_speed_applies) noexcept {
   const ClassVector pl = classify_dimension(cfg, 0, l, l_std, length_hidden);
   const ClassVector pw = classify_dimension(cfg, 1, w, w_std);
   ClassVector c{};
@@ -57,7 +56,8 @@ ClassVector classify(const TrackingConfig& cfg, double l, double l_std, double w
       const double vmax = cfg.class_priors[static_cast<std::size_t>(j)].max_speed;
       c[static_cast<std::size_t>(j)] *= 1.0 / (1.0 + std::exp((speed - vmax) / 0.5));  // 0.5 m/s soft edge
       const double vmin = cfg.class_priors[static_cast<std::size_t>(j)].min_speed;
-      if (length_hidden && min_speed_applies && vmin > 0.0) c[static_cast<std::size_t>(j)] *= 1.0 / (1.0 + std::exp((vmin - speed) / 0.5));
+      if (length_hidden && min_speed_applies && vmin > 0.0)
+        c[static_cast<std::size_t>(j)] *= 1.0 / (1.0 + std::exp((vmin - speed) / 0.5));
     }
   }
   normalise(c);

@@ -18,17 +18,15 @@ using ClassVector = std::array<double, kNumClasses>;
 
 // The posterior over classes for one dimension (0 = length, 1 = width, 2 = height), uniform class priors.
 // lower_bound: d is only a lower bound of the dimension; the likelihood is P(D >= d).
-ClassVector classify_dimension(const TrackingConfig& cfg, int dim, double d, double d_std,
-                               bool lower_bound = false) noexcept;
+ClassVector classify_dimension(const TrackingConfig& cfg, int dim, double d, double d_std, bool lower_bound = false) noexcept;
 
 // The instantaneous class vector from the estimated l and w (and speed [m/s],
 // and height h [m]; < 0 to ignore either). length_hidden: l is a lower bound
 // (only the front or back is seen, or the view cut it). min_speed_applies
 // (with length_hidden): the classes' min_speed applies, because the track
 // moves along the line of sight (TrackingConfig::hidden_length_speed).
-ClassVector classify(const TrackingConfig& cfg, double l, double l_std, double w, double w_std,
-                     double speed, double h = -1.0, double h_std = 0.0, bool length_hidden = false,
-                     bool min_speed_applies = true) noexcept;
+ClassVector classify(const TrackingConfig& cfg, double l, double l_std, double w, double w_std, double speed, double h = -1.0,
+                     double h_std = 0.0, bool length_hidden = false, bool min_speed_applies = true) noexcept;
 
 // Temporal smoothing of the class vector: c_s <- β c_s + (1 - β) c.
 void smooth_classes(ClassVector& smoothed, const ClassVector& instant, double beta) noexcept;

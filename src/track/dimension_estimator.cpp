@@ -10,7 +10,7 @@ double inverse_sensor_model(double d_j, double d_meas, double sigma, double p_ma
   constexpr double kRef = 0.5;
   const double s = 1.0 / (1.0 + std::exp(-(d_j - d_meas) / std::max(sigma, 1e-6)));
   if (d_j <= d_meas) return p_max - 2.0 * (p_max - kRef) * s;  // P_max far below, 0.5 at d̃
-  return 2.0 * kRef - p_min - 2.0 * (kRef - p_min) * s;          // 0.5 at d̃, P_min far above
+  return 2.0 * kRef - p_min - 2.0 * (kRef - p_min) * s;        // 0.5 at d̃, P_min far above
 }
 
 void DimensionGrid::reset(const DimensionModel& m) noexcept {

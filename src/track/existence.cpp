@@ -52,10 +52,14 @@ ExistenceFactors existence(const TrackingConfig& cfg, std::size_t age_frames, co
   const double rate = static_cast<double>(assoc) / static_cast<double>(window);
   out.f[1] = rate * rate;
   const auto measured = [](const HistorySample& s) { return s.associated; };
-  out.f[2] = stability(h, n, cfg.t_aspect, [](const HistorySample& s) { return s.aspect; }, measured);
-  out.f[3] = stability(h, n, cfg.t_volume, [](const HistorySample& s) { return s.volume; }, measured);
-  out.f[4] = stability(h, n, cfg.t_velocity, [](const HistorySample& s) { return std::hypot(s.vx, s.vy); }, measured);
-  out.f[5] = stability(h, n, cfg.t_yaw_rate, [](const HistorySample& s) { return s.yaw_rate; }, measured);
+  out.f[2] = stability(
+      h, n, cfg.t_aspect, [](const HistorySample& s) { return s.aspect; }, measured);
+  out.f[3] = stability(
+      h, n, cfg.t_volume, [](const HistorySample& s) { return s.volume; }, measured);
+  out.f[4] = stability(
+      h, n, cfg.t_velocity, [](const HistorySample& s) { return std::hypot(s.vx, s.vy); }, measured);
+  out.f[5] = stability(
+      h, n, cfg.t_yaw_rate, [](const HistorySample& s) { return s.yaw_rate; }, measured);
   double p = 0.0, wsum = 0.0;
   for (std::size_t k = 0; k < 6; ++k) {
     out.f[k] = std::clamp(out.f[k], 0.0, 1.0);

@@ -14,19 +14,22 @@ namespace rt {
 
 // One frame of a track's history.
 struct HistorySample {
-  double t = 0.0;        // [s] since the tracker's first frame
+  double t = 0.0;  // [s] since the tracker's first frame
   bool associated = false;
-  double aspect = 0.0;   // l / w of the measured box (when associated)
-  double volume = 0.0;   // [m^3] of the measured box (when associated)
+  double aspect = 0.0;        // l / w of the measured box (when associated)
+  double volume = 0.0;        // [m^3] of the measured box (when associated)
   double vx = 0.0, vy = 0.0;  // [m/s]
-  double yaw_rate = 0.0; // [rad/s]
+  double yaw_rate = 0.0;      // [rad/s]
 };
 
 // A fixed-capacity ring of the newest samples.
 class TrackHistory {
  public:
   static constexpr std::size_t kCapacity = 64;
-  void clear() noexcept { size_ = 0; head_ = 0; }
+  void clear() noexcept {
+    size_ = 0;
+    head_ = 0;
+  }
   void push(const HistorySample& s) noexcept;
   std::size_t size() const noexcept { return size_; }
   // i = 0 is the newest sample.

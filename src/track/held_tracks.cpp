@@ -23,8 +23,8 @@ bool same_mounting(const MountingConfig& m, double h, double r, double p, double
 
 std::string held_tracks_path(const std::string& dir) { return dir + "/held_tracks.txt"; }
 
-bool save_held_tracks(const std::string& dir, const MountingConfig& mounting,
-                      const std::vector<Tracker::HeldTrack>& held, std::string& error) {
+bool save_held_tracks(const std::string& dir, const MountingConfig& mounting, const std::vector<Tracker::HeldTrack>& held,
+                      std::string& error) {
   const std::string path = held_tracks_path(dir);
   const std::string tmp = path + ".tmp";
   std::FILE* f = std::fopen(tmp.c_str(), "w");
@@ -32,8 +32,8 @@ bool save_held_tracks(const std::string& dir, const MountingConfig& mounting,
     error = tmp + ": " + std::strerror(errno);
     return false;
   }
-  bool ok = std::fprintf(f, "%s\nmounting %.9g %.9g %.9g %.9g\n", kHeader, mounting.height, mounting.roll_deg,
-                         mounting.pitch_deg, mounting.yaw_deg) > 0;
+  bool ok = std::fprintf(f, "%s\nmounting %.9g %.9g %.9g %.9g\n", kHeader, mounting.height, mounting.roll_deg, mounting.pitch_deg,
+                         mounting.yaw_deg) > 0;
   for (const Tracker::HeldTrack& h : held) {
     ok = ok && std::fprintf(f, "%.4f %.4f %.6f %.3f %.3f %.3f", h.x, h.y, h.yaw, h.l, h.w, h.h) > 0;
     for (double p : h.cls) ok = ok && std::fprintf(f, " %.6f", p) > 0;

@@ -18,8 +18,8 @@ namespace rt {
 
 std::string held_tracks_path(const std::string& dir);
 // Written to a temporary file, then renamed. False, with `error` set, on failure.
-bool save_held_tracks(const std::string& dir, const MountingConfig& mounting,
-                      const std::vector<Tracker::HeldTrack>& held, std::string& error);
+bool save_held_tracks(const std::string& dir, const MountingConfig& mounting, const std::vector<Tracker::HeldTrack>& held,
+                      std::string& error);
 // False when absent (`message` empty) or discarded (`message` says why).
 bool load_held_tracks(const std::string& dir, const MountingConfig& mounting, std::vector<Tracker::HeldTrack>& held,
                       std::string& message);

@@ -14,8 +14,7 @@ class HungarianSolver {
   // cost: rows x cols, row-major. Fills row_to_col (size rows, -1 = unassigned)
   // with a minimum-cost assignment of min(rows, cols) pairs. Returns false if
   // the problem exceeds the reserved size (nothing assigned).
-  bool solve(const std::vector<double>& cost, std::size_t rows, std::size_t cols,
-             std::vector<int>& row_to_col) noexcept;
+  bool solve(const std::vector<double>& cost, std::size_t rows, std::size_t cols, std::vector<int>& row_to_col) noexcept;
 
  private:
   std::vector<double> a_;  // (n+1) x (m+1), 1-based, rows <= cols

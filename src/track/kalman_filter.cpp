@@ -30,8 +30,7 @@ void kf_predict(State6& x, Cov6& P, double dt, const Eigen::Vector3d& u, const M
 
 namespace {
 // The update for the first M rows of z = (px, py, θ) (M = 2: position only).
-template <int M>
-double update_rows(State6& x, Cov6& P, const Eigen::Vector3d& z, double r_pos, double r_yaw) noexcept {
+template <int M> double update_rows(State6& x, Cov6& P, const Eigen::Vector3d& z, double r_pos, double r_yaw) noexcept {
   Eigen::Matrix<double, M, 6> H = Eigen::Matrix<double, M, 6>::Zero();
   Eigen::Matrix<double, M, M> R = Eigen::Matrix<double, M, M>::Zero();
   H(0, 0) = 1.0;

@@ -14,9 +14,9 @@ using State6 = Eigen::Matrix<double, 6, 1>;
 using Cov6 = Eigen::Matrix<double, 6, 6>;
 
 struct MotionNoise {
-  double q_ax = 4.0;      // [m^2/s^4]
-  double q_ay = 4.0;      // [m^2/s^4]
-  double q_yaw_acc = 1.0; // [rad^2/s^4]
+  double q_ax = 4.0;       // [m^2/s^4]
+  double q_ay = 4.0;       // [m^2/s^4]
+  double q_yaw_acc = 1.0;  // [rad^2/s^4]
 };
 
 // Predicts (x, P) by dt [s] >= 0 with input u (ax, ay [m/s^2], ω̇ [rad/s^2]).

@@ -22,23 +22,36 @@ namespace rt {
 
 struct LearnedLanesConfig {
   bool enabled = false;
-  double cell = 2.0;        // [m] side of a grid cell (about half a lane)
-  double extent = 60.0;     // [m] the grid covers |x|, |y| <= extent around the pole's foot
-  int min_votes = 3;        // [passages] a cell needs this many tracks through it
-  double min_share = 0.8;   // [1] length of the mean unit vector of its votes (1 = all alike)
-  double min_speed = 2.0;   // [m/s] only tracks moving faster vote
-  std::string file;         // learned directions saved here and reloaded at start ("" = not saved)
+  double cell = 2.0;            // [m] side of a grid cell (about half a lane)
+  double extent = 60.0;         // [m] the grid covers |x|, |y| <= extent around the pole's foot
+  int min_votes = 3;            // [passages] a cell needs this many tracks through it
+  double min_share = 0.8;       // [1] length of the mean unit vector of its votes (1 = all alike)
+  double min_speed = 2.0;       // [m/s] only tracks moving faster vote
+  std::string file;             // learned directions saved here and reloaded at start ("" = not saved)
   double save_period_s = 60.0;  // [s] saved this often and at shutdown
 
   template <class V> void visit(V& v) {
-    v.field("enabled", enabled, {.doc = "learn the directions of travel from confirmed moving tracks and use them where no lane is configured"});
+    v.field("enabled", enabled,
+            {.doc = "learn the directions of travel from confirmed moving tracks and use them where no lane is configured"});
     v.field("cell", cell, {.unit = "m", .min = 0.25, .max = 20.0, .doc = "side of a cell of the learning grid"});
-    v.field("extent", extent, {.unit = "m", .min = 1.0, .max = 500.0, .doc = "the grid covers |x| and |y| up to this around the pole's foot"});
-    v.field("min_votes", min_votes, {.unit = "passages", .min = 1, .max = 100000, .doc = "a cell's direction is learned after this many tracks passed through it", .live = true});
-    v.field("min_share", min_share, {.min = 0.0, .max = 1.0, .doc = "the votes must agree: length of their mean unit vector at least this", .live = true});
-    v.field("min_speed", min_speed, {.unit = "m/s", .min = 0.0, .max = 50.0, .doc = "only tracks moving faster than this vote", .live = true});
-    v.field("file", file, {.doc = "the learned directions are saved here as a tracking.lanes fragment and reloaded at start (empty: not saved)"});
-    v.field("save_period_s", save_period_s, {.unit = "s", .min = 0.0, .max = 86400.0, .doc = "saved this often and at shutdown (0: at shutdown only)", .live = true});
+    v.field("extent", extent,
+            {.unit = "m", .min = 1.0, .max = 500.0, .doc = "the grid covers |x| and |y| up to this around the pole's foot"});
+    v.field("min_votes", min_votes,
+            {.unit = "passages",
+             .min = 1,
+             .max = 100000,
+             .doc = "a cell's direction is learned after this many tracks passed through it",
+             .live = true});
+    v.field("min_share", min_share,
+            {.min = 0.0, .max = 1.0, .doc = "the votes must agree: length of their mean unit vector at least this", .live = true});
+    v.field("min_speed", min_speed,
+            {.unit = "m/s", .min = 0.0, .max = 50.0, .doc = "only tracks moving faster than this vote", .live = true});
+    v.field(
+        "file", file,
+        {.doc = "the learned directions are saved here as a tracking.lanes fragment and reloaded at start (empty: not saved)"});
+    v.field(
+        "save_period_s", save_period_s,
+        {.unit = "s", .min = 0.0, .max = 86400.0, .doc = "saved this often and at shutdown (0: at shutdown only)", .live = true});
   }
 };
 

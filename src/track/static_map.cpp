@@ -47,8 +47,7 @@ double distance_to_polygon(const std::vector<std::array<double, 2>>& poly, doubl
   return best;
 }
 
-const Lane* lane_along(const std::vector<Lane>& lanes, double x, double y, double axis, double reach,
-                       double tolerance) noexcept {
+const Lane* lane_along(const std::vector<Lane>& lanes, double x, double y, double axis, double reach, double tolerance) noexcept {
   constexpr double kDeg = 3.14159265358979323846 / 180.0;
   const Lane* best = nullptr;
   double best_d = reach;

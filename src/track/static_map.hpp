@@ -27,8 +27,7 @@ double distance_to_polygon(const std::vector<std::array<double, 2>>& poly, doubl
 
 // The nearest lane within `reach` of p whose direction of travel runs along
 // `axis` [rad] (modulo 180°, within `tolerance` [rad]), or nullptr.
-const Lane* lane_along(const std::vector<Lane>& lanes, double x, double y, double axis, double reach,
-                       double tolerance) noexcept;
+const Lane* lane_along(const std::vector<Lane>& lanes, double x, double y, double axis, double reach, double tolerance) noexcept;
 
 // t_delete(p) [s] for a zone.
 double delete_time(const TrackingConfig& cfg, MapZone zone) noexcept;

@@ -47,8 +47,7 @@ EndShift shift_toward_prediction(double px, double py, const Box2& b, double ux,
 }
 }  // namespace
 
-Tracker::Tracker(const DetectionConfig& detection, const TrackingConfig& tracking, std::size_t max_points,
-                 const ViewLimits& view)
+Tracker::Tracker(const DetectionConfig& detection, const TrackingConfig& tracking, std::size_t max_points, const ViewLimits& view)
     : detection_(detection),
       tracking_(tracking),
       view_(view),
@@ -210,14 +209,14 @@ Tracker::Measurement Tracker::measure(const Track& t, const Detection& d) const 
   const bool moving = !standing(t);
   bool with_yaw = true;
   double r_yaw = tracking_.r_yaw_deg * kDeg;
-  double yaw_meas = 0.0;  // set by either branch below
+  double yaw_meas = 0.0;                  // set by either branch below
   std::array<bool, 2> cut{false, false};  // l and w axis: an end cut by the edge of the view
-  bool merged = false;                     // the length has a neighbour merged in (seen_l keeps it out)
-  double grow_x = 0.0, grow_y = 0.0;       // [m] growth of a cut box into its cut side
+  bool merged = false;                    // the length has a neighbour merged in (seen_l keeps it out)
+  double grow_x = 0.0, grow_y = 0.0;      // [m] growth of a cut box into its cut side
   if (d.cylinder) {
     // A cylinder carries no heading; a moving one takes it from the velocity.
-    with_yaw = speed > tracking_.cylinder_heading_speed &&
-               t.assoc_frames >= static_cast<std::uint32_t>(tracking_.heading_align_frames);
+    with_yaw =
+        speed > tracking_.cylinder_heading_speed && t.assoc_frames >= static_cast<std::uint32_t>(tracking_.heading_align_frames);
     yaw_meas = std::atan2(t.x(3), t.x(2));
     r_yaw = tracking_.r_yaw_velocity_deg * kDeg;
   } else {
@@ -302,7 +301,7 @@ Tracker::Measurement Tracker::measure(const Track& t, const Detection& d) const 
       // still biased towards d_max by its uninformed prior).
       const double l_est = t.dims[0].stddev() < settled ? t.dims[0].mean() : 0.0;
       const double w_est = t.dims[1].stddev() < settled ? t.dims[1].mean() : 0.0;
-      const double along = b.x * c + b.y * s;    // the sensor is at the origin
+      const double along = b.x * c + b.y * s;  // the sensor is at the origin
       const double across = -b.x * s + b.y * c;
       if (l_est > b.l) {
         double g = 0.5 * (l_est - b.l) * (along >= 0.0 ? 1.0 : -1.0);
@@ -402,8 +401,7 @@ double Tracker::evidence_of(double l, double w, double h, std::uint32_t num_poin
 }
 
 void Tracker::confirm(Track& t) const noexcept {
-  if (t.existence >= tracking_.confirm_existence &&
-      t.assoc_frames >= static_cast<std::uint32_t>(tracking_.publish_min_associations))
+  if (t.existence >= tracking_.confirm_existence && t.assoc_frames >= static_cast<std::uint32_t>(tracking_.publish_min_associations))
     t.confirmed = true;
 }
 
@@ -428,8 +426,8 @@ void Tracker::align_heading(Track& t, bool cylinder, TrackerStats& stats) const 
   // velocity backwards for a few frames (walkers and riders follow at once).
   const ObjectClass cls = argmax_class(t.cls_smoothed);
   const bool vehicle = cls == ObjectClass::kCar || cls == ObjectClass::kTruck;
-  if (k == 2 && vehicle && t.heading_from_motion &&
-      ++t.reversed_frames < static_cast<std::uint32_t>(tracking_.heading_align_frames)) return;
+  if (k == 2 && vehicle && t.heading_from_motion && ++t.reversed_frames < static_cast<std::uint32_t>(tracking_.heading_align_frames))
+    return;
   t.reversed_frames = 0;
   t.heading_from_motion = true;
   if (k == 0) return;
@@ -445,7 +443,8 @@ void Tracker::align_heading(Track& t, bool cylinder, TrackerStats& stats) const 
     // may still be the width.
     const bool known = t.dims[0].stddev() < tracking_.dim_settled_std && t.dims[0].mean() > tracking_.heading_known_length &&
                        ratio >= tracking_.heading_square_ratio;
-    const bool young = !known && t.assoc_frames < static_cast<std::uint32_t>(tracking_.heading_align_frames + tracking_.heading_young_frames);
+    const bool young =
+        !known && t.assoc_frames < static_cast<std::uint32_t>(tracking_.heading_align_frames + tracking_.heading_young_frames);
     const bool square = ratio > 1.0 / tracking_.heading_square_ratio && ratio < tracking_.heading_square_ratio;
     if (!young && !square && !cylinder) return;
   }
@@ -481,8 +480,7 @@ void Tracker::orient_unmoved(Track& t, bool cylinder, TrackerStats& stats) const
   // and forth. A cylinder has no heading of its own: in a lane it takes the
   // lane's, elsewhere it keeps the paper's 0°.
   double ref = 0.0;
-  const bool known = travel_direction(t.x(0), t.x(1), ref) ||
-                     (!cylinder && travel_direction_along(t.x(0), t.x(1), t.x(4), ref));
+  const bool known = travel_direction(t.x(0), t.x(1), ref) || (!cylinder && travel_direction_along(t.x(0), t.x(1), t.x(4), ref));
   if (!known) return;
   if (cylinder) {
     t.x(4) = wrap_angle(ref);
@@ -556,15 +554,15 @@ void Tracker::refresh(Track& t, double now) noexcept {
     return tracking_.hidden_length_angle_deg > 0.0 && range > 1e-6 &&
            std::abs(t.x(0) * dx + t.x(1) * dy) / range >= std::cos(tracking_.hidden_length_angle_deg * kDeg);
   };
-  const bool moving_along = speed_known && speed > 0.0 && speed >= tracking_.hidden_length_speed &&
-                            along_line_of_sight(t.x(2) / speed, t.x(3) / speed);
+  const bool moving_along =
+      speed_known && speed > 0.0 && speed >= tracking_.hidden_length_speed && along_line_of_sight(t.x(2) / speed, t.x(3) / speed);
   bool standing_along = false;
   if (!moving_along && standing(t)) {
     if (double h = 0.0; travel_direction(t.x(0), t.x(1), h)) standing_along = along_line_of_sight(std::cos(h), std::sin(h));
   }
   const bool cut = tracking_.cut_length_lower_bound && t.length_cut;
-  t.cls = classify(tracking_, l, t.dims[0].stddev(), w, t.dims[1].stddev(), speed_known ? speed : -1.0,
-                   t.dims[2].mean(), t.dims[2].stddev(), moving_along || standing_along || cut, moving_along);
+  t.cls = classify(tracking_, l, t.dims[0].stddev(), w, t.dims[1].stddev(), speed_known ? speed : -1.0, t.dims[2].mean(),
+                   t.dims[2].stddev(), moving_along || standing_along || cut, moving_along);
   smooth_classes(t.cls_smoothed, t.cls, tracking_.class_smoothing);
 }
 
@@ -667,8 +665,8 @@ void Tracker::mark_duplicates() noexcept {
   const auto one_body = [this](const Track& a, const Track& b) noexcept {
     if (tracking_.duplicate_in_line_gap <= 0.0) return false;
     // People walk in line closer than that: two pedestrians are two bodies.
-    if (argmax_class(a.cls_smoothed) == ObjectClass::kPedestrian &&
-        argmax_class(b.cls_smoothed) == ObjectClass::kPedestrian) return false;
+    if (argmax_class(a.cls_smoothed) == ObjectClass::kPedestrian && argmax_class(b.cls_smoothed) == ObjectClass::kPedestrian)
+      return false;
     const auto settled = static_cast<std::uint32_t>(tracking_.heading_align_frames);
     if (a.assoc_frames < settled || b.assoc_frames < settled) return false;
     const RelativeMotion r = relative_motion({a.x(0), a.x(1), a.x(2), a.x(3)}, {b.x(0), b.x(1), b.x(2), b.x(3)});
@@ -682,7 +680,8 @@ void Tracker::mark_duplicates() noexcept {
   // vehicle long together (detection.standing_join_*). Not pedestrians.
   const auto standing_parts = [this](const Track& a, const Track& b) noexcept {
     if (detection_.standing_join_gap <= 0.0 || !standing(a) || !standing(b)) return false;
-    if (argmax_class(a.cls_smoothed) == ObjectClass::kPedestrian || argmax_class(b.cls_smoothed) == ObjectClass::kPedestrian) return false;
+    if (argmax_class(a.cls_smoothed) == ObjectClass::kPedestrian || argmax_class(b.cls_smoothed) == ObjectClass::kPedestrian)
+      return false;
     const Box2 ba = box_of(a), bb = box_of(b);
     const double c = std::cos(bb.yaw), s = std::sin(bb.yaw);
     const double dx = a.x(0) - b.x(0), dy = a.x(1) - b.x(1);
@@ -793,8 +792,7 @@ void Tracker::write(const Track& t, double now, TrackedObject& o) const noexcept
   o.age_frames = t.age_frames;
 }
 
-void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, ObjectList& out,
-                   TrackerStats& stats) noexcept {
+void Tracker::step(const PointCloud& object_points, std::int64_t stamp_ns, ObjectList& out, TrackerStats& stats) noexcept {
   // The paper's figure "overview", one stage a call.
   stats = {};
   out.sensor_stamp_ns = stamp_ns;
@@ -916,7 +914,8 @@ void Tracker::associate(TrackerStats& stats) noexcept {
     if (any && hungarian_.solve(cost_, rows_.size(), cols_.size(), row_to_col_)) {
       for (std::size_t r = 0; r < rows_.size(); ++r) {
         const int c = row_to_col_[r];
-        if (c < 0 || cost_[r * cols_.size() + static_cast<std::size_t>(c)] > tracking_.gate_distance) continue;  // gating at c_max
+        if (c < 0 || cost_[r * cols_.size() + static_cast<std::size_t>(c)] > tracking_.gate_distance)
+          continue;  // gating at c_max
         track_det_[rows_[r]] = static_cast<std::int32_t>(cols_[static_cast<std::size_t>(c)]);
         det_track_[cols_[static_cast<std::size_t>(c)]] = static_cast<std::int32_t>(rows_[r]);
         ++stats.associated_hungarian;
@@ -1006,9 +1005,9 @@ void Tracker::publish(double now, ObjectList& out, TrackerStats& stats) const no
   if (out.objects.capacity() < tracks_.capacity()) out.objects.reserve(tracks_.capacity());  // first call only
   for (const Track& t : tracks_) {
     stats.confirmed += t.confirmed ? 1U : 0U;
-    if (t.existence < tracking_.publish_min_existence) continue;  // hidden, kept internally
+    if (t.existence < tracking_.publish_min_existence) continue;                                    // hidden, kept internally
     if (t.assoc_frames < static_cast<std::uint32_t>(tracking_.publish_min_associations)) continue;  // too young
-    if (!t.confirmed && !tracking_.publish_tentative) continue;  // tentative, kept internally
+    if (!t.confirmed && !tracking_.publish_tentative) continue;                                     // tentative, kept internally
     out.objects.emplace_back();
     write(t, now, out.objects.back());
   }

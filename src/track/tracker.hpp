@@ -38,18 +38,18 @@ struct TrackerStats {
   std::uint32_t clusters = 0;
   std::uint32_t detections = 0;
   std::uint32_t tracks = 0;
-  std::uint32_t confirmed = 0;             // tracks confirmed (tracking.confirm_existence), within tracks
+  std::uint32_t confirmed = 0;  // tracks confirmed (tracking.confirm_existence), within tracks
   std::uint32_t births = 0;
-  std::uint32_t reidentified = 0;          // boxes that took back a lost track (tracking.reid_*), not births
+  std::uint32_t reidentified = 0;  // boxes that took back a lost track (tracking.reid_*), not births
   std::uint32_t deletions = 0;
   std::uint32_t associated_box = 0;        // by box intersection (A_a)
   std::uint32_t associated_hungarian = 0;  // by the gated optimal assignment (A_b)
   std::uint32_t huge_clusters = 0;
-  std::uint32_t births_refused = 0;        // occluded area or track capacity full
-  std::uint32_t births_suppressed = 0;     // unassociated box overlapping a track (a fragment)
-  std::uint32_t duplicates = 0;            // tracks deleted as fragments of another track (within deletions)
-  std::uint32_t time_resets = 0;           // time went backwards or jumped beyond max_dt
-  std::uint32_t heading_corrections = 0;   // heading snapped to the velocity's quadrant
+  std::uint32_t births_refused = 0;                         // occluded area or track capacity full
+  std::uint32_t births_suppressed = 0;                      // unassociated box overlapping a track (a fragment)
+  std::uint32_t duplicates = 0;                             // tracks deleted as fragments of another track (within deletions)
+  std::uint32_t time_resets = 0;                            // time went backwards or jumped beyond max_dt
+  std::uint32_t heading_corrections = 0;                    // heading snapped to the velocity's quadrant
   std::array<std::uint32_t, kNumMeasurementCases> cases{};  // the measurement model's named cases this frame
 };
 
@@ -61,8 +61,8 @@ class Tracker {
   // `view`: what the sensor sees (core/view_limits.hpp); it bounds fragment
   // joining (the mounting height) and tells cut box ends from real ones.
   // Default: unknown (no end is cut, no height bound).
-  Tracker(const DetectionConfig& detection, const TrackingConfig& tracking,
-          std::size_t max_points = kDefaultMaxPoints, const ViewLimits& view = {});
+  Tracker(const DetectionConfig& detection, const TrackingConfig& tracking, std::size_t max_points = kDefaultMaxPoints,
+          const ViewLimits& view = {});
   // Keeps the tracks (max_tracks and the dimension grid layout apply to new tracks only).
   void reconfigure(const DetectionConfig& detection, const TrackingConfig& tracking);
   void set_view(const ViewLimits& view) noexcept;
@@ -71,8 +71,7 @@ class Tracker {
   // Processes one frame stamped `stamp_ns` [ns]; fills out.objects (base frame fields)
   // with the tracks whose existence is at least TrackingConfig::publish_min_existence.
   // out.objects is reserved to max_tracks on the first call, then never grows.
-  void step(const PointCloud& object_points, std::int64_t stamp_ns, ObjectList& out,
-            TrackerStats& stats) noexcept;
+  void step(const PointCloud& object_points, std::int64_t stamp_ns, ObjectList& out, TrackerStats& stats) noexcept;
 
   // Directions of travel learned from traffic (tracking.learned_lanes); the
   // owner configures it with the mounting and saves / loads it.
@@ -113,7 +112,7 @@ class Tracker {
     ClassVector cls{};
     ClassVector cls_smoothed{};
     double existence = 0.5;
-    double evidence = 0.0;  // [log-odds] existence from evidence (tracking.evidence_*)
+    double evidence = 0.0;   // [log-odds] existence from evidence (tracking.evidence_*)
     bool confirmed = false;  // tracking.confirm_existence reached once
     double birth_t = 0.0;
     double last_update_t = 0.0;
@@ -121,28 +120,28 @@ class Tracker {
     std::uint32_t assoc_frames = 0;
     std::uint32_t num_points = 0;
     std::uint32_t lane_cell = LearnedLanes::kNoCell;  // the learned-lanes cell it voted in last
-    bool cylinder = false;       // its last detection was a cylinder (a road user on foot)
-    double heading_out = 0.0;    // [rad] the heading published (Tracker::publish_heading)
+    bool cylinder = false;                            // its last detection was a cylinder (a road user on foot)
+    double heading_out = 0.0;                         // [rad] the heading published (Tracker::publish_heading)
     bool associated = false;
-    double meas_aspect = 0.0;  // of the last measured box
+    double meas_aspect = 0.0;           // of the last measured box
     double meas_l = 0.0, meas_w = 0.0;  // [m] sides of the last measured box, l along the heading
     double seen_l = 0.0, seen_w = 0.0;  // [m] the longest sides measured so far (a cut box's lower bound)
-    double meas_volume = 0.0;  // [m^3]
-    bool heading_from_motion = false;  // the velocity has set the heading once (lanes no longer do)
-    bool length_cut = false;   // the last measurement's length was cut by the view (a lower bound)
+    double meas_volume = 0.0;           // [m^3]
+    bool heading_from_motion = false;   // the velocity has set the heading once (lanes no longer do)
+    bool length_cut = false;            // the last measurement's length was cut by the view (a lower bound)
     std::uint32_t reversed_frames = 0;  // consecutive frames of a velocity against that heading
-    bool held = false;  // held by the background in the last step (tracking.background_hold)
-    std::uint32_t held_points = 0;  // background returns in its box when last held without a detection
+    bool held = false;                  // held by the background in the last step (tracking.background_hold)
+    std::uint32_t held_points = 0;      // background returns in its box when last held without a detection
   };
 
   // The stages of step(), in order (paper, figure "overview").
   // The time rule (see the top): sets dt [s], returns the frame's time [s] since the first.
   double advance_time(std::int64_t stamp_ns, double& dt, TrackerStats& stats) noexcept;
-  void predict_tracks(double dt, double now) noexcept;  // every track to `now`; their boxes as hints
+  void predict_tracks(double dt, double now) noexcept;                         // every track to `now`; their boxes as hints
   void detect(const PointCloud& object_points, TrackerStats& stats) noexcept;  // cluster, merge (A_a), fit
-  void associate(TrackerStats& stats) noexcept;  // A_a from the merging, then the gated Hungarian (A_b)
-  void update_tracks(double now, TrackerStats& stats) noexcept;  // measure and update the associated tracks
-  void delete_tracks(double now, TrackerStats& stats) noexcept;  // unobserved beyond t_delete, left the view, duplicates
+  void associate(TrackerStats& stats) noexcept;                    // A_a from the merging, then the gated Hungarian (A_b)
+  void update_tracks(double now, TrackerStats& stats) noexcept;    // measure and update the associated tracks
+  void delete_tracks(double now, TrackerStats& stats) noexcept;    // unobserved beyond t_delete, left the view, duplicates
   void initiate_tracks(double now, TrackerStats& stats) noexcept;  // births and re-identifications
   void publish(double now, ObjectList& out, TrackerStats& stats) const noexcept;
 
@@ -151,14 +150,14 @@ class Tracker {
   // fed to the filter, in the track's quadrant, anchored at its seen ends
   // where an end is cut by the view or a neighbour is merged in.
   struct Measurement {
-    Box2 box;                           // the box the filter sees (centre anchored at the seen ends)
-    double yaw = 0.0;                   // [rad] the heading measured
-    bool with_yaw = true;               // false: the heading is not measured (a slow cylinder)
-    double r_yaw = 0.0;                 // [rad] its noise
+    Box2 box;                               // the box the filter sees (centre anchored at the seen ends)
+    double yaw = 0.0;                       // [rad] the heading measured
+    bool with_yaw = true;                   // false: the heading is not measured (a slow cylinder)
+    double r_yaw = 0.0;                     // [rad] its noise
     std::array<bool, 2> cut{false, false};  // l, w: an end cut by the view (the side is a lower bound)
-    bool merged = false;                // the length has a neighbour merged in
-    bool moving = true;                 // the track is not known to stand
-    double grow_x = 0.0, grow_y = 0.0;  // [m] the state's move into a cut side after the update
+    bool merged = false;                    // the length has a neighbour merged in
+    bool moving = true;                     // the track is not known to stand
+    double grow_x = 0.0, grow_y = 0.0;      // [m] the state's move into a cut side after the update
   };
   Measurement measure(const Track& t, const Detection& d) const noexcept;
   // The filter, dimension, evidence and heading updates with that measurement.
@@ -188,7 +187,7 @@ class Tracker {
   bool revive(const Detection& d, double now, TrackerStats& stats) noexcept;
   bool overlaps_track(const Box2& b) const noexcept;
   Box2 box_of(const Track& t) const noexcept;
-  bool standing(const Track& t) const noexcept;  // velocity trusted, below tracking.heading_align_speed
+  bool standing(const Track& t) const noexcept;     // velocity trusted, below tracking.heading_align_speed
   bool out_of_view(const Track& t) const noexcept;  // no part of its box is in the sensor's view
   void mark_duplicates() noexcept;
   void write(const Track& t, double now, TrackedObject& o) const noexcept;

@@ -12,9 +12,11 @@ void TrafficConfig::validate(std::vector<std::pair<std::string, std::string>>& e
     errors.emplace_back("intervals_s", "expected 1 to " + std::to_string(kMaxTrafficIntervals) + " intervals, got " +
                                            std::to_string(intervals_s.size()));
   if (lines.size() > kMaxTrafficZones)
-    errors.emplace_back("lines", "expected at most " + std::to_string(kMaxTrafficZones) + " lines, got " + std::to_string(lines.size()));
+    errors.emplace_back("lines",
+                        "expected at most " + std::to_string(kMaxTrafficZones) + " lines, got " + std::to_string(lines.size()));
   if (zones.size() > kMaxTrafficZones)
-    errors.emplace_back("zones", "expected at most " + std::to_string(kMaxTrafficZones) + " zones, got " + std::to_string(zones.size()));
+    errors.emplace_back("zones",
+                        "expected at most " + std::to_string(kMaxTrafficZones) + " zones, got " + std::to_string(zones.size()));
   if (approaches.size() > kMaxTrafficZones)
     errors.emplace_back("approaches", "expected at most " + std::to_string(kMaxTrafficZones) + " approaches, got " +
                                           std::to_string(approaches.size()));
@@ -59,16 +61,23 @@ void TrafficConfig::validate(std::vector<std::pair<std::string, std::string>>& e
   // The PET grid covers the zones and lines; it is reserved at start.
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
   auto add = [&](const std::array<double, 2>& p) {
-    x0 = std::min(x0, p[0]); y0 = std::min(y0, p[1]);
-    x1 = std::max(x1, p[0]); y1 = std::max(y1, p[1]);
+    x0 = std::min(x0, p[0]);
+    y0 = std::min(y0, p[1]);
+    x1 = std::max(x1, p[0]);
+    y1 = std::max(y1, p[1]);
   };
-  for (const auto& z : zones) for (const auto& p : z.vertices) add(p);
-  for (const auto& l : lines) { add(l.from); add(l.to); }
+  for (const auto& z : zones)
+    for (const auto& p : z.vertices) add(p);
+  for (const auto& l : lines) {
+    add(l.from);
+    add(l.to);
+  }
   if (x1 >= x0) {
     const double cells = std::ceil((x1 - x0 + 10.0) / pet_cell) * std::ceil((y1 - y0 + 10.0) / pet_cell);
     if (cells > static_cast<double>(kMaxPetCells))
       errors.emplace_back("pet_cell", "expected a cell large enough for the zones' extent (" + std::to_string(x1 - x0) + " x " +
-                                          std::to_string(y1 - y0) + " m) to make at most " + std::to_string(kMaxPetCells) + " cells");
+                                          std::to_string(y1 - y0) + " m) to make at most " + std::to_string(kMaxPetCells) +
+                                          " cells");
   }
 }
 

@@ -48,15 +48,15 @@ const char* stats_kind_name(StatsKind k) noexcept {
 struct TrafficMeasures::Track {
   std::uint32_t id = 0;
   std::uint64_t seen_frame = 0;
-  std::int64_t first_ns = 0;       // first frame it was seen
+  std::int64_t first_ns = 0;  // first frame it was seen
   bool has_prev = false;
   double x = 0.0, y = 0.0, vx = 0.0, vy = 0.0, speed = 0.0, yaw = 0.0, length = 0.0, width = 0.0;
   ObjectClass object_class = ObjectClass::kOther;
   std::uint64_t inside = 0;        // zones the centre is in
   std::uint64_t counted_with = 0;  // lines crossed in their direction
   std::uint64_t counted_against = 0;
-  int origin = -1;                 // first origin zone
-  std::uint64_t movements = 0;     // approaches counted
+  int origin = -1;              // first origin zone
+  std::uint64_t movements = 0;  // approaches counted
   std::array<double, kMaxTrafficZones> visit_sum{};
   std::array<std::uint32_t, kMaxTrafficZones> visit_n{};
   std::int64_t wrong_since_ns = 0;
@@ -64,9 +64,7 @@ struct TrafficMeasures::Track {
   std::int64_t ped_since_ns = 0;
   bool ped_reported = false;
 
-  TrackSnapshot snapshot(std::int64_t now) const noexcept {
-    return {id, object_class, x, y, vx, vy, yaw, length, width, now};
-  }
+  TrackSnapshot snapshot(std::int64_t now) const noexcept { return {id, object_class, x, y, vx, vy, yaw, length, width, now}; }
 };
 
 struct TrafficMeasures::Bin {
@@ -92,8 +90,10 @@ TrafficMeasures::TrafficMeasures(const TrafficConfig& config) : config_(config) 
     zone_dir_.push_back({std::cos(h), std::sin(h)});
     std::array<double, 4> box{1e300, 1e300, -1e300, -1e300};
     for (const auto& p : zone.vertices) {
-      box[0] = std::min(box[0], p[0]); box[1] = std::min(box[1], p[1]);
-      box[2] = std::max(box[2], p[0]); box[3] = std::max(box[3], p[1]);
+      box[0] = std::min(box[0], p[0]);
+      box[1] = std::min(box[1], p[1]);
+      box[2] = std::max(box[2], p[0]);
+      box[3] = std::max(box[3], p[1]);
     }
     zone_box_.push_back(box);
   }
@@ -138,12 +138,16 @@ TrafficMeasures::TrafficMeasures(const TrafficConfig& config) : config_(config) 
       ZoneStats& z = b.stats[s];
       z.interval_s = config_.intervals_s[i];
       if (s < n_lines_) {
-        z.kind = StatsKind::kLine; z.index = static_cast<std::uint16_t>(s); z.name = config_.lines[s].name.c_str();
+        z.kind = StatsKind::kLine;
+        z.index = static_cast<std::uint16_t>(s);
+        z.name = config_.lines[s].name.c_str();
       } else if (s < n_lines_ + n_zones_) {
-        z.kind = StatsKind::kZone; z.index = static_cast<std::uint16_t>(s - n_lines_);
+        z.kind = StatsKind::kZone;
+        z.index = static_cast<std::uint16_t>(s - n_lines_);
         z.name = config_.zones[s - n_lines_].name.c_str();
       } else {
-        z.kind = StatsKind::kApproach; z.index = static_cast<std::uint16_t>(s - n_lines_ - n_zones_);
+        z.kind = StatsKind::kApproach;
+        z.index = static_cast<std::uint16_t>(s - n_lines_ - n_zones_);
         z.name = config_.approaches[z.index].name.c_str();
       }
     }
@@ -155,11 +159,17 @@ TrafficMeasures::TrafficMeasures(const TrafficConfig& config) : config_(config) 
   // PET grid over the zones and lines, 5 m around.
   double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
   auto add = [&](const std::array<double, 2>& p) {
-    x0 = std::min(x0, p[0]); y0 = std::min(y0, p[1]);
-    x1 = std::max(x1, p[0]); y1 = std::max(y1, p[1]);
+    x0 = std::min(x0, p[0]);
+    y0 = std::min(y0, p[1]);
+    x1 = std::max(x1, p[0]);
+    y1 = std::max(y1, p[1]);
   };
-  for (const auto& z : config_.zones) for (const auto& p : z.vertices) add(p);
-  for (const auto& l : config_.lines) { add(l.from); add(l.to); }
+  for (const auto& z : config_.zones)
+    for (const auto& p : z.vertices) add(p);
+  for (const auto& l : config_.lines) {
+    add(l.from);
+    add(l.to);
+  }
   grid_x0_ = x0 - 5.0;
   grid_y0_ = y0 - 5.0;
   grid_nx_ = static_cast<int>(std::ceil((x1 - x0 + 10.0) / config_.pet_cell));
@@ -379,9 +389,8 @@ void TrafficMeasures::measure_queues() {
       queue_scratch_.push_back({static_cast<std::uint32_t>(z), along + half, along - half});
     }
   }
-  std::sort(queue_scratch_.begin(), queue_scratch_.end(), [](const QueueEntry& a, const QueueEntry& b) {
-    return a.zone != b.zone ? a.zone < b.zone : a.front > b.front;
-  });
+  std::sort(queue_scratch_.begin(), queue_scratch_.end(),
+            [](const QueueEntry& a, const QueueEntry& b) { return a.zone != b.zone ? a.zone < b.zone : a.front > b.front; });
   for (std::size_t i = 0; i < queue_scratch_.size();) {
     const std::uint32_t z = queue_scratch_[i].zone;
     double edge = zone_front_[z];
@@ -419,7 +428,11 @@ void TrafficMeasures::update_track(Track& t, const TrackedObject& o, std::int64_
   }
   const double px = t.x, py = t.y;
   const bool had_prev = t.has_prev;
-  t.x = x; t.y = y; t.vx = vx; t.vy = vy; t.yaw = yaw;
+  t.x = x;
+  t.y = y;
+  t.vx = vx;
+  t.vy = vy;
+  t.yaw = yaw;
   t.speed = std::sqrt(vx * vx + vy * vy);
   t.length = o.dims[0];
   t.width = o.dims[1];
@@ -618,7 +631,10 @@ void TrafficMeasures::ttc_pairs(std::int64_t now) {
     if (young(t, now)) continue;
     TtcBody b;
     b.slot = static_cast<std::uint32_t>(i);
-    b.x = t.x; b.y = t.y; b.vx = t.vx; b.vy = t.vy;
+    b.x = t.x;
+    b.y = t.y;
+    b.vx = t.vx;
+    b.vy = t.vy;
     b.moving = t.speed >= config_.min_speed;
     b.pedestrian = t.object_class == ObjectClass::kPedestrian;
     b.reach = t.speed * horizon + 0.5 * (t.length + t.width);

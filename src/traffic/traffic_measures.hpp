@@ -32,8 +32,8 @@ const char* stats_kind_name(StatsKind k) noexcept;  // "line", "zone", "approach
 // One zone's (line's, approach's) measures over one closed interval.
 struct ZoneStats {
   StatsKind kind = StatsKind::kZone;
-  std::uint16_t index = 0;   // into TrafficConfig::lines, zones or approaches
-  const char* name = "";     // that entry's name (lives as long as the TrafficMeasures)
+  std::uint16_t index = 0;  // into TrafficConfig::lines, zones or approaches
+  const char* name = "";    // that entry's name (lives as long as the TrafficMeasures)
   double interval_s = 0.0;
   std::int64_t start_ns = 0;  // interval start, aligned to interval_s (UNIX epoch)
   std::int64_t end_ns = 0;
@@ -69,31 +69,31 @@ const char* event_name(EventKind k) noexcept;
 struct TrackSnapshot {
   std::uint32_t id = 0;
   ObjectClass object_class = ObjectClass::kOther;
-  double x = 0.0, y = 0.0;    // [m]
-  double vx = 0.0, vy = 0.0;  // [m/s]
-  double yaw = 0.0;           // [rad]
+  double x = 0.0, y = 0.0;           // [m]
+  double vx = 0.0, vy = 0.0;         // [m/s]
+  double yaw = 0.0;                  // [rad]
   double length = 0.0, width = 0.0;  // [m]
-  std::int64_t stamp_ns = 0;  // when the snapshot was taken
+  std::int64_t stamp_ns = 0;         // when the snapshot was taken
 };
 
 struct TrafficEvent {
   EventKind kind = EventKind::kPet;
   std::int64_t stamp_ns = 0;
-  int zone = -1;            // index into TrafficConfig::zones of the place, -1 none
+  int zone = -1;  // index into TrafficConfig::zones of the place, -1 none
   const char* zone_name = "";
   double x = 0.0, y = 0.0;  // [m] the place: conflict cell, predicted contact, the track
   // PET, TTC: [s]; wrong way: speed against the lane [m/s]; pedestrian: time on the carriageway [s]
   double value = 0.0;
   TrackSnapshot a;
-  TrackSnapshot b;          // the second party (PET, TTC); id 0 otherwise
+  TrackSnapshot b;  // the second party (PET, TTC); id 0 otherwise
   bool has_b = false;
 };
 
 struct TrafficStepStats {
-  std::uint32_t tracks = 0;          // confirmed tracks seen
-  std::uint32_t tracks_dropped = 0;  // beyond max_tracks (not followed)
-  std::uint32_t events_dropped = 0;  // beyond the per-frame event buffer
-  std::uint32_t samples_dropped = 0; // speed samples beyond max_speed_samples
+  std::uint32_t tracks = 0;           // confirmed tracks seen
+  std::uint32_t tracks_dropped = 0;   // beyond max_tracks (not followed)
+  std::uint32_t events_dropped = 0;   // beyond the per-frame event buffer
+  std::uint32_t samples_dropped = 0;  // speed samples beyond max_speed_samples
 };
 
 class TrafficMeasures {
@@ -164,13 +164,13 @@ class TrafficMeasures {
   std::vector<std::array<double, 4>> zone_box_;
   std::vector<std::array<double, 2>> line_dir_;
   std::vector<std::array<int, 2>> approach_ends_;  // origin, destination zone
-  std::uint64_t queue_mask_ = 0;             // zones with a queue (stop areas, directed lanes)
-  std::vector<double> zone_front_;           // per zone: its front edge along its heading [m]
+  std::uint64_t queue_mask_ = 0;                   // zones with a queue (stop areas, directed lanes)
+  std::vector<double> zone_front_;                 // per zone: its front edge along its heading [m]
   struct QueueEntry {
     std::uint32_t zone = 0;
     double front = 0.0, rear = 0.0;  // along the zone's heading [m]
   };
-  std::vector<QueueEntry> queue_scratch_;    // capacity 4 max_tracks
+  std::vector<QueueEntry> queue_scratch_;  // capacity 4 max_tracks
   struct LineLast {
     bool valid = false;
     std::int64_t front_ns = 0, rear_ns = 0;  // the last counted vehicle's crossings
@@ -182,19 +182,19 @@ class TrafficMeasures {
     double radius = 0.0;  // [m] of its circles
     double bound = 0.0;   // [m] radius of a circle around all of them
     std::array<std::array<double, 2>, 3> c{};
-    int n = 1;            // circles
+    int n = 1;               // circles
     std::uint32_t slot = 0;  // in tracks_
     bool moving = false, pedestrian = false;
   };
-  std::vector<TtcBody> bodies_;                                // capacity max_tracks
-  std::vector<std::pair<double, std::uint32_t>> by_x_;         // (x, index into bodies_), sorted
-  std::uint64_t origin_mask_ = 0;  // zones that are some approach's origin
+  std::vector<TtcBody> bodies_;                         // capacity max_tracks
+  std::vector<std::pair<double, std::uint32_t>> by_x_;  // (x, index into bodies_), sorted
+  std::uint64_t origin_mask_ = 0;                       // zones that are some approach's origin
 
-  std::vector<Track> tracks_;            // capacity max_tracks
-  std::vector<std::int32_t> index_;      // open addressing id -> tracks_ slot
+  std::vector<Track> tracks_;        // capacity max_tracks
+  std::vector<std::int32_t> index_;  // open addressing id -> tracks_ slot
   std::size_t index_mask_ = 0;
-  std::vector<Bin> bins_;                // one per interval
-  std::vector<float> samples_;           // [interval][stat][class][max_speed_samples]
+  std::vector<Bin> bins_;       // one per interval
+  std::vector<float> samples_;  // [interval][stat][class][max_speed_samples]
   std::vector<float> scratch_;
   std::vector<Cell> grid_;
   double grid_x0_ = 0.0, grid_y0_ = 0.0;

@@ -67,8 +67,8 @@ LevelResult level_capture(const std::string& dir, const GroundFitOptions& o) {
 rt::MountingConfig truth_of(const std::string& scenario) { return rt::sim::load_scenario(scenario).mounting; }
 
 void check_close(const rt::MountingConfig& fit, const rt::MountingConfig& truth) {
-  INFO("fit height " << fit.height << " roll " << fit.roll_deg << " pitch " << fit.pitch_deg << "; truth height "
-                     << truth.height << " roll " << truth.roll_deg << " pitch " << truth.pitch_deg);
+  INFO("fit height " << fit.height << " roll " << fit.roll_deg << " pitch " << fit.pitch_deg << "; truth height " << truth.height
+                     << " roll " << truth.roll_deg << " pitch " << truth.pitch_deg);
   CHECK(std::abs(fit.height - truth.height) <= 0.05);
   CHECK(std::abs(wrap(fit.roll_deg - truth.roll_deg)) <= 0.1);
   CHECK(std::abs(fit.pitch_deg - truth.pitch_deg) <= 0.1);

@@ -71,8 +71,8 @@ TEST_CASE("calibrate data: nebula VLS-128 on a vehicle roof, ground about 2.1 m 
 TEST_CASE("calibrate data: ouster-sdk OS-1-128 outdoor drive levels upright", "[calibrate][data]") {
   const auto root = rt::test::shared_data() / "ouster-sdk";
   RT_REQUIRE_DATA(root);
-  const auto src = capture(rt::SensorFamily::kOuster, root / "OS-1-128_v2.3.0_1024x10_lb_n3.pcap",
-                           root / "OS-1-128_v2.3.0_1024x10.json", 7502);
+  const auto src =
+      capture(rt::SensorFamily::kOuster, root / "OS-1-128_v2.3.0_1024x10_lb_n3.pcap", root / "OS-1-128_v2.3.0_1024x10.json", 7502);
   const auto r = level(src);
   check_levelled(r);
   INFO("height " << r.mounting.height << " roll " << r.mounting.roll_deg << " pitch " << r.mounting.pitch_deg);

@@ -38,7 +38,8 @@ preprocess:
   voxel_leaf: 0.2
   static_boxes:
     - {min: [1, 2, 0], max: [3, 4, 5]}
-)", "site.yaml");
+)",
+                              "site.yaml");
   CHECK(c.node.id == "pole-7");
   CHECK(c.source.type == rt::SourceType::kPcap);
   CHECK(c.source.loop);
@@ -62,16 +63,14 @@ TEST_CASE("bad files are refused with file, line, key path and expectation", "[c
         "invalid configuration:\n  site.yaml:2: dds.publish_points: expected a boolean (true or false), got 'maybe'");
   CHECK(error_of("preprocess:\n  static_boxes:\n    - {min: [1, 2], max: [3, 4, 5]}\n") ==
         "invalid configuration:\n  site.yaml:3: preprocess.static_boxes[0].min: expected a list of 3 numbers (m), got a list");
-  CHECK(error_of("mounting: 5\n") ==
-        "invalid configuration:\n  site.yaml:1: mounting: expected a map of keys, got '5'");
+  CHECK(error_of("mounting: 5\n") == "invalid configuration:\n  site.yaml:1: mounting: expected a map of keys, got '5'");
   CHECK(error_of("node: {id: [1\n").find("site.yaml:") == 0);
 }
 
 TEST_CASE("every problem of a file is reported at once", "[config]") {
   const auto msg = error_of("bogus: 1\npipeline:\n  deadline_ms: 0\n");
   CHECK(msg.find("site.yaml:1: bogus: unknown key") != std::string::npos);
-  CHECK(msg.find("site.yaml:3: pipeline.deadline_ms: expected a number in [1, 10000] (ms), got '0'") !=
-        std::string::npos);
+  CHECK(msg.find("site.yaml:3: pipeline.deadline_ms: expected a number in [1, 10000] (ms), got '0'") != std::string::npos);
 }
 
 TEST_CASE("a --set override changes a key and is validated like the file", "[config]") {

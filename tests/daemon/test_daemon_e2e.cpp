@@ -16,11 +16,11 @@ using rt::test::Child;
 TEST_CASE("object lists and diagnostics reach a subscriber in another process", "[e2e][dds]") {
   const int domain = rt::test::unique_domain(1);
   const auto env = rt::test::loopback_dds_env();
-  Child daemon({rt::test::binary("src/daemon/roadside-tracker"), "--set", "dds.domain_id=" + std::to_string(domain),
-                "--set", "node.id=e2e-node"},
+  Child daemon({rt::test::binary("src/daemon/roadside-tracker"), "--set", "dds.domain_id=" + std::to_string(domain), "--set",
+                "node.id=e2e-node"},
                env, false);
-  Child echo({rt::test::binary("tools/echo/roadside-echo"), "--json", "--diagnostics", "--domain",
-              std::to_string(domain), "-n", "30", "--timeout", "40"},
+  Child echo({rt::test::binary("tools/echo/roadside-echo"), "--json", "--diagnostics", "--domain", std::to_string(domain), "-n",
+              "30", "--timeout", "40"},
              env);
 
   std::vector<json> lists, diagnostics;
@@ -77,19 +77,18 @@ TEST_CASE("with default settings only object lists and diagnostics are published
     std::set<std::string> topics;
     std::string line;
     while (list.read_line(line, std::chrono::seconds(10))) topics.insert(line);
-    CHECK(topics == std::set<std::string>{"roadside_diagnostics (roadside::Diagnostics)",
-                                          "roadside_objects (roadside::ObjectList)"});
+    CHECK(topics ==
+          std::set<std::string>{"roadside_diagnostics (roadside::Diagnostics)", "roadside_objects (roadside::ObjectList)"});
     daemon.signal(SIGTERM);
     CHECK(daemon.wait_exit(std::chrono::seconds(10)) == 0);
   }
   {
     // The debug switch, clearly named, does publish raw points.
-    Child daemon({rt::test::binary("src/daemon/roadside-tracker"), "--set", "dds.domain_id=" + dom, "--set",
-                  "dds.publish_points=true"},
-                 env, false);
-    Child echo({rt::test::binary("tools/echo/roadside-echo"), "--json", "--points", "--domain", dom, "-n", "10",
-                "--timeout", "20"},
-               env);
+    Child daemon(
+        {rt::test::binary("src/daemon/roadside-tracker"), "--set", "dds.domain_id=" + dom, "--set", "dds.publish_points=true"},
+        env, false);
+    Child echo(
+        {rt::test::binary("tools/echo/roadside-echo"), "--json", "--points", "--domain", dom, "-n", "10", "--timeout", "20"}, env);
     int clouds = 0;
     std::string line;
     while (echo.read_line(line, std::chrono::seconds(20)))
@@ -128,13 +127,12 @@ TEST_CASE("traffic statistics reach a subscriber in another process, and a late 
   const std::string dom = std::to_string(domain);
   const auto env = rt::test::loopback_dds_env();
   // The built-in intersection, one zone over all of it and one line: 5 s intervals.
-  Child daemon({rt::test::binary("src/daemon/roadside-tracker"), "--set", "dds.domain_id=" + dom, "--set",
-                "node.id=traffic-node", "--set", "traffic.intervals_s=[5]", "--set",
-                "traffic.zones=[{name: all, kind: carriageway, vertices: [[-80, -80], [80, -80], [80, 80], [-80, 80]]}]",
-                "--set", "traffic.lines=[{name: x0, from: [0, -80], to: [0, 80], heading_deg: 0}]"},
+  Child daemon({rt::test::binary("src/daemon/roadside-tracker"), "--set", "dds.domain_id=" + dom, "--set", "node.id=traffic-node",
+                "--set", "traffic.intervals_s=[5]", "--set",
+                "traffic.zones=[{name: all, kind: carriageway, vertices: [[-80, -80], [80, -80], [80, 80], [-80, 80]]}]", "--set",
+                "traffic.lines=[{name: x0, from: [0, -80], to: [0, 80], heading_deg: 0}]"},
                env, false);
-  Child echo({rt::test::binary("tools/echo/roadside-echo"), "--json", "--traffic", "--domain", dom, "--timeout", "40"},
-             env);
+  Child echo({rt::test::binary("tools/echo/roadside-echo"), "--json", "--traffic", "--domain", dom, "--timeout", "40"}, env);
   std::vector<json> stats;
   std::string line;
   while (stats.size() < 4 && echo.read_line(line, std::chrono::seconds(20))) {
@@ -161,8 +159,7 @@ TEST_CASE("traffic statistics reach a subscriber in another process, and a late 
   // A late joiner, right after an interval closed (the next one closes in
   // 5 s), gets each zone's statistics of that interval: the history, at once.
   const double last_end = stats.back()["end"].get<double>();
-  Child late({rt::test::binary("tools/echo/roadside-echo"), "--json", "--traffic", "--domain", dom, "--timeout", "20"},
-             env);
+  Child late({rt::test::binary("tools/echo/roadside-echo"), "--json", "--traffic", "--domain", dom, "--timeout", "20"}, env);
   std::set<std::string> late_zones;
   while (late_zones.size() < 2 && late.read_line(line, std::chrono::seconds(4))) {
     const json j = json::parse(line);

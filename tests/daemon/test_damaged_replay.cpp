@@ -26,7 +26,8 @@ std::size_t count_of(const std::string& text, const std::string& what) {
 }
 }  // namespace
 
-TEST_CASE("a truncated capture: the daemon names the first bad record's byte offset, processes the frames before it, exits 0", "[e2e][ingest][data]") {
+TEST_CASE("a truncated capture: the daemon names the first bad record's byte offset, processes the frames before it, exits 0",
+          "[e2e][ingest][data]") {
   const auto dir = rt::test::shared_data() / "nebula/velodyne_vlp16";
   RT_REQUIRE_DATA(dir);
   std::ifstream in(dir / "DERIVED_velodyne_vlp16_from_bag.pcap", std::ios::binary);
@@ -48,10 +49,11 @@ TEST_CASE("a truncated capture: the daemon names the first bad record's byte off
 
   const std::string cmd = "exec '" + rt::test::binary("src/daemon/roadside-tracker") +
                           "' --set source.type=pcap --set source.family=velodyne --set source.velodyne_model=VLP16"
-                          " --set source.port=2368 --set source.pcap=" + pcap + " --set source.metadata=" +
-                          (dir / "VLP16.yaml").string() +
+                          " --set source.port=2368 --set source.pcap=" +
+                          pcap + " --set source.metadata=" + (dir / "VLP16.yaml").string() +
                           " --set source.replay_speed=0 --set pipeline.shedding=none --set preprocess.max_elevation_deg=45"
-                          " --set dds.domain_id=" + std::to_string(rt::test::unique_domain(41)) + " 2>" + log;
+                          " --set dds.domain_id=" +
+                          std::to_string(rt::test::unique_domain(41)) + " 2>" + log;
   Child d({"/bin/sh", "-c", cmd}, rt::test::loopback_dds_env(), false);
   const int rc = d.wait_exit(std::chrono::seconds(60));
   std::ifstream l(log);
@@ -62,7 +64,8 @@ TEST_CASE("a truncated capture: the daemon names the first bad record's byte off
   CHECK(count_of(text, where) == 2);  // the warning when it is met, and the end line
   CHECK(count_of(text, "every frame before it is processed") == 1);
   std::smatch m;
-  REQUIRE(std::regex_search(text, m, std::regex("stopped after ([0-9]+) frames \\([0-9]+ deadline misses\\); the capture is damaged at byte ([0-9]+)")));
+  REQUIRE(std::regex_search(
+      text, m, std::regex("stopped after ([0-9]+) frames \\([0-9]+ deadline misses\\); the capture is damaged at byte ([0-9]+)")));
   CHECK(std::stoul(m[1].str()) >= 2);  // the revolutions before the cut
   CHECK(m[2].str() == std::to_string(bad));
   // The view from the calibration; the configured top of the view 45 deg does not fit a VLP-16's 15.

@@ -47,7 +47,8 @@ std::filesystem::path temp_dir() {
 
 }  // namespace
 
-TEST_CASE("recording writer: a writer that falls behind makes the producer wait, counted, and loses nothing in order", "[recording]") {
+TEST_CASE("recording writer: a writer that falls behind makes the producer wait, counted, and loses nothing in order",
+          "[recording]") {
   const auto dir = temp_dir();
   const std::string fifo = (dir / "objects.jsonl").string();
   REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);

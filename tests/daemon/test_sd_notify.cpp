@@ -74,14 +74,11 @@ class NotifySocket {
   int fd_ = -1;
 };
 
-bool has(const std::string& msg, const std::string& field) {
-  return ("\n" + msg + "\n").find("\n" + field) != std::string::npos;
-}
+bool has(const std::string& msg, const std::string& field) { return ("\n" + msg + "\n").find("\n" + field) != std::string::npos; }
 
 }  // namespace
 
-TEST_CASE("READY, watchdog pings at half the interval, none while a stage is stalled, STOPPING on SIGTERM",
-          "[e2e][systemd]") {
+TEST_CASE("READY, watchdog pings at half the interval, none while a stage is stalled, STOPPING on SIGTERM", "[e2e][systemd]") {
   NotifySocket sock;
   auto env = rt::test::loopback_dds_env();
   env["NOTIFY_SOCKET"] = sock.path();
@@ -112,8 +109,8 @@ TEST_CASE("READY, watchdog pings at half the interval, none while a stage is sta
       if (has(m, "STATUS=") && m.find("fps") != std::string::npos) return true;
     return false;
   };
-  const auto window = sock.collect_until(
-      [&](const auto& msgs) { return pings_in(msgs).size() >= 6 && status_in(msgs); }, std::chrono::seconds(20));
+  const auto window = sock.collect_until([&](const auto& msgs) { return pings_in(msgs).size() >= 6 && status_in(msgs); },
+                                         std::chrono::seconds(20));
   CHECK(status_in(window));
   const auto pings = pings_in(window);
   REQUIRE(pings.size() >= 6);
@@ -135,9 +132,8 @@ TEST_CASE("READY, watchdog pings at half the interval, none while a stage is sta
   // Resume: the pings come back.
   daemon.signal(SIGUSR1);
   REQUIRE(daemon.wait_for_line("fault switch: tracking stage resumed", std::chrono::seconds(20)));
-  CHECK(pings_in(sock.collect_until([&](const auto& msgs) { return pings_in(msgs).size() >= 2; },
-                                     std::chrono::seconds(20)))
-            .size() >= 2);
+  CHECK(pings_in(sock.collect_until([&](const auto& msgs) { return pings_in(msgs).size() >= 2; }, std::chrono::seconds(20))).size() >=
+        2);
 
   // SIGTERM: STOPPING=1, then a clean exit 0.
   daemon.signal(SIGTERM);

@@ -22,9 +22,10 @@ namespace {
 // whole log (stderr through a shell) and its exit status.
 std::pair<std::string, int> replay(const std::string& pcap, const std::string& metadata, const std::string& extra,
                                    const std::string& log) {
-  const std::string cmd = "exec '" + rt::test::binary("src/daemon/roadside-tracker") + "' --set source.type=pcap --set source.pcap=" +
-                          pcap + " --set source.metadata=" + metadata + " --set source.replay_speed=0 --set dds.domain_id=" +
-                          std::to_string(rt::test::unique_domain(31)) + " " + extra + " 2>" + log;
+  const std::string cmd = "exec '" + rt::test::binary("src/daemon/roadside-tracker") +
+                          "' --set source.type=pcap --set source.pcap=" + pcap + " --set source.metadata=" + metadata +
+                          " --set source.replay_speed=0 --set dds.domain_id=" + std::to_string(rt::test::unique_domain(31)) +
+                          " " + extra + " 2>" + log;
   Child d({"/bin/sh", "-c", cmd}, rt::test::loopback_dds_env(), false);
   const int rc = d.wait_exit(std::chrono::seconds(60));
   std::ifstream in(log);
@@ -78,8 +79,8 @@ TEST_CASE("a live source with no frame in its first seconds says why, once, and 
   REQUIRE(sim.wait_exit(std::chrono::seconds(60)) == 0);
   const std::string cmd = "exec '" + rt::test::binary("src/daemon/roadside-tracker") + "' --set source.metadata=" + dir +
                           "/metadata.json --set source.type=udp --set source.bind_address=127.0.0.1 --set source.port=" +
-                          std::to_string(20000 + rt::test::unique_domain(32)) + " --set dds.domain_id=" +
-                          std::to_string(rt::test::unique_domain(33)) + " 2>" + log;
+                          std::to_string(20000 + rt::test::unique_domain(32)) +
+                          " --set dds.domain_id=" + std::to_string(rt::test::unique_domain(33)) + " 2>" + log;
   Child d({"/bin/sh", "-c", cmd}, rt::test::loopback_dds_env(), false);
   std::string text;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);

@@ -117,14 +117,17 @@ TEST_CASE("dds: a reader in process receives every pooled list intact", "[dds][a
     REQUIRE(pub.publish_objects(sent, now++, 2.5));
     bool got = false;
     for (int tries = 0; tries < 100 && !got; ++tries) {
-      sub.poll(std::chrono::milliseconds(20), [&](const roadside_ObjectList& m) {
-        CHECK(std::string(m.sensor_id) == "pool-reader-node");
-        CHECK(m.latency_ms == 2.5);
-        rt::ObjectList l;
-        rt::object_list_from_dds(m, l);
-        check_same(l, sent);
-        got = true;
-      }, [](const roadside_Diagnostics&) {});
+      sub.poll(
+          std::chrono::milliseconds(20),
+          [&](const roadside_ObjectList& m) {
+            CHECK(std::string(m.sensor_id) == "pool-reader-node");
+            CHECK(m.latency_ms == 2.5);
+            rt::ObjectList l;
+            rt::object_list_from_dds(m, l);
+            check_same(l, sent);
+            got = true;
+          },
+          [](const roadside_Diagnostics&) {});
     }
     REQUIRE(got);
   }

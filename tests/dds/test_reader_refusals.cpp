@@ -54,15 +54,15 @@ struct Reader {
 
 }  // namespace
 
-TEST_CASE("dds: a reader asking for more than the writer offers is a counted refusal, a matching one is not",
-          "[dds][refusals]") {
+TEST_CASE("dds: a reader asking for more than the writer offers is a counted refusal, a matching one is not", "[dds][refusals]") {
   const rt::DdsConfig cfg = loopback_config(41);
   rt::DdsPublisher pub(cfg, "refusal-node", 4);
   {
     const Reader ok(cfg, [](dds_qos_t*) {});
     REQUIRE(ok.reader > 0);
     REQUIRE(eventually([&] { return ok.matched(); }));
-    const Reader other_partition(cfg, [](dds_qos_t*) {}, "elsewhere");
+    const Reader other_partition(
+        cfg, [](dds_qos_t*) {}, "elsewhere");
     REQUIRE(other_partition.reader > 0);
     // A transient-local reader of the volatile object lists asks for more than the writer offers.
     const Reader durable(cfg, [](dds_qos_t* q) { dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL); });
@@ -76,8 +76,7 @@ TEST_CASE("dds: a reader asking for more than the writer offers is a counted ref
   }
 }
 
-TEST_CASE("dds: the diagnostics' reader_refusals counts distinct refused readers, not Cyclone's reports",
-          "[dds][refusals]") {
+TEST_CASE("dds: the diagnostics' reader_refusals counts distinct refused readers, not Cyclone's reports", "[dds][refusals]") {
   const rt::DdsConfig cfg = loopback_config(43);
   rt::DdsPublisher pub(cfg, "distinct-node", 4);
   const auto durable = [](dds_qos_t* q) { dds_qset_durability(q, DDS_DURABILITY_TRANSIENT_LOCAL); };
@@ -97,8 +96,7 @@ TEST_CASE("dds: the diagnostics' reader_refusals counts distinct refused readers
 // The reader's process stops for longer than its lease: the node drops it,
 // rediscovers it (the same GUID) when it continues, and Cyclone reports the
 // refusal again. Still one refused reader.
-TEST_CASE("dds: a refused reader rediscovered after its lease expired is still one refused reader",
-          "[dds][refusals]") {
+TEST_CASE("dds: a refused reader rediscovered after its lease expired is still one refused reader", "[dds][refusals]") {
   const rt::DdsConfig cfg = loopback_config(44);
   rt::DdsPublisher pub(cfg, "retry-node", 4);
   auto env = rt::test::loopback_dds_env();
@@ -109,9 +107,9 @@ TEST_CASE("dds: a refused reader rediscovered after its lease expired is still o
   REQUIRE(eventually([&] { return pub.reader_refusals() == 1; }));
   REQUIRE(pub.reader_refusal_reports() == 1);
   // The node's view of the child's participant: gone after the lease, back after SIGCONT.
-  const dds_entity_t participants = dds_create_reader(
-      dds_create_participant(static_cast<dds_domainid_t>(cfg.domain_id), nullptr, nullptr), DDS_BUILTIN_TOPIC_DCPSPARTICIPANT,
-      nullptr, nullptr);
+  const dds_entity_t participants =
+      dds_create_reader(dds_create_participant(static_cast<dds_domainid_t>(cfg.domain_id), nullptr, nullptr),
+                        DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr, nullptr);
   REQUIRE(participants > 0);
   const auto alive = [&] {
     void* samples[16] = {};

@@ -36,8 +36,8 @@ class ReferenceClusterer {
   std::int32_t lookup(std::uint64_t key) const noexcept;
 
   struct Slot {
-    std::uint64_t key;     // packed cell + 1, 0 = empty
-    std::int32_t cell;     // cell index
+    std::uint64_t key;  // packed cell + 1, 0 = empty
+    std::int32_t cell;  // cell index
   };
   std::vector<Slot> table_;              // key and value side by side: one cache miss per probe
   std::vector<std::uint32_t> used_;      // touched slots
@@ -193,9 +193,8 @@ inline void ReferenceClusterer::cluster(const PointCloud& pts, double tolerance,
     for (std::uint32_t a = cell_start_[c] + 1; a < cell_start_[c + 1] && one; ++a) one = find(cell_pts_[a]) == r0;
     whole_[c] = one ? 1 : 0;
   }
-  static constexpr int kForward[13][3] = {{1, -1, -1}, {1, -1, 0}, {1, -1, 1}, {1, 0, -1}, {1, 0, 0},
-                                          {1, 0, 1},   {1, 1, -1}, {1, 1, 0},  {1, 1, 1},  {0, 1, -1},
-                                          {0, 1, 0},   {0, 1, 1},  {0, 0, 1}};
+  static constexpr int kForward[13][3] = {{1, -1, -1}, {1, -1, 0}, {1, -1, 1}, {1, 0, -1}, {1, 0, 0}, {1, 0, 1}, {1, 1, -1},
+                                          {1, 1, 0},   {1, 1, 1},  {0, 1, -1}, {0, 1, 0},  {0, 1, 1}, {0, 0, 1}};
   for (std::size_t c = 0; c < ncells; ++c) {
     for (const auto& o : kForward) {
       const std::int32_t nc = lookup(pack_cell(cell_ix_[c] + o[0], cell_iy_[c] + o[1], cell_iz_[c] + o[2]) + 1U);

@@ -73,7 +73,7 @@ TEST_CASE("Clustering drops clusters below min size, two boxes 0.5 m apart stay 
   PointCloud pc;
   rt::test::add_box(pc, {10.0, 0.0, 0.0, 4.5, 1.8, 1.5}, rng);
   rt::test::add_box(pc, {10.0, 2.3, 0.0, 4.5, 1.8, 1.5}, rng);  // 0.5 m gap
-  pc.push_back(20.0F, 5.0F, 1.0F);  // a lone point
+  pc.push_back(20.0F, 5.0F, 1.0F);                              // a lone point
   rt::EuclideanClusterer cl;
   cl.reserve(pc.size());
   cl.cluster(pc, 0.35, 5);
@@ -230,7 +230,8 @@ void car_at_the_range_limit(PointCloud& pc, double face_depth = 0.0) {
       for (double d = 0.2; d <= face_depth; d += 0.2) pc.push_back(static_cast<float>(26.05 - d), 1.06F, static_cast<float>(z));
     }
   }
-  const float side[5][3] = {{26.97F, 0.82F, 0.21F}, {27.13F, 0.83F, 0.52F}, {27.23F, 0.83F, 0.85F}, {27.34F, 0.82F, 1.18F}, {27.51F, 0.83F, 1.50F}};
+  const float side[5][3] = {
+      {26.97F, 0.82F, 0.21F}, {27.13F, 0.83F, 0.52F}, {27.23F, 0.83F, 0.85F}, {27.34F, 0.82F, 1.18F}, {27.51F, 0.83F, 1.50F}};
   for (const auto& p : side) pc.push_back(p[0], p[1], p[2]);
   for (double y = 1.10; y <= 2.51; y += 0.28) pc.push_back(27.53F, static_cast<float>(y), 1.50F);
 }
@@ -289,7 +290,8 @@ TEST_CASE("A roof line held down by one column of a grazing side joins the face 
   }
 }
 
-TEST_CASE("A radial line (one column down a side seen at a grazing angle) is marked, a rear face or a person is not", "[detect][fragments]") {
+TEST_CASE("A radial line (one column down a side seen at a grazing angle) is marked, a rear face or a person is not",
+          "[detect][fragments]") {
   std::mt19937 rng(8);
   PointCloud pc;
   // One column of the near side of a truck in the next lane (y = 0.5 m):
@@ -337,8 +339,8 @@ TEST_CASE("A fragment beyond the end of a track's reach merges along the track, 
   cfg.fragment_min_z = 0.0;  // joining would take the roof line too: test the merge alone
   rt::Detector det(cfg, pc.size(), 16);
   std::vector<rt::TrackHint> hints(1);
-  hints[0].box = {5.3, 1.75, 0.0, 7.6, 2.5};      // the reach ends at 10.6 m,
-  hints[0].reach = {5.3, 1.75, 0.0, 10.6, 2.5};   // 11.6 m with the margin
+  hints[0].box = {5.3, 1.75, 0.0, 7.6, 2.5};     // the reach ends at 10.6 m,
+  hints[0].reach = {5.3, 1.75, 0.0, 10.6, 2.5};  // 11.6 m with the margin
   hints[0].num_points = 2000;
   std::vector<rt::Detection> out;
   rt::DetectorStats st;
@@ -346,7 +348,7 @@ TEST_CASE("A fragment beyond the end of a track's reach merges along the track, 
   REQUIRE(out.size() == 2);
   const auto& truck = out[0].track == 0 ? out[0] : out[1];
   CHECK(truck.track == 0);
-  CHECK(truck.num_clusters == 2);           // body and roof line
+  CHECK(truck.num_clusters == 2);  // body and roof line
   CHECK(truck.box.l == Approx(11.4 - 0.2).margin(0.15));
   CHECK((out[0].track == 0 ? out[1] : out[0]).track == -1);  // the cyclist stays apart
   SECTION("without the margin the roof line is a detection of its own") {
@@ -357,7 +359,8 @@ TEST_CASE("A fragment beyond the end of a track's reach merges along the track, 
   }
 }
 
-TEST_CASE("A whole group in line with a moving track's reach merges, beside it, or for a standing track, it does not", "[detect][merge]") {
+TEST_CASE("A whole group in line with a moving track's reach merges, beside it, or for a standing track, it does not",
+          "[detect][merge]") {
   std::mt19937 rng(13);
   PointCloud pc;
   // A truck coming toward the sensor: its front face (x = 23.8) left its

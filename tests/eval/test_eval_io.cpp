@@ -14,12 +14,17 @@ TEST_CASE("readers: schemas of the recording and the truth, errors name file and
   fs::create_directories(dir);
   {
     std::ofstream t(dir / "tracks.jsonl");
-    t << R"({"sensor_id": "s1", "frame": 3, "stamp": 1700000000.25, "latency_ms": 21.5, "objects": [{"id": 7, "class": "cyclist", "class_probs": [0.1, 0.6, 0.1, 0.1, 0.05, 0.05], "existence": 0.8, "x": 1, "y": 2, "z": 0.9, "l": 1.8, "w": 0.6, "h": 1.7, "yaw": 0.5, "vx": 4, "vy": 0.1, "yaw_rate": 0.01, "lat": 50.1, "lon": 6.1}]})" << "\n\n";
-    t << R"({"sensor_id": "s1", "frame": 4, "stamp": 1700000000.35, "objects": []})" << "\n";
+    t << R"({"sensor_id": "s1", "frame": 3, "stamp": 1700000000.25, "latency_ms": 21.5, "objects": [{"id": 7, "class": "cyclist", "class_probs": [0.1, 0.6, 0.1, 0.1, 0.05, 0.05], "existence": 0.8, "x": 1, "y": 2, "z": 0.9, "l": 1.8, "w": 0.6, "h": 1.7, "yaw": 0.5, "vx": 4, "vy": 0.1, "yaw_rate": 0.01, "lat": 50.1, "lon": 6.1}]})"
+      << "\n\n";
+    t << R"({"sensor_id": "s1", "frame": 4, "stamp": 1700000000.35, "objects": []})"
+      << "\n";
     std::ofstream g(dir / "truth.jsonl");
-    g << R"({"frame": 0, "stamp": 1700000000.25, "actors": [{"id": 2, "class": "truck", "x": 1, "y": 2, "z": 1.8, "l": 10, "w": 2.5, "h": 3.6, "yaw": 0, "vx": 5, "vy": 0, "hits": 311}]})" << "\n";
+    g << R"({"frame": 0, "stamp": 1700000000.25, "actors": [{"id": 2, "class": "truck", "x": 1, "y": 2, "z": 1.8, "l": 10, "w": 2.5, "h": 3.6, "yaw": 0, "vx": 5, "vy": 0, "hits": 311}]})"
+      << "\n";
     std::ofstream b(dir / "bad.jsonl");
-    b << R"({"frame": 0, "stamp": 1, "actors": []})" << "\n" << "{not json\n";
+    b << R"({"frame": 0, "stamp": 1, "actors": []})"
+      << "\n"
+      << "{not json\n";
   }
   const auto t = rt::eval::read_tracks_jsonl((dir / "tracks.jsonl").string());
   REQUIRE(t.size() == 2);

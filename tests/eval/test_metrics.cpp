@@ -207,8 +207,10 @@ TEST_CASE("classes, existence, missed and broken objects", "[eval][classes]") {
   // Track 10 follows car A: car, car, other -> majority car (correct).
   // Track 11 follows cyclist B: pedestrian twice -> wrong.
   // Track 99 is never near anything (a false track).
-  f.push_back(frame(0.0, {gt(1, 0, 0, C::kCar), gt(2, 10, 0, C::kCyclist)}, {tr(10, 0, 0, C::kCar, 0.6), tr(11, 10, 0, C::kPedestrian, 0.9), tr(99, 30, 30, C::kOther, 0.2)}));
-  f.push_back(frame(0.1, {gt(1, 1, 0, C::kCar), gt(2, 11, 0, C::kCyclist)}, {tr(10, 1, 0, C::kCar, 0.8), tr(11, 11, 0, C::kPedestrian, 0.9), tr(99, 30, 30, C::kOther, 0.4)}));
+  f.push_back(frame(0.0, {gt(1, 0, 0, C::kCar), gt(2, 10, 0, C::kCyclist)},
+                    {tr(10, 0, 0, C::kCar, 0.6), tr(11, 10, 0, C::kPedestrian, 0.9), tr(99, 30, 30, C::kOther, 0.2)}));
+  f.push_back(frame(0.1, {gt(1, 1, 0, C::kCar), gt(2, 11, 0, C::kCyclist)},
+                    {tr(10, 1, 0, C::kCar, 0.8), tr(11, 11, 0, C::kPedestrian, 0.9), tr(99, 30, 30, C::kOther, 0.4)}));
   f.push_back(frame(0.2, {gt(1, 2, 0, C::kCar)}, {tr(12, 2, 0, C::kOther, 0.1)}));
   const EvalOptions o;
   FrameMatches m;
@@ -265,7 +267,7 @@ TEST_CASE("align_frames: nearest stamp within half a period, recording span, ign
   std::vector<TrackFrame> tracks(3);
   tracks[0].stamp = 100.11;
   tracks[0].objects = {tr(1, 1, 0), tr(2, 20, 5)};  // a track on the unobservable object: neither TP nor FP
-  tracks[1].stamp = 100.37;                        // nearest truth 100.4, 0.03 s off: paired
+  tracks[1].stamp = 100.37;                         // nearest truth 100.4, 0.03 s off: paired
   tracks[1].objects = {tr(1, 4, 0)};
   tracks[2].stamp = 100.40;
   tracks[2].objects = {tr(1, 4, 0)};
@@ -283,7 +285,8 @@ TEST_CASE("align_frames: nearest stamp within half a period, recording span, ign
   CHECK(c.tp == 2);
 }
 
-TEST_CASE("confirmation: frames to the first confirmed match, MOTA over confirmed tracks, confirmed false tracks", "[eval][existence]") {
+TEST_CASE("confirmation: frames to the first confirmed match, MOTA over confirmed tracks, confirmed false tracks",
+          "[eval][existence]") {
   using C = rt::ObjectClass;
   std::vector<EvalFrame> f;
   // Car 1 (50 returns from frame 0) is tracked by 10, confirmed from frame 2:

@@ -52,7 +52,7 @@ TEST_CASE("recording page: self-contained, data embedded, no external resources"
   const auto page = rt::eval::recording_html(tracks, {}, "test </script> title");
   CHECK(page.find("<canvas") != std::string::npos);
   CHECK(page.find("\"frames\"") != std::string::npos);
-  CHECK(page.find("src=") == std::string::npos);   // no external scripts or images
+  CHECK(page.find("src=") == std::string::npos);  // no external scripts or images
   CHECK(page.find("href=") == std::string::npos);
   CHECK(page.find("test </script> title") == std::string::npos);  // the title cannot close the script
   CHECK(page.find("rendered frame") != std::string::npos);
@@ -71,9 +71,10 @@ TEST_CASE("recording page: loads in headless Chromium and renders a frame", "[ev
     out << rt::eval::recording_html(small_recording(), {}, "headless check");
   }
   const auto profile = dir / "profile";
-  const std::string cmd = "/usr/bin/chromium --headless --no-sandbox --disable-gpu --disable-background-networking "
-                          "--disable-component-update --disable-sync --no-first-run --user-data-dir=" +
-                          profile.string() + " --dump-dom file://" + html.string() + "#paused 2>/dev/null";  // paused: stays on frame 0
+  const std::string cmd =
+      "/usr/bin/chromium --headless --no-sandbox --disable-gpu --disable-background-networking "
+      "--disable-component-update --disable-sync --no-first-run --user-data-dir=" +
+      profile.string() + " --dump-dom file://" + html.string() + "#paused 2>/dev/null";  // paused: stays on frame 0
   const auto dom = run(cmd);
   INFO(dom.substr(0, 2000));
   CHECK(dom.find("rendered frame 0 of 20, 3 tracks") != std::string::npos);

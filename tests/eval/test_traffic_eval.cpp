@@ -83,7 +83,14 @@ template <class F> std::vector<rt::eval::TrackFrame> recording(const std::vector
       t.id = 100 + o.id;
       t.cls = o.cls;
       t.confirmed = 1;
-      t.x = o.x; t.y = o.y; t.l = o.l; t.w = o.w; t.h = o.h; t.yaw = o.yaw; t.vx = o.vx; t.vy = o.vy;
+      t.x = o.x;
+      t.y = o.y;
+      t.l = o.l;
+      t.w = o.w;
+      t.h = o.h;
+      t.yaw = o.yaw;
+      t.vx = o.vx;
+      t.vy = o.vy;
       if (edit(t)) f.objects.push_back(t);
     }
     out.push_back(std::move(f));
@@ -117,14 +124,13 @@ TEST_CASE("traffic eval: a recording equal to the truth meets every target", "[e
   CHECK(rt::eval::traffic_json(s).find("\"met\"") != std::string::npos);
 }
 
-TEST_CASE("traffic eval: a missed car, a speed off by 1.8 km/h and a missed wrong-way driver are found",
-          "[eval][traffic]") {
+TEST_CASE("traffic eval: a missed car, a speed off by 1.8 km/h and a missed wrong-way driver are found", "[eval][traffic]") {
   const rt::eval::EvalOptions opt;
   SECTION("car 2 never tracked: the count misses by one") {
     const auto gt = truth(false);
-    const auto s = rt::eval::score_traffic(
-        rt::eval::traffic_of_truth(site(), gt),
-        rt::eval::traffic_of_tracks(site(), recording(gt, [](auto& t) { return t.id != 102; }), opt));
+    const auto s =
+        rt::eval::score_traffic(rt::eval::traffic_of_truth(site(), gt),
+                                rt::eval::traffic_of_tracks(site(), recording(gt, [](auto& t) { return t.id != 102; }), opt));
     const auto* count = row(s, "L", "count");
     REQUIRE(count != nullptr);
     CHECK(count->truth == 3);
@@ -134,11 +140,14 @@ TEST_CASE("traffic eval: a missed car, a speed off by 1.8 km/h and a missed wron
   }
   SECTION("speeds 0.5 m/s high: the mean speed misses, the counts do not") {
     const auto gt = truth(false);
-    const auto s = rt::eval::score_traffic(
-        rt::eval::traffic_of_truth(site(), gt), rt::eval::traffic_of_tracks(site(), recording(gt, [](auto& t) {
-                                                  t.vx += 0.5;
-                                                  return true;
-                                                }), opt));
+    const auto s =
+        rt::eval::score_traffic(rt::eval::traffic_of_truth(site(), gt), rt::eval::traffic_of_tracks(site(),
+                                                                                                    recording(gt,
+                                                                                                              [](auto& t) {
+                                                                                                                t.vx += 0.5;
+                                                                                                                return true;
+                                                                                                              }),
+                                                                                                    opt));
     const auto* speed = row(s, "L", "mean_speed_kmh");
     REQUIRE(speed != nullptr);
     CHECK(speed->measured - speed->truth == Approx(1.8));
@@ -149,9 +158,9 @@ TEST_CASE("traffic eval: a missed car, a speed off by 1.8 km/h and a missed wron
   }
   SECTION("the wrong-way driver not tracked: one event missed, none false") {
     const auto gt = truth(true);
-    const auto s = rt::eval::score_traffic(
-        rt::eval::traffic_of_truth(site(), gt),
-        rt::eval::traffic_of_tracks(site(), recording(gt, [](auto& t) { return t.id != 109; }), opt));
+    const auto s =
+        rt::eval::score_traffic(rt::eval::traffic_of_truth(site(), gt),
+                                rt::eval::traffic_of_tracks(site(), recording(gt, [](auto& t) { return t.id != 109; }), opt));
     CHECK(s.events_true == 1);
     CHECK(s.events_missed == 1);
     CHECK(s.events_false == 0);
@@ -166,8 +175,8 @@ TEST_CASE("traffic view: the labels count as the recording goes, the events keep
   CHECK(tl.zones[0].kind == "line");
   CHECK(tl.zones[1].kind == "lane");
   REQUIRE(tl.labels.size() == tracks.size());
-  CHECK(tl.labels[5][0] == "L: 0 (0 against)");      // 0.5 s: the first car is at x = 5
-  CHECK(tl.labels[60][0] == "L: 3 (0 against)");     // 6 s: all three have crossed
+  CHECK(tl.labels[5][0] == "L: 0 (0 against)");   // 0.5 s: the first car is at x = 5
+  CHECK(tl.labels[60][0] == "L: 3 (0 against)");  // 6 s: all three have crossed
   REQUIRE(tl.events.size() == 1);
   CHECK(tl.events[0].kind == "wrong_way");
   CHECK(tl.events[0].t >= gt[90].stamp);

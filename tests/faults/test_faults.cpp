@@ -26,8 +26,7 @@ Observed observe(Child& echo, std::size_t lists, std::chrono::seconds timeout) {
   Observed o;
   std::string line;
   const auto end = std::chrono::steady_clock::now() + timeout;
-  while (o.lists.size() < lists && std::chrono::steady_clock::now() < end &&
-         echo.read_line(line, std::chrono::seconds(5))) {
+  while (o.lists.size() < lists && std::chrono::steady_clock::now() < end && echo.read_line(line, std::chrono::seconds(5))) {
     const json j = json::parse(line);
     if (j.contains("diagnostics")) o.diagnostics.push_back(j["diagnostics"]);
     else o.lists.push_back(j);
@@ -50,8 +49,7 @@ TEST_CASE("a full disk stops the recording with an error in the diagnostics, tra
   CHECK(o.lists.size() == 20);
   bool error_reported = false;
   for (const auto& d : o.diagnostics)
-    if (d["recording_error"].get<std::string>().find("No space left on device") != std::string::npos)
-      error_reported = true;
+    if (d["recording_error"].get<std::string>().find("No space left on device") != std::string::npos) error_reported = true;
   CHECK(error_reported);
   daemon.signal(SIGTERM);
   CHECK(daemon.wait_exit(std::chrono::seconds(10)) == 0);
@@ -114,9 +112,9 @@ TEST_CASE("a subscriber that comes and goes, and one that is stuck, do not distu
   // last sample only and so never waits for a reader).
   const std::string dom = std::to_string(rt::test::unique_domain(13));
   const auto env = rt::test::loopback_dds_env();
-  Child daemon({rt::test::binary("src/daemon/roadside-tracker"), "--set", "dds.domain_id=" + dom, "--set",
-                "dds.diagnostics_period_s=0.3"},
-               env, false);
+  Child daemon(
+      {rt::test::binary("src/daemon/roadside-tracker"), "--set", "dds.domain_id=" + dom, "--set", "dds.diagnostics_period_s=0.3"},
+      env, false);
   // A slow subscriber: a reader process that is stopped (SIGSTOP) and takes
   // nothing, for the whole test, next to the ones that come and go.
   // It is stopped once it has matched and received a list, so the publisher
@@ -162,9 +160,8 @@ TEST_CASE("a truncated capture ends cleanly, a corrupted one stops with a clear 
     return std::make_unique<Child>(
         std::vector<std::string>{rt::test::binary("src/daemon/roadside-tracker"), "--set", "source.type=pcap", "--set",
                                  "source.pcap=" + pcap, "--set", "source.metadata=" + out + "/metadata.json", "--set",
-                                 "source.replay_speed=0", "--set", "pipeline.shedding=none", "--set",
-                                 "output.jsonl=" + record, "--set",
-                                 "dds.domain_id=" + std::to_string(rt::test::unique_domain(14))},
+                                 "source.replay_speed=0", "--set", "pipeline.shedding=none", "--set", "output.jsonl=" + record,
+                                 "--set", "dds.domain_id=" + std::to_string(rt::test::unique_domain(14))},
         rt::test::loopback_dds_env(), false, read_log);
   };
   auto cut = replay(out + "/cut.pcap", out + "/cut.jsonl");
@@ -172,7 +169,7 @@ TEST_CASE("a truncated capture ends cleanly, a corrupted one stops with a clear 
   std::ifstream rec(out + "/cut.jsonl");
   int lines = 0;
   for (std::string l; std::getline(rec, l);) ++lines;
-  CHECK(lines >= 8);   // 20 frames in the capture, about 60 % of them kept
+  CHECK(lines >= 8);  // 20 frames in the capture, about 60 % of them kept
   CHECK(lines <= 14);
 
   auto bad = replay(out + "/bad.pcap", out + "/bad.jsonl", true);

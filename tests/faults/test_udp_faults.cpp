@@ -151,13 +151,20 @@ std::unique_ptr<Node> start_node(int salt, const std::string& metadata_json, con
   std::ofstream(path) << metadata_json;
   n->metadata_path = path;
   std::vector<std::string> argv = {rt::test::binary("src/daemon/roadside-tracker"),
-                                   "--set", "source.type=udp",
-                                   "--set", "source.bind_address=127.0.0.1",
-                                   "--set", "source.port=" + std::to_string(n->port),
-                                   "--set", "source.metadata=" + n->metadata_path,
-                                   "--set", "dds.domain_id=" + n->domain,
-                                   "--set", "dds.diagnostics_period_s=0.25",
-                                   "--set", "pipeline.no_data_timeout_s=1.0"};
+                                   "--set",
+                                   "source.type=udp",
+                                   "--set",
+                                   "source.bind_address=127.0.0.1",
+                                   "--set",
+                                   "source.port=" + std::to_string(n->port),
+                                   "--set",
+                                   "source.metadata=" + n->metadata_path,
+                                   "--set",
+                                   "dds.domain_id=" + n->domain,
+                                   "--set",
+                                   "dds.diagnostics_period_s=0.25",
+                                   "--set",
+                                   "pipeline.no_data_timeout_s=1.0"};
   for (const auto& e : extra) argv.insert(argv.end(), {"--set", e});
   n->daemon = std::make_unique<Child>(argv, rt::test::loopback_dds_env(), false);
   return n;  // ready once an Observer has its first diagnostics (Observer::wait_ready)
@@ -259,8 +266,8 @@ TEST_CASE("a packet storm at 10 times the sensor's rate", "[faults][udp]") {
   // vanished stays missing, so this never holds and the checks below fail.
   const auto settled = [&] {
     const json x = obs.last_diagnostics();
-    const auto in_flight = x["frames_assembled"].get<long long>() - x["frames_processed"].get<long long>() -
-                           x["frames_shed"].get<long long>();
+    const auto in_flight =
+        x["frames_assembled"].get<long long>() - x["frames_processed"].get<long long>() - x["frames_shed"].get<long long>();
     return x["frames_assembled"].get<long long>() >= 250 && in_flight >= 0 && in_flight <= 6;
   };
   CHECK(rt::test::eventually(settled, 20000));

@@ -104,8 +104,8 @@ static void subscribe(dds_entity_t objects, dds_entity_t diagnostics, dds_time_t
     while (dds_take(diagnostics, samples, &info, 1, 1) == 1) {
       const roadside_Diagnostics* d = samples[0];
       if (info.valid_data) {
-        printf("diagnostics %s frames_processed=%llu reader_refusals=%llu", d->sensor_id,
-               (unsigned long long)d->frames_processed, (unsigned long long)d->reader_refusals);
+        printf("diagnostics %s frames_processed=%llu reader_refusals=%llu", d->sensor_id, (unsigned long long)d->frames_processed,
+               (unsigned long long)d->reader_refusals);
 #ifdef RT_NEXT_RELEASE
         printf(" next_diagnostics_value=%llu", (unsigned long long)d->next_diagnostics_value);
 #endif
@@ -133,10 +133,8 @@ int main(int argc, char** argv) {
   const dds_entity_t diagnostics =
       endpoint(pp, pub, &roadside_Diagnostics_desc, "roadside_diagnostics", DDS_DURABILITY_TRANSIENT_LOCAL);
   const dds_time_t end = dds_time() + (dds_duration_t)(atof(argv[3]) * 1e9);
-  if (pub)
-    publish(objects, diagnostics, end);
-  else
-    subscribe(objects, diagnostics, end);
+  if (pub) publish(objects, diagnostics, end);
+  else subscribe(objects, diagnostics, end);
   dds_delete(pp);
   return 0;
 }

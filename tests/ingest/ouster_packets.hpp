@@ -17,15 +17,19 @@ inline std::string small_ouster_metadata(int beams = 4, int columns = 512, int c
     azi += (i ? "," : "") + std::to_string(i % 2 ? 1.5 : -1.5);
   }
   return R"({"sensor_info": {"prod_line": "OS-TEST", "prod_sn": "1234", "initialization_id": 77},
-    "beam_intrinsics": {"beam_altitude_angles": [)" + alt + R"(], "beam_azimuth_angles": [)" + azi + R"(],
+    "beam_intrinsics": {"beam_altitude_angles": [)" +
+         alt + R"(], "beam_azimuth_angles": [)" + azi + R"(],
       "lidar_origin_to_beam_origin_mm": 15.806,
       "beam_to_lidar_transform": [1,0,0,15.806, 0,1,0,0, 0,0,1,0, 0,0,0,1]},
     "lidar_intrinsics": {"lidar_to_sensor_transform": [-1,0,0,0, 0,-1,0,0, 0,0,1,38.195, 0,0,0,1]},
-    "config_params": {"lidar_mode": ")" + std::to_string(columns) + R"(x10", "udp_port_lidar": 7502,
+    "config_params": {"lidar_mode": ")" +
+         std::to_string(columns) + R"(x10", "udp_port_lidar": 7502,
       "udp_profile_lidar": "RNG19_RFL8_SIG16_NIR16"},
-    "lidar_data_format": {"columns_per_frame": )" + std::to_string(columns) + R"(, "columns_per_packet": )" +
-         std::to_string(cpp) + R"(, "pixels_per_column": )" + std::to_string(beams) + R"(,
-      "column_window": [0, )" + std::to_string(columns - 1) + R"(], "udp_profile_lidar": "RNG19_RFL8_SIG16_NIR16"}})";
+    "lidar_data_format": {"columns_per_frame": )" +
+         std::to_string(columns) + R"(, "columns_per_packet": )" + std::to_string(cpp) + R"(, "pixels_per_column": )" +
+         std::to_string(beams) + R"(,
+      "column_window": [0, )" +
+         std::to_string(columns - 1) + R"(], "udp_profile_lidar": "RNG19_RFL8_SIG16_NIR16"}})";
 }
 
 // One RNG19 packet: frame `fid`, columns [first, first+cpp), every pixel at `range_mm`.

@@ -19,7 +19,8 @@ struct EIGEN_ALIGN16 OusterPoint {
   std::uint32_t range;
   PCL_MAKE_ALIGNED_OPERATOR_NEW
 };
-POINT_CLOUD_REGISTER_POINT_STRUCT(OusterPoint, (float, x, x)(float, y, y)(float, z, z)(float, intensity, intensity)(
-                                                   std::uint32_t, t, t)(std::uint16_t, reflectivity, reflectivity)(
-                                                   std::uint16_t, ring, ring)(std::uint16_t, ambient, ambient)(
-                                                   std::uint32_t, range, range))
+POINT_CLOUD_REGISTER_POINT_STRUCT(OusterPoint,
+                                  (float, x, x)(float, y, y)(float, z, z)(float, intensity, intensity)(std::uint32_t, t, t)(
+                                      std::uint16_t, reflectivity,
+                                      reflectivity)(std::uint16_t, ring, ring)(std::uint16_t, ambient, ambient)(std::uint32_t,
+                                                                                                                range, range))

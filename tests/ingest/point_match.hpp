@@ -20,7 +20,8 @@ inline std::vector<bool> matched_mask(const PointCloud& a, const PointCloud& b, 
   std::unordered_map<std::int64_t, std::vector<std::uint32_t>> grid;
   grid.reserve(b.size());
   auto cell = [&](float v) { return static_cast<std::int64_t>(std::floor(v / radius)); };
-  for (std::size_t n = 0; n < b.size(); ++n) grid[key(cell(b.x[n]), cell(b.y[n]), cell(b.z[n]))].push_back(static_cast<std::uint32_t>(n));
+  for (std::size_t n = 0; n < b.size(); ++n)
+    grid[key(cell(b.x[n]), cell(b.y[n]), cell(b.z[n]))].push_back(static_cast<std::uint32_t>(n));
   const float r2 = radius * radius;
   for (std::size_t n = 0; n < a.size(); ++n) {
     const auto ci = cell(a.x[n]), cj = cell(a.y[n]), ck = cell(a.z[n]);

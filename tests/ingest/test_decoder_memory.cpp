@@ -41,7 +41,8 @@ HesaiCalibration hesai_cal(int lasers) {
 VelodyneCalibration velodyne_cal(VelodyneModel m) {
   VelodyneCalibration c;
   c.origin = "test";
-  for (int i = 0; i < velodyne_lasers(m); ++i) c.lasers.push_back({.rot_correction = 0.01 * (i % 5), .vert_correction = (i - 8) * 0.0349});
+  for (int i = 0; i < velodyne_lasers(m); ++i)
+    c.lasers.push_back({.rot_correction = 0.01 * (i % 5), .vert_correction = (i - 8) * 0.0349});
   return c;
 }
 
@@ -63,8 +64,7 @@ struct Decoded {
   std::uint64_t lost = 0, ignored = 0;
 };
 
-template <class Packets>
-Decoded decode(ScanDecoder& d, const Packets& packets) {
+template <class Packets> Decoded decode(ScanDecoder& d, const Packets& packets) {
   Decoded out;
   Frame f;
   for (const auto& [bytes, host_ns] : packets) {
@@ -83,8 +83,8 @@ bool same(const Decoded& a, const Decoded& b) {
   for (std::size_t i = 0; i < a.frames.size(); ++i) {
     const Frame &p = a.frames[i], &q = b.frames[i];
     if (p.sensor_frame_id != q.sensor_frame_id || p.stamp_ns != q.stamp_ns || p.completeness != q.completeness ||
-        p.points.x != q.points.x || p.points.y != q.points.y || p.points.z != q.points.z ||
-        p.points.ring != q.points.ring || p.points.t_offset_ns != q.points.t_offset_ns)
+        p.points.x != q.points.x || p.points.y != q.points.y || p.points.z != q.points.z || p.points.ring != q.points.ring ||
+        p.points.t_offset_ns != q.points.t_offset_ns)
       return false;
   }
   return true;

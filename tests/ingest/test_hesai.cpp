@@ -45,7 +45,8 @@ TEST_CASE("hesai calibration: bad files are named", "[ingest][hesai]") {
   CHECK_THROWS_WITH(load_hesai_calibration("/nonexistent/h.csv"), Contains("/nonexistent/h.csv"));
   CHECK_THROWS_WITH(parse_hesai_calibration("Channel,Elevation,Azimuth\n", "e.csv"), Contains("e.csv") && Contains("no channel"));
   CHECK_THROWS_WITH(parse_hesai_calibration("1,2,3\n3,4,5\n", "o.csv"), Contains("out of order"));
-  CHECK_THROWS_WITH(HesaiDecoder(HesaiModel::kPandar64, parse_hesai_calibration("1,2,3\n", "s.csv")), Contains("the Pandar64 has 64"));
+  CHECK_THROWS_WITH(HesaiDecoder(HesaiModel::kPandar64, parse_hesai_calibration("1,2,3\n", "s.csv")),
+                    Contains("the Pandar64 has 64"));
 }
 
 TEST_CASE("hesai nebula recordings: no refusals, reference clouds matched", "[ingest][hesai][data]") {
@@ -68,8 +69,9 @@ TEST_CASE("hesai nebula recordings: no refusals, reference clouds matched", "[in
     auto src = make_frame_source(cfg);
     std::vector<Frame> frames;
     Frame f;
-    for (SourceStatus st; (st = src->next(f, std::chrono::milliseconds(100))) != SourceStatus::kEnd;)  // a slow build may time out: go on
-    if (st == SourceStatus::kFrame) frames.push_back(f);
+    for (SourceStatus st;
+         (st = src->next(f, std::chrono::milliseconds(100))) != SourceStatus::kEnd;)  // a slow build may time out: go on
+      if (st == SourceStatus::kFrame) frames.push_back(f);
     CHECK(src->counters().refused_total() == 0);
     REQUIRE_FALSE(frames.empty());  // frames.front() below
     int whole = 0;

@@ -21,8 +21,8 @@ namespace {
 struct Capture {
   const char* pcap;
   const char* json;
-  int frames_complete;     // whole frames in the capture (SOURCE.txt)
-  double median_range_m;   // SOURCE.txt scene check (first return)
+  int frames_complete;    // whole frames in the capture (SOURCE.txt)
+  double median_range_m;  // SOURCE.txt scene check (first return)
 };
 
 // SOURCE.txt of ouster-sdk and rust-lidar-utils: one complete frame each, three in lb_n3.
@@ -109,13 +109,16 @@ TEST_CASE("ouster metadata: nested fw 3.x layout from a string", "[ingest][ouste
 
 TEST_CASE("ouster metadata: bad input names the file and the problem", "[ingest][ouster]") {
   using Catch::Matchers::Contains;
-  CHECK_THROWS_WITH(load_ouster_metadata("/nonexistent/meta.json"), Contains("/nonexistent/meta.json") && Contains("cannot open"));
+  CHECK_THROWS_WITH(load_ouster_metadata("/nonexistent/meta.json"),
+                    Contains("/nonexistent/meta.json") && Contains("cannot open"));
   CHECK_THROWS_WITH(parse_ouster_metadata("{not json", "x.json"), Contains("x.json") && Contains("JSON"));
   CHECK_THROWS_WITH(parse_ouster_metadata(R"({"lidar_mode": "1024x10"})", "y.json"), Contains("beam_altitude_angles"));
-  CHECK_THROWS_WITH(parse_ouster_metadata(R"({"beam_altitude_angles": [1,2], "beam_azimuth_angles": [1], "lidar_mode": "1024x10"})", "z.json"),
-                    Contains("z.json") && Contains("expected pixels_per_column"));
-  CHECK_THROWS_WITH(parse_ouster_metadata(R"({"beam_altitude_angles": [1], "beam_azimuth_angles": [1], "lidar_mode": "1000x10"})", "w.json"),
-                    Contains("columns_per_frame"));
+  CHECK_THROWS_WITH(
+      parse_ouster_metadata(R"({"beam_altitude_angles": [1,2], "beam_azimuth_angles": [1], "lidar_mode": "1024x10"})", "z.json"),
+      Contains("z.json") && Contains("expected pixels_per_column"));
+  CHECK_THROWS_WITH(
+      parse_ouster_metadata(R"({"beam_altitude_angles": [1], "beam_azimuth_angles": [1], "lidar_mode": "1000x10"})", "w.json"),
+      Contains("columns_per_frame"));
   std::string bad = rt::test::small_ouster_metadata();
   for (auto k = bad.find("\"RNG19_RFL8_SIG16_NIR16\""); k != std::string::npos; k = bad.find("\"RNG19_RFL8_SIG16_NIR16\"")) {
     bad.replace(k, 24, "\"FUSA_RNG15_RFL8_NIR8_DUAL\"");
@@ -146,7 +149,7 @@ TEST_CASE("ouster captures: every frame complete, one point per valid pixel, geo
         if (p.size != md.packet_size()) continue;
         std::vector<std::uint8_t> v(p.data, p.data + p.size);
         const std::uint16_t fid = md.profile == OusterProfile::kLegacy ? static_cast<std::uint16_t>(v[10] | v[11] << 8)
-                                                                        : static_cast<std::uint16_t>(v[2] | v[3] << 8);
+                                                                       : static_cast<std::uint16_t>(v[2] | v[3] << 8);
         pixels[fid] += valid_pixels(v, md);
         packets[fid] += 1;
       }
@@ -164,7 +167,8 @@ TEST_CASE("ouster captures: every frame complete, one point per valid pixel, geo
     Frame f;
     int complete = 0;
     std::vector<float> ranges;
-    for (SourceStatus st; (st = src->next(f, std::chrono::milliseconds(100))) != SourceStatus::kEnd;) {  // a slow build may time out: go on
+    for (SourceStatus st;
+         (st = src->next(f, std::chrono::milliseconds(100))) != SourceStatus::kEnd;) {  // a slow build may time out: go on
       if (st != SourceStatus::kFrame) continue;
       if (f.completeness < 1.0F) {
         // Only the head/tail of a capture may be partial.
@@ -182,8 +186,7 @@ TEST_CASE("ouster captures: every frame complete, one point per valid pixel, geo
       std::size_t far = 0, bad = 0;
       for (std::size_t k = 0; k < f.points.size(); ++k) {
         const double x = f.points.x[k] * 1e3 - T[3], y = f.points.y[k] * 1e3 - T[7], z = f.points.z[k] * 1e3 - T[11];
-        const double lx = T[0] * x + T[4] * y + T[8] * z, ly = T[1] * x + T[5] * y + T[9] * z,
-                     lz = T[2] * x + T[6] * y + T[10] * z;
+        const double lx = T[0] * x + T[4] * y + T[8] * z, ly = T[1] * x + T[5] * y + T[9] * z, lz = T[2] * x + T[6] * y + T[10] * z;
         const double r = std::sqrt(lx * lx + ly * ly + lz * lz);
         ranges.push_back(static_cast<float>(r * 1e-3));
         if (r < 10000.0) continue;
@@ -356,8 +359,9 @@ TEST_CASE("ouster: incomplete-frame policy drops and counts", "[ingest][ouster][
     auto src = make_frame_source(cfg);
     Frame f;
     int n = 0;
-    for (SourceStatus st; (st = src->next(f, std::chrono::milliseconds(100))) != SourceStatus::kEnd;)  // a slow build may time out: go on
-    if (st == SourceStatus::kFrame) ++n;
+    for (SourceStatus st;
+         (st = src->next(f, std::chrono::milliseconds(100))) != SourceStatus::kEnd;)  // a slow build may time out: go on
+      if (st == SourceStatus::kFrame) ++n;
     const auto& c = src->counters();
     CHECK(c.frames_incomplete.load() == 2);  // the head (14 packets) and tail (22 packets)
     CHECK(c.packets_received.load() == 100);

@@ -37,9 +37,9 @@ struct EIGEN_ALIGN16 ShuffledPoint {
   std::uint32_t time;
   PCL_MAKE_ALIGNED_OPERATOR_NEW
 };
-POINT_CLOUD_REGISTER_POINT_STRUCT(ShuffledPoint, (std::uint8_t, channel, channel)(std::int16_t, noise, noise)(
-                                                     double, z, z)(float, intensity, intensity)(double, x, x)(
-                                                     std::int32_t, tag, tag)(double, y, y)(std::uint32_t, time, time))
+POINT_CLOUD_REGISTER_POINT_STRUCT(ShuffledPoint, (std::uint8_t, channel,
+                                                  channel)(std::int16_t, noise, noise)(double, z, z)(float, intensity, intensity)(
+                                                     double, x, x)(std::int32_t, tag, tag)(double, y, y)(std::uint32_t, time, time))
 
 namespace {
 
@@ -97,8 +97,8 @@ void check_equal(const pcl::PointCloud<P>& theirs, const rt::PointCloud& ours, R
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
     REQUIRE(k < ours.size());
     const bool same = ours.x[k] == static_cast<float>(p.x) && ours.y[k] == static_cast<float>(p.y) &&
-                      ours.z[k] == static_cast<float>(p.z) && ours.intensity[k] == p.intensity &&
-                      ours.ring[k] == ring_of(p) && ours.t_offset_ns[k] == t_of(p);
+                      ours.z[k] == static_cast<float>(p.z) && ours.intensity[k] == p.intensity && ours.ring[k] == ring_of(p) &&
+                      ours.t_offset_ns[k] == t_of(p);
     if (!same) ++mismatched;
     ++k;
   }
@@ -124,7 +124,8 @@ TEST_CASE("pcd: every variant pcl::PCDWriter writes reads as pcl::PCDReader read
     rt::PointCloud ours;
     rt::read_pcd(path, ours);
     CHECK(ours.size() == finite);
-    check_equal(theirs, ours, [](const OusterPoint& p) { return p.ring; }, [](const OusterPoint& p) { return p.t; });
+    check_equal(
+        theirs, ours, [](const OusterPoint& p) { return p.ring; }, [](const OusterPoint& p) { return p.t; });
   }
   std::filesystem::remove_all(dir);
 }
@@ -156,8 +157,9 @@ TEST_CASE("pcd: fields in another order and of other types, in every variant, re
     rt::PointCloud ours;
     rt::read_pcd(path, ours);
     REQUIRE(ours.size() == cloud.size());
-    check_equal(theirs, ours, [](const ShuffledPoint& p) { return static_cast<std::uint16_t>(p.channel); },
-                [](const ShuffledPoint& p) { return p.time; });
+    check_equal(
+        theirs, ours, [](const ShuffledPoint& p) { return static_cast<std::uint16_t>(p.channel); },
+        [](const ShuffledPoint& p) { return p.time; });
   }
   std::filesystem::remove_all(dir);
 }

@@ -53,7 +53,8 @@ TEST_CASE("view: Ouster metadata gives the beams' span, spacing and column windo
     INFO(name);
     std::ifstream in(dir / name);
     const auto j = nlohmann::json::parse(in);
-    const auto angles = j.contains("beam_altitude_angles") ? j["beam_altitude_angles"] : j["beam_intrinsics"]["beam_altitude_angles"];
+    const auto angles =
+        j.contains("beam_altitude_angles") ? j["beam_altitude_angles"] : j["beam_intrinsics"]["beam_altitude_angles"];
     const Span s = span_of(angles.get<std::vector<double>>());
     const SensorView v = sensor_view(pcap_source(SensorFamily::kOuster, dir / name));
     REQUIRE(v.known());
@@ -96,7 +97,8 @@ TEST_CASE("view: Velodyne calibrations give the lasers' vertical corrections", "
   for (const char* name : {"VLP16db.yaml", "VeloView-VLP-32C.yaml", "VLS128.yaml", "32db.yaml"}) {
     INFO(name);
     std::vector<double> el;
-    for (const auto& l : YAML::LoadFile((dir / name).string())["lasers"]) el.push_back(l["vert_correction"].as<double>() * 180.0 / M_PI);
+    for (const auto& l : YAML::LoadFile((dir / name).string())["lasers"])
+      el.push_back(l["vert_correction"].as<double>() * 180.0 / M_PI);
     const Span s = span_of(el);
     SourceConfig c = pcap_source(SensorFamily::kVelodyne, dir / name);
     const SensorView v = sensor_view(c);
@@ -138,7 +140,8 @@ TEST_CASE("view: Hesai angle files give the channels' elevations", "[ingest][vie
   }
 }
 
-TEST_CASE("view: the keys stay overrides, a value off by more than a beam is warned of, --print-config names the origin", "[ingest][view][data]") {
+TEST_CASE("view: the keys stay overrides, a value off by more than a beam is warned of, --print-config names the origin",
+          "[ingest][view][data]") {
   const auto json = rt::test::shared_data() / "ouster-sdk/OS-1-128_v2.3.0_1024x10.json";
   RT_REQUIRE_DATA(json);
   const std::string yaml = "source: {type: pcap, pcap: x.pcap, family: ouster, metadata: '" + json.string() + "'}\n";

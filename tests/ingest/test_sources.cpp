@@ -46,9 +46,11 @@ TEST_CASE("pcap: port filter, classic pcap and pcapng", "[ingest][pcap][data]") 
     // velodyne_vlp16.pcap: 84 data packets (2368) + 16 position packets (8308).
     PcapPacketStream all(PcapReplayOptions{.path = (root / "rust-lidar-utils/velodyne_vlp16.pcap").string(), .speed = 0});
     CHECK(count_packets(all) == 100);
-    PcapPacketStream data(PcapReplayOptions{.path = (root / "rust-lidar-utils/velodyne_vlp16.pcap").string(), .port = 2368, .speed = 0});
+    PcapPacketStream data(
+        PcapReplayOptions{.path = (root / "rust-lidar-utils/velodyne_vlp16.pcap").string(), .port = 2368, .speed = 0});
     CHECK(count_packets(data, 1206) == 84);
-    PcapPacketStream pos(PcapReplayOptions{.path = (root / "rust-lidar-utils/velodyne_vlp16.pcap").string(), .port = 8308, .speed = 0});
+    PcapPacketStream pos(
+        PcapReplayOptions{.path = (root / "rust-lidar-utils/velodyne_vlp16.pcap").string(), .port = 8308, .speed = 0});
     CHECK(count_packets(pos, 512) == 16);
   }
   PcapPacketStream s(PcapReplayOptions{.path = ng.string(), .port = 2369, .speed = 0});
@@ -112,7 +114,7 @@ TEST_CASE("pcap: original pacing, speed factor and loop", "[ingest][pcap][data]"
   CHECK(waits0 == 0);  // speed 0: every packet at once
   const auto [n1b, waits1] = not_yet(1.0);
   CHECK(n1b == 64);
-  CHECK(waits1 > 0);   // speed 1: held back
+  CHECK(waits1 > 0);  // speed 1: held back
   PcapPacketStream loop(PcapReplayOptions{.path = file.string(), .speed = 0, .loop = true});
   Packet p;
   std::int64_t prev = 0;
@@ -177,7 +179,8 @@ Replayed replay_frames(const std::filesystem::path& pcap, const std::filesystem:
 }
 }  // namespace
 
-TEST_CASE("pcap: a truncated or corrupted capture names the first bad record's offset, frames before it kept", "[ingest][pcap][data]") {
+TEST_CASE("pcap: a truncated or corrupted capture names the first bad record's offset, frames before it kept",
+          "[ingest][pcap][data]") {
   const auto dir = rt::test::shared_data() / "nebula/velodyne_vlp16";
   RT_REQUIRE_DATA(dir);
   const std::string whole = slurp(dir / "DERIVED_velodyne_vlp16_from_bag.pcap");
@@ -395,7 +398,9 @@ TEST_CASE("pcd: binary round trip, ascii read, folder source", "[ingest][pcd]") 
   const auto dir = std::filesystem::temp_directory_path() / ("rt_pcd_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   PointCloud c;
-  for (int i = 0; i < 100; ++i) c.push_back(0.5F * static_cast<float>(i), -1.0F * static_cast<float>(i), 2.0F, 7.0F, static_cast<std::uint16_t>(i % 16), 1000U * i);
+  for (int i = 0; i < 100; ++i)
+    c.push_back(0.5F * static_cast<float>(i), -1.0F * static_cast<float>(i), 2.0F, 7.0F, static_cast<std::uint16_t>(i % 16),
+                1000U * i);
   write_pcd((dir / "0001.pcd").string(), c);
   write_pcd((dir / "0002.pcd").string(), c);
   PointCloud r;
@@ -424,7 +429,7 @@ TEST_CASE("pcd: binary round trip, ascii read, folder source", "[ingest][pcd]") 
   Frame f;
   int n = 0;
   for (SourceStatus st; (st = src->next(f, 100ms)) != SourceStatus::kEnd;) {  // a slow build may time out: go on
-      if (st != SourceStatus::kFrame) continue;
+    if (st != SourceStatus::kFrame) continue;
     CHECK(f.points.size() == 100);
     ++n;
   }

@@ -24,7 +24,8 @@ std::vector<Frame> decode_all(const SourceConfig& cfg, IngestCounters const** co
   auto src = make_frame_source(cfg);
   std::vector<Frame> frames;
   Frame f;
-  for (SourceStatus st; (st = src->next(f, std::chrono::milliseconds(100))) != SourceStatus::kEnd;)  // a slow build may time out: go on
+  for (SourceStatus st;
+       (st = src->next(f, std::chrono::milliseconds(100))) != SourceStatus::kEnd;)  // a slow build may time out: go on
     if (st == SourceStatus::kFrame) frames.push_back(f);
   if (counters_out && keep) {
     *keep = std::move(src);
@@ -129,10 +130,9 @@ TEST_CASE("velodyne nebula VLS-128: matches the reference cloud", "[ingest][velo
     // Whole clouds: the misses all lie within 8 deg of the cut (see below), so
     // the requirement follows from that band's share of the points, not from
     // today's figures (printed above the checks).
-    const double band = 1.0 - static_cast<double>(rt::test::outside_azimuth_band(ref, 0.0, 8.0).size()) /
-                                  static_cast<double>(ref.size());
-    std::printf("VLS-128, ROS azimuths, whole cloud: ours in reference %.4f, reference in ours %.4f (band %.4f)\n", a,
-                b, band);
+    const double band =
+        1.0 - static_cast<double>(rt::test::outside_azimuth_band(ref, 0.0, 8.0).size()) / static_cast<double>(ref.size());
+    std::printf("VLS-128, ROS azimuths, whole cloud: ours in reference %.4f, reference in ours %.4f (band %.4f)\n", a, b, band);
     REQUIRE(band > 0.0);
     REQUIRE(band < 0.1);
     CHECK(a >= 0.999 * (1.0 - band) - 0.005);  // 0.005: our frame's band share differs from the reference's
@@ -179,11 +179,13 @@ TEST_CASE("velodyne rust-lidar-utils + nebula VLP-32C: no refusals, plausible fr
   };
   const Case cases[] = {
       // SOURCE.txt: ~1.1 revolutions, one full 360 deg frame inside; median 9.4 m.
-      {root / "rust-lidar-utils/velodyne_vlp16.pcap", cal / "VLP16db.yaml", "VLP16", 9.4, true, 260.0},  // cut inside 250.35 -> 360 -> 290.8
+      {root / "rust-lidar-utils/velodyne_vlp16.pcap", cal / "VLP16db.yaml", "VLP16", 9.4, true,
+       260.0},  // cut inside 250.35 -> 360 -> 290.8
       // Really an HDL-32E; a partial revolution of ~215 deg crossing 0 deg.
       {root / "rust-lidar-utils/velodyne_vlp32.pcap", cal / "32db.yaml", "HDL32E", 9.4, false, 0.0},
       // Front half only (270..90 deg) in the recording; median 3.6 m.
-      {root / "nebula/velodyne_vlp32c/DERIVED_velodyne_vlp32c_from_bag.pcap", root / "nebula/velodyne_vlp32c/VLP32.yaml", "VLP32C", 3.6, false, 180.0},
+      {root / "nebula/velodyne_vlp32c/DERIVED_velodyne_vlp32c_from_bag.pcap", root / "nebula/velodyne_vlp32c/VLP32.yaml",
+       "VLP32C", 3.6, false, 180.0},
   };
   for (const auto& c : cases) {
     INFO(c.pcap.string());
@@ -271,7 +273,8 @@ TEST_CASE("velodyne: frame_due_host_ns from the revolution still to come at the 
   auto feed = [&](int k) {
     const auto p = vlp16_packet((k * 480) % 36000, ts += 1327);
     REQUIRE_FALSE(d.feed(p.data(), p.size(), host += kPacketNs).has_value());
-    while (d.pop_frame(f)) {}
+    while (d.pop_frame(f)) {
+    }
   };
   for (int k = 0; k < 75 * 2; ++k) feed(k);
   CHECK(d.frame_due_host_ns() == 0);  // one period measured: not yet trusted
@@ -302,7 +305,8 @@ TEST_CASE("velodyne: the AVX2 and baseline builds of the block decode agree bit 
     base.use_avx2(false);
     // Twice over: the second pass's stamps jump back, so frames across the
     // seam take the saturated point times too.
-    PcapPacketStream s(PcapReplayOptions{.path = (dir / "DERIVED_velodyne_vls128_from_bag.pcap").string(), .port = 2368, .speed = 0, .loop = true});
+    PcapPacketStream s(PcapReplayOptions{
+        .path = (dir / "DERIVED_velodyne_vls128_from_bag.pcap").string(), .port = 2368, .speed = 0, .loop = true});
     Packet p;
     Frame a, b;
     std::size_t frames = 0, saturated = 0;
@@ -407,8 +411,8 @@ TEST_CASE("velodyne VLP-32C: point times and azimuths follow the firing table", 
       CHECK(f.points.t_offset_ns[j] == static_cast<std::uint32_t>(t_us) * 1000U);
       // The azimuth: the block's, plus the firing time's share of the step to
       // the next block by the manual; none in the ROS drivers' convention.
-      const double shift_deg = std::remainder(std::atan2(f.points.y[j], f.points.x[j]) - az0, 2 * 3.14159265358979323846) * 180.0 /
-                               3.14159265358979323846;
+      const double shift_deg = std::remainder(std::atan2(f.points.y[j], f.points.x[j]) - az0, 2 * 3.14159265358979323846) *
+                               180.0 / 3.14159265358979323846;
       CHECK(-shift_deg == Approx(ros ? 0.0 : step_deg * t_us / period).margin(0.006));  // azimuths rounded to 0.01 deg
     }
   }
@@ -498,8 +502,7 @@ TEST_CASE("velodyne nebula VLP-32C: matches an independent reference decode", "[
     if (scan.size() < 20000) continue;  // a partial scan at either end of the recording
     ++compared;
     const auto [a, b] = best_match(frames, scan);
-    std::printf("VLP-32C, ROS azimuths, scan of %zu points: ours in reference %.4f, reference in ours %.4f\n",
-                scan.size(), a, b);
+    std::printf("VLP-32C, ROS azimuths, scan of %zu points: ours in reference %.4f, reference in ours %.4f\n", scan.size(), a, b);
     CHECK(a >= 0.999);
     CHECK(b >= 0.999);
     bool same_count = false;

@@ -82,8 +82,7 @@ int main(int argc, char** argv) {
   const dds_entity_t participant = dds_create_participant(domain, participant_qos, nullptr);
   if (participant_qos != nullptr) dds_delete_qos(participant_qos);
   if (participant < 0) return refused("participant", participant, 2);
-  const dds_entity_t topic =
-      dds_create_topic(participant, &roadside_ObjectList_desc, "roadside_objects", nullptr, nullptr);
+  const dds_entity_t topic = dds_create_topic(participant, &roadside_ObjectList_desc, "roadside_objects", nullptr, nullptr);
   if (topic < 0) return refused("topic", topic, 3, participant);
 
   dds_qos_t* qos = dds_create_qos();

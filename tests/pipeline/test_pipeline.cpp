@@ -93,8 +93,7 @@ void run_to_end(rt::Pipeline& p) {
 
 }  // namespace
 
-TEST_CASE("without shedding every frame is processed once, in order, and the pipeline ends with the source",
-          "[pipeline]") {
+TEST_CASE("without shedding every frame is processed once, in order, and the pipeline ends with the source", "[pipeline]") {
   rt::DaemonConfig cfg;
   cfg.pipeline.shedding = rt::Shedding::kNone;
   RecordingSink sink(std::chrono::milliseconds(1));
@@ -114,8 +113,7 @@ TEST_CASE("a slow stage sheds older frames, counts them, and the freshest frame 
   cfg.pipeline.shedding = rt::Shedding::kFreshest;
   RecordingSink sink(std::chrono::milliseconds(20));  // the tracking stage falls far behind
   // A storm: frames at 500 Hz, 50 times the sensor's rate.
-  rt::Pipeline p(cfg, std::make_unique<ScriptedSource>(stamps_10hz(300), std::chrono::microseconds(2000)), sink,
-                 "test", "hash");
+  rt::Pipeline p(cfg, std::make_unique<ScriptedSource>(stamps_10hz(300), std::chrono::microseconds(2000)), sink, "test", "hash");
   run_to_end(p);
   const auto& d = sink.diagnostics.back();
   CHECK(sink.seqs.size() < 300);

@@ -53,8 +53,7 @@ inline void fit_ground(const RigidTransform& tf_, const PreprocessConfig& config
     const double a = (sxz * (syy * sn - sy * sy) - sxy * (syz * sn - sy * sz) + sx * (syz * sy - syy * sz)) / det;
     const double b = (sxx * (syz * sn - sz * sy) - sxz * (sxy * sn - sy * sx) + sx * (sxy * sz - syz * sx)) / det;
     const double c = (sxx * (syy * sz - sy * syz) - sxy * (sxy * sz - syz * sx) + sxz * (sxy * sy - syy * sx)) / det;
-    if (!(std::abs(a) <= config_.ground_fit_max_slope && std::abs(b) <= config_.ground_fit_max_slope) ||
-        !std::isfinite(c)) {
+    if (!(std::abs(a) <= config_.ground_fit_max_slope && std::abs(b) <= config_.ground_fit_max_slope) || !std::isfinite(c)) {
       ground_ = {0.0, 0.0, 0.0};
       return;
     }
@@ -118,8 +117,7 @@ inline void process(const MountingConfig& mounting, const PreprocessConfig& conf
     // Step 3: static objects (crop boxes in the base frame).
     bool inside = false;
     for (const CropBox& b : config_.static_boxes) {
-      if (bx >= b.min[0] && bx <= b.max[0] && by >= b.min[1] && by <= b.max[1] && bz >= b.min[2] &&
-          bz <= b.max[2]) {
+      if (bx >= b.min[0] && bx <= b.max[0] && by >= b.min[1] && by <= b.max[1] && bz >= b.min[2] && bz <= b.max[2]) {
         inside = true;
         break;
       }
@@ -127,8 +125,7 @@ inline void process(const MountingConfig& mounting, const PreprocessConfig& conf
     if (inside) continue;
     ++after_static;
     // Step 4: voxel grid (centroid per voxel, leaf 0.1 m by default).
-    voxel_.add(bx, by, hz, has_i ? in.intensity[i] : 0.0F, has_r ? in.ring[i] : std::uint16_t{0},
-               has_t ? in.t_offset_ns[i] : 0U);
+    voxel_.add(bx, by, hz, has_i ? in.intensity[i] : 0.0F, has_r ? in.ring[i] : std::uint16_t{0}, has_t ? in.t_offset_ns[i] : 0U);
   }
   voxel_.finish(out);
   stats.after_range = after_range;

@@ -39,7 +39,8 @@ rt::sim::Scenario parked_scene() {
   car.id = 1;
   car.cls = rt::ObjectClass::kCar;
   car.speed = 6.0;
-  car.waypoints = {{kParkX - 0.3, kParkY, -1, 0}, {kParkX, kParkY, -1, kLeaveS}, {28, kParkY, -1, 0}};  // stands from the first frame
+  car.waypoints = {
+      {kParkX - 0.3, kParkY, -1, 0}, {kParkX, kParkY, -1, kLeaveS}, {28, kParkY, -1, 0}};  // stands from the first frame
   sc.actors = {car};
   return sc;
 }
@@ -74,13 +75,13 @@ void measured(const rt::sim::Simulator& sim, const rt::sim::FrameRender& f, rt::
 }
 
 struct Run {
-  int frames_parked = 0;       // frames 10 s .. kLeaveS: the car is background
-  int parked_tracked = 0;      // of those: a published track within 1.5 m of the car
+  int frames_parked = 0;                    // frames 10 s .. kLeaveS: the car is background
+  int parked_tracked = 0;                   // of those: a published track within 1.5 m of the car
   std::map<std::uint32_t, int> parked_ids;  // ids of those tracks
-  int frames_leaving = 0;      // frames kLeaveS + 3 .. + 5 s: the car drives off
+  int frames_leaving = 0;                   // frames kLeaveS + 3 .. + 5 s: the car drives off
   int leaving_tracked = 0;
   std::map<std::uint32_t, int> leaving_ids;
-  std::uint64_t held = 0;      // background_held cases
+  std::uint64_t held = 0;  // background_held cases
   std::vector<rt::Tracker::HeldTrack> held_at_end_of_parking;
 };
 
@@ -161,14 +162,13 @@ std::string temp_dir() {
 
 }  // namespace
 
-TEST_CASE("background hold: a car parked from the first frame keeps its track after it became background",
-          "[background][hold]") {
+TEST_CASE("background hold: a car parked from the first frame keeps its track after it became background", "[background][hold]") {
   const Run held = run(true, kLeaveS + 5.0);
   const Run lost = run(false, kLeaveS + 5.0);
   INFO("hold on: tracked in " << held.parked_tracked << " of " << held.frames_parked << " parked frames, "
-                              << held.parked_ids.size() << " ids, " << held.held << " held; leaving: "
-                              << held.leaving_tracked << " of " << held.frames_leaving << "; hold off: tracked in "
-                              << lost.parked_tracked << " of " << lost.frames_parked);
+                              << held.parked_ids.size() << " ids, " << held.held << " held; leaving: " << held.leaving_tracked
+                              << " of " << held.frames_leaving << "; hold off: tracked in " << lost.parked_tracked << " of "
+                              << lost.frames_parked);
   REQUIRE(held.frames_parked >= 130);
   // With the hold: one track the whole time it stands (it is background from about 4-8 s on).
   CHECK(held.parked_tracked == held.frames_parked);
@@ -211,8 +211,8 @@ TEST_CASE("background hold: held tracks saved with the model are restored after 
   // frame: with the restored track it is tracked from the first frame, without it never.
   const Run restored = run(true, 20.0, &loaded, dir);
   const Run fresh = run(true, 20.0, nullptr, dir);
-  INFO("restored: tracked in " << restored.parked_tracked << " of " << restored.frames_parked << "; without: "
-                               << fresh.parked_tracked << " of " << fresh.frames_parked);
+  INFO("restored: tracked in " << restored.parked_tracked << " of " << restored.frames_parked
+                               << "; without: " << fresh.parked_tracked << " of " << fresh.frames_parked);
   REQUIRE(restored.frames_parked >= 190);
   CHECK(restored.parked_tracked == restored.frames_parked);
   CHECK(fresh.parked_tracked <= 1);
@@ -245,7 +245,7 @@ TEST_CASE("background: the pole's shake is estimated from the ground", "[backgro
     sim.render(k, fr);
     measured(sim, fr, cloud);
     pre.process(cloud, objects, ps, fr.stamp_ns);
-    if (k < 150) continue;  // the long-term mean has settled
+    if (k < 150) continue;                                  // the long-term mean has settled
     const double tg = static_cast<double>(k) * 0.1 + 0.05;  // the middle of the sweep
     const double dp = amp_p * std::sin(wp * tg), dr = amp_r * std::sin(wr * tg + 1.0);
     err2 += std::pow(pre.tilt()[0] - dr, 2) + std::pow(pre.tilt()[1] - dp, 2);

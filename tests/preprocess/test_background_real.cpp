@@ -58,7 +58,8 @@ TEST_CASE("background: the real Ouster captures are background after learning", 
     out.reserve(300000);
     rt::PreprocessStats st;
     std::int64_t stamp = 1000000000;
-    for (int k = 0; k < 200; ++k, stamp += 100000000) pre.process(frames[static_cast<std::size_t>(k) % frames.size()]->points, out, st, stamp);
+    for (int k = 0; k < 200; ++k, stamp += 100000000)
+      pre.process(frames[static_cast<std::size_t>(k) % frames.size()]->points, out, st, stamp);
     for (std::size_t i = 0; i < frames.size(); ++i, stamp += 100000000) {
       pre.process(frames[i]->points, out, st, stamp);
       const double share = 1.0 - static_cast<double>(st.after_background) / static_cast<double>(st.after_static);

@@ -65,9 +65,9 @@ bool inside(const rt::sim::ActorTruth& a, const std::array<double, 3>& p, double
 }  // namespace
 
 TEST_CASE("packets: an independent decode (manual's layout + xyz formula) reproduces the ray hits", "[sim][packets]") {
-  for (const auto& [preset, profile] : {std::pair{"os1-128", rt::sim::UdpProfile::kRng19Rfl8Sig16Nir16},
-                                        std::pair{"e1r", rt::sim::UdpProfile::kRng19Rfl8Sig16Nir16},
-                                        std::pair{"os1-128", rt::sim::UdpProfile::kLegacy}}) {
+  for (const auto& [preset, profile] :
+       {std::pair{"os1-128", rt::sim::UdpProfile::kRng19Rfl8Sig16Nir16},
+        std::pair{"e1r", rt::sim::UdpProfile::kRng19Rfl8Sig16Nir16}, std::pair{"os1-128", rt::sim::UdpProfile::kLegacy}}) {
     INFO(preset << (profile == rt::sim::UdpProfile::kLegacy ? " LEGACY" : " RNG19"));
     auto sc = test_scene(preset, profile);
     if (profile == rt::sim::UdpProfile::kLegacy) sc.mounting = rt::MountingConfig{4.0, 0.0, 10.0, 25.0};  // another pose too
@@ -122,7 +122,8 @@ TEST_CASE("packets: returns inside each truth box equal its hits (no rolling shu
     sim.render(k, f);
     rt::sim::encode_frame_packets(sim.sensor(), f, batch);
     std::vector<rt::test::RefPixel> px;
-    for (std::size_t i = 0; i < batch.count(); ++i) rt::test::decode_packet(meta, sc.mounting, batch.packet(i), batch.packet_size, px);
+    for (std::size_t i = 0; i < batch.count(); ++i)
+      rt::test::decode_packet(meta, sc.mounting, batch.packet(i), batch.packet_size, px);
     REQUIRE(f.truth.size() == 3);
     for (const auto& a : f.truth) {
       int in = 0;
@@ -150,7 +151,8 @@ TEST_CASE("packets: rolling shutter smears a moving car, shake moves the ground"
   rt::sim::FrameRender c;
   shaken.render(5, c);
   int changed = 0;
-  for (std::size_t i = 0; i < b.range_mm.size(); ++i) changed += (b.hit[i] == rt::sim::kHitGround && c.range_mm[i] != b.range_mm[i]) ? 1 : 0;
+  for (std::size_t i = 0; i < b.range_mm.size(); ++i)
+    changed += (b.hit[i] == rt::sim::kHitGround && c.range_mm[i] != b.range_mm[i]) ? 1 : 0;
   CHECK(changed > 1000);
 }
 
@@ -187,7 +189,8 @@ TEST_CASE("capture: libpcap reads the capture, UDP to port 7502, times = sensor 
   rt::sim::encode_frame_packets(sim.sensor(), f, batch);
   {
     rt::sim::PcapWriter w(path);
-    for (std::size_t i = 0; i < batch.count(); ++i) w.write_udp(batch.packet(i), batch.packet_size, batch.release_ns[i], 7502, 7502);
+    for (std::size_t i = 0; i < batch.count(); ++i)
+      w.write_udp(batch.packet(i), batch.packet_size, batch.release_ns[i], 7502, 7502);
   }
   char err[PCAP_ERRBUF_SIZE];
   pcap_t* p = pcap_open_offline(path.c_str(), err);
@@ -238,7 +241,8 @@ TEST_CASE("scene: walls end at their height, an actor appearing mid-sweep is see
   rt::sim::Simulator probe(sc);
   const double period = 1.0 / sc.sensor.frame_rate_hz;
   const double window_s = static_cast<double>(probe.sensor().column_offset_ns(probe.sensor().window_last) -
-                                              probe.sensor().column_offset_ns(probe.sensor().window_first)) * 1e-9;
+                                              probe.sensor().column_offset_ns(probe.sensor().window_first)) *
+                          1e-9;
   const double stamp0 = static_cast<double>(probe.sensor().column_offset_ns(probe.sensor().window_first)) * 1e-9;
   car.start_s = 2 * period + stamp0 + 0.5 * window_s;  // frame 2, half-way through the sweep
   sc.actors = {car};

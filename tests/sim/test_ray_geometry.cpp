@@ -19,7 +19,8 @@ TEST_CASE("ray_box: axis-aligned, rotated, from above, missing, inside, beyond t
   CHECK(rt::sim::ray_box({10, 0, 10}, {0, 0, -1}, {10, 0, 0.75}, 0.3, 2.3, 0.9, 0.75, 100) == Approx(8.5));
   // A diagonal ray: from (0, 0, 5.9) towards the ground at 45 deg hits the face x = 4 at z = 1.9.
   const double s = std::sqrt(0.5);
-  CHECK(rt::sim::ray_box({0, 0, 5.9}, {s, 0, -s}, {5, 0, 1}, 0.0, 1, 1, 1, 100) == Approx(5.9 * std::sqrt(2.0) - 1.9 * std::sqrt(2.0)).epsilon(1e-9));
+  CHECK(rt::sim::ray_box({0, 0, 5.9}, {s, 0, -s}, {5, 0, 1}, 0.0, 1, 1, 1, 100) ==
+        Approx(5.9 * std::sqrt(2.0) - 1.9 * std::sqrt(2.0)).epsilon(1e-9));
   CHECK(rt::sim::ray_box(o, {0, 1, 0}, {10, 0, 0}, 0.0, 1, 1, 1, 100) < 0);
   CHECK(rt::sim::ray_box({10, 0, 0}, {1, 0, 0}, {10, 0, 0}, 0.0, 1, 1, 1, 100) < 0);
   CHECK(rt::sim::ray_box(o, {1, 0, 0}, {10, 0, 0}, 0.0, 1, 1, 1, 8.5) < 0);
@@ -30,15 +31,15 @@ TEST_CASE("ray_plane: flat and sloped ground", "[sim][geometry]") {
   CHECK(rt::sim::ray_plane({0, 0, 5.9}, {c, 0, -s}, 0, 0, 0, 100) == Approx(5.9 / s));
   // z = 0.1 x: 5.9 - t s = 0.1 t c.
   CHECK(rt::sim::ray_plane({0, 0, 5.9}, {c, 0, -s}, 0.1, 0, 0, 100) == Approx(5.9 / (s + 0.1 * c)));
-  CHECK(rt::sim::ray_plane({0, 0, 5.9}, {1, 0, 0}, 0, 0, 0, 100) < 0);   // parallel
-  CHECK(rt::sim::ray_plane({0, 0, 5.9}, {0, 0, 1}, 0, 0, 0, 100) < 0);   // upwards
+  CHECK(rt::sim::ray_plane({0, 0, 5.9}, {1, 0, 0}, 0, 0, 0, 100) < 0);  // parallel
+  CHECK(rt::sim::ray_plane({0, 0, 5.9}, {0, 0, 1}, 0, 0, 0, 100) < 0);  // upwards
 }
 
 TEST_CASE("ray_cylinder and ray_sphere", "[sim][geometry]") {
   CHECK(rt::sim::ray_cylinder({0, 0, 1}, {1, 0, 0}, 5, 0, 0.5, 0, 3, 100) == Approx(4.5));
-  CHECK(rt::sim::ray_cylinder({0, 0, 4}, {1, 0, 0}, 5, 0, 0.5, 0, 3, 100) < 0);      // above the top
+  CHECK(rt::sim::ray_cylinder({0, 0, 4}, {1, 0, 0}, 5, 0, 0.5, 0, 3, 100) < 0);               // above the top
   CHECK(rt::sim::ray_cylinder({5, 0, 10}, {0, 0, -1}, 5, 0, 0.5, 0, 3, 100) == Approx(7.0));  // onto the cap
-  CHECK(rt::sim::ray_cylinder({0, 0.6, 1}, {1, 0, 0}, 5, 0, 0.5, 0, 3, 100) < 0);    // passes beside
+  CHECK(rt::sim::ray_cylinder({0, 0.6, 1}, {1, 0, 0}, 5, 0, 0.5, 0, 3, 100) < 0);             // passes beside
   CHECK(rt::sim::ray_sphere({0, 0, 0}, {1, 0, 0}, {10, 0, 0}, 2, 100) == Approx(8.0));
   CHECK(rt::sim::ray_sphere({0, 0, 0}, {1, 0, 0}, {10, 2.5, 0}, 2, 100) < 0);
 }
@@ -72,7 +73,8 @@ TEST_CASE("sensor presets: windows, pixel counts and the xyz formula", "[sim][se
   for (const int b : {0, 17, 64, 127}) {
     const auto ray = rt::sim::pixel_ray_sensor(os1, 400, b);
     const auto p = rt::sim::ouster_xyz_sensor(os1, 400, b, 12345);
-    for (std::size_t i = 0; i < 3; ++i) CHECK(p[i] == Approx(ray.origin[i] + (12.345 - os1.origin_to_beam_mm * 1e-3) * ray.dir[i]).margin(1e-9));
+    for (std::size_t i = 0; i < 3; ++i)
+      CHECK(p[i] == Approx(ray.origin[i] + (12.345 - os1.origin_to_beam_mm * 1e-3) * ray.dir[i]).margin(1e-9));
   }
   spec.preset = "vlp16";
   CHECK_THROWS_WITH(rt::sim::make_sensor_model(spec), Catch::Contains("vlp16"));

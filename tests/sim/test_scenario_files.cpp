@@ -10,7 +10,8 @@
 namespace fs = std::filesystem;
 
 TEST_CASE("scenario YAML: errors name the file and the key", "[sim][scenario]") {
-  CHECK_THROWS_WITH(rt::sim::parse_scenario("duration_s: 5\nfoo: 1\n", "x.yaml"), Catch::Contains("x.yaml") && Catch::Contains("'foo'"));
+  CHECK_THROWS_WITH(rt::sim::parse_scenario("duration_s: 5\nfoo: 1\n", "x.yaml"),
+                    Catch::Contains("x.yaml") && Catch::Contains("'foo'"));
   CHECK_THROWS_WITH(rt::sim::parse_scenario("actors:\n  - class: bus\n    waypoints: [[0, 0]]\n", "y.yaml"),
                     Catch::Contains("y.yaml") && Catch::Contains("actors[0].class") && Catch::Contains("bus"));
   CHECK_THROWS_WITH(rt::sim::parse_scenario("effects: {dropout: lots}\n", "z.yaml"), Catch::Contains("effects.dropout"));
@@ -38,7 +39,8 @@ static:
 actors:
   - {id: 5, class: truck, speed: 6, waypoints: [[-20, 0], {x: 40, y: 0, stop_s: 2}]}
   - {class: pedestrian, size: [0.5, 0.5, 1.6], waypoints: [[3, 3]]}
-)", "inline");
+)",
+                                          "inline");
   CHECK(sc.seed == 7);
   CHECK(sc.sensor.preset == "os1-128");
   CHECK(sc.sensor.profile == rt::sim::UdpProfile::kLegacy);
@@ -142,7 +144,8 @@ actors:
   CHECK(rt::sim::find_collisions(apart).empty());
 }
 
-TEST_CASE("the built-in scene: no two actors ever overlap (the library's files are checked on load above)", "[sim][scenario][collisions]") {
+TEST_CASE("the built-in scene: no two actors ever overlap (the library's files are checked on load above)",
+          "[sim][scenario][collisions]") {
   const auto sc = rt::sim::default_scenario();
   const auto c = rt::sim::find_collisions(sc);
   for (const auto& x : c) UNSCOPED_INFO(rt::sim::describe(sc, x));

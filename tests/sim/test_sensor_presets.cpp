@@ -33,9 +33,9 @@ rt::sim::Scenario preset_scene(const std::string& preset, double window_deg, int
 
 TEST_CASE("Ouster presets: beams, vertical field of view, columns and windows", "[sim][sensor]") {
   rt::sim::SensorSpec spec;
-  for (const auto& [preset, beams, fov] : {std::tuple{"os1-32", 32, 45.0}, std::tuple{"os1-64", 64, 45.0},
-                                            std::tuple{"os1-128", 128, 45.0}, std::tuple{"os0-32", 32, 90.0},
-                                            std::tuple{"os0-64", 64, 90.0}, std::tuple{"os0-128", 128, 90.0}}) {
+  for (const auto& [preset, beams, fov] :
+       {std::tuple{"os1-32", 32, 45.0}, std::tuple{"os1-64", 64, 45.0}, std::tuple{"os1-128", 128, 45.0},
+        std::tuple{"os0-32", 32, 90.0}, std::tuple{"os0-64", 64, 90.0}, std::tuple{"os0-128", 128, 90.0}}) {
     INFO(preset);
     spec.preset = preset;
     spec.window_deg = 120.0;

@@ -64,7 +64,7 @@ TEST_CASE("simulated stream: real time releases packets after their column times
 
 TEST_CASE("simulated stream: a scenario file ends, or loops with time running on", "[sim][stream]") {
   const std::string path = std::string(RT_SOURCE_DIR) + "/tests/scenarios/straight_road.yaml";  // 10 s = 100 frames
-  const std::size_t per_frame = 416 / 16 - 208 / 16 + 1;  // e1r window packets
+  const std::size_t per_frame = 416 / 16 - 208 / 16 + 1;                                        // e1r window packets
   {
     auto s = rt::make_simulated_stream(path, false, false);
     rt::Packet p;

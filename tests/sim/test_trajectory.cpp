@@ -58,8 +58,8 @@ TEST_CASE("trajectory: a left turn is rounded and slowed to the lateral accelera
   }
   CHECK(monotone);  // turns left only, no heading jumps back
   CHECK(last_yaw == Approx(M_PI / 2).margin(0.02));
-  CHECK(min_v < 5.0);              // slowed for the corner (12 m/s would be 24 m/s^2 at 6 m)
-  CHECK(max_lat < 2.0 * 1.5);      // about the configured lateral acceleration
+  CHECK(min_v < 5.0);          // slowed for the corner (12 m/s would be 24 m/s^2 at 6 m)
+  CHECK(max_lat < 2.0 * 1.5);  // about the configured lateral acceleration
 }
 
 TEST_CASE("trajectory: one waypoint is a parked actor for the whole scenario", "[sim][trajectory]") {

@@ -19,9 +19,8 @@ struct SceneBox {
 // every `spacing` metres, from z = z0 to z = h, with uniform noise ±noise [m].
 // `visible_fraction` < 1 keeps only that share of each face's length (from
 // the corner nearest the sensor), as when the box leaves the field of view.
-inline void add_box(PointCloud& pc, const SceneBox& b, std::mt19937& rng, double spacing = 0.1,
-                    double noise = 0.02, double visible_fraction = 1.0, double z0 = 0.3,
-                    std::uint32_t t_ns = 0) {
+inline void add_box(PointCloud& pc, const SceneBox& b, std::mt19937& rng, double spacing = 0.1, double noise = 0.02,
+                    double visible_fraction = 1.0, double z0 = 0.3, std::uint32_t t_ns = 0) {
   std::uniform_real_distribution<double> u(-noise, noise);
   const double c = std::cos(b.yaw), s = std::sin(b.yaw);
   // Four faces: centre offset along (ex, ey) and half-length of the face.

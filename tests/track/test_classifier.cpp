@@ -95,7 +95,8 @@ TEST_CASE("Classification: height tells a truck seen in part from a car", "[trac
   CHECK(rt::argmax_class(rt::classify(cfg, 4.6, 0.2, 1.9, 0.1, -1.0, 3.4, 0.1)) != ObjectClass::kCar);
 }
 
-TEST_CASE("A hidden length (riding along the line of sight) is a lower bound: speed tells a cyclist from a walker", "[track][class]") {
+TEST_CASE("A hidden length (riding along the line of sight) is a lower bound: speed tells a cyclist from a walker",
+          "[track][class]") {
   const rt::TrackingConfig cfg;
   // Face-on, only the front is seen: 0.5 m long, 0.5 m wide, 1.75 m high.
   const double l = 0.5, w = 0.5, h = 1.75, sd = 0.08;

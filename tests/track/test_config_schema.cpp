@@ -22,8 +22,7 @@ struct SchemaCheck {
   int fields = 0;
   std::string prefix;
 
-  template <class T>
-  void field(const char* name, T& value, const rt::FieldInfo& info) {
+  template <class T> void field(const char* name, T& value, const rt::FieldInfo& info) {
     ++fields;
     const std::string key = prefix + name;
     if (std::string(info.doc).empty()) problems.push_back(key + ": no doc");
@@ -32,8 +31,7 @@ struct SchemaCheck {
       if (v < info.min || v > info.max) problems.push_back(key + ": default outside [min, max]");
     }
   }
-  template <class E, class Pairs>
-  void choice(const char* name, E& value, const Pairs& options, const rt::FieldInfo& info) {
+  template <class E, class Pairs> void choice(const char* name, E& value, const Pairs& options, const rt::FieldInfo& info) {
     ++fields;
     bool found = false;
     for (const auto& o : options) found = found || o.second == value;
@@ -41,20 +39,17 @@ struct SchemaCheck {
     if (std::string(info.doc).empty()) problems.push_back(prefix + name + ": no doc");
   }
   template <class E>
-  void choice(const char* name, E& value, std::initializer_list<std::pair<const char*, E>> options,
-              const rt::FieldInfo& info) {
+  void choice(const char* name, E& value, std::initializer_list<std::pair<const char*, E>> options, const rt::FieldInfo& info) {
     choice<E, std::initializer_list<std::pair<const char*, E>>>(name, value, options, info);
   }
-  template <class S>
-  void section(const char* name, S& s, const char* doc) {
+  template <class S> void section(const char* name, S& s, const char* doc) {
     if (std::string(doc).empty()) problems.push_back(prefix + name + ": no doc");
     const std::string saved = prefix;
     prefix += std::string(name) + ".";
     s.visit(*this);
     prefix = saved;
   }
-  template <class S>
-  void list(const char* name, std::vector<S>& items, const char* doc) {
+  template <class S> void list(const char* name, std::vector<S>& items, const char* doc) {
     if (std::string(doc).empty()) problems.push_back(prefix + name + ": no doc");
     S probe{};  // the element type's own schema, whether or not the list is empty
     section(name, probe, doc);
@@ -62,8 +57,7 @@ struct SchemaCheck {
   }
 };
 
-template <class C>
-void check(C c, int min_fields) {
+template <class C> void check(C c, int min_fields) {
   SchemaCheck v;
   c.visit(v);
   INFO(v.problems.size() << " problems, first: " << (v.problems.empty() ? "" : v.problems.front()));

@@ -17,7 +17,7 @@ TEST_CASE("Existence factors: age logistic and association rate", "[track][exist
     h.push(s);
   }
   const auto e = rt::existence(cfg, 5, h);
-  CHECK(e.f[0] == Approx(0.5));  // N = N_offset
+  CHECK(e.f[0] == Approx(0.5));   // N = N_offset
   CHECK(e.f[1] == Approx(0.25));  // the association rate 0.5, squared
   CHECK(e.f[2] == Approx(1.0));
   CHECK(e.f[3] == Approx(1.0));
@@ -65,8 +65,8 @@ TEST_CASE("Existence: steady track > 0.5 within ten frames, flickering one < 0.3
     }
   }
   const double mean_flicker = sum_flicker / n_flicker;
-  INFO("steady first above 0.5 at frame " << first_above << ", p@10 " << p_steady_10 << ", flicker mean "
-                                          << mean_flicker << " max " << max_flicker_late);
+  INFO("steady first above 0.5 at frame " << first_above << ", p@10 " << p_steady_10 << ", flicker mean " << mean_flicker
+                                          << " max " << max_flicker_late);
   CHECK(first_above > 0);
   CHECK(first_above <= 10);
   CHECK(p_steady_10 > 0.5);

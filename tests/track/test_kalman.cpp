@@ -35,7 +35,8 @@ TEST_CASE("KF: a constant-velocity target's velocity converges, P stays SPD", "[
     rt::kf_predict(x, P, dt, Eigen::Vector3d::Zero(), w);
     REQUIRE(spd(P));
     const double t = k * dt;
-    rt::kf_update(x, P, Eigen::Vector3d(vx * t + n_pos(rng), vy * t + n_pos(rng), std::atan2(vy, vx) + n_yaw(rng)), true, 0.15, 0.1);
+    rt::kf_update(x, P, Eigen::Vector3d(vx * t + n_pos(rng), vy * t + n_pos(rng), std::atan2(vy, vx) + n_yaw(rng)), true, 0.15,
+                  0.1);
     REQUIRE(spd(P));
     err_v = std::hypot(x(2) - vx, x(3) - vy);
   }

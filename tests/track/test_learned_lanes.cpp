@@ -73,7 +73,7 @@ TEST_CASE("learned lanes: a track's first vote covers the way it came", "[track]
   std::uint32_t cell = rt::LearnedLanes::kNoCell;
   l.observe(20.0, 3.0, -10.0, 0.0, 8.0, cell);  // first vote at x = 20, tracked for 8 m before
   double h = 0.0;
-  CHECK(l.heading_at(27.0, 3.0, h));   // behind it
+  CHECK(l.heading_at(27.0, 3.0, h));        // behind it
   CHECK_FALSE(l.heading_at(30.0, 3.0, h));  // beyond the 8 m
   CHECK_FALSE(l.heading_at(15.0, 3.0, h));  // ahead of it
 }

@@ -28,7 +28,8 @@ TEST_CASE("Preprocess + detect + track allocate nothing per frame once warm", "[
   for (int k = 0; k < 12; ++k) {
     rt::PointCloud base;
     for (int i = 0; i < 20; ++i) {
-      rt::test::add_box(base, {6.0 + i * 1.1 + 0.8 * k, (i % 2 == 0 ? -1.0 : 1.0) * (3.0 + (i % 5) * 2.5), 0.0, 4.5, 1.8, 1.5}, rng);
+      rt::test::add_box(base, {6.0 + i * 1.1 + 0.8 * k, (i % 2 == 0 ? -1.0 : 1.0) * (3.0 + (i % 5) * 2.5), 0.0, 4.5, 1.8, 1.5},
+                        rng);
     }
     for (int i = 0; i < 10; ++i) rt::test::add_person(base, 8.0 + i * 2.0, 14.0 - 0.15 * k, rng);
     for (std::size_t p = 0; p < base.size(); ++p) {

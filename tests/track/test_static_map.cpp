@@ -26,10 +26,10 @@ TEST_CASE("Static map zones and t_delete", "[track][map]") {
 
 TEST_CASE("Distance to a polygon and the nearest lane along an axis", "[track][map]") {
   const std::vector<std::array<double, 2>> ell = {{0, 0}, {0, 4}, {1, 4}, {1, 1}, {4, 1}, {4, 0}};
-  CHECK(rt::distance_to_polygon(ell, 0.5, 0.5) == 0.0);              // inside
-  CHECK(rt::distance_to_polygon(ell, 3.0, 3.0) == Approx(2.0));      // to the edge y = 1
-  CHECK(rt::distance_to_polygon(ell, 6.0, 0.5) == Approx(2.0));      // to the edge x = 4
-  CHECK(rt::distance_to_polygon(ell, 7.0, 5.0) == Approx(5.0));      // to the corner (4, 1)
+  CHECK(rt::distance_to_polygon(ell, 0.5, 0.5) == 0.0);          // inside
+  CHECK(rt::distance_to_polygon(ell, 3.0, 3.0) == Approx(2.0));  // to the edge y = 1
+  CHECK(rt::distance_to_polygon(ell, 6.0, 0.5) == Approx(2.0));  // to the edge x = 4
+  CHECK(rt::distance_to_polygon(ell, 7.0, 5.0) == Approx(5.0));  // to the corner (4, 1)
   constexpr double kDeg = 3.14159265358979323846 / 180.0;
   rt::Lane along, across;
   along.vertices = {{0, 0}, {10, 0}, {10, 3}, {0, 3}};

@@ -134,7 +134,8 @@ TEST_CASE("Tracker: a car at constant velocity: one track, velocity, heading, si
   // Covariance: symmetric with a positive diagonal.
   for (int i = 0; i < 6; ++i) {
     CHECK(o.covariance[static_cast<std::size_t>(i * 7)] > 0.0);
-    for (int j = 0; j < 6; ++j) CHECK(o.covariance[static_cast<std::size_t>(i * 6 + j)] == Approx(o.covariance[static_cast<std::size_t>(j * 6 + i)]));
+    for (int j = 0; j < 6; ++j)
+      CHECK(o.covariance[static_cast<std::size_t>(i * 6 + j)] == Approx(o.covariance[static_cast<std::size_t>(j * 6 + i)]));
   }
 }
 
@@ -227,7 +228,7 @@ TEST_CASE("Tracker: a parked car takes its lane's direction, outside lanes it ke
       REQUIRE(r.frames[0].objects.size() == 1);
       const double h0 = r.frames[0].objects[0].state[4];
       CHECK(std::abs(std::sin(h0 - car.box.yaw)) < std::sin(8.0 * kDeg));  // along the axis
-      CHECK(std::cos(h0 - std::atan2(y, 12.0)) > 0.0);                      // away from the sensor
+      CHECK(std::cos(h0 - std::atan2(y, 12.0)) > 0.0);                     // away from the sensor
       for (const auto& f : r.frames) {
         REQUIRE(f.objects.size() == 1);
         INFO("y " << y);
@@ -237,7 +238,8 @@ TEST_CASE("Tracker: a parked car takes its lane's direction, outside lanes it ke
   }
 }
 
-TEST_CASE("Tracker: a car parked along the sensor's axis is born pointing away, whichever side of 0 deg its fit falls", "[track][tracker][heading]") {
+TEST_CASE("Tracker: a car parked along the sensor's axis is born pointing away, whichever side of 0 deg its fit falls",
+          "[track][tracker][heading]") {
   // No lane: the fit's [0, 180) convention has its seam at 0 deg, the
   // sensor's own axis, and a car parked along it was born 0 or 180 deg by a
   // degree of fit noise. Pointing away from the sensor, every one is born
@@ -263,14 +265,14 @@ TEST_CASE("Tracker: a car parked along the sensor's axis is born pointing away, 
   }
 }
 
-TEST_CASE("Tracker: a car standing in a junction takes the direction of the nearest lane along its axis", "[track][tracker][heading]") {
+TEST_CASE("Tracker: a car standing in a junction takes the direction of the nearest lane along its axis",
+          "[track][tracker][heading]") {
   // The junction box (x 11.5 to 18.5) is in no lane. The road's lanes on
   // either side run along the car's axis; the side street's lane, nearer
   // (1.75 m) but across the axis, says nothing about it.
   for (const double dir_deg : {180.0, 0.0}) {
     Run r;
-    r.trk.lanes = {lane(0.0, 11.5, 0.0, 3.5, dir_deg), lane(18.5, 40.0, 0.0, 3.5, dir_deg),
-                   lane(11.5, 15.0, 3.5, 30.0, -90.0)};
+    r.trk.lanes = {lane(0.0, 11.5, 0.0, 3.5, dir_deg), lane(18.5, 40.0, 0.0, 3.5, dir_deg), lane(11.5, 15.0, 3.5, 30.0, -90.0)};
     Target car;
     car.box = {14.5, 1.75, (dir_deg + 2.0) * kDeg, 4.5, 1.8, 1.5};
     run(r, {car}, 20, 14);
@@ -503,7 +505,9 @@ TEST_CASE("Tracker: a flickering cluster stays below 0.35 existence, a steady on
     // with a random shape each time.
     rt::test::add_box(pc, {10.0, -5.0, 0.2, 4.5, 1.8, 1.5}, rng);
     if (k % 3 == 0) {
-      rt::test::add_box(pc, {15.0 + 0.3 * u(rng), 6.0 + 0.3 * u(rng), u(rng) * kPi, 0.8 + 1.5 * u(rng), 0.6 + 0.8 * u(rng), 0.8 + 0.6 * u(rng)}, rng);
+      rt::test::add_box(
+          pc, {15.0 + 0.3 * u(rng), 6.0 + 0.3 * u(rng), u(rng) * kPi, 0.8 + 1.5 * u(rng), 0.6 + 0.8 * u(rng), 0.8 + 0.6 * u(rng)},
+          rng);
     }
     tracker.step(pc, 5'000'000'000LL + k * kFrameNs, out, st);
     for (const auto& o : out.objects) {

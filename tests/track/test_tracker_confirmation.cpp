@@ -23,8 +23,7 @@ struct Frame {
 };
 
 // n frames of one scene drawn by `draw(k, pc, rng)`; what each frame published.
-template <class Draw>
-std::vector<Frame> run(const rt::TrackingConfig& tc, int n, Draw draw) {
+template <class Draw> std::vector<Frame> run(const rt::TrackingConfig& tc, int n, Draw draw) {
   rt::Tracker tracker({}, tc, 20000);
   rt::PointCloud pc;
   rt::ObjectList out;
@@ -67,7 +66,8 @@ TEST_CASE("Existence from evidence: returns and a road user's size, nothing belo
   REQUIRE(hi > lo + 1);
   CHECK(rt::detection_evidence(cfg, lo / 2, 1.0) == 0.0);
   CHECK(rt::detection_evidence(cfg, lo, 1.0) == 0.0);
-  CHECK(rt::detection_evidence(cfg, (lo + hi) / 2, 1.0) == Approx((0.5 * (lo + hi) - lo) / (hi - lo) * cfg.evidence_gain).epsilon(0.05));
+  CHECK(rt::detection_evidence(cfg, (lo + hi) / 2, 1.0) ==
+        Approx((0.5 * (lo + hi) - lo) / (hi - lo) * cfg.evidence_gain).epsilon(0.05));
   CHECK(rt::detection_evidence(cfg, hi, 1.0) == Approx(cfg.evidence_gain));
   CHECK(rt::detection_evidence(cfg, 5000, 1.0) == Approx(cfg.evidence_gain));
   CHECK(rt::detection_evidence(cfg, 5000, 0.0) == 0.0);
@@ -90,7 +90,8 @@ TEST_CASE("Confirmation: a car with 150 returns is confirmed and published in it
   }
 }
 
-TEST_CASE("Confirmation: a sparse object waits for its history, a tentative one is published only on request", "[track][existence]") {
+TEST_CASE("Confirmation: a sparse object waits for its history, a tentative one is published only on request",
+          "[track][existence]") {
   // A pedestrian walking at 1.2 m/s with 16 returns (a far one): little
   // evidence per frame (tracking.evidence_min_points .. evidence_full_points).
   auto person = [](int k, rt::PointCloud& pc, std::mt19937& rng) {
@@ -99,8 +100,7 @@ TEST_CASE("Confirmation: a sparse object waits for its history, a tentative one 
     for (int a = 0; a < 2; ++a)
       for (int z = 0; z < 8; ++z)
         pc.push_back(static_cast<float>(x + 0.25 * std::cos(toward + 0.6 * (a - 2)) + u(rng)),
-                     static_cast<float>(y + 0.25 * std::sin(toward + 0.6 * (a - 2)) + u(rng)),
-                     static_cast<float>(0.3 + 0.2 * z));
+                     static_cast<float>(y + 0.25 * std::sin(toward + 0.6 * (a - 2)) + u(rng)), static_cast<float>(0.3 + 0.2 * z));
   };
   rt::TrackingConfig tc;
   const auto quiet = run(tc, 12, person);
@@ -115,7 +115,8 @@ TEST_CASE("Confirmation: a sparse object waits for its history, a tentative one 
   CHECK(all[1].tracks == 1);
 }
 
-TEST_CASE("Existence from evidence: a fence's returns add nothing, a confirmed track stays confirmed while it coasts", "[track][existence]") {
+TEST_CASE("Existence from evidence: a fence's returns add nothing, a confirmed track stays confirmed while it coasts",
+          "[track][existence]") {
   rt::TrackingConfig tc;
   tc.publish_tentative = true;
   // A fence section 6 m long, 0.15 m thick, 1.2 m high, with some 300 returns.

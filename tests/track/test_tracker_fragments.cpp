@@ -25,12 +25,14 @@ void car_with_inner_blob(rt::PointCloud& pc, double cx, bool blob) {
       pc.push_back(static_cast<float>(cx + x), -0.95F, static_cast<float>(z));
       pc.push_back(static_cast<float>(cx + x), 0.95F, static_cast<float>(z));
     }
-    for (double y = -0.85; y <= 0.86; y += 0.1) pc.push_back(static_cast<float>(cx - 2.0), static_cast<float>(y), static_cast<float>(z));
+    for (double y = -0.85; y <= 0.86; y += 0.1)
+      pc.push_back(static_cast<float>(cx - 2.0), static_cast<float>(y), static_cast<float>(z));
   }
   if (!blob) return;
   for (double z = 0.8; z <= 1.41; z += 0.2) {
     for (double x = -0.1; x <= 0.11; x += 0.1) {
-      for (double y = -0.1; y <= 0.11; y += 0.1) pc.push_back(static_cast<float>(cx + x), static_cast<float>(y), static_cast<float>(z));
+      for (double y = -0.1; y <= 0.11; y += 0.1)
+        pc.push_back(static_cast<float>(cx + x), static_cast<float>(y), static_cast<float>(z));
     }
   }
 }
@@ -102,7 +104,7 @@ TEST_CASE("Tracker: a track is published from its second association, a cluster 
   std::vector<std::size_t> published;
   std::vector<std::uint32_t> ids;
   run(rt::TrackingConfig{}, published, ids);
-  CHECK(published == std::vector<std::size_t>{0, 1, 1, 1, 1, 1});  // the person seen once: never
+  CHECK(published == std::vector<std::size_t>{0, 1, 1, 1, 1, 1});                        // the person seen once: never
   CHECK(std::set<std::uint32_t>(ids.begin(), ids.end()) == std::set<std::uint32_t>{1});  // the car's own track
   SECTION("control: publish_min_associations 1 publishes both from their birth") {
     rt::TrackingConfig tc;
@@ -128,7 +130,8 @@ rt::ObjectList standing_boxes(const std::vector<rt::test::SceneBox>& boxes, int 
 }
 }  // namespace
 
-TEST_CASE("Tracker: the two parts of a parked car become one track, two parked cars in line stay two", "[track][tracker][fragments]") {
+TEST_CASE("Tracker: the two parts of a parked car become one track, two parked cars in line stay two",
+          "[track][tracker][fragments]") {
   // Seen from a pole, a parked car is often two clusters: its roof rows a beam
   // spacing apart, its side hidden by the car next to it. Here a 2.2 m rear
   // part and a 1.8 m front part, 0.6 m apart along the car's axis.
@@ -164,7 +167,8 @@ PassBy walk_past_parked_truck(double carve_margin, int share_min_points) {
     rig.tracker.step(rig.pc, kT0 + k * kFrameNs, rig.out, rig.st);
     bool ped_seen = false;
     for (const auto& o : rig.out.objects) {
-      if (k >= 10 && std::hypot(o.state[0] - 18.5, o.state[1] - 5.0) < 1.5) r.max_truck_length = std::max(r.max_truck_length, o.dims[0]);
+      if (k >= 10 && std::hypot(o.state[0] - 18.5, o.state[1] - 5.0) < 1.5)
+        r.max_truck_length = std::max(r.max_truck_length, o.dims[0]);
       if (std::hypot(o.state[0] - 14.75, o.state[1] - py) < 0.5) {
         ped_seen = true;
         if (k >= 5) r.ped_ids.insert(o.id);
@@ -176,7 +180,8 @@ PassBy walk_past_parked_truck(double carve_margin, int share_min_points) {
 }
 }  // namespace
 
-TEST_CASE("Tracker: a pedestrian passing a parked truck closer than the clustering tolerance keeps its track", "[track][tracker][fragments]") {
+TEST_CASE("Tracker: a pedestrian passing a parked truck closer than the clustering tolerance keeps its track",
+          "[track][tracker][fragments]") {
   // The truck stands and its size is settled: the walker's points beyond its
   // box are carved off its detection and update the walker's own track.
   const int share = rt::DetectionConfig{}.share_min_points;
@@ -235,7 +240,8 @@ DriveBy drive_past_parked_car(double carve_margin, int share_min_points) {
 }
 }  // namespace
 
-TEST_CASE("Tracker: a car driving past a parked one closer than the clustering tolerance leaves it as it was", "[track][tracker][fragments]") {
+TEST_CASE("Tracker: a car driving past a parked one closer than the clustering tolerance leaves it as it was",
+          "[track][tracker][fragments]") {
   // The parked car holds the points inside its settled box: the mover does
   // not take them, its box does not grow over both, and the parked car is
   // not deleted as its fragment.
@@ -252,5 +258,5 @@ TEST_CASE("Tracker: a car driving past a parked one closer than the clustering t
   CHECK(shared.parked_ids.size() == 1);
   CHECK(shared.mover_ids.size() == 1);
   const DriveBy merged = drive_past_parked_car(0.0, 0);  // control: without holding, carving and sharing
-  CHECK(merged.parked_frames_missed > 10);  // the mover took it
+  CHECK(merged.parked_frames_missed > 10);               // the mover took it
 }

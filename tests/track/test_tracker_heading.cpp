@@ -43,7 +43,8 @@ std::vector<double> headings(double walking_heading_speed, int walk, int stand) 
 double off(double yaw, double ref) { return std::abs(std::remainder(yaw - ref, 2.0 * kPi)) * 180.0 / kPi; }
 }  // namespace
 
-TEST_CASE("a walking pedestrian is published heading where it walks, and keeps that heading while it stands", "[track][heading]") {
+TEST_CASE("a walking pedestrian is published heading where it walks, and keeps that heading while it stands",
+          "[track][heading]") {
   const auto yaw = headings(0.5, 20, 15);
   REQUIRE(yaw.size() == 35);
   double worst_walking = 0.0;

@@ -113,8 +113,7 @@ struct PoleRig {
   // One frame of `b`; returns how many of its points the sensor does not see.
   std::size_t step(const rt::test::SceneBox& b, int k) {
     pc.clear();
-    const std::size_t hidden =
-        add_box_seen(pc, all, b, rng, [this](float x, float y, float z) { return view.visible(x, y, z); });
+    const std::size_t hidden = add_box_seen(pc, all, b, rng, [this](float x, float y, float z) { return view.visible(x, y, z); });
     tracker.step(pc, 5'000'000'000LL + k * kFrameNs, out, st);
     return hidden;
   }
@@ -145,7 +144,8 @@ double truck_under_the_pole(double end_agreement) {
 }
 }  // namespace
 
-TEST_CASE("Tracker: a truck passing under the pole is held by its real rear when both ends of its visible part are cut", "[track][motion]") {
+TEST_CASE("Tracker: a truck passing under the pole is held by its real rear when both ends of its visible part are cut",
+          "[track][motion]") {
   const double held = truck_under_the_pole(1.0);
   INFO("worst centre error " << held << " m");
   CHECK(held < 0.5);

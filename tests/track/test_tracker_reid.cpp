@@ -13,17 +13,17 @@ namespace {
 constexpr std::int64_t kFrameNs = 100'000'000;
 
 struct HiddenRun {
-  std::uint32_t id_before = 0;        // the car's id in its last frame before it is hidden
-  std::uint32_t id_after = 0;         // the id of the track on the box that comes out
-  std::uint32_t reidentified = 0;     // stats.reidentified summed over the run
-  int published_while_hidden = 0;     // frames in which a track was still published while hidden
+  std::uint32_t id_before = 0;     // the car's id in its last frame before it is hidden
+  std::uint32_t id_after = 0;      // the id of the track on the box that comes out
+  std::uint32_t reidentified = 0;  // stats.reidentified summed over the run
+  int published_while_hidden = 0;  // frames in which a track was still published while hidden
 };
 
 // A car drives along y = 5 at 6 m/s for 2 s, is hidden for `hidden_frames`
 // (a truck passing in front), and then a box `comes_out` (its centre offset
 // along the way from where the car really is, its size) is seen for 10 frames.
-HiddenRun hidden_and_back(const rt::TrackingConfig& tc, int hidden_frames, double offset = 0.0,
-                          double out_l = 4.5, double out_w = 1.8) {
+HiddenRun hidden_and_back(const rt::TrackingConfig& tc, int hidden_frames, double offset = 0.0, double out_l = 4.5,
+                          double out_w = 1.8) {
   rt::test::TrackerRig rig(71, tc);
   auto& [tracker, rng, pc, out, st] = rig;
   HiddenRun r;

@@ -47,8 +47,12 @@ TEST_CASE("Traffic measures allocate nothing per frame at 100 tracks and 20 zone
       const bool wrong = i % 10 == 0;  // every tenth drives west: wrong-way events
       const double v = wrong ? -8.0 : 6.0 + 0.1 * i;
       const double y = -38.0 + 4.0 * (i % 20);
-      o.state = {-40.0 + 4.0 * (i / 20) + (wrong ? 60.0 : 0.0) + v * t, y + (i % 3 == 0 ? 0.3 * t : 0.0), v,
-                 i % 3 == 0 ? 0.3 : 0.0, wrong ? M_PI : 0.0, 0.0};
+      o.state = {-40.0 + 4.0 * (i / 20) + (wrong ? 60.0 : 0.0) + v * t,
+                 y + (i % 3 == 0 ? 0.3 * t : 0.0),
+                 v,
+                 i % 3 == 0 ? 0.3 : 0.0,
+                 wrong ? M_PI : 0.0,
+                 0.0};
       o.dims = {4.5, 1.8, 1.5};
       o.object_class = i % 7 == 0 ? rt::ObjectClass::kPedestrian : rt::ObjectClass::kCar;
     }

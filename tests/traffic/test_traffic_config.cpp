@@ -90,8 +90,7 @@ TEST_CASE("traffic: references, names and directions are checked across fields",
   CHECK(error_of(along).find("site.yaml:5: traffic.lines[0].heading_deg: expected a direction across the line") !=
         std::string::npos);
 
-  CHECK(error_of("traffic:\n  intervals_s: []\n").find("traffic.intervals_s: expected 1 to 4 intervals") !=
-        std::string::npos);
+  CHECK(error_of("traffic:\n  intervals_s: []\n").find("traffic.intervals_s: expected 1 to 4 intervals") != std::string::npos);
   CHECK(error_of("traffic:\n  pet_threshold_s: 0\n").find("traffic.pet_threshold_s: expected a number in [0.1, 10] (s)") !=
         std::string::npos);
   CHECK(error_of(kGood).empty());  // the control: the good section has none of these

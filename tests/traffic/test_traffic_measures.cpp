@@ -36,11 +36,11 @@ rt::TrafficZone zone(const char* name, rt::TrafficZone::Kind kind, std::vector<s
 
 TEST_CASE("A count line counts each track once per crossing in its direction, by class", "[traffic]") {
   const std::vector<Mover> movers = {
-      straight(1, ObjectClass::kCar, 0.0, 0.0, 10.0, 0.0, 0.0, 2.0),          // crosses +x
-      straight(2, ObjectClass::kCar, 20.0, 1.0, -8.0, 0.0, 0.0, 2.0),        // crosses -x
-      straight(3, ObjectClass::kTruck, 0.0, -2.0, 5.0, 0.0, 3.0, 6.0),       // crosses +x
-      straight(4, ObjectClass::kPedestrian, 8.0, 3.0, 1.4, 0.0, 0.0, 3.0),   // crosses +x
-      straight(5, ObjectClass::kCar, 0.0, 4.0, 4.0, 0.0, 0.0, 2.0),          // stops short of the line
+      straight(1, ObjectClass::kCar, 0.0, 0.0, 10.0, 0.0, 0.0, 2.0),        // crosses +x
+      straight(2, ObjectClass::kCar, 20.0, 1.0, -8.0, 0.0, 0.0, 2.0),       // crosses -x
+      straight(3, ObjectClass::kTruck, 0.0, -2.0, 5.0, 0.0, 3.0, 6.0),      // crosses +x
+      straight(4, ObjectClass::kPedestrian, 8.0, 3.0, 1.4, 0.0, 0.0, 3.0),  // crosses +x
+      straight(5, ObjectClass::kCar, 0.0, 4.0, 4.0, 0.0, 0.0, 2.0),         // stops short of the line
   };
   SECTION("counted direction +x") {
     rt::TrafficMeasures tm(one_line(0.0));
@@ -125,8 +125,8 @@ TEST_CASE("Speeds: mean and 85th percentile per class over the interval, at line
   std::vector<Mover> movers;
   for (int k = 1; k <= 20; ++k) {
     const double v = k;  // 1 .. 20 m/s, one car a second; each crosses x = 10 one second after it appears
-    movers.push_back(straight(static_cast<std::uint32_t>(k), ObjectClass::kCar, 10.0 - v * 1.05, 0.0, v, 0.0, 2.0 * k,
-                              2.0 * k + 1.9));
+    movers.push_back(
+        straight(static_cast<std::uint32_t>(k), ObjectClass::kCar, 10.0 - v * 1.05, 0.0, v, 0.0, 2.0 * k, 2.0 * k + 1.9));
   }
   rt::TrafficMeasures tm(c);
   const Run r = run(tm, movers, 45.0);
@@ -223,9 +223,9 @@ TEST_CASE("A pedestrian on the carriageway outside a crosswalk is an event, in t
   c.zones.push_back(zone("zebra", rt::TrafficZone::Kind::kCrosswalk, rect(-2.0, -4.0, 2.0, 4.0)));
   rt::TrafficMeasures tm(c);
   const Run r = run(tm,
-                    {straight(1, ObjectClass::kPedestrian, 0.0, -6.0, 0.0, 1.4, 0.0, 9.0),    // on the zebra
-                     straight(2, ObjectClass::kPedestrian, 8.0, -6.0, 0.0, 1.4, 0.0, 9.0),    // off it
-                     straight(3, ObjectClass::kCar, -18.0, 2.0, 5.0, 0.0, 0.0, 7.0)},         // a car on the road
+                    {straight(1, ObjectClass::kPedestrian, 0.0, -6.0, 0.0, 1.4, 0.0, 9.0),  // on the zebra
+                     straight(2, ObjectClass::kPedestrian, 8.0, -6.0, 0.0, 1.4, 0.0, 9.0),  // off it
+                     straight(3, ObjectClass::kCar, -18.0, 2.0, 5.0, 0.0, 0.0, 7.0)},       // a car on the road
                     9.0);
   REQUIRE(count_events(r, EventKind::kPedestrianOnCarriageway) == 1);
   std::size_t i = 0;
@@ -255,7 +255,8 @@ TEST_CASE("PET: two tracks crossing the same cell within pet_threshold_s", "[tra
     const Run r = run(tm, scene(t0), 6.0);
     REQUIRE(count_events(r, EventKind::kPet) == 1);
     const rt::TrafficEvent* e = nullptr;
-    for (const auto& ev : r.events) if (ev.kind == EventKind::kPet) e = &ev;
+    for (const auto& ev : r.events)
+      if (ev.kind == EventKind::kPet) e = &ev;
     REQUIRE(e != nullptr);
     const double expected = t0 + (e->y + 0.9) / 5.0 - (e->x + 2.25) / 10.0;
     CHECK(e->value == Approx(expected).margin(0.02));

@@ -24,18 +24,20 @@ struct Mover {
   std::uint32_t id = 1;
   ObjectClass cls = ObjectClass::kCar;
   double length = 4.5, width = 1.8;
-  double t_start = 0.0, t_end = 1e9;          // [s] present in the lists
-  std::function<Pose(double)> pose;          // at time t [s]
+  double t_start = 0.0, t_end = 1e9;  // [s] present in the lists
+  std::function<Pose(double)> pose;   // at time t [s]
 };
 
 // A straight path: at t_start at (x0, y0), velocity (vx, vy).
-inline Mover straight(std::uint32_t id, ObjectClass cls, double x0, double y0, double vx, double vy, double t_start,
-                      double t_end) {
+inline Mover straight(std::uint32_t id, ObjectClass cls, double x0, double y0, double vx, double vy, double t_start, double t_end) {
   Mover m;
   m.id = id;
   m.cls = cls;
   if (cls == ObjectClass::kPedestrian) m.length = m.width = 0.5;
-  if (cls == ObjectClass::kTruck) { m.length = 10.0; m.width = 2.5; }
+  if (cls == ObjectClass::kTruck) {
+    m.length = 10.0;
+    m.width = 2.5;
+  }
   m.t_start = t_start;
   m.t_end = t_end;
   m.pose = [=](double t) { return Pose{x0 + vx * (t - t_start), y0 + vy * (t - t_start), vx, vy}; };
@@ -43,8 +45,7 @@ inline Mover straight(std::uint32_t id, ObjectClass cls, double x0, double y0, d
 }
 
 // Two straight legs through a corner point: from a to corner, then corner to b, at speed v.
-inline Mover turning(std::uint32_t id, double ax, double ay, double cx, double cy, double bx, double by, double v,
-                     double t_start) {
+inline Mover turning(std::uint32_t id, double ax, double ay, double cx, double cy, double bx, double by, double v, double t_start) {
   const double l1 = std::hypot(cx - ax, cy - ay), l2 = std::hypot(bx - cx, by - cy);
   Mover m;
   m.id = id;
@@ -63,9 +64,9 @@ inline Mover turning(std::uint32_t id, double ax, double ay, double cx, double c
 }
 
 struct Run {
-  std::vector<ZoneStats> stats;   // closed intervals, then the flush
+  std::vector<ZoneStats> stats;  // closed intervals, then the flush
   std::vector<TrafficEvent> events;
-  std::vector<double> event_t;    // [s] since kT0
+  std::vector<double> event_t;  // [s] since kT0
 };
 
 inline TrackedObject object_at(const Mover& m, double t) {
@@ -83,8 +84,7 @@ inline TrackedObject object_at(const Mover& m, double t) {
 }
 
 // Frames every dt from 0 to t_end [s]; flushes at the end when asked.
-inline Run run(TrafficMeasures& tm, const std::vector<Mover>& movers, double t_end, bool flush = true,
-               double dt = 0.1) {
+inline Run run(TrafficMeasures& tm, const std::vector<Mover>& movers, double t_end, bool flush = true, double dt = 0.1) {
   Run r;
   ObjectList list;
   list.objects.reserve(movers.size());

@@ -20,8 +20,8 @@ namespace {
 
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
-  const auto k = static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1),
-                                                           p / 100.0 * static_cast<double>(v.size())));
+  const auto k =
+      static_cast<std::size_t>(std::min<double>(static_cast<double>(v.size() - 1), p / 100.0 * static_cast<double>(v.size())));
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
   return v[k];
 }
@@ -85,11 +85,12 @@ int main(int argc, char** argv) {
     rt::ObjectList list;
     list.objects.resize(100);
     for (std::size_t i = 0; i < list.objects.size(); ++i) list.objects[i].id = static_cast<std::uint32_t>(i);
-    for (int i = 0; i < 50 && sub.matched_object_writers() == 0; ++i)
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    for (int i = 0; i < 50 && sub.matched_object_writers() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     std::vector<double> us;
     std::thread drain([&] {
-      for (int i = 0; i < writes / 10 + 50; ++i) sub.poll(std::chrono::milliseconds(5), [](const auto&) {}, [](const auto&) {});
+      for (int i = 0; i < writes / 10 + 50; ++i)
+        sub.poll(
+            std::chrono::milliseconds(5), [](const auto&) {}, [](const auto&) {});
     });
     for (int i = 0; i < writes; ++i) {
       list.frame_seq = static_cast<std::uint64_t>(i);
@@ -99,8 +100,8 @@ int main(int argc, char** argv) {
       if (i % 10 == 0) std::this_thread::sleep_for(std::chrono::microseconds(500));
     }
     drain.join();
-    std::printf("publish 100-object list (dds_write, %d writes, 1 subscriber): p50 %.1f us, p99 %.1f us, max %.1f us\n",
-                writes, percentile(us, 50), percentile(us, 99), *std::max_element(us.begin(), us.end()));
+    std::printf("publish 100-object list (dds_write, %d writes, 1 subscriber): p50 %.1f us, p99 %.1f us, max %.1f us\n", writes,
+                percentile(us, 50), percentile(us, 99), *std::max_element(us.begin(), us.end()));
   }
 
   // 2. The empty pipeline, end to end, with the daemon's real DDS sink.
@@ -108,8 +109,7 @@ int main(int argc, char** argv) {
     config.pipeline.shedding = rt::Shedding::kNone;
     rt::DaemonOutput output(config);
     TimingSink sink(output);
-    rt::Pipeline p(config, std::make_unique<EmptySource>(frames, std::chrono::microseconds(10000)), sink, "bench",
-                   "bench");
+    rt::Pipeline p(config, std::make_unique<EmptySource>(frames, std::chrono::microseconds(10000)), sink, "bench", "bench");
     p.start();
     std::this_thread::sleep_for(std::chrono::seconds(1));
     const auto idle = rt::read_process_usage();

@@ -36,7 +36,8 @@ struct Scene {
     for (int k = 0; k < kFrames; ++k) {
       rt::PointCloud base;
       for (double r = 3.0; r < 29.0; r += ground) {  // ground returns
-        for (double a = -1.0; a <= 1.0; a += 0.16 / r * 11.0 * ground) base.push_back(static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)), 0.02F);
+        for (double a = -1.0; a <= 1.0; a += 0.16 / r * 11.0 * ground)
+          base.push_back(static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)), 0.02F);
       }
       const double t = k * 0.1;
       // 25 cars in four lanes, 6.5 m apart, and 25 pedestrians on two sidewalks.
@@ -60,7 +61,7 @@ struct Scene {
 };
 
 const Scene& scene(bool typical = false) {
-  static const Scene dense(0.15, 0.2);   // both ~26k points per frame
+  static const Scene dense(0.15, 0.2);  // both ~26k points per frame
   static const Scene light(0.25, 0.17);
   return typical ? light : dense;
 }

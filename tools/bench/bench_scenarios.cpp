@@ -16,11 +16,11 @@ namespace rt::bench {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kReach = 27.0;      // [m] ground distance kept clear of the 30 m range limit
-constexpr double kFacadeX = 25.0;    // [m] building facade across the view
-constexpr double kFacadeY = 17.0;    // [m] facades along both sides
-constexpr double kFacadeH = 20.0;    // [m] tall enough that the upward beams (+25 deg) hit it
-constexpr double kFreeX = 23.0;      // [m] actors stay in front of the facades
+constexpr double kReach = 27.0;    // [m] ground distance kept clear of the 30 m range limit
+constexpr double kFacadeX = 25.0;  // [m] building facade across the view
+constexpr double kFacadeY = 17.0;  // [m] facades along both sides
+constexpr double kFacadeH = 20.0;  // [m] tall enough that the upward beams (+25 deg) hit it
+constexpr double kFreeX = 23.0;    // [m] actors stay in front of the facades
 constexpr double kFreeY = 15.0;
 constexpr double kHalfAngle = 55.0;  // [deg] inside the 60 deg half field of view
 constexpr double kLaneGap = 3.5;     // [m] between the two lanes of a vehicle loop
@@ -81,7 +81,8 @@ std::vector<sim::Waypoint> loop_path(const std::vector<std::array<double, 2>>& c
 
 double loop_length(const std::vector<std::array<double, 2>>& c) {
   double p = 0;
-  for (std::size_t i = 0; i < c.size(); ++i) p += std::hypot(c[(i + 1) % c.size()][0] - c[i][0], c[(i + 1) % c.size()][1] - c[i][1]);
+  for (std::size_t i = 0; i < c.size(); ++i)
+    p += std::hypot(c[(i + 1) % c.size()][0] - c[i][0], c[(i + 1) % c.size()][1] - c[i][1]);
   return p;
 }
 
@@ -101,8 +102,8 @@ void place_actors(const ScenarioDef& def, double duration_s, sim::Scenario& sc) 
   }
   if (def.actors <= 0) return;
   std::mt19937_64 rng(def.seed * 7919U + 17U);
-  const int n_vehicles = def.actors <= 50 ? static_cast<int>(std::lround(0.3 * def.actors))
-                                          : static_cast<int>(std::lround(0.1 * def.actors));
+  const int n_vehicles =
+      def.actors <= 50 ? static_cast<int>(std::lround(0.3 * def.actors)) : static_cast<int>(std::lround(0.1 * def.actors));
   int id = 1;
   int placed_vehicles = 0;
   std::vector<Rect> vehicle_bands;
@@ -153,8 +154,8 @@ void place_actors(const ScenarioDef& def, double duration_s, sim::Scenario& sc) 
     for (int member = 0; member < (pair ? 2 : 1); ++member, ++placed_peds) {
       // Shoulder to shoulder when walking along y: 0.6 m between centres.
       const double ox = member * 0.6;
-      std::vector<std::array<double, 2>> corners{{cx - 0.55 + ox, cy - 0.3}, {cx - 0.55 + ox, cy + 0.3},
-                                                 {cx - 0.05 + ox, cy + 0.3}, {cx - 0.05 + ox, cy - 0.3}};
+      std::vector<std::array<double, 2>> corners{
+          {cx - 0.55 + ox, cy - 0.3}, {cx - 0.55 + ox, cy + 0.3}, {cx - 0.05 + ox, cy + 0.3}, {cx - 0.05 + ox, cy - 0.3}};
       sim::ActorSpec p = base_actor(id++, ObjectClass::kPedestrian);
       p.speed = v;
       p.accel = 0.8;
@@ -256,8 +257,8 @@ FrameStore generate_frames(const ScenarioDef& def, std::size_t count) {
           // Sub-sensor frame -> base -> sensor frame of sub-sensor 0.
           const auto b = tf.apply(f.points.x[i], f.points.y[i], f.points.z[i]);
           const auto s = base_to_s0.apply(b[0], b[1], b[2]);
-          out.push_back(static_cast<float>(s[0]), static_cast<float>(s[1]), static_cast<float>(s[2]),
-                        f.points.intensity[i], f.points.ring[i], f.points.t_offset_ns[i]);
+          out.push_back(static_cast<float>(s[0]), static_cast<float>(s[1]), static_cast<float>(s[2]), f.points.intensity[i],
+                        f.points.ring[i], f.points.t_offset_ns[i]);
         }
         if (k == 0) {
           primary[got].stamp_ns = f.stamp_ns;

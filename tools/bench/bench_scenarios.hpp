@@ -44,15 +44,15 @@ std::vector<CropBox> static_crop_boxes();
 sim::Scenario make_scenario(const ScenarioDef& def, int sub_sensor);
 
 struct FrameStore {
-  std::vector<Frame> frames;       // sensor frame of sub-sensor 0, stamps of the simulator
+  std::vector<Frame> frames;  // sensor frame of sub-sensor 0, stamps of the simulator
   std::int64_t period_ns = 100000000;
-  std::size_t max_points = 0;      // largest frame
-  std::size_t bytes = 0;           // memory held by the frames (capacities)
+  std::size_t max_points = 0;  // largest frame
+  std::size_t bytes = 0;       // memory held by the frames (capacities)
   double mean_points = 0.0;
-  std::uint64_t packets = 0;       // packets decoded to build the store
+  std::uint64_t packets = 0;  // packets decoded to build the store
   std::uint64_t packets_refused = 0;
-  double actors_active = 0.0;      // mean actors in the scene per frame (ground truth)
-  double actors_seen = 0.0;        // mean actors with at least 10 returns (sub-sensor 0)
+  double actors_active = 0.0;  // mean actors in the scene per frame (ground truth)
+  double actors_seen = 0.0;    // mean actors with at least 10 returns (sub-sensor 0)
 };
 
 // Renders `count` consecutive frames of `def` and decodes them.

@@ -14,21 +14,21 @@
 namespace rt::bench {
 
 struct ReferenceParams {
-  double leaf = 0.1;           // [m] voxel leaf
-  double tolerance = 0.5;      // [m] cluster tolerance
-  double z_weight = 0.0;       // weight of height in the clustering distance (DetectionConfig::cluster_z_weight)
-  int min_points = 5;          // [points]
-  int max_points = 20000;      // [points] PCL drops larger clusters
-  double step_deg = 1.0;       // [deg] L-shape search step
-  double d0 = 0.01;            // [m] closeness floor
+  double leaf = 0.1;       // [m] voxel leaf
+  double tolerance = 0.5;  // [m] cluster tolerance
+  double z_weight = 0.0;   // weight of height in the clustering distance (DetectionConfig::cluster_z_weight)
+  int min_points = 5;      // [points]
+  int max_points = 20000;  // [points] PCL drops larger clusters
+  double step_deg = 1.0;   // [deg] L-shape search step
+  double d0 = 0.01;        // [m] closeness floor
 };
 
 struct ReferenceBox {
-  double cx = 0, cy = 0;       // centroid of the cluster's points [m]
-  std::uint32_t points = 0;    // after the voxel grid
-  double x = 0, y = 0;         // box centre [m]
-  double yaw = 0;              // [rad] in [0, pi/2)
-  double l = 0, w = 0;         // along yaw, across [m]
+  double cx = 0, cy = 0;     // centroid of the cluster's points [m]
+  std::uint32_t points = 0;  // after the voxel grid
+  double x = 0, y = 0;       // box centre [m]
+  double yaw = 0;            // [rad] in [0, pi/2)
+  double l = 0, w = 0;       // along yaw, across [m]
 };
 
 struct ReferenceTimes {

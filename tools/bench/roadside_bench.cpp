@@ -95,7 +95,8 @@ Summary median_of(const std::vector<Summary>& runs) {
     for (const Summary& s : runs) v.push_back(s.*f);
     return median(v);
   };
-  return {field(&Summary::p50), field(&Summary::p95), field(&Summary::p99), field(&Summary::p999), field(&Summary::max), field(&Summary::mean)};
+  return {field(&Summary::p50),  field(&Summary::p95), field(&Summary::p99),
+          field(&Summary::p999), field(&Summary::max), field(&Summary::mean)};
 }
 
 Json to_json(const Summary& s) {
@@ -127,7 +128,7 @@ struct RunResult {
   double fps = 0;
   double allocs_per_frame = 0;
   std::array<double, kStages> stage_allocs{};
-  double process_allocs_per_frame = 0;  // every thread (Cyclone's included)
+  double process_allocs_per_frame = 0;    // every thread (Cyclone's included)
   std::uint64_t dds_fallback_writes = 0;  // measured writes that took plain dds_write (serdata pool off or all held)
   double points_in = 0, points_object = 0, clusters = 0, detections = 0, tracks = 0;
   std::uint64_t digest = 0;  // of every frame's outputs (warm-up included), with --digest
@@ -200,7 +201,8 @@ std::size_t copy_frame(const rt::Frame& src, rt::Frame& dst) noexcept {
 }
 
 // Not inlined: tools/profile.sh switches callgrind's collection on by this name.
-[[gnu::noinline]] RunResult run_stages(const rt::DaemonConfig& config, const FrameStore& store, const Options& opt, rt::DdsPublisher& pub) {
+[[gnu::noinline]] RunResult run_stages(const rt::DaemonConfig& config, const FrameStore& store, const Options& opt,
+                                       rt::DdsPublisher& pub) {
   const std::size_t max_points = std::max<std::size_t>(store.max_points, 1024);
   rt::Preprocessor pre(config.mounting, config.preprocess, max_points);
   rt::Tracker tracker(config.detection, config.tracking, max_points, rt::view_limits(config));
@@ -324,10 +326,10 @@ struct Comparison {
 };
 
 // Tolerances of the agreement check.
-constexpr double kMatchRadius = 0.2;   // [m] cluster centroids matched within this distance
-constexpr double kCentreTol = 0.1;     // [m] L-shape box centres
-constexpr double kDimTol = 0.1;        // [m] sorted extents (l, w)
-constexpr double kCylinderTol = 0.2;   // [m] our cylinder centre against PCL's box centre
+constexpr double kMatchRadius = 0.2;  // [m] cluster centroids matched within this distance
+constexpr double kCentreTol = 0.1;    // [m] L-shape box centres
+constexpr double kDimTol = 0.1;       // [m] sorted extents (l, w)
+constexpr double kCylinderTol = 0.2;  // [m] our cylinder centre against PCL's box centre
 
 Comparison compare_with_pcl(const rt::DaemonConfig& config, const FrameStore& store, int frames) {
   Comparison c;
@@ -471,7 +473,10 @@ Json comparison_json(const Comparison& c) {
             {"worst_box_centre_m", c.worst_centre},
             {"worst_box_dim_m", c.worst_dim},
             {"tolerance",
-             {{"match_radius_m", kMatchRadius}, {"box_centre_m", kCentreTol}, {"box_dims_m", kDimTol}, {"cylinder_centre_m", kCylinderTol}}}}}};
+             {{"match_radius_m", kMatchRadius},
+              {"box_centre_m", kCentreTol},
+              {"box_dims_m", kDimTol},
+              {"cylinder_centre_m", kCylinderTol}}}}}};
 }
 
 // --- the learned background's cost ---------------------------------------------
@@ -531,9 +536,10 @@ Json measure_background(const rt::DaemonConfig& config, const FrameStore& store,
 }
 
 void print_background(const std::vector<Json>& rows) {
-  std::printf("\nLearned background (preprocess.background), preprocess with the model on and off on the same frames:\n"
-              "%-5s %8s | %10s %10s %10s %10s | %9s %9s | %8s %-8s\n", "name", "points", "off p50", "on p50", "cost p50",
-              "on p99", "allocs/f", "memory MB", "bg share", "state");
+  std::printf(
+      "\nLearned background (preprocess.background), preprocess with the model on and off on the same frames:\n"
+      "%-5s %8s | %10s %10s %10s %10s | %9s %9s | %8s %-8s\n",
+      "name", "points", "off p50", "on p50", "cost p50", "on p99", "allocs/f", "memory MB", "bg share", "state");
   for (const Json& r : rows) {
     const Json& b = r["background"];
     std::printf("%-5s %8.0f | %10.3f %10.3f %10.3f %10.3f | %9.2f %9.2f | %8.3f %-8s\n", r["name"].get<std::string>().c_str(),
@@ -546,8 +552,7 @@ void print_background(const std::vector<Json>& rows) {
 
 // --- one scenario --------------------------------------------------------------
 
-Json run_scenario(const ScenarioDef& def, const rt::DaemonConfig& config, const Options& opt, rt::DdsPublisher& pub,
-                  bool quiet) {
+Json run_scenario(const ScenarioDef& def, const rt::DaemonConfig& config, const Options& opt, rt::DdsPublisher& pub, bool quiet) {
   malloc_trim(0);
   reset_peak_rss();
   const double rss_before_mb = static_cast<double>(proc_status_kb("VmRSS")) / 1024.0;
@@ -560,7 +565,8 @@ Json run_scenario(const ScenarioDef& def, const rt::DaemonConfig& config, const 
   const FrameStore store = rt::bench::generate_frames(def, distinct);
   const double gen_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
   if (!quiet) {
-    std::fprintf(stderr, "%s: %zu distinct frames, %.0f points each (max %zu), %.1f MB, generated in %.1f s; "
+    std::fprintf(stderr,
+                 "%s: %zu distinct frames, %.0f points each (max %zu), %.1f MB, generated in %.1f s; "
                  "actors active %.1f, seen (>= 10 returns) %.1f\n",
                  def.name.c_str(), store.frames.size(), store.mean_points, store.max_points,
                  static_cast<double>(store.bytes) / 1e6, gen_s, store.actors_active, store.actors_seen);
@@ -609,7 +615,8 @@ Json run_scenario(const ScenarioDef& def, const rt::DaemonConfig& config, const 
   for (const RunResult& r : runs) {
     Json pr;
     pr["end_to_end_ms"] = {{"p50", r.e2e.p50}, {"p99", r.e2e.p99}};
-    for (std::size_t s = 0; s < kStages; ++s) pr["stages_ms"][kStageNames[s]] = {{"p50", r.stage[s].p50}, {"p99", r.stage[s].p99}};
+    for (std::size_t s = 0; s < kStages; ++s)
+      pr["stages_ms"][kStageNames[s]] = {{"p50", r.stage[s].p50}, {"p99", r.stage[s].p99}};
     pr["fps"] = r.fps;
     per_run.push_back(pr);
   }
@@ -621,9 +628,8 @@ Json run_scenario(const ScenarioDef& def, const rt::DaemonConfig& config, const 
   // frames, summed over the runs, that took plain dds_write instead.
   std::uint64_t fallbacks = 0;
   for (const RunResult& r : runs) fallbacks += r.dds_fallback_writes;
-  j["dds_pool"] = {{"active", pub.objects_pool_off_reason().empty()},
-                   {"slots", pub.objects_pool_slots()},
-                   {"fallback_writes", fallbacks}};
+  j["dds_pool"] = {
+      {"active", pub.objects_pool_off_reason().empty()}, {"slots", pub.objects_pool_slots()}, {"fallback_writes", fallbacks}};
   j["rss_before_mb"] = rss_before_mb;
   j["rss_peak_mb"] = rss_peak_mb;
   j["frame_store_mb"] = static_cast<double>(store.bytes) / (1024.0 * 1024.0);
@@ -645,9 +651,9 @@ Json run_scenario(const ScenarioDef& def, const rt::DaemonConfig& config, const 
 }
 
 void print_table(const std::vector<Json>& rows, bool with_pcl) {
-  std::printf("\n%-4s %7s %6s %4s %5s | %-33s | %-33s | %7s %-19s %9s %6s",
-              "name", "points", "voxel", "obj", "trk", "end to end p50/p95/p99/p99.9/max ms",
-              "stage p50 ms pre/track/geo/publish", "fps", "allocs/f stg/dds/all", "RSS MB", "store");
+  std::printf("\n%-4s %7s %6s %4s %5s | %-33s | %-33s | %7s %-19s %9s %6s", "name", "points", "voxel", "obj", "trk",
+              "end to end p50/p95/p99/p99.9/max ms", "stage p50 ms pre/track/geo/publish", "fps", "allocs/f stg/dds/all",
+              "RSS MB", "store");
   if (with_pcl) std::printf(" | %-27s", "ours/PCL ms, ratio, agree");
   std::printf("\n");
   for (const Json& j : rows) {
@@ -655,18 +661,18 @@ void print_table(const std::vector<Json>& rows, bool with_pcl) {
     const Json& s = j["stages_ms"];
     // Allocations per frame: the stages (preprocess, track, georef), the DDS
     // write (publish stage), and every thread of the process (Cyclone's too).
-    const double stage_allocs = s["preprocess"]["allocs_per_frame"].get<double>() +
-                                s["track"]["allocs_per_frame"].get<double>() + s["georef"]["allocs_per_frame"].get<double>();
+    const double stage_allocs = s["preprocess"]["allocs_per_frame"].get<double>() + s["track"]["allocs_per_frame"].get<double>() +
+                                s["georef"]["allocs_per_frame"].get<double>();
     char allocs[32];
     std::snprintf(allocs, sizeof allocs, "%.2f/%.2f/%.2f", stage_allocs, s["publish"]["allocs_per_frame"].get<double>(),
                   j["allocs_per_frame_all_threads"].get<double>());
-    std::printf("%-4s %7.0f %6.0f %4.0f %5.1f | %5.2f %5.2f %5.2f %6.2f %7.2f | %6.3f %7.3f %7.4f %7.3f | %7.0f %-19s %9.1f %6.1f",
-                j["name"].get<std::string>().c_str(), j["points_in"].get<double>(), j["points_object"].get<double>(),
-                j["clusters"].get<double>(), j["tracks"].get<double>(), e["p50"].get<double>(), e["p95"].get<double>(),
-                e["p99"].get<double>(), e["p99_9"].get<double>(), e["max"].get<double>(),
-                s["preprocess"]["p50"].get<double>(), s["track"]["p50"].get<double>(), s["georef"]["p50"].get<double>(),
-                s["publish"]["p50"].get<double>(), j["fps"].get<double>(), allocs,
-                j["rss_peak_mb"].get<double>(), j["frame_store_mb"].get<double>());
+    std::printf(
+        "%-4s %7.0f %6.0f %4.0f %5.1f | %5.2f %5.2f %5.2f %6.2f %7.2f | %6.3f %7.3f %7.4f %7.3f | %7.0f %-19s %9.1f %6.1f",
+        j["name"].get<std::string>().c_str(), j["points_in"].get<double>(), j["points_object"].get<double>(),
+        j["clusters"].get<double>(), j["tracks"].get<double>(), e["p50"].get<double>(), e["p95"].get<double>(),
+        e["p99"].get<double>(), e["p99_9"].get<double>(), e["max"].get<double>(), s["preprocess"]["p50"].get<double>(),
+        s["track"]["p50"].get<double>(), s["georef"]["p50"].get<double>(), s["publish"]["p50"].get<double>(),
+        j["fps"].get<double>(), allocs, j["rss_peak_mb"].get<double>(), j["frame_store_mb"].get<double>());
     if (with_pcl && j.contains("pcl")) {
       const Json& p = j["pcl"];
       const Json& a = p["agreement"];
@@ -694,32 +700,38 @@ void print_stage_percentiles(const std::vector<Json>& rows, int repeats) {
 
 void print_agreement(const std::vector<Json>& rows) {
   std::printf("\nPCL reference chain (VoxelGrid + EuclideanClusterExtraction/KdTree + 1 deg L-shape), same input points:\n");
-  std::printf("tolerance: centroids within %.2f m; L-shape box centre %.2f m and sorted extents %.2f m; our cylinder centre %.2f m\n",
-              kMatchRadius, kCentreTol, kDimTol, kCylinderTol);
+  std::printf(
+      "tolerance: centroids within %.2f m; L-shape box centre %.2f m and sorted extents %.2f m; our cylinder centre %.2f m\n",
+      kMatchRadius, kCentreTol, kDimTol, kCylinderTol);
   for (const Json& j : rows) {
     if (!j.contains("pcl")) continue;
     const Json& p = j["pcl"];
     const Json& a = p["agreement"];
     const auto g = [&](const char* k) { return a[k].get<std::uint64_t>(); };
-    std::printf("%-4s %d frames, %6.0f pts: ours %.3f ms (voxel %.3f, cluster+fit %.3f)  PCL %.2f ms (voxel %.2f, cluster %.2f, fit %.2f)  ratio %.1fx\n",
-                j["name"].get<std::string>().c_str(), p["frames"].get<int>(), p["input_points_median"].get<double>(),
-                p["ours_ms"]["total"].get<double>(), p["ours_ms"]["voxel"].get<double>(), p["ours_ms"]["cluster_fit"].get<double>(),
-                p["pcl_ms"]["total"].get<double>(), p["pcl_ms"]["voxel"].get<double>(), p["pcl_ms"]["cluster"].get<double>(),
-                p["pcl_ms"]["fit"].get<double>(), p["ratio"].get<double>());
-    std::printf("     clusters PCL %llu, ours %llu (%llu huge kept by design, PCL drops them); matched %.2f%% of PCL's, same point count %.2f%% of matched;\n"
-                "     L-shape boxes within tolerance %.2f%% of %llu (worst centre %.3f m, extent %.3f m); cylinders within %.2f m: %.2f%% of %llu\n",
-                static_cast<unsigned long long>(g("pcl_clusters")), static_cast<unsigned long long>(g("our_clusters")),
-                static_cast<unsigned long long>(g("our_huge_clusters_kept")), pct(g("matched"), g("pcl_clusters")),
-                pct(g("same_point_count"), g("matched")), pct(g("lshape_boxes_within_tolerance"), g("lshape_boxes")),
-                static_cast<unsigned long long>(g("lshape_boxes")), a["worst_box_centre_m"].get<double>(),
-                a["worst_box_dim_m"].get<double>(), kCylinderTol, pct(g("cylinders_within_tolerance"), g("cylinders")),
-                static_cast<unsigned long long>(g("cylinders")));
+    std::printf(
+        "%-4s %d frames, %6.0f pts: ours %.3f ms (voxel %.3f, cluster+fit %.3f)  PCL %.2f ms (voxel %.2f, cluster %.2f, fit "
+        "%.2f)  ratio %.1fx\n",
+        j["name"].get<std::string>().c_str(), p["frames"].get<int>(), p["input_points_median"].get<double>(),
+        p["ours_ms"]["total"].get<double>(), p["ours_ms"]["voxel"].get<double>(), p["ours_ms"]["cluster_fit"].get<double>(),
+        p["pcl_ms"]["total"].get<double>(), p["pcl_ms"]["voxel"].get<double>(), p["pcl_ms"]["cluster"].get<double>(),
+        p["pcl_ms"]["fit"].get<double>(), p["ratio"].get<double>());
+    std::printf(
+        "     clusters PCL %llu, ours %llu (%llu huge kept by design, PCL drops them); matched %.2f%% of PCL's, same point count "
+        "%.2f%% of matched;\n"
+        "     L-shape boxes within tolerance %.2f%% of %llu (worst centre %.3f m, extent %.3f m); cylinders within %.2f m: "
+        "%.2f%% of %llu\n",
+        static_cast<unsigned long long>(g("pcl_clusters")), static_cast<unsigned long long>(g("our_clusters")),
+        static_cast<unsigned long long>(g("our_huge_clusters_kept")), pct(g("matched"), g("pcl_clusters")),
+        pct(g("same_point_count"), g("matched")), pct(g("lshape_boxes_within_tolerance"), g("lshape_boxes")),
+        static_cast<unsigned long long>(g("lshape_boxes")), a["worst_box_centre_m"].get<double>(),
+        a["worst_box_dim_m"].get<double>(), kCylinderTol, pct(g("cylinders_within_tolerance"), g("cylinders")),
+        static_cast<unsigned long long>(g("cylinders")));
   }
 }
 
 void print_scaling(const char* title, const std::vector<Json>& rows) {
-  std::printf("\n%s\n%-5s %8s %7s %6s %6s | %8s %8s %8s | %8s %8s | %10s %10s\n", title, "name", "points", "voxels",
-              "actors", "clust", "pre p50", "trk p50", "e2e p50", "e2e p99", "fps", "pre ns/pt", "e2e ns/pt");
+  std::printf("\n%s\n%-5s %8s %7s %6s %6s | %8s %8s %8s | %8s %8s | %10s %10s\n", title, "name", "points", "voxels", "actors",
+              "clust", "pre p50", "trk p50", "e2e p50", "e2e p99", "fps", "pre ns/pt", "e2e ns/pt");
   for (const Json& j : rows) {
     const double pts = j["points_in"].get<double>();
     const double pre = j["stages_ms"]["preprocess"]["p50"].get<double>();
@@ -750,7 +762,9 @@ int main(int argc, char** argv) {
   rt::app::add_domain_option(app, opt.domain, "DDS domain id of the publisher");
   app.add_option("--config", config_path, "daemon config file (default: the built-in defaults)");
   app.add_flag("--subscriber", opt.subscriber, "match a DDS reader in this process (the write then delivers locally)");
-  app.add_option("--jsonl", opt.jsonl, "record every object list to this JSON-lines file in the publish stage, on a writer thread as the daemon does (output.jsonl)");
+  app.add_option("--jsonl", opt.jsonl,
+                 "record every object list to this JSON-lines file in the publish stage, on a writer thread as the daemon does "
+                 "(output.jsonl)");
   app.add_flag("--jsonl-inline", opt.jsonl_inline, "with --jsonl: format and write each line in the publish stage itself");
   app.add_flag("--digest", opt.digest, "digest of every frame's outputs (points, tracks), to compare builds");
   app.add_flag("--scaling", scaling, "run the scaling sweeps (points 26k..300k, objects 10..200) instead of S0..S6");
@@ -794,9 +808,12 @@ int main(int argc, char** argv) {
   std::atomic<bool> stop{false};
   if (opt.subscriber) {
     sub = std::make_unique<rt::DdsSubscriber>(config.dds);
-    for (int i = 0; i < 100 && sub->matched_object_writers() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    for (int i = 0; i < 100 && sub->matched_object_writers() == 0; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     drain = std::thread([&] {
-      while (!stop.load()) sub->poll(std::chrono::milliseconds(20), [](const auto&) {}, [](const auto&) {});
+      while (!stop.load())
+        sub->poll(
+            std::chrono::milliseconds(20), [](const auto&) {}, [](const auto&) {});
     });
   }
 
@@ -808,14 +825,15 @@ int main(int argc, char** argv) {
   stop = true;
   if (drain.joinable()) drain.join();
 
-  std::printf("roadside-bench: %d frames per scenario after %d warm-up frames, median of %d runs; one thread runs every stage "
-              "in turn; RelWithDebInfo (-O2) build; %u hardware threads shared with other work; JSON-lines recording %s; DDS %s; object lists %s\n",
-              opt.frames, opt.warmup, opt.repeat, std::thread::hardware_concurrency(),
-              opt.jsonl.empty() ? "off" : (opt.jsonl_inline ? "inline in the publish stage" : "on a writer thread"),
-              opt.subscriber ? "with a reader matched in process" : "without a matched reader",
-              pub.objects_pool_off_reason().empty()
-                  ? "from the serdata pool (dds_writecdr)"
-                  : ("by plain dds_write: " + pub.objects_pool_off_reason()).c_str());
+  std::printf(
+      "roadside-bench: %d frames per scenario after %d warm-up frames, median of %d runs; one thread runs every stage "
+      "in turn; RelWithDebInfo (-O2) build; %u hardware threads shared with other work; JSON-lines recording %s; DDS %s; object "
+      "lists %s\n",
+      opt.frames, opt.warmup, opt.repeat, std::thread::hardware_concurrency(),
+      opt.jsonl.empty() ? "off" : (opt.jsonl_inline ? "inline in the publish stage" : "on a writer thread"),
+      opt.subscriber ? "with a reader matched in process" : "without a matched reader",
+      pub.objects_pool_off_reason().empty() ? "from the serdata pool (dds_writecdr)"
+                                            : ("by plain dds_write: " + pub.objects_pool_off_reason()).c_str());
   if (scaling) {
     std::vector<Json> pts, objs;
     for (const Json& j : rows) (j["name"].get<std::string>()[0] == 'P' ? pts : objs).push_back(j);

@@ -44,7 +44,8 @@ TrafficConfig busy_site() {
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
   const auto k = static_cast<std::size_t>(std::clamp(std::ceil(p / 100.0 * static_cast<double>(v.size()) - 1e-9), 1.0,
-                                                     static_cast<double>(v.size()))) - 1;
+                                                     static_cast<double>(v.size()))) -
+                 1;
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
   return v[k];
 }
@@ -116,9 +117,10 @@ int run_traffic_bench(int frames, int warmup) {
   double mean = 0.0;
   for (const double v : ms) mean += v;
   mean /= static_cast<double>(std::max<std::size_t>(ms.size(), 1));
-  std::printf("roadside-bench --traffic: the traffic stage alone, %d tracks (cars, trucks, pedestrians), %d lanes, %d lines, "
-              "%d approaches; %d frames after %d warm-up frames (%.0f s of sensor time)\n",
-              kTracks, kLanes, kLanes, kLanes - 1, frames, warmup, 0.1 * frames);
+  std::printf(
+      "roadside-bench --traffic: the traffic stage alone, %d tracks (cars, trucks, pedestrians), %d lanes, %d lines, "
+      "%d approaches; %d frames after %d warm-up frames (%.0f s of sensor time)\n",
+      kTracks, kLanes, kLanes, kLanes - 1, frames, warmup, 0.1 * frames);
   std::printf("  step, wall time [ms]: p50 %.4f  p99 %.4f  max %.4f  mean %.4f\n", percentile(ms, 50), percentile(ms, 99),
               *std::max_element(ms.begin(), ms.end()), mean);
   std::printf("  step, thread CPU time [ms]: p50 %.4f  p99 %.4f  max %.4f\n", percentile(cpu, 50), percentile(cpu, 99),

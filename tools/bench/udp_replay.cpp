@@ -80,7 +80,8 @@ int replay_pcap(const std::string& path, Sender& out, double duration_s) {
     const std::size_t ihl = static_cast<std::size_t>(d[14] & 0x0F) * 4;
     const std::size_t off = 14 + ihl + 8;
     if (h->caplen <= off) continue;
-    const std::int64_t rec = static_cast<std::int64_t>(h->ts.tv_sec) * 1000000000LL + static_cast<std::int64_t>(h->ts.tv_usec) * 1000LL;
+    const std::int64_t rec =
+        static_cast<std::int64_t>(h->ts.tv_sec) * 1000000000LL + static_cast<std::int64_t>(h->ts.tv_usec) * 1000LL;
     if (first_rec < 0) {
       first_rec = rec;
       start = realtime_ns();
@@ -140,7 +141,7 @@ int main(int argc, char** argv) {
   }
   Sender out(port);
   const int rc = pcap_path.empty() ? replay_scenario(scenario, metadata_out, out, duration) : replay_pcap(pcap_path, out, duration);
-  std::fprintf(stderr, "roadside-udp-replay: %llu packets sent, %llu send errors\n",
-               static_cast<unsigned long long>(out.sent), static_cast<unsigned long long>(out.errors));
+  std::fprintf(stderr, "roadside-udp-replay: %llu packets sent, %llu send errors\n", static_cast<unsigned long long>(out.sent),
+               static_cast<unsigned long long>(out.errors));
   return rc;
 }

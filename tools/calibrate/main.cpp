@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
   bool no_hint = false, ros_azimuth = false;
   std::size_t max_frames = 0;
   rt::calibrate::GroundFitOptions fit;
-  rt::app::add_config_option(app, config_args, "daemon configuration: its source is read, its mounting's roll is the 0/180 hint and its yaw is kept");
+  rt::app::add_config_option(
+      app, config_args, "daemon configuration: its source is read, its mounting's roll is the 0/180 hint and its yaw is kept");
   rt::app::add_set_option(app, config_args);
   app.add_option("--pcap", pcap, "capture file (pcap or pcapng)");
   app.add_option("--pcd-folder", pcd_folder, "folder of PCD files in the sensor frame");
@@ -40,14 +41,16 @@ int main(int argc, char** argv) {
   app.add_option("--family", family, "sensor family")->check(CLI::IsMember({"ouster", "velodyne", "hesai"}));
   app.add_option("--port", port, "capture: UDP destination port to keep (0 = all; default the family's)");
   app.add_option("--velodyne-model", velodyne_model, "VLP16, VLP32C, HDL32E, VLS128");
-  app.add_option("--hesai-model", hesai_model, "Pandar40P, Pandar64, PandarQT64, PandarQT128, PandarXT16, PandarXT32, PandarXT32M");
+  app.add_option("--hesai-model", hesai_model,
+                 "Pandar40P, Pandar64, PandarQT64, PandarQT128, PandarXT16, PandarXT32, PandarXT32M");
   app.add_option("--min-range", min_range, "decoder: drop returns nearer than this [m] (Velodyne/Hesai)");
   app.add_option("--max-range", max_range, "decoder: drop returns farther than this [m] (Velodyne/Hesai)");
   app.add_option("--cut-azimuth", cut_azimuth, "decoder: frame cut azimuth [deg] (Velodyne/Hesai)");
   app.add_flag("--ros-azimuth", ros_azimuth, "Velodyne: firing azimuths as the ROS driver / nebula compute them");
   app.add_option("--seconds", seconds, "live sensor or simulator: fit over this many seconds of frames")->capture_default_str();
   app.add_option("--max-frames", max_frames, "stop after this many frames (0 = all of a capture)");
-  app.add_option("--roll-hint", roll_hint, "configured roll [deg]: |roll| < 90 = sensor upright, else upside down (ground vs ceiling)");
+  app.add_option("--roll-hint", roll_hint,
+                 "configured roll [deg]: |roll| < 90 = sensor upright, else upside down (ground vs ceiling)");
   app.add_flag("--no-hint", no_hint, "ignore the configured roll: take the best-supported plane below the sensor");
   app.add_option("--yaw", yaw, "yaw to print [deg] (not observable from the ground; default the configured one)");
   app.add_option("--fit-min-range", fit.min_range_m, "returns nearer are not fitted [m]")->capture_default_str();

@@ -30,7 +30,8 @@ int main(int argc, char** argv) {
   app.add_option("--fov-min", src.fov_min_deg, "first azimuth kept [deg] (Velodyne/Hesai)");
   app.add_option("--fov-max", src.fov_max_deg, "last azimuth kept [deg] (Velodyne/Hesai)");
   app.add_option("--velodyne-model", src.velodyne_model, "VLP16, VLP32C, HDL32E, VLS128");
-  app.add_option("--hesai-model", src.hesai_model, "Pandar40P, Pandar64, PandarQT64, PandarQT128, PandarXT16, PandarXT32, PandarXT32M");
+  app.add_option("--hesai-model", src.hesai_model,
+                 "Pandar40P, Pandar64, PandarQT64, PandarQT128, PandarXT16, PandarXT32, PandarXT32M");
   app.add_option("--cut-azimuth", src.cut_azimuth_deg, "Velodyne/Hesai frame cut azimuth [deg]");
   app.add_option("--min-range", src.min_range_m, "drop returns nearer than this [m] (Velodyne/Hesai)");
   app.add_option("--max-range", src.max_range_m, "drop returns farther than this [m] (Velodyne/Hesai)");
@@ -44,7 +45,8 @@ int main(int argc, char** argv) {
   if (src.port < 0) src.port = src.family == rt::SensorFamily::kOuster ? 7502 : 2368;
   src.incomplete_frames = incomplete == "drop" ? rt::IncompleteFrames::kDrop : rt::IncompleteFrames::kPublish;
   if (!mounting.empty()) {
-    ex.mounting = rt::MountingConfig{.height = mounting[0], .roll_deg = mounting[1], .pitch_deg = mounting[2], .yaw_deg = mounting[3]};
+    ex.mounting =
+        rt::MountingConfig{.height = mounting[0], .roll_deg = mounting[1], .pitch_deg = mounting[2], .yaw_deg = mounting[3]};
   }
   try {
     const rt::ExportResult r = rt::export_frames_to_pcd(src, ex);

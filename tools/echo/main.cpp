@@ -49,48 +49,48 @@ std::string diagnostics_json(const roadside_Diagnostics& d) {
     std::snprintf(r, sizeof r, "%s\"%s\":%llu", i ? "," : "", c.name, static_cast<unsigned long long>(c.count));
     cases += r;
   }
-  std::snprintf(buf, sizeof buf,
-                "{\"diagnostics\":{\"sensor_id\":\"%s\",\"stamp\":%.6f,\"sensor_state\":\"%s\",\"sensor_detail\":\"%s\","
-                "\"packets_received\":%llu,\"packets_dropped\":%llu,\"packets_refused\":%llu,\"refusals\":{%s},"
-                "\"frames_assembled\":%llu,\"frames_incomplete\":%llu,\"frames_processed\":%llu,\"frames_shed\":%llu,"
-                "\"deadline_misses\":%llu,\"deadline_ms\":%.1f,\"stages\":{%s},"
-                "\"end_to_end\":{\"last_ms\":%.3f,\"mean_ms\":%.3f,\"p99_ms\":%.3f},"
-                "\"points\":{\"input\":%u,\"after_range\":%u,\"after_ground\":%u,\"after_static\":%u,\"after_background\":%u,\"after_voxel\":%u},"
-                "\"clusters\":%u,\"tracks\":%u,\"tracks_confirmed\":%u,\"tracks_tentative\":%u,\"cpu_percent\":%.2f,\"rss_bytes\":%llu,\"uptime_s\":%.1f,"
-                "\"version\":\"%s\",\"config_hash\":\"%s\",\"recording_error\":\"%s\",\"reader_refusals\":%llu,\"measurement_cases\":{%s},"
-                "\"background\":{\"state\":\"%s\",\"age_s\":%.1f,\"share\":%.4f},"
-                "\"lanes\":{\"state\":\"%s\",\"learned_cells\":%u,\"votes\":%llu}}}",
-                d.sensor_id, static_cast<double>(d.stamp_ns) * 1e-9, state_name(d.sensor_state), d.sensor_detail,
-                static_cast<unsigned long long>(d.packets_received), static_cast<unsigned long long>(d.packets_dropped),
-                static_cast<unsigned long long>(d.packets_refused), refusals.c_str(),
-                static_cast<unsigned long long>(d.frames_assembled), static_cast<unsigned long long>(d.frames_incomplete),
-                static_cast<unsigned long long>(d.frames_processed), static_cast<unsigned long long>(d.frames_shed),
-                static_cast<unsigned long long>(d.deadline_misses), d.deadline_ms, stages.c_str(), d.end_to_end.last_ms,
-                d.end_to_end.mean_ms, d.end_to_end.p99_ms, d.points_input, d.points_after_range,
-                d.points_after_ground, d.points_after_static, d.points_after_background, d.points_after_voxel, d.clusters, d.tracks,
-                d.tracks_confirmed, d.tracks_tentative, d.cpu_percent, static_cast<unsigned long long>(d.rss_bytes), d.uptime_s,
-                d.version, d.config_hash, d.recording_error, static_cast<unsigned long long>(d.reader_refusals), cases.c_str(),
-                d.background_state, d.background_age_s, d.background_share, d.lanes_state, d.lanes_learned_cells,
-                static_cast<unsigned long long>(d.lanes_votes));
+  std::snprintf(
+      buf, sizeof buf,
+      "{\"diagnostics\":{\"sensor_id\":\"%s\",\"stamp\":%.6f,\"sensor_state\":\"%s\",\"sensor_detail\":\"%s\","
+      "\"packets_received\":%llu,\"packets_dropped\":%llu,\"packets_refused\":%llu,\"refusals\":{%s},"
+      "\"frames_assembled\":%llu,\"frames_incomplete\":%llu,\"frames_processed\":%llu,\"frames_shed\":%llu,"
+      "\"deadline_misses\":%llu,\"deadline_ms\":%.1f,\"stages\":{%s},"
+      "\"end_to_end\":{\"last_ms\":%.3f,\"mean_ms\":%.3f,\"p99_ms\":%.3f},"
+      "\"points\":{\"input\":%u,\"after_range\":%u,\"after_ground\":%u,\"after_static\":%u,\"after_background\":%u,\"after_"
+      "voxel\":%u},"
+      "\"clusters\":%u,\"tracks\":%u,\"tracks_confirmed\":%u,\"tracks_tentative\":%u,\"cpu_percent\":%.2f,\"rss_bytes\":%llu,"
+      "\"uptime_s\":%.1f,"
+      "\"version\":\"%s\",\"config_hash\":\"%s\",\"recording_error\":\"%s\",\"reader_refusals\":%llu,\"measurement_cases\":{%s},"
+      "\"background\":{\"state\":\"%s\",\"age_s\":%.1f,\"share\":%.4f},"
+      "\"lanes\":{\"state\":\"%s\",\"learned_cells\":%u,\"votes\":%llu}}}",
+      d.sensor_id, static_cast<double>(d.stamp_ns) * 1e-9, state_name(d.sensor_state), d.sensor_detail,
+      static_cast<unsigned long long>(d.packets_received), static_cast<unsigned long long>(d.packets_dropped),
+      static_cast<unsigned long long>(d.packets_refused), refusals.c_str(), static_cast<unsigned long long>(d.frames_assembled),
+      static_cast<unsigned long long>(d.frames_incomplete), static_cast<unsigned long long>(d.frames_processed),
+      static_cast<unsigned long long>(d.frames_shed), static_cast<unsigned long long>(d.deadline_misses), d.deadline_ms,
+      stages.c_str(), d.end_to_end.last_ms, d.end_to_end.mean_ms, d.end_to_end.p99_ms, d.points_input, d.points_after_range,
+      d.points_after_ground, d.points_after_static, d.points_after_background, d.points_after_voxel, d.clusters, d.tracks,
+      d.tracks_confirmed, d.tracks_tentative, d.cpu_percent, static_cast<unsigned long long>(d.rss_bytes), d.uptime_s, d.version,
+      d.config_hash, d.recording_error, static_cast<unsigned long long>(d.reader_refusals), cases.c_str(), d.background_state,
+      d.background_age_s, d.background_share, d.lanes_state, d.lanes_learned_cells, static_cast<unsigned long long>(d.lanes_votes));
   return buf;
 }
 
 void print_table(const roadside_ObjectList& m, const std::string& diag_line, bool clear) {
   if (clear) std::printf("\033[H\033[2J");
   std::printf("node %s  frame %llu  stamp %.3f  latency %.1f ms  %u objects\n", m.sensor_id,
-              static_cast<unsigned long long>(m.frame_seq), static_cast<double>(m.sensor_stamp_ns) * 1e-9,
-              m.latency_ms, m.objects._length);
+              static_cast<unsigned long long>(m.frame_seq), static_cast<double>(m.sensor_stamp_ns) * 1e-9, m.latency_ms,
+              m.objects._length);
   if (!diag_line.empty()) std::printf("%s\n", diag_line.c_str());
-  std::printf("%6s %-10s %5s %8s %8s %6s %6s %6s %6s %6s %7s %5s %6s\n", "id", "class", "p", "x", "y", "speed", "yaw",
-              "l", "w", "h", "exist", "pts", "age");
+  std::printf("%6s %-10s %5s %8s %8s %6s %6s %6s %6s %6s %7s %5s %6s\n", "id", "class", "p", "x", "y", "speed", "yaw", "l", "w",
+              "h", "exist", "pts", "age");
   static const char* kClass[] = {"pedestrian", "cyclist", "motorcycle", "car", "truck", "other"};
   for (std::uint32_t i = 0; i < m.objects._length; ++i) {
     const auto& o = m.objects._buffer[i];
     const auto c = static_cast<unsigned>(o.object_class);
-    std::printf("%6u %-10s %5.2f %8.2f %8.2f %6.2f %6.1f %6.2f %6.2f %6.2f %7.2f %5u %6.1f\n", o.track_id,
-                c < 6 ? kClass[c] : "?", c < 6 ? o.class_probs[c] : 0.0, o.state[0], o.state[1],
-                std::hypot(o.state[2], o.state[3]), o.state[4] * 180.0 / M_PI, o.length, o.width, o.height,
-                o.existence, o.num_points, o.age);
+    std::printf("%6u %-10s %5.2f %8.2f %8.2f %6.2f %6.1f %6.2f %6.2f %6.2f %7.2f %5u %6.1f\n", o.track_id, c < 6 ? kClass[c] : "?",
+                c < 6 ? o.class_probs[c] : 0.0, o.state[0], o.state[1], std::hypot(o.state[2], o.state[3]),
+                o.state[4] * 180.0 / M_PI, o.length, o.width, o.height, o.existence, o.num_points, o.age);
   }
   std::fflush(stdout);
 }
@@ -113,7 +113,9 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", timeout_s, "exit after this many seconds");
   app.add_flag("--best-effort", best_effort, "request best-effort object lists (lossy links)");
   app.add_flag("--no-clear", no_clear, "table mode: do not clear the screen between frames");
-  app.add_flag("--traffic", traffic, "also subscribe to the traffic statistics and events (docs/traffic.md); one line each ({\"zone_stats\": ...}, {\"event\": ...})");
+  app.add_flag("--traffic", traffic,
+               "also subscribe to the traffic statistics and events (docs/traffic.md); one line each ({\"zone_stats\": ...}, "
+               "{\"event\": ...})");
   app.add_flag("--points", points, "also subscribe to the debug point clouds; print one line per cloud");
   app.add_option("--list-topics", list_topics_s, "list the topics of every writer discovered within this many seconds, then exit");
   CLI11_PARSE(app, argc, argv);
@@ -161,8 +163,7 @@ int main(int argc, char** argv) {
     long long received = 0;
     std::string diag_line, line;
     rt::ObjectList list;
-    while (!stop && (count <= 0 || received < count) &&
-           (timeout_s <= 0 || std::chrono::steady_clock::now() < deadline)) {
+    while (!stop && (count <= 0 || received < count) && (timeout_s <= 0 || std::chrono::steady_clock::now() < deadline)) {
       sub.poll(
           std::chrono::milliseconds(100),
           [&](const roadside_ObjectList& m) {
@@ -186,9 +187,8 @@ int main(int argc, char** argv) {
               std::snprintf(buf, sizeof buf,
                             "sensor %s  %llu frames  %llu shed  %llu deadline misses  e2e p99 %.1f ms  cpu %.1f %%  rss %.1f MB",
                             state_name(d.sensor_state), static_cast<unsigned long long>(d.frames_processed),
-                            static_cast<unsigned long long>(d.frames_shed),
-                            static_cast<unsigned long long>(d.deadline_misses), d.end_to_end.p99_ms, d.cpu_percent,
-                            static_cast<double>(d.rss_bytes) / 1e6);
+                            static_cast<unsigned long long>(d.frames_shed), static_cast<unsigned long long>(d.deadline_misses),
+                            d.end_to_end.p99_ms, d.cpu_percent, static_cast<double>(d.rss_bytes) / 1e6);
               diag_line = buf;
             }
           },

@@ -38,8 +38,8 @@ int main(int argc, char** argv) {
     if (!traffic_config.empty()) {
       const rt::TrafficConfig tc = rt::load_config(traffic_config).traffic;
       if (!tc.enabled()) throw std::runtime_error(traffic_config + ": key 'traffic': expected lines or zones, got none");
-      const auto score = rt::eval::score_traffic(rt::eval::traffic_of_truth(tc, truth),
-                                                 rt::eval::traffic_of_tracks(tc, tracks, opt));
+      const auto score =
+          rt::eval::score_traffic(rt::eval::traffic_of_truth(tc, truth), rt::eval::traffic_of_tracks(tc, tracks, opt));
       std::cout << rt::eval::traffic_table(score);
       if (!traffic_json.empty()) {
         std::ofstream out(traffic_json);

@@ -24,8 +24,11 @@ rt::VelodyneDecoder& decoder(int m) {
     rt::VelodyneCalibration cal;
     cal.origin = "fuzz";
     for (int i = 0; i < rt::velodyne_lasers(model); ++i) {
-      cal.lasers.push_back({.rot_correction = 0.01 * (i % 5), .vert_correction = 0.02 * (i % 17) - 0.15,
-                            .dist_correction = 0.01, .vert_offset = 0.01, .horiz_offset = -0.02});
+      cal.lasers.push_back({.rot_correction = 0.01 * (i % 5),
+                            .vert_correction = 0.02 * (i % 17) - 0.15,
+                            .dist_correction = 0.01,
+                            .vert_offset = 0.01,
+                            .horiz_offset = -0.02});
     }
     d = std::make_unique<rt::VelodyneDecoder>(model, cal);
   }

@@ -35,8 +35,8 @@ int main(int argc, char** argv) {
     std::printf("roadside-sim: %s (%s, %d x %d px window), %lld frames, %zu packets of %zu B, %.0f returns/frame\n",
                 sc.name.c_str(), sensor.preset.c_str(), sensor.window_columns(), sensor.pixels_per_column,
                 static_cast<long long>(st.frames), st.packets, st.packet_size, st.returns_per_frame);
-    std::printf("roadside-sim: ray casting %.2f ms/frame, total %.2f s for %.1f s of scenario -> %s\n",
-                st.render_ms_per_frame, st.total_s, sc.duration_s, outdir.c_str());
+    std::printf("roadside-sim: ray casting %.2f ms/frame, total %.2f s for %.1f s of scenario -> %s\n", st.render_ms_per_frame,
+                st.total_s, sc.duration_s, outdir.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "roadside-sim: %s\n", e.what());
     return 1;

@@ -52,7 +52,8 @@ std::vector<float> read_pcd_xyz(const std::string& path) {
   }
   if (ix < 0 || iy < 0 || iz < 0) throw std::runtime_error(path + ": PCD has no x y z fields");
   for (const int i : {ix, iy, iz})
-    if (types[static_cast<std::size_t>(i)] != 'F' || sizes[static_cast<std::size_t>(i)] != 4) throw std::runtime_error(path + ": x y z must be float32");
+    if (types[static_cast<std::size_t>(i)] != 'F' || sizes[static_cast<std::size_t>(i)] != 4)
+      throw std::runtime_error(path + ": x y z must be float32");
   std::vector<float> out;
   out.reserve(points * 3);
   if (data == "ascii") {

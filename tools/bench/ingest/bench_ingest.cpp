@@ -128,7 +128,8 @@ void bench_decode(const Case& c, int fixed_passes) {
     for (auto& p : packets) {
       if (patch.active && w > 0) bump_ouster_frame_id(p.data(), p.size(), patch.legacy, patch.cpp, 1);
       (void)dec->feed(p.data(), p.size(), 0);
-      while (dec->pop_frame(f)) {}
+      while (dec->pop_frame(f)) {
+      }
     }
   }
   if (fixed_passes > 0) CALLGRIND_ZERO_STATS;
@@ -147,9 +148,8 @@ void bench_decode(const Case& c, int fixed_passes) {
   }
   const double ns = static_cast<double>(steady_ns() - t0);
   if (fixed_passes > 0) CALLGRIND_DUMP_STATS;
-  std::printf("  %-34s %8.2f ns/point  (%zu frames, %.0f points/frame, %.1f Mpoints/s)\n", c.name,
-              ns / static_cast<double>(points), frames, static_cast<double>(points) / static_cast<double>(frames),
-              static_cast<double>(points) / ns * 1e3);
+  std::printf("  %-34s %8.2f ns/point  (%zu frames, %.0f points/frame, %.1f Mpoints/s)\n", c.name, ns / static_cast<double>(points),
+              frames, static_cast<double>(points) / static_cast<double>(frames), static_cast<double>(points) / ns * 1e3);
 }
 
 // The capture's payloads with their record times [ns], for the sender.
@@ -176,7 +176,8 @@ Recorded load_recorded(const SourceConfig& c) {
   Recorded rec = load_recorded(cfg);
   const OusterPatch patch = ouster_patch(cfg);
   const std::size_t n = rec.payload.size();
-  const std::int64_t span = n > 1 ? (rec.t_ns.back() - rec.t_ns.front()) * static_cast<std::int64_t>(n) / static_cast<std::int64_t>(n - 1) : 100000000;
+  const std::int64_t span =
+      n > 1 ? (rec.t_ns.back() - rec.t_ns.front()) * static_cast<std::int64_t>(n) / static_cast<std::int64_t>(n - 1) : 100000000;
   const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
   sockaddr_in to{};
   to.sin_family = AF_INET;
@@ -195,12 +196,14 @@ Recorded load_recorded(const SourceConfig& c) {
     const std::int64_t due = t0 + static_cast<std::int64_t>(pass) * span + (rec.t_ns[i] - rec.t_ns.front());
     if (due >= end) break;
     timespec ts{static_cast<time_t>(due / 1000000000LL), static_cast<long>(due % 1000000000LL)};
-    while (::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {}
+    while (::clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+    }
     auto& buf = rec.payload[i];
     if (patch.active && i == 0 && pass > 0) {
       for (auto& q : rec.payload) bump_ouster_frame_id(q.data(), q.size(), patch.legacy, patch.cpp, 1);
     }
-    if (::sendto(fd, buf.data(), buf.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to) == static_cast<ssize_t>(buf.size())) ++sent;
+    if (::sendto(fd, buf.data(), buf.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to) == static_cast<ssize_t>(buf.size()))
+      ++sent;
   }
   if (::write(pipe_fd, &sent, sizeof sent) != sizeof sent) _exit(1);
   _exit(0);
@@ -356,13 +359,15 @@ void bench_live(const Case& c, double seconds, int runs, bool decode, const Live
               static_cast<unsigned long long>(missing), static_cast<unsigned long long>(m.kernel_drops));
   if (decode) {
     std::printf(", decoder lost %llu, refused %llu, %zu frames (%zu incomplete), %.2f Mpoints/s",
-                static_cast<unsigned long long>(m.lost), static_cast<unsigned long long>(m.refused), m.frames,
-                m.incomplete, static_cast<double>(m.points) / m.wall_s * 1e-6);
+                static_cast<unsigned long long>(m.lost), static_cast<unsigned long long>(m.refused), m.frames, m.incomplete,
+                static_cast<double>(m.points) / m.wall_s * 1e-6);
   }
-  std::printf("\n      user %.3f s + sys %.3f s in %.2f s, %ld wake-ups (%.0f/s, %.1f datagrams each), %ld preempted, %ld page faults; %.2f us CPU per datagram\n",
-              m.user_s, m.sys_s, m.wall_s, m.wakeups, static_cast<double>(m.wakeups) / m.wall_s,
-              m.wakeups > 0 ? static_cast<double>(m.received) / static_cast<double>(m.wakeups) : 0.0, m.preempted, m.faults,
-              m.received > 0 ? m.cpu_ns * 1e-3 / static_cast<double>(m.received) : 0.0);
+  std::printf(
+      "\n      user %.3f s + sys %.3f s in %.2f s, %ld wake-ups (%.0f/s, %.1f datagrams each), %ld preempted, %ld page faults; "
+      "%.2f us CPU per datagram\n",
+      m.user_s, m.sys_s, m.wall_s, m.wakeups, static_cast<double>(m.wakeups) / m.wall_s,
+      m.wakeups > 0 ? static_cast<double>(m.received) / static_cast<double>(m.wakeups) : 0.0, m.preempted, m.faults,
+      m.received > 0 ? m.cpu_ns * 1e-3 / static_cast<double>(m.received) : 0.0);
   std::fflush(stdout);
 }
 
@@ -370,7 +375,8 @@ void bench_live(const Case& c, double seconds, int runs, bool decode, const Live
 
 int main(int argc, char** argv) {
   const char* data_env = std::getenv("RT_DATA_DIR");
-  fs::path data = data_env != nullptr && *data_env != '\0' ? fs::path(data_env) : fs::path(RT_SOURCE_DIR) / ".." / "shared" / "data";
+  fs::path data =
+      data_env != nullptr && *data_env != '\0' ? fs::path(data_env) : fs::path(RT_SOURCE_DIR) / ".." / "shared" / "data";
   double udp_seconds = 10.0;
   int runs = 3, decode_passes = 0;
   bool do_decode = true, do_live = true;
@@ -396,21 +402,31 @@ int main(int argc, char** argv) {
   }
   const fs::path o = data / "ouster-sdk", n = data / "nebula";
   std::vector<Case> cases = {
-      {"Ouster OS-2-128 RNG19 (1 frame)", pcap_cfg(SensorFamily::kOuster, o / "OS-2-128-U1_v2.3.0_1024x10.pcap", o / "OS-2-128-U1_v2.3.0_1024x10.json", 7502)},
-      {"Ouster OS-1-128 RNG15 (3 frames)", pcap_cfg(SensorFamily::kOuster, o / "OS-1-128_v2.3.0_1024x10_lb_n3.pcap", o / "OS-1-128_v2.3.0_1024x10.json", 7502)},
-      {"Ouster OS-1-32 LEGACY", pcap_cfg(SensorFamily::kOuster, o / "OS-1-32-G_v2.1.1_1024x10.pcap", o / "OS-1-32-G_v2.1.1_1024x10.json", 7502)},
-      {"Velodyne VLS-128", pcap_cfg(SensorFamily::kVelodyne, n / "velodyne_vls128/DERIVED_velodyne_vls128_from_bag.pcap", n / "velodyne_vls128/VLS128.yaml", 2368)},
-      {"Velodyne VLP-16 dual", pcap_cfg(SensorFamily::kVelodyne, n / "velodyne_vlp16/DERIVED_velodyne_vlp16_from_bag.pcap", n / "velodyne_vlp16/VLP16.yaml", 2368)},
-      {"Hesai Pandar64 dual", pcap_cfg(SensorFamily::kHesai, n / "hesai_pandar64/DERIVED_hesai_pandar64_from_bag.pcap", n / "hesai_pandar64/Pandar64.csv", 2368)},
-      {"Hesai PandarXT32 dual", pcap_cfg(SensorFamily::kHesai, n / "hesai_pandarxt32/DERIVED_hesai_pandarxt32_from_bag.pcap", n / "hesai_pandarxt32/PandarXT32.csv", 2368)},
-      {"Hesai Pandar40P", pcap_cfg(SensorFamily::kHesai, n / "hesai_pandar40p/DERIVED_hesai_pandar40p_from_bag.pcap", n / "hesai_pandar40p/Pandar40P.csv", 2368)},
+      {"Ouster OS-2-128 RNG19 (1 frame)",
+       pcap_cfg(SensorFamily::kOuster, o / "OS-2-128-U1_v2.3.0_1024x10.pcap", o / "OS-2-128-U1_v2.3.0_1024x10.json", 7502)},
+      {"Ouster OS-1-128 RNG15 (3 frames)",
+       pcap_cfg(SensorFamily::kOuster, o / "OS-1-128_v2.3.0_1024x10_lb_n3.pcap", o / "OS-1-128_v2.3.0_1024x10.json", 7502)},
+      {"Ouster OS-1-32 LEGACY",
+       pcap_cfg(SensorFamily::kOuster, o / "OS-1-32-G_v2.1.1_1024x10.pcap", o / "OS-1-32-G_v2.1.1_1024x10.json", 7502)},
+      {"Velodyne VLS-128", pcap_cfg(SensorFamily::kVelodyne, n / "velodyne_vls128/DERIVED_velodyne_vls128_from_bag.pcap",
+                                    n / "velodyne_vls128/VLS128.yaml", 2368)},
+      {"Velodyne VLP-16 dual", pcap_cfg(SensorFamily::kVelodyne, n / "velodyne_vlp16/DERIVED_velodyne_vlp16_from_bag.pcap",
+                                        n / "velodyne_vlp16/VLP16.yaml", 2368)},
+      {"Hesai Pandar64 dual", pcap_cfg(SensorFamily::kHesai, n / "hesai_pandar64/DERIVED_hesai_pandar64_from_bag.pcap",
+                                       n / "hesai_pandar64/Pandar64.csv", 2368)},
+      {"Hesai PandarXT32 dual", pcap_cfg(SensorFamily::kHesai, n / "hesai_pandarxt32/DERIVED_hesai_pandarxt32_from_bag.pcap",
+                                         n / "hesai_pandarxt32/PandarXT32.csv", 2368)},
+      {"Hesai Pandar40P", pcap_cfg(SensorFamily::kHesai, n / "hesai_pandar40p/DERIVED_hesai_pandar40p_from_bag.pcap",
+                                   n / "hesai_pandar40p/Pandar40P.csv", 2368)},
   };
   cases[3].cfg.velodyne_model = "VLS128";
   cases[4].cfg.velodyne_model = "VLP16";
   cases[5].cfg.hesai_model = "Pandar64";
   cases[6].cfg.hesai_model = "PandarXT32";
   cases[7].cfg.hesai_model = "Pandar40P";
-  auto wanted = [&](const Case& c) { return fs::exists(c.cfg.pcap) && (only.empty() || std::strstr(c.name, only.c_str()) != nullptr); };
+  auto wanted = [&](const Case& c) {
+    return fs::exists(c.cfg.pcap) && (only.empty() || std::strstr(c.name, only.c_str()) != nullptr);
+  };
   if (do_decode) {
     std::printf("decode + frame assembly (packets in memory, one thread):\n");
     for (const auto& c : cases) {
@@ -418,8 +434,10 @@ int main(int argc, char** argv) {
     }
   }
   if (!do_live) return 0;
-  std::printf("live UDP on loopback at the capture's original rate, %.0f s per run, median of %d runs, coalesce %d us, hold %s, batch %d, timeout %d ms:\n",
-              udp_seconds, runs, uo.udp.coalesce_us, uo.hold ? "on" : "off", uo.udp.batch, uo.timeout_ms);
+  std::printf(
+      "live UDP on loopback at the capture's original rate, %.0f s per run, median of %d runs, coalesce %d us, hold %s, batch "
+      "%d, timeout %d ms:\n",
+      udp_seconds, runs, uo.udp.coalesce_us, uo.hold ? "on" : "off", uo.udp.batch, uo.timeout_ms);
   // The two high-rate sensors (1.3 and 1.9 Mpoints/s) with and without decode, then lower-rate ones.
   for (int i : {0, 3}) {
     if (!wanted(cases[static_cast<std::size_t>(i)])) continue;

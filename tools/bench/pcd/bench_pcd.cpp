@@ -87,17 +87,20 @@ int main(int argc, char** argv) {
   }
   const auto dir = std::filesystem::temp_directory_path() / ("bench_pcd_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
-  std::printf("bench-pcd: %zu points of %s, layout x y z intensity t reflectivity ring ambient range "
-              "(F4 F4 F4 F4 U4 U2 U2 U2 U4), written by pcl::PCDWriter; median of %d reads\n",
-              cloud.size(), std::filesystem::path(input).filename().c_str(), reads);
-  std::printf("%-18s %10s %10s %14s %10s %14s %8s\n", "variant", "file MB", "ours ms", "ours points/s", "PCL ms",
-              "PCL points/s", "ratio");
+  std::printf(
+      "bench-pcd: %zu points of %s, layout x y z intensity t reflectivity ring ambient range "
+      "(F4 F4 F4 F4 U4 U2 U2 U2 U4), written by pcl::PCDWriter; median of %d reads\n",
+      cloud.size(), std::filesystem::path(input).filename().c_str(), reads);
+  std::printf("%-18s %10s %10s %14s %10s %14s %8s\n", "variant", "file MB", "ours ms", "ours points/s", "PCL ms", "PCL points/s",
+              "ratio");
   const char* names[3] = {"ascii", "binary", "binary_compressed"};
   std::string ascii_path;
   for (int v = 0; v < 3; ++v) {
     const std::string path = (dir / (std::string(names[v]) + ".pcd")).string();
     pcl::PCDWriter w;
-    const int rc = v == 0 ? w.writeASCII(path, cloud) : v == 1 ? w.writeBinary(path, cloud) : w.writeBinaryCompressed(path, cloud);
+    const int rc = v == 0   ? w.writeASCII(path, cloud)
+                   : v == 1 ? w.writeBinary(path, cloud)
+                            : w.writeBinaryCompressed(path, cloud);
     if (rc != 0) {
       std::fprintf(stderr, "bench-pcd: PCL could not write %s\n", path.c_str());
       return 1;
@@ -109,8 +112,8 @@ int main(int argc, char** argv) {
     const double t_pcl = median_seconds(std::max(1, reads / 4), [&] { pcl::PCDReader().read(path, theirs); });
     const double n = static_cast<double>(cloud.size());
     std::printf("%-18s %10.2f %10.3f %14.3e %10.3f %14.3e %8.1f\n", names[v],
-                static_cast<double>(std::filesystem::file_size(path)) / 1e6, t_ours * 1e3, n / t_ours, t_pcl * 1e3,
-                n / t_pcl, t_pcl / t_ours);
+                static_cast<double>(std::filesystem::file_size(path)) / 1e6, t_ours * 1e3, n / t_ours, t_pcl * 1e3, n / t_pcl,
+                t_pcl / t_ours);
   }
   // A folder of 30 ascii frames (the slowest variant) played at 10 Hz.
   const auto folder = dir / "folder";
@@ -133,9 +136,10 @@ int main(int argc, char** argv) {
     ++frames;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("folder of %d ascii frames at 10 Hz: %.2f s (%.2f s due), each frame ready %.1f ms (median) / %.1f ms (max) "
-              "after its slot began, of a 100 ms period\n",
-              frames, wall, (frames - 1) * 0.1, median(late_ms), *std::max_element(late_ms.begin(), late_ms.end()));
+  std::printf(
+      "folder of %d ascii frames at 10 Hz: %.2f s (%.2f s due), each frame ready %.1f ms (median) / %.1f ms (max) "
+      "after its slot began, of a 100 ms period\n",
+      frames, wall, (frames - 1) * 0.1, median(late_ms), *std::max_element(late_ms.begin(), late_ms.end()));
   std::filesystem::remove_all(dir);
   return 0;
 }

@@ -47,10 +47,13 @@ TEST_CASE("object lists and diagnostics reach a subscriber in another process", 
       CHECK(dt == Approx(0.1 * static_cast<double>(seq - prev)).margin(0.03));  // the sensor's 10 Hz
     }
   }
-  CHECK(gaps <= 1);  // reliable delivery: a live subscriber sees (almost) every frame
-
   REQUIRE_FALSE(diagnostics.empty());
   const auto& d = diagnostics.back()["diagnostics"];
+  // Reliable delivery: a live subscriber sees every frame the daemon did not
+  // shed to stay on time (a slow sanitizer build sheds some), one aside.
+  const auto shed = d["frames_shed"].get<long long>();
+  INFO("frames shed by the daemon: " << shed);
+  CHECK(gaps <= 1 + shed);
   CHECK(d["sensor_id"] == "e2e-node");
   CHECK(d["frames_processed"].get<long long>() > 0);
   CHECK(d["version"].get<std::string>().size() > 0);

@@ -40,10 +40,10 @@ fail=0
 [ "$status" -eq 0 ] || { echo "FAIL: expected exit status 0"; fail=1; }
 grep -q 'draining and stopping' "$work/err" || { echo "FAIL: the daemon did not log a clean stop"; fail=1; }
 grep -q 'stopped after [0-9]* frames' "$work/err" || { echo "FAIL: the daemon did not log its end"; fail=1; }
-# Processes of the demo's session still running (zombies awaiting their reaper aside).
+# Processes the demo started (its process group, ps -s) still running, zombies aside.
 left="$(ps -o pid=,stat=,comm= -s "$demo" 2>/dev/null | awk '$2 !~ /^Z/')"
 if [ -n "$left" ]; then
-  echo "FAIL: processes of the demo's session remain:"; echo "$left"; fail=1
+  echo "FAIL: processes the demo started remain:"; echo "$left"; fail=1
   kill -KILL -- "-$demo" 2>/dev/null
 fi
 [ "$fail" -eq 0 ] || { echo "--- daemon log"; cat "$work/err"; exit 1; }

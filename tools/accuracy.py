@@ -58,7 +58,9 @@ OPEN = {  # empty: every pooled target is met by the library with one seed
 # for every set, asserted by none yet): MOTA over everything published and
 # over the confirmed tracks, frames from an object's first frame with >= 20
 # returns to confirmed (median, both counted), orientation of vehicles and of
-# pedestrians and cyclists moving > 0.5 m/s.
+# pedestrians and cyclists moving > 0.5 m/s, and the share of the frames of
+# vehicles in gantry scenes (from their first confirmed frame, 20-40 m from
+# the sensor's foot) with a box of BEV IoU >= 0.5.
 GENERALISATION = {
     "mota": (">=", 0.95),
     "mota_confirmed": (">=", 0.95),
@@ -70,6 +72,7 @@ GENERALISATION = {
     "id_switches_per_50_gt_tracks": ("<=", 1.0),
     "class_accuracy": (">=", 0.98),
     "false_tracks_confirmed": ("<=", 0),
+    "vehicle_box_iou_share_gantry": (">=", 0.90),
 }
 
 PER_SCENE = {  # every scene of the set (see the docstring)
@@ -228,7 +231,9 @@ def run_one(build, path, out, domain, min_hits, overrides=None, mode="boxes"):
     subprocess.run([f"{build}/tools/eval/roadside-eval", "--tracks", tracks, "--truth",
                     os.path.join(d, "ground_truth.jsonl"), "--json", ev, "--min-hits", str(min_hits)],
                    check=True, stdout=subprocess.DEVNULL)
-    return name, json.load(open(ev))
+    result = json.load(open(ev))
+    result["structure"] = scenario.get("structure", "")
+    return name, result
 
 
 def replay_config(scenario, d, tracks, domain, mode, overrides):
@@ -310,7 +315,19 @@ def pooled(results):
         "existence_true_mean": wmean("mean_true", "true_tracks"),
         "existence_false_mean": wmean("mean_false", "false_tracks"),
         "false_tracks_confirmed": sum(e.get("false_confirmed", 0) for e in ex),
+        # Vehicles' boxes from their first confirmed frame (roadside-eval's
+        # box_overlap: 20-40 m from the sensor's foot, BEV IoU >= 0.5), over
+        # every scene and over the gantry scenes.
+        "vehicle_box_iou_share": box_share(results, lambda r: True),
+        "vehicle_box_iou_share_gantry": box_share(results, lambda r: r.get("structure") == "gantry"),
     }
+
+
+def box_share(results, keep):
+    """Good frames over frames of roadside-eval's box_overlap, pooled over the results `keep` selects (NaN without frames)."""
+    frames = sum(r["box_overlap"]["frames"] for _, r in results if keep(r))
+    good = sum(r["box_overlap"]["good"] for _, r in results if keep(r))
+    return good / frames if frames else float("nan")
 
 
 def meets(v, op, target):
@@ -395,14 +412,14 @@ def main():
     results = [run_one(a.build, s, out, domain, a.min_hits, a.set, a.site) for s in runs]
 
     cols = ["pose_rmse_m", "dimension_rmse_m", "orientation_rmse_deg", "mota", "id_switches", "class_accuracy",
-            "missed", "ex_true", "ex_false", "mota_conf", "confirm_fr"]
+            "missed", "ex_true", "ex_false", "mota_conf", "confirm_fr", "box_iou"]
     print(f"{'scenario':24s} " + " ".join(f"{c:>12s}" for c in cols))
     scene_failed, scene_open_missed, per_scene = [], [], {}
     for name, r in results:
         p = pooled([(name, r)])
         vals = [p["pose_rmse_m"], p["dimension_rmse_m"], p["orientation_rmse_deg"], p["mota"],
                 r["clear_mot"]["id_switches"], p["class_accuracy"], p["missed_objects"], p["existence_true_mean"],
-                p["existence_false_mean"], p["mota_confirmed"], p["confirm_frames_median"]]
+                p["existence_false_mean"], p["mota_confirmed"], p["confirm_frames_median"], p["vehicle_box_iou_share"]]
         missed = []
         for k, (op, target) in PER_SCENE.items():
             if not meets(p[k], op, target):
@@ -426,7 +443,8 @@ def main():
     print("the observer's generalisation targets (reported, not asserted):")
     for k, (op, target) in GENERALISATION.items():
         v = total[k]
-        print(f"  {k:32s} {v:10.3f}   target {op} {target}   {'ok' if not math.isnan(v) and meets(v, op, target) else 'MISSED'}")
+        status = "no such scene in the set" if math.isnan(v) else ("ok" if meets(v, op, target) else "MISSED")
+        print(f"  {k:32s} {v:10.3f}   target {op} {target}   {status}")
     print("vehicle headings split (reported): that move at some time "
           f"{total['orientation_vehicle_moved_rmse_deg']:.2f} deg; never moving (a box shows no front): axis "
           f"{total['orientation_vehicle_unmoved_axis_rmse_deg']:.2f} deg, facing the wrong way in "

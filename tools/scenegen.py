@@ -600,6 +600,7 @@ def draw(seed, layout_try=0, attempt=0):
         "duration_s": duration,
         "sensor": dict(sensor, max_range_m=RANGE_M),
         "mounting": mounting,
+        "structure": mount,
         "effects": {"range_noise_m": 0.02, "dropout": 0.005, "rolling_shutter": True,
                     "shake": {"peak_accel": shake, "pitch_hz": 1.3, "roll_hz": 1.7}},
         "static": static,

@@ -60,4 +60,50 @@ inline std::string polygon_problem(const std::vector<std::array<double, 2>>& pol
   return {};
 }
 
+// The corners of a rectangle centred at (x, y), length l along yaw, width w
+// across it, counter-clockwise.
+inline std::vector<std::array<double, 2>> rectangle(double x, double y, double l, double w, double yaw) {
+  const double c = std::cos(yaw), s = std::sin(yaw), hl = 0.5 * l, hw = 0.5 * w;
+  return {{x + hl * c - hw * s, y + hl * s + hw * c},
+          {x - hl * c - hw * s, y - hl * s + hw * c},
+          {x - hl * c + hw * s, y - hl * s - hw * c},
+          {x + hl * c + hw * s, y + hl * s - hw * c}};
+}
+
+// The intersection of two convex polygons given counter-clockwise
+// (Sutherland-Hodgman: `subject` clipped by each edge of `clip`).
+inline std::vector<std::array<double, 2>> convex_intersection(std::vector<std::array<double, 2>> subject,
+                                                              const std::vector<std::array<double, 2>>& clip) {
+  std::vector<std::array<double, 2>> in;
+  for (std::size_t i = 0, j = clip.size() - 1; i < clip.size() && !subject.empty(); j = i++) {
+    const auto& a = clip[j];
+    const auto& b = clip[i];
+    // > 0: left of the edge a -> b (inside, for a counter-clockwise clip)
+    auto side = [&](const std::array<double, 2>& p) { return (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]); };
+    in.swap(subject);
+    subject.clear();
+    for (std::size_t k = 0, m = in.size() - 1; k < in.size(); m = k++) {
+      const auto& p = in[m];
+      const auto& q = in[k];
+      const double sp = side(p), sq = side(q);
+      if ((sp >= 0.0) != (sq >= 0.0)) {
+        const double t = sp / (sp - sq);
+        subject.push_back({p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1])});
+      }
+      if (sq >= 0.0) subject.push_back(q);
+    }
+  }
+  return subject;
+}
+
+// Intersection over union of two rectangles in the plane (bird's-eye-view
+// IoU of two boxes); 0 when either has no area.
+inline double rectangle_iou(const std::vector<std::array<double, 2>>& a, const std::vector<std::array<double, 2>>& b) {
+  const double aa = std::abs(polygon_area(a)), ab = std::abs(polygon_area(b));
+  if (aa <= 0.0 || ab <= 0.0) return 0.0;
+  const auto inter = convex_intersection(a, b);
+  const double ai = inter.size() >= 3 ? std::abs(polygon_area(inter)) : 0.0;
+  return ai / (aa + ab - ai);
+}
+
 }  // namespace rt

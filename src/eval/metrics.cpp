@@ -1,5 +1,7 @@
 #include "eval/metrics.hpp"
 
+#include "core/polygon.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -502,6 +504,40 @@ ConfirmationStats confirmation(const std::vector<EvalFrame>& frames, const Frame
   return c;
 }
 
+BoxOverlapStats box_overlap(const std::vector<EvalFrame>& frames, const FrameMatches& m, const EvalOptions& opt) {
+  BoxOverlapStats b;
+  b.min_range_m = opt.overlap_min_range_m;
+  b.max_range_m = opt.overlap_max_range_m;
+  b.min_iou = opt.overlap_iou;
+  std::set<std::int64_t> started, counted;  // vehicles matched to a confirmed track by now; with frames in the band
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    const auto& fr = frames[f];
+    std::vector<int> match_of(fr.gt.size(), -1);
+    if (f < m.size())
+      for (const auto& mm : m[f]) match_of[static_cast<std::size_t>(mm.gt)] = mm.trk;
+    for (std::size_t g = 0; g < fr.gt.size(); ++g) {
+      const TruthObject& t = fr.gt[g];
+      if (t.cls != ObjectClass::kCar && t.cls != ObjectClass::kTruck) continue;
+      const int k = match_of[g];
+      if (k >= 0 && confirmed(fr.trk[static_cast<std::size_t>(k)], opt)) started.insert(t.id);
+      if (started.count(t.id) == 0) continue;
+      const double r = std::hypot(t.x, t.y);
+      if (r < opt.overlap_min_range_m || r > opt.overlap_max_range_m) continue;
+      counted.insert(t.id);
+      ++b.frames;
+      if (k < 0) continue;
+      const TrackObject& o = fr.trk[static_cast<std::size_t>(k)];
+      const double iou = rectangle_iou(rectangle(t.x, t.y, t.l, t.w, t.yaw), rectangle(o.x, o.y, o.l, o.w, o.yaw));
+      b.iou.push_back(iou);
+      b.good += iou >= opt.overlap_iou ? 1 : 0;
+    }
+  }
+  b.vehicles = static_cast<int>(counted.size());
+  b.share = b.frames > 0 ? static_cast<double>(b.good) / b.frames : kNaN;
+  b.iou_median = percentile(b.iou, 0.5);
+  return b;
+}
+
 std::vector<EvalFrame> confirmed_only(std::vector<EvalFrame> frames, const EvalOptions& opt) {
   for (auto& f : frames)
     f.trk.erase(std::remove_if(f.trk.begin(), f.trk.end(), [&](const TrackObject& o) { return !confirmed(o, opt); }), f.trk.end());
@@ -583,6 +619,7 @@ EvalResult evaluate(const std::vector<TruthFrame>& truth, const std::vector<Trac
   r.ex = existence(frames, m, opt);
   r.lat = latency(tracks);
   r.ids = id_stats(frames, m, opt, r.period_s);
+  r.overlap = box_overlap(frames, m, opt);
   return r;
 }
 

@@ -73,6 +73,12 @@ struct EvalOptions {
   double mostly_lost = 0.2;          // ML threshold
   double true_track_ratio = 0.5;     // a track matched in >= this fraction of its frames is "true"
   double confirmed_existence = 0.5;  // a track without a recorded flag is confirmed at this existence
+  // Box overlap of vehicles (BoxOverlapStats): the band of horizontal
+  // distance from the sensor's foot (the base frame's origin) and the IoU a
+  // box must reach.
+  double overlap_min_range_m = 20.0;
+  double overlap_max_range_m = 40.0;
+  double overlap_iou = 0.5;
 };
 
 // A track is confirmed by its recorded flag, or else by its existence.
@@ -173,6 +179,21 @@ struct ConfirmationStats {
 };
 ConfirmationStats confirmation(const std::vector<EvalFrame>& frames, const FrameMatches& m, const EvalOptions& opt);
 
+// How well vehicles' boxes fit them: per vehicle (car or truck), from the
+// first frame in which it is matched to a confirmed track on, its frames at
+// overlap_min_range_m .. overlap_max_range_m from the sensor's foot. A frame
+// is good when the vehicle's matched box has a bird's-eye-view IoU of at
+// least overlap_iou with its own; a frame without a match counts as not good.
+struct BoxOverlapStats {
+  double min_range_m = 0, max_range_m = 0, min_iou = 0;  // the options it was computed with
+  int vehicles = 0;                                      // vehicles with such frames
+  int frames = 0, good = 0;                              // their frames in the band, and the good ones
+  double share = kNaN;                                   // good / frames
+  double iou_median = kNaN;                              // over the matched frames in the band
+  std::vector<double> iou;                               // per matched frame in the band
+};
+BoxOverlapStats box_overlap(const std::vector<EvalFrame>& frames, const FrameMatches& m, const EvalOptions& opt);
+
 // The frames with the tentative tracks removed (what a consumer that keeps
 // only confirmed objects sees).
 std::vector<EvalFrame> confirmed_only(std::vector<EvalFrame> frames, const EvalOptions& opt);
@@ -207,6 +228,7 @@ struct EvalResult {
   ExistenceStats ex;
   LatencyStats lat;
   IdStats ids;
+  BoxOverlapStats overlap;
 };
 EvalResult evaluate(const std::vector<TruthFrame>& truth, const std::vector<TrackFrame>& tracks, const EvalOptions& opt);
 

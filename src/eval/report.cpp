@@ -126,6 +126,10 @@ std::string result_json(const EvalResult& r) {
                        {"frames", r.confirm.frames},
                        {"median_frames", nan_null(r.confirm.median)},
                        {"p90_frames", nan_null(r.confirm.p90)}};
+  j["box_overlap"] = {{"min_range_m", r.overlap.min_range_m}, {"max_range_m", r.overlap.max_range_m},
+                      {"min_iou", r.overlap.min_iou},         {"vehicles", r.overlap.vehicles},
+                      {"frames", r.overlap.frames},           {"good", r.overlap.good},
+                      {"share", nan_null(r.overlap.share)},   {"iou_median", nan_null(r.overlap.iou_median)}};
   const auto& h = r.hota;
   j["hota"] = {{"hota", nan_null(h.hota)}, {"deta", nan_null(h.deta)}, {"assa", nan_null(h.assa)},
                {"loca", nan_null(h.loca)}, {"alpha", h.alpha},         {"hota_alpha", h.hota_a}};
@@ -222,6 +226,16 @@ std::string result_table(const EvalResult& r) {
   line("confirmed", "%.0f", r.confirm.confirmed);
   line("median frames", "%.1f", r.confirm.median);
   line("p90 frames", "%.1f", r.confirm.p90);
+  {
+    char head[128];
+    std::snprintf(head, sizeof head, "Vehicle boxes from their first confirmed frame, %g-%g m from the sensor's foot\n",
+                  r.overlap.min_range_m, r.overlap.max_range_m);
+    s << head;
+  }
+  line("vehicles", "%.0f", r.overlap.vehicles);
+  line("frames", "%.0f", r.overlap.frames);
+  line("share with a good BEV IoU", "%.3f", r.overlap.share);
+  line("median IoU", "%.3f", r.overlap.iou_median);
   s << "HOTA (similarity max(0, 1 - d / 2 m), mean over alpha 0.05..0.95)\n";
   line("HOTA", "%.4f", r.hota.hota);
   line("DetA", "%.4f", r.hota.deta);

@@ -110,6 +110,10 @@ struct Scenario {
   std::int64_t start_epoch_ns = 1700000000LL * 1000000000LL;  // sensor time of scenario t = 0 [ns]
   SensorSpec sensor;
   MountingConfig mounting;
+  // What the sensor is mounted on: "pole", "gantry" (over the road) or
+  // "building"; empty when not given. A label for the scoring tools (the
+  // gantry figures of tools/accuracy.py): the simulation does not use it.
+  std::string structure;
   GroundSpec ground;
   EffectsSpec effects;
   std::vector<PoleSpec> poles;

@@ -166,10 +166,15 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
   }
   Scenario sc;
   sc.source = source;
-  r.only_keys(
-      root, "",
-      {"name", "seed", "duration_s", "start_epoch_s", "sensor", "mounting", "ground", "effects", "static", "actors", "site"});
+  r.only_keys(root, "",
+              {"name", "seed", "duration_s", "start_epoch_s", "sensor", "mounting", "structure", "ground", "effects", "static",
+               "actors", "site"});
   r.get(root, "", "name", sc.name);
+  if (root["structure"]) {
+    r.get(root, "", "structure", sc.structure);
+    if (sc.structure != "pole" && sc.structure != "gantry" && sc.structure != "building")
+      r.fail("structure", "expected one of: pole, gantry, building; got '" + sc.structure + "'");
+  }
   r.get_u64(root, "", "seed", sc.seed);
   r.get(root, "", "duration_s", sc.duration_s, 0.1, 86400.0);
   if (root["start_epoch_s"]) {

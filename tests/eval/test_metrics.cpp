@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "core/polygon.hpp"
 #include "eval/metrics.hpp"
 
 using namespace rt::eval;
@@ -316,4 +317,55 @@ TEST_CASE("confirmation: frames to the first confirmed match, MOTA over confirme
   const auto e = existence(f, m, o);
   CHECK(e.false_tracks == 1);
   CHECK(e.false_confirmed == 1);
+}
+
+TEST_CASE("BEV IoU of rectangles: identical, shifted, rotated, apart", "[eval][overlap]") {
+  const auto a = rt::rectangle(0, 0, 4, 2, 0);
+  CHECK(rt::rectangle_iou(a, a) == Approx(1.0));
+  // Shifted by 2 m along its length: 2 x 2 shared of 8 + 8 - 4.
+  CHECK(rt::rectangle_iou(a, rt::rectangle(2, 0, 4, 2, 0)) == Approx(4.0 / 12.0));
+  // A 2 x 2 square turned 45 deg in a 2 x 2 square, same centre: the shared
+  // octagon is 8 (sqrt 2 - 1) of 4 + 4 - that.
+  const double oct = 8.0 * (std::sqrt(2.0) - 1.0);
+  CHECK(rt::rectangle_iou(rt::rectangle(0, 0, 2, 2, 0), rt::rectangle(0, 0, 2, 2, 0.25 * M_PI)) == Approx(oct / (8.0 - oct)));
+  // The same box facing the other way is the same footprint.
+  CHECK(rt::rectangle_iou(a, rt::rectangle(0, 0, 4, 2, M_PI)) == Approx(1.0));
+  CHECK(rt::rectangle_iou(a, rt::rectangle(10, 0, 4, 2, 0)) == 0.0);
+  CHECK(rt::rectangle_iou(a, rt::rectangle(0, 0, 0, 2, 0)) == 0.0);
+}
+
+TEST_CASE("box overlap: vehicles in the range band, from their first confirmed frame", "[eval][overlap]") {
+  EvalOptions opt;
+  // A car 30 m out: frame 0 matched to a tentative track (not counted yet),
+  // frame 1 confirmed and exact, frame 2 a box 3 m long at its rear end
+  // (inside the car's 4.5 m: IoU 3 / 4.5), frame 3 one 2.4 m long (IoU
+  // 0.533), frame 4 unmatched (not good).
+  // A pedestrian in the band and a car at 50 m do not count.
+  std::vector<EvalFrame> frames;
+  auto short_box = [](double l, double x) {
+    TrackObject o = tr(1, x, 0.0, rt::ObjectClass::kCar, 0.9);
+    o.l = l;
+    return o;
+  };
+  frames.push_back(frame(0.0, {gt(1, 30, 0), gt(2, 50, 0)},
+                         {tr(1, 30, 0, rt::ObjectClass::kCar, 0.2), tr(2, 50, 0, rt::ObjectClass::kCar, 0.9)}));
+  frames.push_back(
+      frame(0.1, {gt(1, 30, 0), gt(3, 25, 5, rt::ObjectClass::kPedestrian)}, {tr(1, 30, 0, rt::ObjectClass::kCar, 0.9)}));
+  frames.push_back(frame(0.2, {gt(1, 30, 0)}, {short_box(3.0, 29.25)}));
+  frames.push_back(frame(0.3, {gt(1, 30, 0)}, {short_box(2.4, 28.95)}));
+  frames.push_back(frame(0.4, {gt(1, 30, 0)}, {}));
+  FrameMatches m;
+  clear_mot(frames, opt, &m);
+  const BoxOverlapStats b = box_overlap(frames, m, opt);
+  CHECK(b.vehicles == 1);
+  CHECK(b.frames == 4);
+  CHECK(b.good == 3);
+  CHECK(b.share == Approx(0.75));
+  REQUIRE(b.iou.size() == 3);
+  CHECK(b.iou[0] == Approx(1.0));
+  CHECK(b.iou[1] == Approx(3.0 / 4.5));
+  CHECK(b.iou[2] == Approx(2.4 / 4.5));
+  // A stricter IoU drops the 2.4 m box.
+  opt.overlap_iou = 0.6;
+  CHECK(box_overlap(frames, m, opt).good == 2);
 }

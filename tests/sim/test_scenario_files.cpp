@@ -21,6 +21,10 @@ TEST_CASE("scenario YAML: errors name the file and the key", "[sim][scenario]") 
   CHECK_THROWS_WITH(rt::sim::parse_scenario("sensor: {preset: hdl64}\n", "s.yaml"), Catch::Contains("sensor.preset"));
   CHECK_THROWS_WITH(rt::sim::parse_scenario("seed: [1\n", "bad.yaml"), Catch::Contains("bad.yaml") && Catch::Contains("syntax"));
   CHECK_THROWS_WITH(rt::sim::load_scenario("/nonexistent/s.yaml"), Catch::Contains("/nonexistent/s.yaml"));
+  CHECK_THROWS_WITH(rt::sim::parse_scenario("structure: tower\n", "m.yaml"),
+                    Catch::Contains("m.yaml") && Catch::Contains("structure") && Catch::Contains("pole, gantry, building"));
+  CHECK(rt::sim::parse_scenario("structure: gantry\n", "g.yaml").structure == "gantry");
+  CHECK(rt::sim::parse_scenario("duration_s: 5\n", "n.yaml").structure.empty());
 }
 
 TEST_CASE("scenario YAML: fields reach the structs", "[sim][scenario]") {

@@ -24,6 +24,11 @@ int main(int argc, char** argv) {
   app.add_option("--traffic-json", traffic_json, "write the traffic figures as JSON here");
   app.add_option("--gate", opt.gate_m, "centre-distance gate [m]")->capture_default_str();
   app.add_option("--min-hits", opt.min_hits, "truth with fewer lidar returns is ignored")->capture_default_str();
+  app.add_option("--overlap-min-range", opt.overlap_min_range_m,
+                 "vehicle box overlap: nearest distance from the sensor's foot [m]")
+      ->capture_default_str();
+  app.add_option("--overlap-max-range", opt.overlap_max_range_m, "vehicle box overlap: farthest distance [m]")->capture_default_str();
+  app.add_option("--overlap-iou", opt.overlap_iou, "vehicle box overlap: the BEV IoU a good box reaches")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     const auto truth = rt::eval::read_truth_jsonl(truth_path);

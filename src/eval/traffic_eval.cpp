@@ -99,7 +99,11 @@ bool is_vehicle(const std::string& cls) { return cls == "car" || cls == "truck" 
 }  // namespace
 
 TrafficRun traffic_of_truth(const TrafficConfig& config, const std::vector<TruthFrame>& truth) {
-  return run_stage(config, truth, [](const TruthFrame& f, ObjectList& list) {
+  // The exact boxes need no persistence: a time to collision below the
+  // threshold in one frame is a near miss.
+  TrafficConfig exact = config;
+  exact.ttc_min_frames = 1;
+  return run_stage(exact, truth, [](const TruthFrame& f, ObjectList& list) {
     for (const TruthObject& o : f.objects)  // ids from 1 (0 marks a free PET cell)
       list.objects.push_back(tracked(o.id + 1, o.cls, o.x, o.y, o.vx, o.vy, o.yaw, o.l, o.w, o.h));
   });

@@ -96,6 +96,10 @@ struct TrafficConfig {
   double pet_min_angle_deg = 30.0;     // [deg] paths closer in direction than this follow each other
   double ttc_threshold_s = 1.5;        // [s]
   double ttc_min_closing_speed = 1.5;  // [m/s] pairs moving relative to each other slower than this make no TTC
+  // A TTC event needs the pair below ttc_threshold_s in this many consecutive
+  // frames: one frame's velocity error (a car half seen under the pole) makes
+  // no near miss. 1 = the first frame.
+  int ttc_min_frames = 3;
   double min_speed = 0.5;              // [m/s] parties slower than this raise no PET and no TTC
   double wrong_way_speed = 2.0;        // [m/s] speed against the lane's direction
   double wrong_way_duration_s = 0.5;   // [s]
@@ -128,6 +132,11 @@ struct TrafficConfig {
              .doc = "two tracks whose directions differ by less than this follow each other (no PET)"});
     v.field("ttc_threshold_s", ttc_threshold_s,
             {.unit = "s", .min = 0.1, .max = 10.0, .doc = "times to collision below this are events"});
+    v.field("ttc_min_frames", ttc_min_frames,
+            {.unit = "frames",
+             .min = 1,
+             .max = 50,
+             .doc = "consecutive frames a pair's time to collision stays below ttc_threshold_s before it is an event"});
     v.field("ttc_min_closing_speed", ttc_min_closing_speed,
             {.unit = "m/s",
              .min = 0.0,

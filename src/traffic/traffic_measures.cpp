@@ -178,6 +178,7 @@ TrafficMeasures::TrafficMeasures(const TrafficConfig& config) : config_(config) 
   grid_.assign(static_cast<std::size_t>(grid_nx_) * static_cast<std::size_t>(grid_ny_), Cell{});
 
   pairs_.assign(256, PairMemory{});
+  ttc_runs_.assign(256, TtcRun{});
   stats_out_.reserve(2 * n_int * n_stats_);
   events_out_.reserve(kMaxEventsPerFrame);
 }
@@ -279,6 +280,22 @@ bool TrafficMeasures::seen_pair(std::uint32_t a, std::uint32_t b, EventKind kind
   pairs_[next_pair_] = {a, b, kind, now};
   next_pair_ = (next_pair_ + 1) % pairs_.size();
   return false;
+}
+
+int TrafficMeasures::ttc_run(std::uint32_t a, std::uint32_t b) {
+  if (a > b) std::swap(a, b);
+  TtcRun* oldest = &ttc_runs_.front();
+  for (TtcRun& r : ttc_runs_) {
+    if (r.last_frame != 0 && r.a == a && r.b == b) {
+      if (r.last_frame == frame_) return r.frames;  // counted this frame already
+      r.frames = r.last_frame + 1 == frame_ ? r.frames + 1 : 1;
+      r.last_frame = frame_;
+      return r.frames;
+    }
+    if (r.last_frame < oldest->last_frame) oldest = &r;
+  }
+  *oldest = {a, b, frame_, 1};
+  return 1;
 }
 
 void TrafficMeasures::roll_bins(std::int64_t now) {
@@ -704,6 +721,7 @@ void TrafficMeasures::ttc_pairs(std::int64_t now) {
         }
       }
       if (overlapping || !found) continue;
+      if (ttc_run(a.id, b.id) < config_.ttc_min_frames) continue;
       if (seen_pair(a.id, b.id, EventKind::kTtc, now)) continue;
       TrafficEvent e;
       e.kind = EventKind::kTtc;

@@ -139,6 +139,15 @@ class TrafficMeasures {
     EventKind kind = EventKind::kPet;
     std::int64_t last_ns = 0;
   };
+  // Pairs whose time to collision is below the threshold, with how many
+  // consecutive frames it has been (TrafficConfig::ttc_min_frames).
+  struct TtcRun {
+    std::uint32_t a = 0, b = 0;
+    std::uint64_t last_frame = 0;  // 0: free
+    int frames = 0;
+  };
+  // The run of pair (a, b) after this frame's TTC below the threshold.
+  int ttc_run(std::uint32_t a, std::uint32_t b);
 
   Track* find_or_add(std::uint32_t id);
   void rebuild_index();
@@ -200,6 +209,7 @@ class TrafficMeasures {
   double grid_x0_ = 0.0, grid_y0_ = 0.0;
   int grid_nx_ = 0, grid_ny_ = 0;
   std::vector<PairMemory> pairs_;
+  std::vector<TtcRun> ttc_runs_;  // fixed size: the oldest run gives way
   std::size_t next_pair_ = 0;
   std::vector<ZoneStats> stats_out_;
   std::vector<TrafficEvent> events_out_;

@@ -290,6 +290,7 @@ TEST_CASE("TTC: constant-velocity paths of two tracks meeting within ttc_thresho
                                       straight(2, ObjectClass::kCar, 40.0, 0.0, -10.0, 0.0, 0.0, 1.0)};
   SECTION("head-on at 2 x 10 m/s from 40 m apart") {
     c.event_min_age_s = 0.0;  // from their first frame
+    c.ttc_min_frames = 1;     // the first frame below the threshold is the event
     rt::TrafficMeasures tm(c);
     const Run r = run(tm, head_on, 1.0);
     REQUIRE(count_events(r, EventKind::kTtc) == 1);
@@ -304,8 +305,38 @@ TEST_CASE("TTC: constant-velocity paths of two tracks meeting within ttc_thresho
     CHECK(e.x == Approx(20.0).margin(0.01));
     CHECK(e.has_b);
   }
+  SECTION("ttc_min_frames 3 (the default): the third frame in a row below the threshold") {
+    c.event_min_age_s = 0.0;
+    REQUIRE(c.ttc_min_frames == 3);
+    rt::TrafficMeasures tm(c);
+    const Run r = run(tm, head_on, 1.0);
+    REQUIRE(count_events(r, EventKind::kTtc) == 1);
+    CHECK(r.event_t[0] == Approx(0.5).margin(1e-9));  // below from 0.3 s: 0.3, 0.4, 0.5
+    CHECK(r.events[0].value == Approx((40.0 - 3.0 - 2.0 * std::hypot(0.75, 0.9) - 20.0 * 0.5) / 20.0).margin(1e-3));
+  }
+  SECTION("one frame's wrong velocity makes no event with ttc_min_frames 3, one with 1") {
+    // Car 2 drives 12 m ahead of car 1 at the same speed; at 0.5 s its
+    // velocity is reported reversed for one frame (a half-seen car).
+    const std::vector<Mover> follow = {straight(1, ObjectClass::kCar, 0.0, 0.0, 10.0, 0.0, 0.0, 1.5), [] {
+                                         Mover m = straight(2, ObjectClass::kCar, 12.0, 0.0, 10.0, 0.0, 0.0, 1.5);
+                                         m.pose = [](double t) {
+                                           const bool glitch = std::abs(t - 0.5) < 1e-6;
+                                           return Pose{12.0 + 10.0 * t, 0.0, glitch ? -10.0 : 10.0, 0.0};
+                                         };
+                                         return m;
+                                       }()};
+    c.event_min_age_s = 0.0;
+    rt::TrafficMeasures debounced(c);
+    CHECK(count_events(run(debounced, follow, 1.5), EventKind::kTtc) == 0);
+    c.ttc_min_frames = 1;
+    rt::TrafficMeasures instant(c);
+    const Run r = run(instant, follow, 1.5);
+    REQUIRE(count_events(r, EventKind::kTtc) == 1);
+    CHECK(r.event_t[0] == Approx(0.5).margin(1e-9));
+  }
   SECTION("control: event_min_age_s 0.5 s, the same pair once both are followed 0.5 s") {
     c.event_min_age_s = 0.5;
+    c.ttc_min_frames = 1;
     rt::TrafficMeasures tm(c);
     const Run r = run(tm, head_on, 1.0);
     REQUIRE(count_events(r, EventKind::kTtc) == 1);

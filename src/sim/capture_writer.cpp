@@ -44,9 +44,11 @@ CaptureStats write_capture(const Scenario& scenario, const std::string& outdir, 
   sim.set_keep_points(!pcd_frames.empty());
   const auto& sensor = sim.sensor();
   {
-    std::ofstream meta(outdir + "/metadata.json");
-    meta << metadata_json(sensor) << "\n";
-    if (!meta) throw std::runtime_error(outdir + "/metadata.json: cannot write");
+    const std::string path = outdir + "/" + sensor_file_name(sensor);
+    std::ofstream meta(path);
+    meta << sensor_file_text(sensor);
+    if (sensor.family == Family::kOuster) meta << "\n";
+    if (!meta) throw std::runtime_error(path + ": cannot write");
   }
   PcapWriter pcap(outdir + "/capture.pcap");
   std::ofstream gt(outdir + "/ground_truth.jsonl");

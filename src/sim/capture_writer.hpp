@@ -36,7 +36,9 @@ struct CaptureStats {
   double total_s = 0;              // everything, with the files [s]
 };
 
-// What roadside-sim does: OUTDIR/capture.pcap, OUTDIR/metadata.json,
+// What roadside-sim does: OUTDIR/capture.pcap, the sensor file
+// (OUTDIR/metadata.json for an Ouster, calibration.yaml for a Velodyne,
+// angle_correction.csv for a Hesai: sensor_file_name()),
 // OUTDIR/ground_truth.jsonl (created), plus OUTDIR/frame_N.pcd (the returns of
 // frame N in the base frame) for each N in pcd_frames. Throws std::runtime_error.
 CaptureStats write_capture(const Scenario& scenario, const std::string& outdir, const std::vector<std::int64_t>& pcd_frames = {});

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstring>
 
+#include "sim/spin_packets.hpp"
+
 namespace rt::sim {
 namespace {
 inline void put(std::uint8_t* p, std::uint64_t v, int bytes) noexcept {
@@ -12,12 +14,21 @@ constexpr std::size_t kHeader = 32, kFooter = 32, kColHeader = 12, kLegacyColHea
 }  // namespace
 
 std::size_t ouster_packet_size(const SensorModel& m) noexcept {
+  if (m.spinning()) return spin_packet_size(m);
   const auto px = static_cast<std::size_t>(m.pixels_per_column), cpp = static_cast<std::size_t>(m.columns_per_packet);
   if (m.profile == UdpProfile::kLegacy) return cpp * (kLegacyColHeader + px * kPixel + kLegacyStatus);
   return kHeader + cpp * (kColHeader + px * kPixel) + kFooter;
 }
 
 void encode_frame_packets(const SensorModel& m, const FrameRender& f, PacketBatch& out) noexcept {
+  if (m.family == Family::kVelodyne) {
+    encode_velodyne_packets(m, f, out);
+    return;
+  }
+  if (m.family == Family::kHesai) {
+    encode_hesai_packets(m, f, out);
+    return;
+  }
   const std::size_t size = ouster_packet_size(m);
   const int cpp = m.columns_per_packet, px = m.pixels_per_column;
   const int first_packet = m.window_first / cpp, last_packet = m.window_last / cpp;

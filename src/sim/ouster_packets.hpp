@@ -23,7 +23,7 @@
 
 namespace rt::sim {
 
-std::size_t ouster_packet_size(const SensorModel& m) noexcept;
+std::size_t ouster_packet_size(const SensorModel& m) noexcept;  // a Velodyne / Hesai preset: its packet size
 
 // All packets of one frame, back to back in `bytes`.
 struct PacketBatch {
@@ -34,7 +34,8 @@ struct PacketBatch {
   const std::uint8_t* packet(std::size_t i) const noexcept { return bytes.data() + i * packet_size; }
 };
 
-// Encodes a frame into packets (buffers reused).
+// Encodes a frame into packets (buffers reused): Ouster packets, or for a
+// Velodyne / Hesai preset that family's packets (sim/spin_packets.hpp).
 void encode_frame_packets(const SensorModel& m, const FrameRender& f, PacketBatch& out) noexcept;
 
 }  // namespace rt::sim

@@ -22,10 +22,14 @@ enum class UdpProfile : std::uint8_t {
 };
 
 struct SensorSpec {
-  // "e1r" (120 x 90 deg directional), or an Ouster: "os1-32", "os1-64",
-  // "os1-128" (45 deg vertical), "os0-32", "os0-64", "os0-128" (90 deg vertical).
+  // "e1r" (120 x 90 deg directional), an Ouster: "os1-32", "os1-64",
+  // "os1-128" (45 deg vertical), "os0-32", "os0-64", "os0-128" (90 deg
+  // vertical), a Velodyne: "vlp-16" (+-15 deg), "vlp-32c" (-25..+15 deg), or a
+  // Hesai: "pandar64" (-25..+15 deg); the Velodyne and Hesai presets spin a
+  // full turn at 10 Hz (window_deg 360, no columns, profile, serial, init_id).
   std::string preset = "e1r";
-  double window_deg = 120.0;    // [deg] Ouster presets: 120 (column window centred on +x) or 360 (every column)
+  double window_deg = 120.0;    // [deg] Ouster presets: 120 (column window centred on +x) or 360 (every column);
+                                // a scenario file's Velodyne / Hesai preset: 360
   int columns = 0;              // Ouster presets: columns a turn, 512, 1024 or 2048 (the lidar mode);
                                 // 0 = 1024 at 10 Hz, 512 at 20 Hz
   double max_range_m = 30.0;    // [m] returns beyond are dropped (no return)

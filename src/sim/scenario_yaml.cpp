@@ -183,7 +183,17 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
         {"preset", "window_deg", "columns", "max_range_m", "min_range_m", "frame_rate_hz", "profile", "serial", "init_id"});
     r.get(s, "sensor", "preset", sc.sensor.preset);
     if (!is_sensor_preset(sc.sensor.preset)) r.fail("sensor.preset", "expected one of " + sensor_preset_names());
+    const bool spinning = is_spinning_preset(sc.sensor.preset);
+    if (spinning) {
+      // A Velodyne or Hesai: a full turn at 10 Hz, its own columns, no Ouster profile.
+      sc.sensor.window_deg = 360.0;
+      for (const char* k : {"columns", "profile", "serial", "init_id"})
+        if (s[k])
+          r.fail(std::string("sensor.") + k, "an Ouster key, not for preset " + sc.sensor.preset + " (its columns are fixed)");
+    }
     r.get(s, "sensor", "window_deg", sc.sensor.window_deg, 120.0, 360.0);
+    if (spinning && sc.sensor.window_deg != 360.0)
+      r.fail("sensor.window_deg", "expected 360 for preset " + sc.sensor.preset + " (a spinning sensor sends a full turn)");
     if (sc.sensor.window_deg != 120.0 && sc.sensor.window_deg != 360.0) r.fail("sensor.window_deg", "expected 120 or 360");
     double columns = 0;
     r.get(s, "sensor", "columns", columns, 512.0, 2048.0);
@@ -193,6 +203,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& source)
     r.get(s, "sensor", "max_range_m", sc.sensor.max_range_m, 1.0, 300.0);
     r.get(s, "sensor", "min_range_m", sc.sensor.min_range_m, 0.0, 10.0);
     r.get(s, "sensor", "frame_rate_hz", sc.sensor.frame_rate_hz, 5.0, 20.0);
+    if (spinning && sc.sensor.frame_rate_hz != 10.0)
+      r.fail("sensor.frame_rate_hz", "expected 10 for preset " + sc.sensor.preset + " (simulated at 10 Hz)");
     std::string prof = "RNG19_RFL8_SIG16_NIR16";
     r.get(s, "sensor", "profile", prof);
     if (prof == "RNG19_RFL8_SIG16_NIR16") {

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <ctime>
+#include <stdexcept>
 #include <thread>
 
 #include "sim/ouster_packets.hpp"
@@ -77,6 +78,10 @@ class SimulatedPacketStream final : public PacketStream {
 
 SimulatedStream make_simulated_stream(const std::string& scenario_path, bool realtime, bool loop) {
   sim::Scenario sc = scenario_path.empty() ? sim::default_scenario() : sim::load_scenario(scenario_path);
+  if (sim::is_spinning_preset(sc.sensor.preset)) {
+    throw std::runtime_error("source type simulated streams the Ouster and e1r presets; sensor preset '" + sc.sensor.preset +
+                             "': write its capture with roadside-sim and replay it (source type pcap)");
+  }
   const std::string meta = sim::metadata_json(sim::make_sensor_model(sc.sensor));
   SimulatedStream s;
   s.packets = std::make_unique<SimulatedPacketStream>(std::move(sc), realtime, loop);

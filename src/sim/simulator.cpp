@@ -102,8 +102,12 @@ struct Simulator::Impl {
       }
     }
     for (int b = 0; b < px; ++b) {
-      altitude.push_back(sm.altitude_deg[static_cast<std::size_t>(b)] * kPi / 180.0);
-      max_beam_az = std::max(max_beam_az, std::abs(sm.azimuth_deg[static_cast<std::size_t>(b)]) * kPi / 180.0);
+      const auto bi = static_cast<std::size_t>(b);
+      altitude.push_back(sm.altitude_deg[bi] * kPi / 180.0);
+      // A Velodyne laser's ray also turns with its firing time after the sequence's first.
+      const double fire =
+          sm.fire_ns.empty() ? 0.0 : 2 * kPi * static_cast<double>(sm.fire_ns[bi]) / static_cast<double>(sm.frame_period_ns());
+      max_beam_az = std::max(max_beam_az, std::abs(sm.azimuth_deg[bi]) * kPi / 180.0 + fire);
     }
     // Shake: the pole sways about its foot, so the head at height h moving with
     // angle A sin(w t) has peak acceleration h A w^2; A = a_peak / (h w^2).
@@ -141,6 +145,11 @@ struct Simulator::Impl {
       // theta_e = 2 pi (1 - m / N)  =>  m = N (1 - theta_e / 2 pi)
       out.m_lo = static_cast<int>(std::floor(N * (1.0 - (az + half) / (2 * kPi))));
       out.m_hi = static_cast<int>(std::ceil(N * (1.0 - (az - half) / (2 * kPi))));
+      if ((out.m_lo < 0 || out.m_hi >= N) && sm.window_first == 0 && sm.window_last == N - 1) {
+        // A full turn and the object across measurement id 0: every column may see it.
+        out.m_lo = 0;
+        out.m_hi = N - 1;
+      }
       out.m_lo = std::max(out.m_lo, sm.window_first);
       out.m_hi = std::min(out.m_hi, sm.window_last);
       if (out.m_lo > out.m_hi) return false;
@@ -368,7 +377,9 @@ struct Simulator::Impl {
         if (uniform(splitmix(h ^ 0xD20ULL)) < sc.effects.dropout) continue;
         const double tn = std::max(0.0, best + sigma * gaussian(h));
         const double r_mm = tn * 1000.0 + n_mm;
-        out.range_mm[pix] = static_cast<std::uint32_t>(std::llround(r_mm)) & 0x7FFFFU;
+        // In the format's distance unit (Ouster 1 mm, Velodyne 2 or 4 mm, Hesai 4 mm).
+        const double unit = sm.distance_unit_mm;
+        out.range_mm[pix] = static_cast<std::uint32_t>(std::llround(r_mm / unit) * static_cast<long long>(unit)) & 0x7FFFFU;
         const double rv = std::clamp(refl * (0.85 + 0.3 * uniform(splitmix(h ^ 0x5EFULL))), 1.0, 255.0);
         out.reflectivity[pix] = static_cast<std::uint8_t>(rv);
         out.signal[pix] = static_cast<std::uint16_t>(std::clamp(rv * 4000.0 / (1.0 + tn * tn), 1.0, 65535.0));

@@ -1,5 +1,6 @@
-// roadside-sim SCENARIO.yaml OUTDIR: ray-casts a scenario into an Ouster
-// capture (OUTDIR/capture.pcap, OUTDIR/metadata.json) and its ground truth
+// roadside-sim SCENARIO.yaml OUTDIR: ray-casts a scenario into a capture of
+// its sensor (OUTDIR/capture.pcap; Ouster OUTDIR/metadata.json, Velodyne
+// OUTDIR/calibration.yaml, Hesai OUTDIR/angle_correction.csv) and its ground truth
 // (OUTDIR/ground_truth.jsonl). SCENARIO "builtin" is the embedded intersection.
 // roadside-sim --check SCENARIO.yaml: loads it (keys, sensor, overlapping
 // actors) and exits 0, or 1 with the loader's message; writes nothing.
@@ -11,7 +12,7 @@
 #include "sim/simulator.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"roadside-sim: scenario -> Ouster capture + ground truth"};
+  CLI::App app{"roadside-sim: scenario -> sensor capture + ground truth"};
   std::string scenario_path, outdir;
   double duration = -1.0;
   bool check_only = false;

@@ -231,13 +231,26 @@ def run_one(build, path, out, domain, min_hits, overrides=None, mode="boxes"):
     return name, json.load(open(ev))
 
 
+def replay_source(scenario, d):
+    """The source section replaying the capture in d: an Ouster with the
+    simulator's metadata.json, or a Velodyne or Hesai preset's family and
+    model with the calibration file the simulator writes next to the capture
+    (scenegen.SPINNING)."""
+    source = {"type": "pcap", "family": "ouster", "metadata": os.path.join(d, "metadata.json"),
+              "pcap": os.path.join(d, "capture.pcap"), "replay_speed": 0}
+    preset = (scenario.get("sensor") or {}).get("preset", "e1r")
+    if preset in scenegen.SPINNING:
+        family, model, calibration, _ = scenegen.SPINNING[preset]
+        source.update({"family": family, f"{family}_model": model, "metadata": os.path.join(d, calibration), "port": 2368})
+    return source
+
+
 def replay_config(scenario, d, tracks, domain, mode, overrides):
     """The daemon's config replaying the capture in d (see run_one for the modes)."""
     m = scenario.get("mounting", {}) or {}
     state = os.path.join(d, "..", "state") if os.path.basename(d) == "learn" else os.path.join(d, "state")
     config = {
-        "source": {"type": "pcap", "family": "ouster", "metadata": os.path.join(d, "metadata.json"),
-                   "pcap": os.path.join(d, "capture.pcap"), "replay_speed": 0},
+        "source": replay_source(scenario, d),
         "mounting": {"height": m.get("height", 5.9), "pitch_deg": m.get("pitch_deg", 20.0),
                      "roll_deg": m.get("roll_deg", 180.0), "yaw_deg": m.get("yaw_deg", 0.0)},
         "preprocess": ({"static_boxes": crop_boxes(scenario), "background": {"enabled": False}} if mode != "learned" else

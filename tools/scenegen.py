@@ -6,7 +6,13 @@ seed gives the same file on any machine. A scene is drawn in this order:
 
   sensor    os1-32, os1-64, os1-128 (45 deg vertical), os0-128 (90 deg) with a
             120 deg window or the full 360 deg at 1024 or 2048 columns; or e1r
-            (120 x 90 deg). 10 Hz, 30 m.
+            (120 x 90 deg). Then, in a third of the scenes, a Velodyne vlp-16
+            (+-15 deg), vlp-32c (-25..+15 deg) or a Hesai pandar64
+            (-25..+15 deg) instead, spinning a full turn: drawn from a stream
+            of its own (random.Random(seed * 7919 + 17)) after the Ouster's
+            draws, so every other draw of the scene is what it is with the
+            Ouster (the road's placement and the traffic still follow the
+            view). 10 Hz, 30 m.
   mounting  on a pole beside the road (its foot beyond the sidewalk, height
             3-10 m) or, in a third of the scenes, on a gantry over it (its foot
             between the outer lanes, 5.5-10 m: the trucks pass below); pitch
@@ -44,8 +50,9 @@ view too thin for traffic: a 9.7 m pole pitched 2 deg with a 45 deg sensor
 sees a ring 21-29 m away).
 
 The site section holds what an operator configures for the sensor and the
-road: preprocess (horizontal field of view, elevation limits, beam spacing,
-range) and tracking.lanes (the lanes with their direction; a junction's box is
+road: preprocess (horizontal field of view, elevation limits, beam spacing
+-- a spinning preset's as the daemon derives it from the calibration file,
+the median gap between elevations --, range) and tracking.lanes (the lanes with their direction; a junction's box is
 not mapped). Coordinates are drawn in the sensor's view (x along its yaw) and
 rotated by the yaw into the base frame.
 
@@ -59,9 +66,21 @@ import yaml
 
 SETS = {"train": list(range(1, 13)), "test": list(range(101, 113))}
 
-PRESETS = {  # beams, vertical field of view [deg]
-    "os1-32": (32, 45.0), "os1-64": (64, 45.0), "os1-128": (128, 45.0), "os0-128": (128, 90.0), "e1r": (128, 90.0),
+PRESETS = {  # beams, lowest and highest elevation [deg]
+    "os1-32": (32, -22.5, 22.5), "os1-64": (64, -22.5, 22.5), "os1-128": (128, -22.5, 22.5), "os0-128": (128, -45.0, 45.0),
+    "e1r": (128, -45.0, 45.0),
+    "vlp-16": (16, -15.0, 15.0), "vlp-32c": (32, -25.0, 15.0), "pandar64": (64, -24.879, 14.9),
 }
+# The Velodyne and Hesai presets: the daemon's source family and model, the
+# sensor file roadside-sim writes next to the capture, and the beam spacing
+# the daemon derives from it (the median gap between distinct elevations,
+# ingest/sensor_view.cpp) [deg].
+SPINNING = {
+    "vlp-16": ("velodyne", "VLP16", "calibration.yaml", 2.0),
+    "vlp-32c": ("velodyne", "VLP32C", "calibration.yaml", 0.334),
+    "pandar64": ("hesai", "Pandar64", "angle_correction.csv", 0.171),
+}
+SPINNING_SHARE = 1.0 / 3.0  # of the sensor draws
 RANGE_M = 30.0
 GANTRY_MIN_HEIGHT_M = 5.5  # a gantry clears the trucks (3.8 m) below it
 LANE_W, BIKE_W, SIDEWALK_W, VERGE_W = 3.5, 1.5, 2.5, 1.2
@@ -79,11 +98,11 @@ SIZES = {"car": (4.6, 1.85, 1.5), "truck": (10.0, 2.5, 3.6), "motorcycle": (2.2,
 class View:
     """What the sensor sees, in the view frame (the base frame turned by -yaw)."""
 
-    def __init__(self, height, pitch_deg, roll_deg, window_deg, vfov_deg):
+    def __init__(self, height, pitch_deg, roll_deg, window_deg, min_el_deg, max_el_deg):
         p, r = math.radians(pitch_deg), math.radians(roll_deg)
         self.h, self.cp, self.sp, self.cr, self.sr = height, math.cos(p), math.sin(p), math.cos(r), math.sin(r)
         self.half_win = math.radians(window_deg / 2 - 2.0) if window_deg < 360 else None
-        self.half_el = math.radians(vfov_deg / 2 - 0.3)
+        self.el_lo, self.el_hi = math.radians(min_el_deg + 0.3), math.radians(max_el_deg - 0.3)
 
     def sees(self, x, y, z):
         vx, vy, vz = x, y, z - self.h
@@ -97,7 +116,7 @@ class View:
             return False
         if self.half_win is not None and abs(math.atan2(ys, xs)) > self.half_win:
             return False
-        return abs(math.atan2(zs, rh)) <= self.half_el
+        return self.el_lo <= math.atan2(zs, rh) <= self.el_hi
 
 
 class Road:
@@ -237,7 +256,11 @@ def seen_seconds(p, view, n_samples):
 
 # ---------------------------------------------------------------- the draws
 
-def draw_sensor(rng):
+def draw_sensor(rng, srng):
+    """An Ouster or e1r from the scene's stream rng; then, from the sensor's own
+    stream srng, in SPINNING_SHARE of the draws a Velodyne or Hesai instead.
+    rng is drawn from the same way either way, so the rest of the scene
+    draws as it would with the Ouster."""
     preset = rng.choice(["os1-32", "os1-64", "os1-128", "os0-128", "e1r"])
     sensor = {"preset": preset}
     window = 120
@@ -245,6 +268,8 @@ def draw_sensor(rng):
         window = rng.choice([120, 360])
         sensor["window_deg"] = window
         sensor["columns"] = rng.choice([1024, 2048])
+    if srng.random() < SPINNING_SHARE:
+        return {"preset": srng.choice(sorted(SPINNING)), "window_deg": 360}, 360
     return sensor, window
 
 
@@ -554,11 +579,12 @@ def draw(seed, layout_try=0, attempt=0):
     and a summary. layout_try > 0
     draws the sensor, mounting and layout anew, attempt > 0 the traffic."""
     rng = random.Random(f"roadside-scene-{seed}" + (f"-layout-{layout_try}" if layout_try else ""))
+    srng = random.Random(seed * 7919 + 17 + 1000003 * layout_try)  # the sensor's family and model
     for _ in range(100):
-        sensor, window = draw_sensor(rng)
+        sensor, window = draw_sensor(rng, srng)
         mounting, mount = draw_mounting(rng)
-        beams, vfov = PRESETS[sensor["preset"]]
-        view = View(mounting["height"], mounting["pitch_deg"], mounting["roll_deg"], window, vfov)
+        beams, min_el, max_el = PRESETS[sensor["preset"]]
+        view = View(mounting["height"], mounting["pitch_deg"], mounting["roll_deg"], window, min_el, max_el)
         layout = rng.choice(["straight", "junction", "parking"])
         per_dir = rng.choice([1, 2])
         parking = (rng.choice([1, -1]), rng.choice(["parallel", "perpendicular"])) if layout == "parking" else None
@@ -604,8 +630,10 @@ def draw(seed, layout_try=0, attempt=0):
                     "shake": {"peak_accel": shake, "pitch_hz": 1.3, "roll_hz": 1.7}},
         "static": static,
         "site": {
-            "preprocess": {"max_range": RANGE_M, "fov_deg": float(window), "min_elevation_deg": -vfov / 2,
-                           "max_elevation_deg": vfov / 2, "beam_spacing_deg": round(vfov / (beams - 1), 4)},
+            "preprocess": {"max_range": RANGE_M, "fov_deg": float(window), "min_elevation_deg": min_el,
+                           "max_elevation_deg": max_el,
+                           "beam_spacing_deg": SPINNING[sensor["preset"]][3] if sensor["preset"] in SPINNING else
+                           round((max_el - min_el) / (beams - 1), 4)},
             "tracking": {"lanes": lanes},
         },
         "actors": [dict(p.actor) for p in scene.placed],
@@ -623,7 +651,8 @@ OVERLAP = re.compile(r"actors (\d+) \(\w+\) and (\d+) \(\w+\) overlap")
 def tracks_seen(doc):
     """Actors of a scene document that the sensor sees for TRACK_MIN_SEEN_S or more (by View, at half their height)."""
     m, sensor = doc["mounting"], doc["sensor"]
-    view = View(m["height"], m["pitch_deg"], m["roll_deg"], sensor.get("window_deg", 120), PRESETS[sensor["preset"]][1])
+    _, min_el, max_el = PRESETS[sensor["preset"]]
+    view = View(m["height"], m["pitch_deg"], m["roll_deg"], sensor.get("window_deg", 120), min_el, max_el)
     c, s = math.cos(math.radians(m["yaw_deg"])), math.sin(math.radians(m["yaw_deg"]))
     n = int(doc["duration_s"] / DT) + 1
     count = 0

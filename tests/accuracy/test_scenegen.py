@@ -3,7 +3,7 @@
 on every run; every scene loads in the simulator and holds what the protocol
 asks (15-30 s, the mounting's ranges, at least MIN_TRACKS actors seen, the
 sensor's view and the lanes in its site section); the sets draw both windows,
-both mounts and every layout; an actor the simulator names as overlapping is
+both mounts, every layout and a Velodyne or Hesai in some scenes; an actor the simulator names as overlapping is
 the one dropped.
 
   python3 tests/accuracy/test_scenegen.py --build build/release
@@ -69,8 +69,11 @@ class SceneSets(unittest.TestCase):
                     self.assertGreaterEqual(scenegen.tracks_seen(d), scenegen.MIN_TRACKS)
                     pre = d["site"]["preprocess"]
                     self.assertEqual(pre["fov_deg"], float(d["sensor"].get("window_deg", 120)))
-                    vfov = scenegen.PRESETS[d["sensor"]["preset"]][1]
-                    self.assertEqual((pre["min_elevation_deg"], pre["max_elevation_deg"]), (-vfov / 2, vfov / 2))
+                    _, lo, hi = scenegen.PRESETS[d["sensor"]["preset"]]
+                    self.assertEqual((pre["min_elevation_deg"], pre["max_elevation_deg"]), (lo, hi))
+                    if d["sensor"]["preset"] in scenegen.SPINNING:
+                        self.assertEqual(d["sensor"]["window_deg"], 360)
+                        self.assertEqual(pre["beam_spacing_deg"], scenegen.SPINNING[d["sensor"]["preset"]][3])
                     self.assertGreaterEqual(len(d["site"]["tracking"]["lanes"]), 2)
                     shake = d["effects"]["shake"]["peak_accel"]
                     self.assertIn(shake, (0.0, 2.0))
@@ -89,6 +92,32 @@ class SceneSets(unittest.TestCase):
         kept = scenegen.checked(doc, self.sim, 1)
         self.assertEqual([a["id"] for a in kept["actors"]], [1, 3])
 
+    def test_the_spinning_draw_changes_only_the_sensor(self):
+        """The sensor's own stream: the scene's stream is drawn from the same
+        way whether the sensor turns spinning or not (the other draws of a seed
+        stay); about a third of the seeds' draws turn spinning."""
+        import random
+        n = 0
+        for seed in range(1, 301):
+            n += random.Random(seed * 7919 + 17).random() < scenegen.SPINNING_SHARE
+        self.assertTrue(80 <= n <= 120, n)
+
+        class Always(random.Random):
+            def random(self):
+                return 0.0
+
+        class Never(random.Random):
+            def random(self):
+                return 1.0
+
+        for seed in (1, 5, 101):
+            a, b = random.Random(f"roadside-scene-{seed}"), random.Random(f"roadside-scene-{seed}")
+            spin, _ = scenegen.draw_sensor(a, Always(seed))
+            ouster, _ = scenegen.draw_sensor(b, Never(seed))
+            self.assertIn(spin["preset"], scenegen.SPINNING)
+            self.assertNotIn(ouster["preset"], scenegen.SPINNING)
+            self.assertEqual(a.getstate(), b.getstate())
+
     def test_the_sets_draw_every_kind(self):
         for s, docs in self.docs.items():
             with self.subTest(set=s):
@@ -96,6 +125,9 @@ class SceneSets(unittest.TestCase):
                 self.assertEqual({d["name"].split("_")[1] for d in docs}, {"straight", "junction", "parking"})
                 self.assertIn(2.0, {d["effects"]["shake"]["peak_accel"] for d in docs})
                 self.assertGreater(len({d["sensor"]["preset"] for d in docs}), 2)
+                # a Velodyne or Hesai in some scenes, an Ouster or e1r in most
+                spinning = sum(d["sensor"]["preset"] in scenegen.SPINNING for d in docs)
+                self.assertTrue(1 <= spinning <= len(docs) // 2, spinning)
                 # the mount is told in the file's first line: "... deg x 2048, pole 5.7 m pitch ..."
                 mounts = {read(p).split("\n")[0].split(": ", 1)[1].split(", ")[1].split()[0] for p in self.paths[s]}
                 self.assertEqual(mounts, {"pole", "gantry"})

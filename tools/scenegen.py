@@ -8,11 +8,11 @@ seed gives the same file on any machine. A scene is drawn in this order:
             120 deg window or the full 360 deg at 1024 or 2048 columns; or e1r
             (120 x 90 deg). Then, in a third of the scenes, a Velodyne vlp-16
             (+-15 deg), vlp-32c (-25..+15 deg) or a Hesai pandar64
-            (-25..+15 deg) instead, spinning a full turn: drawn from a stream
-            of its own (random.Random(seed * 7919 + 17)) after the Ouster's
-            draws, so every other draw of the scene is what it is with the
-            Ouster (the road's placement and the traffic still follow the
-            view). 10 Hz, 30 m.
+            (-25..+15 deg) instead, spinning a full turn: chosen per seed from
+            a stream of its own (random.Random(seed * 7919 + 17)), the
+            Ouster's draws still made, so every other draw of the scene is
+            what it is with the Ouster (the road's placement and the traffic
+            still follow the view). 10 Hz, 30 m.
   mounting  on a pole beside the road (its foot beyond the sidewalk, height
             3-10 m) or, in a third of the scenes, on a gantry over it (its foot
             between the outer lanes, 5.5-10 m: the trucks pass below); pitch
@@ -256,11 +256,20 @@ def seen_seconds(p, view, n_samples):
 
 # ---------------------------------------------------------------- the draws
 
-def draw_sensor(rng, srng):
-    """An Ouster or e1r from the scene's stream rng; then, from the sensor's own
-    stream srng, in SPINNING_SHARE of the draws a Velodyne or Hesai instead.
-    rng is drawn from the same way either way, so the rest of the scene
-    draws as it would with the Ouster."""
+def spinning_preset(seed):
+    """The Velodyne or Hesai preset of a seed's scene (in SPINNING_SHARE of the
+    seeds), else None: from the sensor's own stream, so the scene's stream
+    and every other draw stay those of the seed."""
+    srng = random.Random(seed * 7919 + 17)
+    spin = srng.random() < SPINNING_SHARE
+    preset = srng.choice(sorted(SPINNING))
+    return preset if spin else None
+
+
+def draw_sensor(rng, spinning=None):
+    """An Ouster or e1r from the scene's stream rng, or the seed's spinning
+    preset instead (spinning_preset). rng is drawn from the same way either
+    way, so the rest of the scene draws as it does with the Ouster."""
     preset = rng.choice(["os1-32", "os1-64", "os1-128", "os0-128", "e1r"])
     sensor = {"preset": preset}
     window = 120
@@ -268,8 +277,8 @@ def draw_sensor(rng, srng):
         window = rng.choice([120, 360])
         sensor["window_deg"] = window
         sensor["columns"] = rng.choice([1024, 2048])
-    if srng.random() < SPINNING_SHARE:
-        return {"preset": srng.choice(sorted(SPINNING)), "window_deg": 360}, 360
+    if spinning:
+        return {"preset": spinning, "window_deg": 360}, 360
     return sensor, window
 
 
@@ -579,9 +588,9 @@ def draw(seed, layout_try=0, attempt=0):
     and a summary. layout_try > 0
     draws the sensor, mounting and layout anew, attempt > 0 the traffic."""
     rng = random.Random(f"roadside-scene-{seed}" + (f"-layout-{layout_try}" if layout_try else ""))
-    srng = random.Random(seed * 7919 + 17 + 1000003 * layout_try)  # the sensor's family and model
+    spinning = spinning_preset(seed)
     for _ in range(100):
-        sensor, window = draw_sensor(rng, srng)
+        sensor, window = draw_sensor(rng, spinning)
         mounting, mount = draw_mounting(rng)
         beams, min_el, max_el = PRESETS[sensor["preset"]]
         view = View(mounting["height"], mounting["pitch_deg"], mounting["roll_deg"], window, min_el, max_el)

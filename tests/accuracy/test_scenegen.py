@@ -94,27 +94,17 @@ class SceneSets(unittest.TestCase):
 
     def test_the_spinning_draw_changes_only_the_sensor(self):
         """The sensor's own stream: the scene's stream is drawn from the same
-        way whether the sensor turns spinning or not (the other draws of a seed
-        stay); about a third of the seeds' draws turn spinning."""
+        way whether the seed's sensor is spinning or not (the other draws of
+        the seed stay); about a third of the seeds get a spinning sensor."""
         import random
-        n = 0
-        for seed in range(1, 301):
-            n += random.Random(seed * 7919 + 17).random() < scenegen.SPINNING_SHARE
-        self.assertTrue(80 <= n <= 120, n)
-
-        class Always(random.Random):
-            def random(self):
-                return 0.0
-
-        class Never(random.Random):
-            def random(self):
-                return 1.0
-
+        presets = [scenegen.spinning_preset(seed) for seed in range(1, 301)]
+        self.assertTrue(80 <= sum(p is not None for p in presets) <= 120)
+        self.assertEqual({p for p in presets if p}, set(scenegen.SPINNING))
         for seed in (1, 5, 101):
             a, b = random.Random(f"roadside-scene-{seed}"), random.Random(f"roadside-scene-{seed}")
-            spin, _ = scenegen.draw_sensor(a, Always(seed))
-            ouster, _ = scenegen.draw_sensor(b, Never(seed))
-            self.assertIn(spin["preset"], scenegen.SPINNING)
+            spin, _ = scenegen.draw_sensor(a, "vlp-16")
+            ouster, _ = scenegen.draw_sensor(b)
+            self.assertEqual(spin, {"preset": "vlp-16", "window_deg": 360})
             self.assertNotIn(ouster["preset"], scenegen.SPINNING)
             self.assertEqual(a.getstate(), b.getstate())
 

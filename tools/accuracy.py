@@ -235,13 +235,16 @@ def replay_source(scenario, d):
     """The source section replaying the capture in d: an Ouster with the
     simulator's metadata.json, or a Velodyne or Hesai preset's family and
     model with the calibration file the simulator writes next to the capture
-    (scenegen.SPINNING)."""
+    (scenegen.SPINNING), its frames cut behind the sensor where the simulated
+    turns start."""
     source = {"type": "pcap", "family": "ouster", "metadata": os.path.join(d, "metadata.json"),
               "pcap": os.path.join(d, "capture.pcap"), "replay_speed": 0}
     preset = (scenario.get("sensor") or {}).get("preset", "e1r")
     if preset in scenegen.SPINNING:
         family, model, calibration, _ = scenegen.SPINNING[preset]
-        source.update({"family": family, f"{family}_model": model, "metadata": os.path.join(d, calibration), "port": 2368})
+        # frames cut behind the sensor, where the simulated turns start (sim/sensor_model.hpp)
+        source.update({"family": family, f"{family}_model": model, "metadata": os.path.join(d, calibration), "port": 2368,
+                       "cut_azimuth_deg": 180.0})
     return source
 
 

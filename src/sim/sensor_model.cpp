@@ -82,7 +82,10 @@ void make_spinning(const SensorSpec& spec, SensorModel& m) {
     throw std::runtime_error("sensor preset " + spec.preset + ": profile is an Ouster key");
   m.columns_per_frame = 1800;
   m.origin_to_beam_mm = 0.0;
-  m.lidar_to_sensor = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  // The rays are computed in the sensor frame (pixel_ray_sensor); the
+  // simulator's culling frame turns it by 180 deg, as the Ouster's lidar
+  // frame, so that measurement id 0 lies behind the sensor there too.
+  m.lidar_to_sensor = {-1, 0, 0, 0, 0, -1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
   m.udp_port_lidar = 2368;
   m.udp_port_imu = 0;
   if (spec.preset == "vlp-16") {
@@ -237,9 +240,9 @@ SensorModel make_sensor_model(const SensorSpec& spec) {
 double spin_azimuth_deg(const SensorModel& m, int measurement_id, int beam) noexcept {
   const auto b = static_cast<std::size_t>(beam);
   const double n = m.columns_per_frame;
-  if (m.family == Family::kHesai) return 360.0 * measurement_id / n + m.azimuth_deg[b];
+  if (m.family == Family::kHesai) return kTurnStartDeg + 360.0 * measurement_id / n + m.azimuth_deg[b];
   const double t = static_cast<double>(m.fire_ns[b]) / static_cast<double>(m.frame_period_ns());
-  return 360.0 * (measurement_id / n + t) - m.azimuth_deg[b];
+  return kTurnStartDeg + 360.0 * (measurement_id / n + t) - m.azimuth_deg[b];
 }
 
 Ray pixel_ray_sensor(const SensorModel& m, int measurement_id, int beam) noexcept {

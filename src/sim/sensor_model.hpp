@@ -21,7 +21,10 @@
 // two columns a data block; VLP-32C: 32 lasers, one a block; Pandar64: 64
 // channels, one a block), columns evenly spaced in time and azimuth over a
 // turn, the azimuth a (deg, clockwise seen from above, 0 on the sensor's +x)
-// of column m at the sequence's first firing being 360 m / N. Lasers and
+// of column m at the sequence's first firing being 180 + 360 m / N: a frame
+// starts and ends behind the sensor (as an Ouster's turn, and where a replay
+// cuts the frames: source.cut_azimuth_deg 180), so that what the sensor faces
+// is not split between two turns. Lasers and
 // channels have no offset from the sensor origin (zero dist/offset
 // corrections), so a return at distance r lies at
 //   Velodyne: a' = a + 360 t_fire / period - rot_correction   (t_fire: the
@@ -44,6 +47,9 @@
 namespace rt::sim {
 
 enum class Family : std::uint8_t { kOuster, kVelodyne, kHesai };
+
+// Azimuth of the first firing of a Velodyne / Hesai turn [deg] (see above).
+inline constexpr double kTurnStartDeg = 180.0;
 
 struct SensorModel {
   std::string preset;

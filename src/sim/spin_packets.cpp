@@ -17,9 +17,10 @@ std::uint64_t raw_distance(const SensorModel& m, const FrameRender& f, std::size
   return static_cast<std::uint64_t>(std::min(65535.0, raw + 0.5));
 }
 
-// Azimuth of column c's first firing [0.01 deg].
+// Azimuth of column c's first firing [0.01 deg] (the turn starts at kTurnStartDeg).
 std::uint64_t column_azimuth(const SensorModel& m, int c) noexcept {
-  return static_cast<std::uint64_t>((36000LL * c + m.columns_per_frame / 2) / m.columns_per_frame) % 36000U;
+  const auto start = static_cast<long long>(kTurnStartDeg * 100.0);
+  return static_cast<std::uint64_t>(start + (36000LL * c + m.columns_per_frame / 2) / m.columns_per_frame) % 36000U;
 }
 
 void prepare(const SensorModel& m, std::size_t size, PacketBatch& out) {

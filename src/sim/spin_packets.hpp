@@ -1,6 +1,6 @@
-// Velodyne and Hesai data packets from a rendered frame (a full turn, whole
-// packets: 1800 firing sequences a frame fill 75 VLP-16, 150 VLP-32C or 300
-// Pandar64 packets).
+// Velodyne and Hesai data packets from a rendered frame (a full turn from
+// azimuth 180 deg, whole packets: 1800 firing sequences a frame fill 75
+// VLP-16, 150 VLP-32C or 300 Pandar64 packets).
 //
 // Velodyne (VLP-16 / VLP-32C user manuals), 1206 B: 12 blocks of 100 B (bytes
 // FF EE, u16 azimuth [0.01 deg] of the block's first firing, 32 x (u16

@@ -46,12 +46,15 @@ rt::sim::Scenario spin_scene(const std::string& preset) {
 
 std::unique_ptr<rt::ScanDecoder> decoder_for(const rt::sim::SensorModel& m) {
   const std::string text = rt::sim::sensor_file_text(m);
+  // Frames cut where the simulated turns start (behind the sensor), as tools/accuracy.py replays them.
+  rt::SpinOptions cut;
+  cut.cut_azimuth_deg = rt::sim::kTurnStartDeg;
   if (m.family == rt::sim::Family::kVelodyne) {
     return std::make_unique<rt::VelodyneDecoder>(rt::velodyne_model_from(m.model),
-                                                 rt::parse_velodyne_calibration(text, "<simulated calibration.yaml>"));
+                                                 rt::parse_velodyne_calibration(text, "<simulated calibration.yaml>"), cut);
   }
   return std::make_unique<rt::HesaiDecoder>(rt::hesai_model_from(m.model),
-                                            rt::parse_hesai_calibration(text, "<simulated angle_correction.csv>"));
+                                            rt::parse_hesai_calibration(text, "<simulated angle_correction.csv>"), cut);
 }
 
 struct Figures {

@@ -6,6 +6,8 @@
 
 #include <cmath>
 
+#include "core/portable_math.hpp"
+
 namespace rt {
 
 struct PlanarMotion {
@@ -24,8 +26,8 @@ struct RelativeMotion {
 inline RelativeMotion relative_motion(const PlanarMotion& a, const PlanarMotion& b) noexcept {
   RelativeMotion r;
   const double vx = 0.5 * (a.vx + b.vx), vy = 0.5 * (a.vy + b.vy);
-  r.speed = std::hypot(vx, vy);
-  r.dv = std::hypot(a.vx - b.vx, a.vy - b.vy);
+  r.speed = rt::norm2d(vx, vy);
+  r.dv = rt::norm2d(a.vx - b.vx, a.vy - b.vy);
   if (r.speed <= 0.0) return r;
   const double ux = vx / r.speed, uy = vy / r.speed;
   const double dx = a.x - b.x, dy = a.y - b.y;

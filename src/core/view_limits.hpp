@@ -12,6 +12,7 @@
 #include <cmath>
 #include <vector>
 
+#include "core/portable_math.hpp"
 #include "core/mounting.hpp"
 
 namespace rt {
@@ -63,8 +64,8 @@ struct ViewLimits {
   bool visible(double x, double y, double z) const noexcept {
     if (!known) return true;
     const auto p = base_to_sensor.apply(x, y, z);
-    const double h = std::hypot(p[0], p[1]);
-    const double r = std::hypot(h, p[2]);
+    const double h = rt::norm2d(p[0], p[1]);
+    const double r = rt::norm2d(h, p[2]);
     if (r < min_range || r > max_range) return false;
     if (half_fov < 3.14159265358979323846 && std::abs(std::atan2(p[1], p[0])) > half_fov) return false;
     const double el = std::atan2(p[2], h);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/portable_math.hpp"
 #include "core/relative_motion.hpp"
 
 namespace rt {
@@ -112,7 +113,7 @@ void Detector::summarise(const PointCloud& pts) noexcept {
     // Nearest point of the extent to the sensor (0 when the sensor is above it).
     const double nx = std::clamp(0.0, static_cast<double>(ci.x0), static_cast<double>(ci.x1));
     const double ny = std::clamp(0.0, static_cast<double>(ci.y0), static_cast<double>(ci.y1));
-    ci.r_near = std::hypot(nx, ny);
+    ci.r_near = rt::norm2d(nx, ny);
     // Across the line of sight: the spread of the points below fragment_min_z
     // (one column down a side seen at a grazing angle) and of those above;
     // along it, the spread of all (a face turned to the sensor is shallow).
@@ -180,7 +181,7 @@ void Detector::join_fragments() noexcept {
       // The ground gap between the two extents (0 when they overlap).
       const double gx = std::max({0.0, static_cast<double>(si.x0 - fi.x1), static_cast<double>(fi.x0 - si.x1)});
       const double gy = std::max({0.0, static_cast<double>(si.y0 - fi.y1), static_cast<double>(fi.y0 - si.y1)});
-      const double gap = std::hypot(gx, gy);
+      const double gap = rt::norm2d(gx, gy);
       if (gap > limit || gap >= best) continue;
       // Bearing intervals overlap (both relative to the fragment's bearing).
       const double off = wrap_angle(si.bearing - fi.bearing);
@@ -264,7 +265,7 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
     const ClusterInfo& g = info_[r];
     const Box2 extent = extent_of(g.x0, g.x1, g.y0, g.y1);
     double best = 1e300;
-    const double g_radius = 0.5 * std::hypot(extent.l, extent.w);
+    const double g_radius = 0.5 * rt::norm2d(extent.l, extent.w);
     const double reach_margin =
         std::max({config_.fragment_merge_margin, config_.in_line_merge_margin, config_.standing_join_gap}) + config_.merge_margin;
     for (std::size_t h = 0; h < nh; ++h) {
@@ -272,7 +273,7 @@ void Detector::detect(const PointCloud& pts, const std::vector<TrackHint>& hints
       // Far from this track: none of the tests below can hold (they reach at
       // most the larger of box and reach, plus the margins, plus the group).
       const Box2& rb = hints[h].reach.l > 0.0 ? hints[h].reach : b;
-      const double track_radius = 0.5 * std::hypot(std::max(b.l, rb.l), std::max(b.w, rb.w)) + reach_margin;
+      const double track_radius = 0.5 * rt::norm2d(std::max(b.l, rb.l), std::max(b.w, rb.w)) + reach_margin;
       const double dcx = b.x - g.cx, dcy = b.y - g.cy;
       if (dcx * dcx + dcy * dcy > (track_radius + g_radius) * (track_radius + g_radius)) continue;
       if (!joins(g, extent, hints[h])) continue;
@@ -554,12 +555,12 @@ void Detector::claim_by_boxes(const PointCloud& pts, const std::vector<TrackHint
     const ClusterInfo& g = info_[r];
     if (g.n < 2 * min_points) continue;
     const Box2 extent = extent_of(g.x0, g.x1, g.y0, g.y1);
-    const double g_radius = 0.5 * std::hypot(extent.l, extent.w) + 1.5 * m;  // with the hint's 1.5 m below: > 2 sqrt(2) m
+    const double g_radius = 0.5 * rt::norm2d(extent.l, extent.w) + 1.5 * m;  // with the hint's 1.5 m below: > 2 sqrt(2) m
     rivals_.clear();
     for (std::size_t h = 0; h < nh; ++h) {
       const TrackHint& th = hints[h];
       if (claim_[h] >= 0 || !th.settled || th.num_points == 0) continue;
-      const double reach = 0.5 * std::hypot(th.box.l, th.box.w) + 1.5 * m + g_radius;  // beyond: no overlap (the cheap test first)
+      const double reach = 0.5 * rt::norm2d(th.box.l, th.box.w) + 1.5 * m + g_radius;  // beyond: no overlap (the cheap test first)
       const double dcx = th.box.x - extent.x, dcy = th.box.y - extent.y;
       if (dcx * dcx + dcy * dcy > reach * reach || !boxes_overlap(th.box, extent, m)) continue;
       const BoxFrame f(th.box, m);
@@ -691,7 +692,7 @@ void Detector::fit(const PointCloud& pts, const TrackHint* hint, std::uint32_t n
   det.num_clusters = num_clusters;
   if (hint == nullptr && config_.radial_line_width > 0.0) {
     // Footprint along and across the line of sight through the centroid.
-    const double r = std::hypot(cx, cy);
+    const double r = rt::norm2d(cx, cy);
     const double ux = r > 1e-6 ? cx / r : 1.0, uy = r > 1e-6 ? cy / r : 0.0;
     double a0 = 1e300, a1 = -1e300, c0 = 1e300, c1 = -1e300;
     for (std::size_t k = 0; k < gx_.size(); ++k) {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/portable_math.hpp"
+
 namespace rt {
 
 void PersonSplitter::configure(const PersonSplitParams& params) {
@@ -91,7 +93,7 @@ std::size_t PersonSplitter::split(const PointCloud& pts, const std::vector<std::
     gx += pt.sx;
     gy += pt.sy;
   }
-  const double gr = std::hypot(gx, gy);
+  const double gr = rt::norm2d(gx, gy);
   const double ux = gr > 1e-9 ? gx / gr : 1.0, uy = gr > 1e-9 ? gy / gr : 0.0;
   for (std::size_t k = 0; k < n; ++k) {
     Part& pt = parts_[label_[k]];
@@ -118,7 +120,7 @@ std::size_t PersonSplitter::split(const PointCloud& pts, const std::vector<std::
     }
     // Across the line of sight at least min_across, and not deeper along it
     // than twice that width: a person's visible surface faces the sensor.
-    const double across = (pt.c1 - pt.c0) * std::hypot(pt.sx, pt.sy) / pt.n;
+    const double across = (pt.c1 - pt.c0) * rt::norm2d(pt.sx, pt.sy) / pt.n;
     const bool person = std::max(pt.x1 - pt.x0, pt.y1 - pt.y0) <= p_.max_width && pt.z1 >= p_.min_height &&
                         pt.z1 <= p_.max_height && pt.z0 <= p_.max_bottom && across >= p_.min_across &&
                         pt.a1 - pt.a0 <= 2.0 * across;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/portable_math.hpp"
+
 namespace rt {
 
 namespace {
@@ -32,7 +34,7 @@ ClassVector classify_dimension(const TrackingConfig& cfg, int dim, double d, dou
     const double mu = dim == 0 ? c.length_mean : (dim == 1 ? c.width_mean : c.height_mean);
     const double sd = dim == 0 ? c.length_std : (dim == 1 ? c.width_std : c.height_std);
     const double var = sd * sd + d_std * d_std;
-    p[static_cast<std::size_t>(j)] = lower_bound ? 0.5 * std::erfc((d - mu) / std::sqrt(2.0 * var)) : normal_pdf(d, mu, var);
+    p[static_cast<std::size_t>(j)] = lower_bound ? 0.5 * rt::erfc((d - mu) / std::sqrt(2.0 * var)) : normal_pdf(d, mu, var);
   }
   // Other: uniform over [0, d_max] of that dimension (its density, or P(D >= d)).
   const double d_max = cfg.dim_max[static_cast<std::size_t>(dim)] > 0.0 ? cfg.dim_max[static_cast<std::size_t>(dim)] : 1.0;

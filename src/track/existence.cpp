@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/portable_math.hpp"
+
 namespace rt {
 
 void TrackHistory::push(const HistorySample& s) noexcept {
@@ -57,7 +59,7 @@ ExistenceFactors existence(const TrackingConfig& cfg, std::size_t age_frames, co
   out.f[3] = stability(
       h, n, cfg.t_volume, [](const HistorySample& s) { return s.volume; }, measured);
   out.f[4] = stability(
-      h, n, cfg.t_velocity, [](const HistorySample& s) { return std::hypot(s.vx, s.vy); }, measured);
+      h, n, cfg.t_velocity, [](const HistorySample& s) { return rt::norm2d(s.vx, s.vy); }, measured);
   out.f[5] = stability(
       h, n, cfg.t_yaw_rate, [](const HistorySample& s) { return s.yaw_rate; }, measured);
   double p = 0.0, wsum = 0.0;

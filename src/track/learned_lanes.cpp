@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/portable_math.hpp"
+
 namespace rt {
 
 namespace {
@@ -41,11 +43,11 @@ bool LearnedLanes::index(double x, double y, std::uint32_t& i) const noexcept {
 
 bool LearnedLanes::learned(const Cell& c) const noexcept {
   if (c.n == 0 || c.n < static_cast<std::uint32_t>(config_.min_votes)) return false;
-  return std::hypot(c.sx, c.sy) >= config_.min_share * c.n;
+  return rt::norm2d(c.sx, c.sy) >= config_.min_share * c.n;
 }
 
 void LearnedLanes::observe(double x, double y, double vx, double vy, double behind, std::uint32_t& last_cell) noexcept {
-  const double v = std::hypot(vx, vy);
+  const double v = rt::norm2d(vx, vy);
   std::uint32_t i = 0;
   if (!config_.enabled || v < config_.min_speed || v <= 0.0 || !index(x, y, i) || i == last_cell) return;
   const float ux = static_cast<float>(vx / v), uy = static_cast<float>(vy / v);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "core/portable_math.hpp"
+
 namespace rt {
 
 bool point_in_polygon(const std::vector<std::array<double, 2>>& poly, double x, double y) noexcept {
@@ -42,7 +44,7 @@ double distance_to_polygon(const std::vector<std::array<double, 2>>& poly, doubl
     const double ax = poly[j][0], ay = poly[j][1], ex = poly[i][0] - ax, ey = poly[i][1] - ay;
     const double len2 = ex * ex + ey * ey;
     const double u = len2 > 0.0 ? std::clamp(((x - ax) * ex + (y - ay) * ey) / len2, 0.0, 1.0) : 0.0;
-    best = std::min(best, std::hypot(x - ax - u * ex, y - ay - u * ey));
+    best = std::min(best, rt::norm2d(x - ax - u * ex, y - ay - u * ey));
   }
   return best;
 }

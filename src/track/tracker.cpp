@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 
+#include "core/portable_math.hpp"
 #include "core/relative_motion.hpp"
 #include "detect/box_fitting.hpp"
 #include "track/static_map.hpp"
@@ -98,8 +99,8 @@ bool Tracker::end_cut(const Box2& b, double height, int axis, int sign, bool spa
   const double top = std::max(0.5, height);
   // The far end of a sparsely sampled top: the next beam lands metres beyond it.
   const double ox = b.x - sign * half * ux, oy = b.y - sign * half * uy;  // the other end
-  const double r_end = std::hypot(ex, ey);
-  if (sparse_counts && tracking_.end_sampling_gap > 0.0 && r_end > std::hypot(ox, oy) &&
+  const double r_end = rt::norm2d(ex, ey);
+  if (sparse_counts && tracking_.end_sampling_gap > 0.0 && r_end > rt::norm2d(ox, oy) &&
       view_.beam_gap(r_end, height) > tracking_.end_sampling_gap) {
     return true;
   }
@@ -202,7 +203,7 @@ Tracker::Measurement Tracker::measure(const Track& t, const Detection& d) const 
   // Rolling shutter: the points were taken t_offset after the stamp.
   b.x -= t.x(2) * d.t_offset_s;
   b.y -= t.x(3) * d.t_offset_s;
-  const double speed = std::hypot(t.x(2), t.x(3));
+  const double speed = rt::norm2d(t.x(2), t.x(3));
   // A standing object shows the same every frame: a far top sampled sparsely
   // is what it is, and a side seen end-on will not show more (see below).
   // Young tracks (v = 0 at birth) count as moving until the velocity is known.
@@ -412,7 +413,7 @@ void Tracker::align_heading(Track& t, bool cylinder, TrackerStats& stats) const 
   // (a pedestrian) has no heading of its own: it follows the velocity from
   // cylinder_heading_speed on (a walker at 1.2 m/s would otherwise turn
   // round only as fast as the yaw-rate noise lets it).
-  const double speed = std::hypot(t.x(2), t.x(3));
+  const double speed = rt::norm2d(t.x(2), t.x(3));
   if (t.assoc_frames < static_cast<std::uint32_t>(tracking_.heading_align_frames)) return;
   if (speed < (cylinder ? tracking_.cylinder_heading_speed : tracking_.heading_align_speed)) {
     if (!cylinder) align_static_box(t, stats);
@@ -511,7 +512,7 @@ bool Tracker::travel_direction_along(double x, double y, double axis, double& he
 }
 
 void Tracker::publish_heading(Track& t) const noexcept {
-  const double speed = std::hypot(t.x(2), t.x(3));
+  const double speed = rt::norm2d(t.x(2), t.x(3));
   const bool on_foot = t.cylinder || argmax_class(t.cls_smoothed) == ObjectClass::kPedestrian;
   // On foot and standing, young: nothing known yet, the state's (the paper's 0 deg, or its lane's).
   const bool walking = on_foot && tracking_.walking_heading_speed > 0.0;
@@ -542,14 +543,14 @@ void Tracker::refresh(Track& t, double now) noexcept {
   }
   confirm(t);
   const bool speed_known = t.assoc_frames >= static_cast<std::uint32_t>(tracking_.heading_align_frames);
-  const double speed = std::hypot(t.x(2), t.x(3));
+  const double speed = rt::norm2d(t.x(2), t.x(3));
   // The length is a lower bound when only the front or the back is seen:
   // moving along the line of sight (then the classes' min_speed applies
   // too), standing in a lane that runs along it (a motorcycle waiting at the
   // junction, pointing at the pole: its speed says nothing of its class), or
   // cut by the view in the last measurement (the range limit, the blind zone
   // under the pole, a sparsely sampled far top).
-  const double range = std::hypot(t.x(0), t.x(1));
+  const double range = rt::norm2d(t.x(0), t.x(1));
   const auto along_line_of_sight = [&](double dx, double dy) {  // (dx, dy) a unit direction
     return tracking_.hidden_length_angle_deg > 0.0 && range > 1e-6 &&
            std::abs(t.x(0) * dx + t.x(1) * dy) / range >= std::cos(tracking_.hidden_length_angle_deg * kDeg);
@@ -636,7 +637,7 @@ void Tracker::birth(const Detection& d, double now) noexcept {
 
 bool Tracker::standing(const Track& t) const noexcept {
   return t.assoc_frames >= static_cast<std::uint32_t>(tracking_.heading_align_frames) &&
-         std::hypot(t.x(2), t.x(3)) < tracking_.heading_align_speed;
+         rt::norm2d(t.x(2), t.x(3)) < tracking_.heading_align_speed;
 }
 
 Box2 Tracker::box_of(const Track& t) const noexcept {
@@ -738,9 +739,9 @@ bool Tracker::revive(const Detection& d, double now, TrackerStats& stats) noexce
     const double dx = d.box.x - (t.x(0) + t.x(2) * dt), dy = d.box.y - (t.x(1) + t.x(3) * dt);
     const double c = std::cos(t.x(4)), s = std::sin(t.x(4));
     const double m = tracking_.reid_margin + tracking_.reid_margin_rate * unseen;
-    const double m_along = m + tracking_.reid_speed_fraction * std::hypot(t.x(2), t.x(3)) * unseen;
+    const double m_along = m + tracking_.reid_speed_fraction * rt::norm2d(t.x(2), t.x(3)) * unseen;
     if (std::abs(dx * c + dy * s) > 0.5 * l + m_along || std::abs(-dx * s + dy * c) > 0.5 * w + m) continue;
-    const double dist = std::hypot(dx, dy);
+    const double dist = rt::norm2d(dx, dy);
     if (best == lost_.size() || dist < best_dist) {
       best = k;
       best_dist = dist;
@@ -848,7 +849,7 @@ void Tracker::predict_tracks(double dt, double now) noexcept {
     h.reach.l = std::max(h.box.l, t.meas_l);
     h.reach.w = std::max(h.box.w, t.meas_w);
     h.moving = t.assoc_frames >= static_cast<std::uint32_t>(tracking_.heading_align_frames) &&
-               std::hypot(t.x(2), t.x(3)) > tracking_.heading_align_speed;
+               rt::norm2d(t.x(2), t.x(3)) > tracking_.heading_align_speed;
     h.standing = standing(t);
     h.settled = t.dims[0].stddev() < tracking_.dim_settled_std && t.dims[1].stddev() < tracking_.dim_settled_std;
     h.vx = t.x(2);
@@ -903,7 +904,7 @@ void Tracker::associate(TrackerStats& stats) noexcept {
       const double cy = std::cos(t.x(4)), sy = std::sin(t.x(4));
       for (std::size_t c = 0; c < cols_.size(); ++c) {
         const Box2& b = detections_[cols_[c]].box;
-        const double dist = std::hypot(b.x - t.x(0), b.y - t.x(1));
+        const double dist = rt::norm2d(b.x - t.x(0), b.y - t.x(1));
         bool ok = dist <= tracking_.gate_distance;
         if (ok && lateral_gate) ok = std::abs(-(b.x - t.x(0)) * sy + (b.y - t.x(1)) * cy) <= tracking_.young_lateral_gate;
         any = any || ok;
@@ -938,7 +939,7 @@ void Tracker::update_tracks(double now, TrackerStats& stats) noexcept {
       // Traffic teaches the directions of travel: a confirmed track whose
       // velocity is trusted votes in each cell it passes (tracking.learned_lanes).
       if (t.confirmed && t.assoc_frames >= static_cast<std::uint32_t>(tracking_.heading_align_frames)) {
-        const double behind = std::hypot(t.x(2), t.x(3)) * (now - t.birth_t);
+        const double behind = rt::norm2d(t.x(2), t.x(3)) * (now - t.birth_t);
         learned_lanes_.observe(t.x(0), t.x(1), t.x(2), t.x(3), behind, t.lane_cell);
       }
     }

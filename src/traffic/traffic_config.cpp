@@ -5,6 +5,8 @@
 #include <numbers>
 #include <set>
 
+#include "core/portable_math.hpp"
+
 namespace rt {
 
 void TrafficConfig::validate(std::vector<std::pair<std::string, std::string>>& errors) const {
@@ -30,7 +32,7 @@ void TrafficConfig::validate(std::vector<std::pair<std::string, std::string>>& e
     const std::string key = "lines[" + std::to_string(i) + "]";
     unique(key, l.name);
     const double dx = l.to[0] - l.from[0], dy = l.to[1] - l.from[1];
-    const double len = std::hypot(dx, dy);
+    const double len = rt::norm2d(dx, dy);
     if (len < 0.1) {
       errors.emplace_back(key + ".to", "expected a line at least 0.1 m long, its ends are " + std::to_string(len) + " m apart");
       continue;

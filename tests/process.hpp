@@ -8,7 +8,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <map>
 #include <string>
 #include <thread>
@@ -21,12 +23,45 @@ namespace rt::test {
 inline std::string binary(const std::string& relative) { return std::string(RT_BINARY_DIR) + "/" + relative; }
 inline std::string source(const std::string& relative) { return std::string(RT_SOURCE_DIR) + "/" + relative; }
 
+// RT_EMULATOR: the command that runs the build's programs when they are for
+// another ISA than the host's (tools/arm64/run.sh: qemu-aarch64 -L SYSROOT),
+// its words separated by spaces; unset or empty otherwise.
+inline std::string emulator_command() {
+  const char* e = std::getenv("RT_EMULATOR");
+  return e != nullptr ? e : "";
+}
+inline std::vector<std::string> emulator() {
+  std::vector<std::string> words;
+  const std::string all = emulator_command();
+  std::size_t i = 0;
+  while (i < all.size()) {
+    const std::size_t j = std::min(all.find(' ', i), all.size());
+    if (j > i) words.push_back(all.substr(i, j - i));
+    i = j + 1;
+  }
+  return words;
+}
+
+// A program of the build as a command for std::system: behind the emulator when there is one.
+inline std::string program_command(const std::string& path) {
+  const std::string e = emulator_command();
+  return e.empty() ? path : e + " " + path;
+}
+
 // A child process with its stdout (or, with capture_stderr, its stderr; or
-// both) on a pipe that read_line reads.
+// both) on a pipe that read_line reads. A program of the build starts behind
+// the emulator when there is one (scripts that start the build's programs
+// themselves read RT_EMULATOR too: tools/scenegen.py).
 class Child {
  public:
-  Child(const std::vector<std::string>& argv, const std::map<std::string, std::string>& env = {}, bool capture_stdout = true,
+  Child(const std::vector<std::string>& argv_in, const std::map<std::string, std::string>& env = {}, bool capture_stdout = true,
         bool capture_stderr = false) {
+    std::vector<std::string> argv = argv_in;
+    const std::string build = std::string(RT_BINARY_DIR) + "/";
+    if (!argv.empty() && argv[0].compare(0, build.size(), build) == 0) {
+      const std::vector<std::string> emu = emulator();
+      argv.insert(argv.begin(), emu.begin(), emu.end());
+    }
     std::vector<std::string> envs;
     for (char** e = environ; *e != nullptr; ++e) {
       const std::string kv = *e;

@@ -635,6 +635,11 @@ def tracks_seen(doc):
     return count
 
 
+# RT_EMULATOR: the command that runs the build's programs when they are for
+# another ISA than the host's (tools/arm64/run.sh: qemu-aarch64 -L SYSROOT).
+EMULATOR = os.environ.get("RT_EMULATOR", "").split()
+
+
 def checked(doc, sim, seed):
     """The document as the simulator's loader accepts it: an actor it names as
     overlapping another is dropped (the later of the first pair) until it loads."""
@@ -643,7 +648,7 @@ def checked(doc, sim, seed):
         for _ in range(30):
             with open(path, "w") as f:
                 yaml.safe_dump(doc, f, sort_keys=False, default_flow_style=None, width=200)
-            r = subprocess.run([sim, "--check", path], capture_output=True, text=True)
+            r = subprocess.run([*EMULATOR, sim, "--check", path], capture_output=True, text=True)
             if r.returncode == 0:
                 return doc
             m = OVERLAP.search(r.stderr)

@@ -15,7 +15,7 @@ namespace {
 nlohmann::json run_bench(const std::string& args) {
   const std::string out = "/tmp/roadside-bench-smoke-" + std::to_string(getpid()) + ".json";
   std::remove(out.c_str());
-  const std::string cmd = std::string(RT_BENCH_EXE) + " " + args + " --json " + out + " --domain " +
+  const std::string cmd = rt::test::program_command(RT_BENCH_EXE) + " " + args + " --json " + out + " --domain " +
                           std::to_string(rt::test::unique_domain(15)) + " >/dev/null 2>&1";  // a domain of its own
   REQUIRE(std::system(cmd.c_str()) == 0);
   std::ifstream f(out);

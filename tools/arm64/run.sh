@@ -71,8 +71,14 @@ if has build; then
 fi
 
 if has test; then
-  # Each binary under qemu-aarch64 (the toolchain's CMAKE_CROSSCOMPILING_EMULATOR).
-  ctest --test-dir "$build" -L "$labels" --output-on-failure
+  # Each binary under qemu-aarch64 (the toolchain's CMAKE_CROSSCOMPILING_EMULATOR);
+  # a program of the build that a test starts runs behind it too (RT_EMULATOR:
+  # tests/process.hpp, tools/scenegen.py). Cyclone DDS on loopback without
+  # multicast: qemu-user does not emulate IP_MULTICAST_IF, so a participant
+  # with the default configuration fails.
+  qemu=$(command -v qemu-aarch64-static || command -v qemu-aarch64)
+  RT_EMULATOR="$qemu -L $sysroot" CYCLONEDDS_URI=file://$root/tools/arm64/cyclonedds-unicast.xml \
+    ctest --test-dir "$build" -L "$labels" --output-on-failure
   lap test
 fi
 

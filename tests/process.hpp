@@ -182,8 +182,11 @@ template <class F> bool eventually(F f, int ms = 10000) {
   }
 }
 
+// Cyclone DDS on loopback only. Under the emulator without multicast: qemu-user
+// does not emulate IP_MULTICAST_IF, and a participant that needs it is not created.
 inline std::map<std::string, std::string> loopback_dds_env() {
-  return {{"CYCLONEDDS_URI", "file://" + source("tests/cyclonedds-loopback.xml")}};
+  const char* file = emulator_command().empty() ? "tests/cyclonedds-loopback.xml" : "tests/cyclonedds-loopback-unicast.xml";
+  return {{"CYCLONEDDS_URI", "file://" + source(file)}};
 }
 
 }  // namespace rt::test

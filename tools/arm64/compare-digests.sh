@@ -3,9 +3,14 @@
 #   - the decoders: roadside-decode of every shared capture (one PCD a frame),
 #     digested with sha256 over the frames' files;
 #   - the stages: roadside-bench --digest over the benchmark scenarios
-#     (FNV-1a of every frame's points and tracks); a scenario whose digest
-#     differs passes only when switching glibc's FMA variants of libm off on
-#     x86-64 changes that digest too (the difference is libm's, not ours).
+#     (FNV-1a of every frame's points and tracks). The stages' own arithmetic
+#     gives the same bits on both ISAs (no contraction, the Kalman filter's
+#     products and rt::erfc / rt::norm2d instead of Eigen's and glibc's). The
+#     x86-64 build runs once more with glibc's FMA variants of libm switched
+#     off: glibc's exp, log, sin, atan2, ... give arm64's bits on x86-64 only
+#     through those variants (on a CPU with FMA), so that digest shows what a
+#     CPU without FMA computes. A scenario whose digest differs passes only
+#     when that run changes the x86-64 digest too (the difference is libm's).
 # Prints one line a case and fails on any other difference.
 #   tools/arm64/compare-digests.sh AMD64_BUILD ARM64_BUILD SYSROOT
 # AMD64_BUILD is built here (its roadside-decode and roadside-bench) when needed.
@@ -96,17 +101,19 @@ a, b, c = digests(sys.argv[1]), digests(sys.argv[2]), digests(sys.argv[3])
 bad = 0
 for name in sorted(a):
     if a[name] == b.get(name):
-        verdict = "same"
+        verdict = f"same (x86-64 without libm's FMA variants: {c.get(name)})"
     elif a[name] != c.get(name):
         verdict = f"different: libm (x86-64 without libm's FMA variants gives {c.get(name)})"
     else:
         verdict = "DIFFERENT (not explained by libm)"
         bad += 1
     print(f"stages {name}: {int(sys.argv[4]) + 5} frames, x86-64 {a[name]}, arm64 {b.get(name)}: {verdict}")
+same = sum(1 for name in a if a[name] == b.get(name))
+print(f"stages: {same} of {len(a)} scenarios the same on x86-64 and arm64, {len(a) - same - bad} different by libm, {bad} not explained")
 sys.exit(1 if bad or not a else 0)
 EOF
 if [ $fail -ne 0 ]; then
   echo "compare-digests: x86-64 and arm64 outputs differ (or a case failed)"
   exit 1
 fi
-echo "compare-digests: $same captures decode the same on x86-64 and arm64; every stage difference is libm's"
+echo "compare-digests: $same captures decode the same on x86-64 and arm64; no stage differs but by libm"

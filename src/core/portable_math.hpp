@@ -17,11 +17,9 @@ namespace rt {
 // arguments are metres and metres per second).
 inline double norm2d(double x, double y) noexcept { return std::sqrt(x * x + y * y); }
 
-// The complementary error function: relative error below 2e-13 wherever erfc(x)
-// is a normal double, 0 from x = 27 on.
-inline double erfc(double x) noexcept {
-  if (std::isnan(x)) return x;
-  if (x < 0.0) return 2.0 - erfc(-x);
+namespace detail {
+// erfc(x) for x >= 0 (not NaN).
+inline double erfc_nonnegative(double x) noexcept {
   if (x >= 27.0) return 0.0;
   constexpr double kInvSqrtPi = 0.56418958354775628695;  // 1 / sqrt(pi)
   const double x2 = x * x;
@@ -38,6 +36,14 @@ inline double erfc(double x) noexcept {
   double t = x;
   for (int k = 80; k >= 1; --k) t = x + 0.5 * k / t;
   return kInvSqrtPi * std::exp(-x2) / t;
+}
+}  // namespace detail
+
+// The complementary error function: relative error below 2e-13 wherever erfc(x)
+// is a normal double, 0 from x = 27 on; erfc(-x) = 2 - erfc(x).
+inline double erfc(double x) noexcept {
+  if (std::isnan(x)) return x;
+  return x < 0.0 ? 2.0 - detail::erfc_nonnegative(-x) : detail::erfc_nonnegative(x);
 }
 
 }  // namespace rt

@@ -61,8 +61,7 @@ void kf_predict(State6& x, Cov6& P, double dt, const Eigen::Vector3d& u, const M
   B(3, 1) = dt;
   B(4, 2) = h;
   B(5, 2) = dt;
-  const Eigen::Matrix<double, 3, 1> u3 = u;
-  x = mul(F, x) + mul(B, u3);
+  x = mul(F, x) + mul(B, u);
   x(4) = wrap_angle(x(4));
   // Q = B W Bᵀ with W = diag(q_ax, q_ay, q_yaw_acc).
   Eigen::Matrix<double, 6, 3> BW = B;

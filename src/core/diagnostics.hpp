@@ -25,12 +25,13 @@ inline const char* sensor_state_name(SensorState s) noexcept {
 
 // The named cases of the observer's measurement model (docs/observer.md):
 // each is counted, since start, in the diagnostics' measurement_cases.
-enum class MeasurementCase : std::uint8_t { kPersonGroup = 0, kBackgroundHeld, kCount };
+enum class MeasurementCase : std::uint8_t { kPersonGroup = 0, kBackgroundHeld, kClassLength, kCount };
 inline constexpr std::size_t kNumMeasurementCases = static_cast<std::size_t>(MeasurementCase::kCount);
 inline const char* measurement_case_name(MeasurementCase c) noexcept {
   switch (c) {
     case MeasurementCase::kPersonGroup: return "person_group";
     case MeasurementCase::kBackgroundHeld: return "background_held";
+    case MeasurementCase::kClassLength: return "class_length";
     case MeasurementCase::kCount: break;
   }
   return "unknown";

@@ -79,4 +79,18 @@ ObjectClass argmax_class(const ClassVector& c) noexcept {
   return static_cast<ObjectClass>(best);
 }
 
+double expected_extent(const TrackingConfig& cfg, const ClassVector& c, int dim, double at_least) noexcept {
+  double e = c[kOther] * at_least;
+  for (int j = 0; j < kOther; ++j) {
+    const ClassPrior& p = cfg.class_priors[static_cast<std::size_t>(j)];
+    const double mu = dim == 0 ? p.length_mean : p.width_mean;
+    const double sd = dim == 0 ? p.length_std : p.width_std;
+    const double a = (at_least - mu) / sd;
+    // Beyond 8 sigma the tail's mean is at_least itself (and the ratio underflows).
+    const double tail = a > 8.0 ? at_least : mu + sd * normal_pdf(a, 0.0, 1.0) / (0.5 * rt::erfc(a / std::sqrt(2.0)));
+    e += c[static_cast<std::size_t>(j)] * std::max(tail, at_least);
+  }
+  return e;
+}
+
 }  // namespace rt

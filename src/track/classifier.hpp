@@ -33,4 +33,11 @@ void smooth_classes(ClassVector& smoothed, const ClassVector& instant, double be
 
 ObjectClass argmax_class(const ClassVector& c) noexcept;
 
+// The expected size [m] of dimension `dim` (0 = length, 1 = width) of an
+// object of which at least `at_least` [m] is seen, its far end hidden: over
+// the classes of `c`, the mean of each class's prior truncated below
+// at_least, E[D | D >= at_least] = mu + sigma phi(a) / (1 - Phi(a)),
+// a = (at_least - mu) / sigma; "other" (no prior) contributes what is seen.
+double expected_extent(const TrackingConfig& cfg, const ClassVector& c, int dim, double at_least) noexcept;
+
 }  // namespace rt

@@ -88,10 +88,10 @@ void Tracker::set_view(const ViewLimits& view) noexcept {
   detector_.set_view(view);
 }
 
-bool Tracker::end_cut(const Box2& b, double height, int axis, int sign, bool sparse_counts) const noexcept {
+Tracker::EndCut Tracker::end_cut(const Box2& b, double height, int axis, int sign, bool sparse_counts) const noexcept {
   // Samples just beyond the end (0.5 m out), across it and at two heights:
   // any of them out of view, and the object may go on there unseen.
-  if (!view_.known) return false;
+  if (!view_.known) return EndCut::kNone;
   const double c = std::cos(b.yaw), s = std::sin(b.yaw);
   const double ux = axis == 0 ? c : -s, uy = axis == 0 ? s : c;  // the axis
   const double half = 0.5 * (axis == 0 ? b.l : b.w), across = 0.5 * (axis == 0 ? b.w : b.l);
@@ -100,17 +100,17 @@ bool Tracker::end_cut(const Box2& b, double height, int axis, int sign, bool spa
   // The far end of a sparsely sampled top: the next beam lands metres beyond it.
   const double ox = b.x - sign * half * ux, oy = b.y - sign * half * uy;  // the other end
   const double r_end = rt::norm2d(ex, ey);
-  if (sparse_counts && tracking_.end_sampling_gap > 0.0 && r_end > rt::norm2d(ox, oy) &&
-      view_.beam_gap(r_end, height) > tracking_.end_sampling_gap) {
-    return true;
-  }
   for (const double a : {-across, 0.0, across}) {
     const double px = ex - a * uy, py = ey + a * ux;
     for (const double z : {0.3, top}) {
-      if (!view_.visible(px, py, z)) return true;
+      if (!view_.visible(px, py, z)) return EndCut::kView;
     }
   }
-  return false;
+  if (sparse_counts && tracking_.end_sampling_gap > 0.0 && r_end > rt::norm2d(ox, oy) &&
+      view_.beam_gap(r_end, height) > tracking_.end_sampling_gap) {
+    return EndCut::kSampling;
+  }
+  return EndCut::kNone;
 }
 
 bool Tracker::out_of_view(const Track& t) const noexcept {
@@ -198,6 +198,15 @@ void Tracker::predict(Track& t, double dt, double now) const noexcept {
   kf_predict(t.x, t.P, dt, u, w);
 }
 
+double Tracker::class_length(const Track& t, const Detection& d, const Box2& b, double at_least) const noexcept {
+  // The classes: the detection's, its length a lower bound, times the track's smoothed vector.
+  const double sd = tracking_.dim_meas_std;
+  ClassVector p = classify(tracking_, b.l, sd, b.w, sd, -1.0, d.height, sd, true, false);
+  for (std::size_t j = 0; j < p.size(); ++j) p[j] *= t.cls_smoothed[j];
+  smooth_classes(p, p, 0.0);  // renormalised
+  return expected_extent(tracking_, p, 0, at_least);
+}
+
 Tracker::Measurement Tracker::measure(const Track& t, const Detection& d) const noexcept {
   Box2 b = d.box;
   // Rolling shutter: the points were taken t_offset after the stamp.
@@ -212,6 +221,10 @@ Tracker::Measurement Tracker::measure(const Track& t, const Detection& d) const 
   double r_yaw = tracking_.r_yaw_deg * kDeg;
   double yaw_meas = 0.0;                  // set by either branch below
   std::array<bool, 2> cut{false, false};  // l and w axis: an end cut by the edge of the view
+  bool length_view_cut = false;           // an end of the length beyond the edge of the view (not a sampling gap)
+  double prior_length = 0.0;              // [m] the length completed from the class prior (0: not)
+  double prior_dir = 0.0;                 // its hidden end: +1 or -1 along the heading
+  double shift_x = 0.0, shift_y = 0.0;    // [m] the state's move to the completed box before the update
   bool merged = false;                    // the length has a neighbour merged in (seen_l keeps it out)
   double grow_x = 0.0, grow_y = 0.0;      // [m] growth of a cut box into its cut side
   if (d.cylinder) {
@@ -255,7 +268,11 @@ Tracker::Measurement Tracker::measure(const Track& t, const Detection& d) const 
     }
     bool held = false;
     for (int axis = 0; axis < 2; ++axis) {
-      bool cut_pos = end_cut(b, d.height, axis, +1, moving), cut_neg = end_cut(b, d.height, axis, -1, moving);
+      const EndCut end_pos = end_cut(b, d.height, axis, +1, moving), end_neg = end_cut(b, d.height, axis, -1, moving);
+      bool cut_pos = end_pos != EndCut::kNone, cut_neg = end_neg != EndCut::kNone;
+      // An end beyond the edge of the view hides what lies there; a sparsely
+      // sampled one ends within a beam gap of where it is seen.
+      if (axis == 0) length_view_cut = end_pos == EndCut::kView || end_neg == EndCut::kView;
       cut[static_cast<std::size_t>(axis)] = cut_pos || cut_neg;
       if (!cut_pos && !cut_neg) continue;
       const auto& grid = t.dims[static_cast<std::size_t>(axis)];
@@ -270,7 +287,13 @@ Tracker::Measurement Tracker::measure(const Track& t, const Detection& d) const 
       // side was cut).
       const double est = grid.stddev() < settled ? grid.mean() : 0.0;
       const double seen_held = axis == 1 && est > 0.0 ? std::min(seen, est + tracking_.cut_width_seen_margin) : seen;
-      const double known = moving || est <= 0.0 ? std::max(seen_held, est) : est;
+      const double unaided = moving || est <= 0.0 ? std::max(seen_held, est) : est;
+      // A length beyond the edge of the view and never seen whole: the class
+      // prior's expected length given at least what is seen.
+      const double prior = axis == 0 && tracking_.cut_length_from_class && length_view_cut && !t.length_whole_seen
+                               ? class_length(t, d, b, std::max(side, unaided))
+                               : 0.0;
+      double known = std::max(unaided, prior);
       if (known <= 0.0) continue;
       const double c = std::cos(b.yaw), s = std::sin(b.yaw);
       const double ux = axis == 0 ? c : -s, uy = axis == 0 ? s : c;
@@ -284,6 +307,20 @@ Tracker::Measurement Tracker::measure(const Track& t, const Detection& d) const 
         (e.plus ? cut_neg : cut_pos) = false;  // +half (dir +1 below): the + end is the cut one
       }
       const double dir = cut_pos ? 1.0 : -1.0;
+      if (prior > unaided) {
+        if (t.prior_dir == -dir) {
+          known = unaided;  // the hidden end changed sides: the completion is not trusted this frame
+        } else {
+          // The completed length differs from the box the state stands for:
+          // the box changes at its hidden end and the seen end stays, so the
+          // filter sees the seen end move, not the prior's change.
+          const double before = box_of(t).l;
+          shift_x += 0.5 * (known - before) * dir * ux;
+          shift_y += 0.5 * (known - before) * dir * uy;
+          prior_length = known;
+          prior_dir = dir;
+        }
+      }
       const double g = 0.5 * (known - side) * dir;  // observed end + known/2
       b.x += g * ux;
       b.y += g * uy;
@@ -328,6 +365,11 @@ Tracker::Measurement Tracker::measure(const Track& t, const Detection& d) const 
   m.with_yaw = with_yaw;
   m.r_yaw = r_yaw;
   m.cut = cut;
+  m.length_view_cut = length_view_cut;
+  m.prior_length = prior_length;
+  m.prior_dir = prior_dir;
+  m.shift_x = shift_x;
+  m.shift_y = shift_y;
   m.merged = merged;
   m.moving = moving;
   m.grow_x = grow_x;
@@ -340,6 +382,8 @@ void Tracker::update(Track& t, const Detection& d, const Measurement& m, Tracker
   const bool moving = m.moving, merged = m.merged;
   const std::array<bool, 2>& cut = m.cut;
   t.length_cut = cut[0];
+  t.x(0) += m.shift_x;
+  t.x(1) += m.shift_y;
   kf_update(t.x, t.P, Eigen::Vector3d(b.x, b.y, m.yaw), m.with_yaw, tracking_.r_pos, m.r_yaw);
   t.x(0) += m.grow_x;
   t.x(1) += m.grow_y;
@@ -385,6 +429,12 @@ void Tracker::update(Track& t, const Detection& d, const Measurement& m, Tracker
     t.dims[0].update(l, sd, dim_model(0));
   }
   if (!(w_end_on && w < t.dims[1].mean() && t.dims[1].stddev() < settled)) t.dims[1].update(w, sd, dim_model(1));
+  // A length measured with neither end beyond the edge of the view has been
+  // seen whole: from then on the grid, not the class prior, completes it.
+  if (!m.length_view_cut && !merged) t.length_whole_seen = true;
+  t.prior_length = m.prior_length;
+  t.prior_dir = m.prior_dir;
+  if (m.prior_length > 0.0) ++stats.cases[static_cast<std::size_t>(MeasurementCase::kClassLength)];
   t.dims[2].update(d.height, sd, dim_model(2));
   t.z = 0.5 * t.dims[2].mean();
   t.num_points = d.num_points;
@@ -640,12 +690,26 @@ bool Tracker::standing(const Track& t) const noexcept {
          rt::norm2d(t.x(2), t.x(3)) < tracking_.heading_align_speed;
 }
 
+Box2 Tracker::seen_box(Box2 b, const Track& t) noexcept {
+  // A length completed from the class prior reaches into what the view
+  // hides: the part that can show points is what the last detection showed,
+  // from the seen end (the centre stands for the completed box).
+  if (t.prior_length <= 0.0) return b;
+  b.l = std::min(t.meas_l, t.prior_length);
+  const double back = 0.5 * (t.prior_length - b.l) * t.prior_dir;
+  b.x -= back * std::cos(b.yaw);
+  b.y -= back * std::sin(b.yaw);
+  return b;
+}
+
 Box2 Tracker::box_of(const Track& t) const noexcept {
   // A young grid's mean is pulled towards d_max by its uninformed prior (a
   // 0.6 m pedestrian reads 2.5 m after one update): until a side is settled,
   // the box that was measured stands for it.
   const double settled = tracking_.dim_settled_std;
-  const double l = t.dims[0].stddev() < settled ? t.dims[0].mean() : t.meas_l;
+  // A length completed from the class prior (cut by the view, never seen
+  // whole) is at least that.
+  const double l = std::max(t.dims[0].stddev() < settled ? t.dims[0].mean() : t.meas_l, t.prior_length);
   const double w = t.dims[1].stddev() < settled ? t.dims[1].mean() : t.meas_w;
   return {t.x(0), t.x(1), t.x(4), l, w};
 }
@@ -656,10 +720,11 @@ void Tracker::mark_duplicates() noexcept {
   // another track is a fragment of that object; two real objects cannot
   // overlap that much. When both centres lie inside the other's box, the
   // older track keeps the identity (the project's addition).
+  // (The parts seen: a length completed from the class prior reaches into what the view hides.)
   const auto centre_inside = [this](const Track& a, const Track& b_track) noexcept {
-    const Box2 b = box_of(b_track);
+    const Box2 b = seen_box(box_of(b_track), b_track), ab = seen_box(box_of(a), a);
     const double c = std::cos(b.yaw), s = std::sin(b.yaw);
-    const double dx = a.x(0) - b.x, dy = a.x(1) - b.y;
+    const double dx = ab.x - b.x, dy = ab.y - b.y;
     return std::abs(dx * c + dy * s) <= 0.5 * b.l && std::abs(-dx * s + dy * c) <= 0.5 * b.w;
   };
   // Moving alike, right behind the other along the motion, in line.
@@ -782,6 +847,8 @@ void Tracker::write(const Track& t, double now, TrackedObject& o) const noexcept
     o.dims[i] = t.dims[i].mean();
     o.dims_std[i] = t.dims[i].stddev();
   }
+  // A length completed from the class prior: the centre stands for that length.
+  o.dims[0] = std::max(o.dims[0], t.prior_length);
   o.existence = t.existence;
   o.confirmed = t.confirmed;
   o.class_probs = t.cls;
@@ -837,7 +904,7 @@ void Tracker::predict_tracks(double dt, double now) noexcept {
     t.associated = false;
     t.held = false;
     TrackHint h;
-    h.box = {t.x(0), t.x(1), t.x(4), t.dims[0].mean(), t.dims[1].mean()};
+    h.box = seen_box({t.x(0), t.x(1), t.x(4), t.dims[0].mean(), t.dims[1].mean()}, t);
     const auto ped = static_cast<std::size_t>(ObjectClass::kPedestrian);
     const ObjectClass cls = argmax_class(t.cls_smoothed);
     h.cylinder = cls == ObjectClass::kPedestrian && t.cls_smoothed[ped] > 0.5;
@@ -902,11 +969,13 @@ void Tracker::associate(TrackerStats& stats) noexcept {
                                 t.assoc_frames < static_cast<std::uint32_t>(tracking_.heading_align_frames) &&
                                 t.dims[0].mean() > kAxisRatio * t.dims[1].mean();
       const double cy = std::cos(t.x(4)), sy = std::sin(t.x(4));
+      // Where its detection is expected: the centre of the part that shows points.
+      const Box2 seen = seen_box(box_of(t), t);
       for (std::size_t c = 0; c < cols_.size(); ++c) {
         const Box2& b = detections_[cols_[c]].box;
-        const double dist = rt::norm2d(b.x - t.x(0), b.y - t.x(1));
+        const double dist = rt::norm2d(b.x - seen.x, b.y - seen.y);
         bool ok = dist <= tracking_.gate_distance;
-        if (ok && lateral_gate) ok = std::abs(-(b.x - t.x(0)) * sy + (b.y - t.x(1)) * cy) <= tracking_.young_lateral_gate;
+        if (ok && lateral_gate) ok = std::abs(-(b.x - seen.x) * sy + (b.y - seen.y) * cy) <= tracking_.young_lateral_gate;
         any = any || ok;
         cost_[r * cols_.size() + c] = ok ? dist : kGatedCost;
       }

@@ -129,6 +129,9 @@ class Tracker {
     double meas_volume = 0.0;           // [m^3]
     bool heading_from_motion = false;   // the velocity has set the heading once (lanes no longer do)
     bool length_cut = false;            // the last measurement's length was cut by the view (a lower bound)
+    bool length_whole_seen = false;     // measured once with neither end beyond the edge of the view
+    double prior_length = 0.0;          // [m] the last measurement's length completed from the class prior (0: not)
+    double prior_dir = 0.0;             // that length's hidden end: +1 or -1 along the heading
     std::uint32_t reversed_frames = 0;  // consecutive frames of a velocity against that heading
     bool held = false;                  // held by the background in the last step (tracking.background_hold)
     std::uint32_t held_points = 0;      // background returns in its box when last held without a detection
@@ -155,11 +158,19 @@ class Tracker {
     bool with_yaw = true;                   // false: the heading is not measured (a slow cylinder)
     double r_yaw = 0.0;                     // [rad] its noise
     std::array<bool, 2> cut{false, false};  // l, w: an end cut by the view (the side is a lower bound)
+    bool length_view_cut = false;           // an end of the length beyond the edge of the view
+    double prior_length = 0.0;              // [m] the length completed from the class prior (0: not)
+    double prior_dir = 0.0;                 // its hidden end: +1 or -1 along the heading
+    double shift_x = 0.0, shift_y = 0.0;    // [m] the state's move to the completed length before the update
     bool merged = false;                    // the length has a neighbour merged in
     bool moving = true;                     // the track is not known to stand
     double grow_x = 0.0, grow_y = 0.0;      // [m] the state's move into a cut side after the update
   };
   Measurement measure(const Track& t, const Detection& d) const noexcept;
+  // The expected length [m] of t's object given at least `at_least` of it
+  // (detection d, its box b turned to the track): the class prior's
+  // (tracking.cut_length_from_class).
+  double class_length(const Track& t, const Detection& d, const Box2& b, double at_least) const noexcept;
   // The filter, dimension, evidence and heading updates with that measurement.
   void update(Track& t, const Detection& d, const Measurement& m, TrackerStats& stats) noexcept;
   // The heading published: the state's, but for a road user on foot the
@@ -174,7 +185,8 @@ class Tracker {
   void align_heading(Track& t, bool cylinder, TrackerStats& stats) const noexcept;
   void align_static_box(Track& t, TrackerStats& stats) const noexcept;
   void orient_unmoved(Track& t, bool cylinder, TrackerStats& stats) const noexcept;
-  bool end_cut(const Box2& b, double height, int axis, int sign, bool sparse_counts) const noexcept;
+  enum class EndCut : std::uint8_t { kNone, kSampling, kView };  // a sparsely sampled end; one beyond the edge of the view
+  EndCut end_cut(const Box2& b, double height, int axis, int sign, bool sparse_counts) const noexcept;
   void refresh(Track& t, double now) noexcept;
   // The log-odds a detection with these box sides [m] and returns adds (tracking.evidence_*).
   double evidence_of(double l, double w, double h, std::uint32_t num_points) const noexcept;
@@ -187,6 +199,9 @@ class Tracker {
   bool revive(const Detection& d, double now, TrackerStats& stats) noexcept;
   bool overlaps_track(const Box2& b) const noexcept;
   Box2 box_of(const Track& t) const noexcept;
+  // The part of box b (a box of t) that can show points: without what a
+  // length completed from the class prior adds beyond the view.
+  static Box2 seen_box(Box2 b, const Track& t) noexcept;
   bool standing(const Track& t) const noexcept;     // velocity trusted, below tracking.heading_align_speed
   bool out_of_view(const Track& t) const noexcept;  // no part of its box is in the sensor's view
   void mark_duplicates() noexcept;

@@ -190,6 +190,16 @@ struct TrackingConfig {
   // seen, but not beyond the settled width by more than this (the widest
   // box may be a diagonal fit at the edge of the view).
   double cut_width_seen_margin = 0.5;  // [m]
+  // A length with an end beyond the edge of the view (the range limit, the
+  // field of view, the blind zone under the pole; not a sparsely sampled
+  // top) that has never been seen whole is completed with the class prior:
+  // the expected length of the classes (the detection's, its length a lower
+  // bound, times the track's smoothed vector) given at least what is seen
+  // (classifier's expected_extent). The seen end anchors the box; the
+  // detector and the association use the part that can show points. A truck
+  // coming into range shows 0.5 m of its 7-12 m: its box is that end plus the
+  // prior, not the sliver (the measurement model's class_length case).
+  bool cut_length_from_class = true;
   // Standing (velocity trusted and slow), a settled length above its
   // estimate by more than this has a neighbour merged in: a standing object
   // does not grow (0 = off). Not across the width: cars manoeuvring in the
@@ -496,6 +506,10 @@ struct TrackingConfig {
              .max = 10.0,
              .doc = "standing, a settled length above its estimate by more than this has a neighbour merged in (0 = off)",
              .live = true});
+    v.field(
+        "cut_length_from_class", cut_length_from_class,
+        {.doc = "a length cut by the edge of the view and never seen whole is completed with the class prior's expected length",
+         .live = true});
     v.field("cut_width_seen_margin", cut_width_seen_margin,
             {.unit = "m",
              .min = 0.0,

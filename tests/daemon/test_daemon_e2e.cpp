@@ -65,6 +65,7 @@ TEST_CASE("object lists and diagnostics reach a subscriber in another process", 
   CHECK(d["measurement_cases"]["person_group"].get<long long>() >= 0);
   CHECK(d["lanes"]["state"] == "off");  // tracking.learned_lanes is off by default
   CHECK(d["measurement_cases"].contains("background_held"));
+  CHECK(d["measurement_cases"].contains("class_length"));
 
   daemon.signal(SIGTERM);
   CHECK(daemon.wait_exit(std::chrono::seconds(10)) == 0);

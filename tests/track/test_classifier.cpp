@@ -114,3 +114,27 @@ TEST_CASE("A hidden length (riding along the line of sight) is a lower bound: sp
   // A car seen face-on, 2 m of it (hood and roof from the pole): still a car.
   CHECK(rt::argmax_class(rt::classify(cfg, 2.0, sd, 1.8, sd, 8.0, 1.5, sd, true)) == ObjectClass::kCar);
 }
+
+TEST_CASE("Classification: the expected length of a hidden extent", "[track][class]") {
+  const rt::TrackingConfig cfg;
+  const auto& truck = cfg.class_priors[static_cast<std::size_t>(rt::ObjectClass::kTruck)];
+  const auto& car = cfg.class_priors[static_cast<std::size_t>(rt::ObjectClass::kCar)];
+  rt::ClassVector c{};
+  c[static_cast<std::size_t>(rt::ObjectClass::kTruck)] = 1.0;
+  // Far below the prior the truncation does not matter: the prior's mean.
+  CHECK(rt::expected_extent(cfg, c, 0, 0.5) == Approx(truck.length_mean).margin(1e-3));
+  // At the mean: mu + sigma phi(0) / 0.5 = mu + 0.798 sigma.
+  CHECK(rt::expected_extent(cfg, c, 0, truck.length_mean) == Approx(truck.length_mean + 0.7979 * truck.length_std).epsilon(1e-3));
+  // Far beyond it: what is seen.
+  CHECK(rt::expected_extent(cfg, c, 0, 40.0) == Approx(40.0).epsilon(1e-6));
+  // A mixture: the classes' means weighted; "other" adds what is seen.
+  c = {};
+  c[static_cast<std::size_t>(rt::ObjectClass::kCar)] = 0.5;
+  c[static_cast<std::size_t>(rt::ObjectClass::kOther)] = 0.5;
+  CHECK(rt::expected_extent(cfg, c, 0, 0.5) == Approx(0.5 * car.length_mean + 0.25).margin(1e-3));
+  // Never less than what is seen, whatever the class.
+  c = {};
+  c[static_cast<std::size_t>(rt::ObjectClass::kPedestrian)] = 1.0;
+  CHECK(rt::expected_extent(cfg, c, 0, 3.0) >= 3.0);
+  CHECK(rt::expected_extent(cfg, c, 1, 0.1) == Approx(cfg.class_priors[0].width_mean).margin(1e-2));
+}

@@ -230,6 +230,7 @@ namespace {
 double truck_into_range(bool lower_bound_growth) {
   rt::TrackingConfig tc;
   tc.dim_lower_bound_growth = lower_bound_growth;
+  tc.cut_length_from_class = false;  // the grid's growth alone (the class prior's completion: below)
   PoleRig rig(tc, 54);
   double sum = 0.0;
   int n = 0;
@@ -257,6 +258,47 @@ TEST_CASE("Tracker: a truck coming into range grows with its visible part", "[tr
   const double control = truck_into_range(false);
   INFO("control: " << control << " m");
   CHECK(control > 2.0);
+}
+
+namespace {
+// A 10 m truck drives into range toward the pole (7 m/s along -x, its rear
+// beyond the 30 m range limit). Returns the mean centre error [m] over the
+// frames while less than 6 m of it is in range, its velocity trusted,
+// and counts the measurement model's class_length cases in `cases`.
+double truck_entering_centre_error(bool from_class, std::uint64_t& cases) {
+  rt::TrackingConfig tc;
+  tc.cut_length_from_class = from_class;
+  PoleRig rig(tc, 57);
+  double sum = 0.0;
+  int n = 0;
+  cases = 0;
+  for (int k = 0; k < 20; ++k) {
+    const double x = 34.0 - 0.7 * k;
+    rig.step({x, 1.8, kPi, 10.0, 2.5, 3.6}, k);
+    cases += rig.st.cases[static_cast<std::size_t>(rt::MeasurementCase::kClassLength)];
+    const double in_range = 30.0 - (x - 5.0);
+    // From the frame the velocity is trusted on (before, the fit's long side, the truck's width, is its axis).
+    if (k < tc.heading_align_frames || in_range >= 6.0 || rig.pc.size() < 20 || rig.out.objects.size() != 1) continue;
+    sum += std::hypot(rig.out.objects[0].state[0] - x, rig.out.objects[0].state[1] - 1.8);
+    ++n;
+  }
+  REQUIRE(n >= 3);
+  return sum / n;
+}
+}  // namespace
+
+TEST_CASE("Tracker: a truck coming into range is its seen front plus the class prior's length behind it",
+          "[track][motion][dim]") {
+  std::uint64_t cases = 0, control_cases = 0;
+  const double err = truck_entering_centre_error(true, cases);
+  INFO("mean centre error while less than 6 m of it is in range: " << err << " m; class_length cases " << cases);
+  CHECK(err < 1.5);
+  CHECK(cases >= 3);
+  // Control: the part seen stands for the truck; its centre is metres short.
+  const double control = truck_entering_centre_error(false, control_cases);
+  INFO("control: " << control << " m");
+  CHECK(control > 2.5);
+  CHECK(control_cases == 0);
 }
 
 namespace {

@@ -935,6 +935,19 @@ void Tracker::detect(const PointCloud& object_points, TrackerStats& stats) noexc
   stats.cases[static_cast<std::size_t>(MeasurementCase::kPersonGroup)] = ds.person_groups;
 }
 
+bool Tracker::class_admits(const Track& t, const Detection& d) const noexcept {
+  // A road user on foot or on a bike is no larger than its class: a box far
+  // beyond its prior belongs to something else (a car passing the pedestrian).
+  if (tracking_.class_gate_sigma <= 0.0) return true;  // (a cylinder's l and w are its diameter)
+  const ObjectClass cls = argmax_class(t.cls_smoothed);
+  if (cls != ObjectClass::kPedestrian && cls != ObjectClass::kCyclist) return true;
+  if (t.cls_smoothed[static_cast<std::size_t>(cls)] < tracking_.class_gate_min_prob) return true;
+  const ClassPrior& p = tracking_.class_priors[static_cast<std::size_t>(cls)];
+  const double k = tracking_.class_gate_sigma;
+  const double l = std::max(d.box.l, d.box.w), w = std::min(d.box.l, d.box.w);
+  return l <= p.length_mean + k * p.length_std && w <= p.width_mean + k * p.width_std;
+}
+
 void Tracker::associate(TrackerStats& stats) noexcept {
   // --- Associate: A_a from the merging, then a gated Hungarian on the rest (A_b).
   const std::size_t nt = tracks_.size(), nd = detections_.size();
@@ -942,7 +955,8 @@ void Tracker::associate(TrackerStats& stats) noexcept {
   det_track_.assign(nd, -1);
   for (std::size_t j = 0; j < nd; ++j) {
     const std::int32_t ti = detections_[j].track;
-    if (ti >= 0 && static_cast<std::size_t>(ti) < nt && track_det_[static_cast<std::size_t>(ti)] < 0) {
+    if (ti >= 0 && static_cast<std::size_t>(ti) < nt && track_det_[static_cast<std::size_t>(ti)] < 0 &&
+        class_admits(tracks_[static_cast<std::size_t>(ti)], detections_[j])) {
       track_det_[static_cast<std::size_t>(ti)] = static_cast<std::int32_t>(j);
       det_track_[j] = ti;
       ++stats.associated_box;
@@ -974,7 +988,7 @@ void Tracker::associate(TrackerStats& stats) noexcept {
       for (std::size_t c = 0; c < cols_.size(); ++c) {
         const Box2& b = detections_[cols_[c]].box;
         const double dist = rt::norm2d(b.x - seen.x, b.y - seen.y);
-        bool ok = dist <= tracking_.gate_distance;
+        bool ok = dist <= tracking_.gate_distance && class_admits(t, detections_[cols_[c]]);
         if (ok && lateral_gate) ok = std::abs(-(b.x - seen.x) * sy + (b.y - seen.y) * cy) <= tracking_.young_lateral_gate;
         any = any || ok;
         cost_[r * cols_.size() + c] = ok ? dist : kGatedCost;

@@ -198,6 +198,8 @@ class Tracker {
   // updated and returned to tracks_. False if none does.
   bool revive(const Detection& d, double now, TrackerStats& stats) noexcept;
   bool overlaps_track(const Box2& b) const noexcept;
+  // Whether t's class admits d's size (tracking.class_gate_sigma).
+  bool class_admits(const Track& t, const Detection& d) const noexcept;
   Box2 box_of(const Track& t) const noexcept;
   // The part of box b (a box of t) that can show points: without what a
   // length completed from the class prior adds beyond the view.

@@ -91,6 +91,13 @@ struct TrackingConfig {
   // hopped from a cyclist to the cars in the next lanes at 12 m/s across
   // them. 0 = off (the project's addition).
   double young_lateral_gate = 1.5;
+  // A track classed a road user on foot or on a bike (smoothed probability
+  // at least class_gate_min_prob) takes no box detection whose length or
+  // width lies more than class_gate_sigma standard deviations above its
+  // class's prior: a car arriving next to a pedestrian does not inherit the
+  // pedestrian's track, class and heading; it starts its own (0 = off).
+  double class_gate_sigma = 3.0;     // [1]
+  double class_gate_min_prob = 0.6;  // [1]
 
   // --- Kalman filter (paper, section "State fusion"). W = diag(q_ax, q_ay, q_ω̇).
   double q_ax = 4.0;                 // [m^2/s^4] white acceleration noise x; σ_a = 2 m/s^2 covers urban braking
@@ -386,6 +393,14 @@ struct TrackingConfig {
 
   template <class V> void visit(V& v) {
     v.field("gate_distance", gate_distance, {.unit = "m", .min = 0.1, .max = 20.0, .doc = "association gate c_max", .live = true});
+    v.field("class_gate_sigma", class_gate_sigma,
+            {.min = 0.0,
+             .max = 20.0,
+             .doc = "a track classed pedestrian or cyclist takes no box detection longer or wider than its class's prior by "
+                    "more than this many standard deviations (0 = off)",
+             .live = true});
+    v.field("class_gate_min_prob", class_gate_min_prob,
+            {.min = 0.0, .max = 1.0, .doc = "the smoothed class probability from which class_gate_sigma applies", .live = true});
     v.field("young_lateral_gate", young_lateral_gate,
             {.unit = "m",
              .min = 0.0,

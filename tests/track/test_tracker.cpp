@@ -389,6 +389,42 @@ TEST_CASE("Tracker: a young track does not jump across its axis to the car in th
   }
 }
 
+TEST_CASE("Tracker: a car arriving where a pedestrian stood does not take the pedestrian's track",
+          "[track][tracker][association]") {
+  // A person stands at (15, 0) for 2 s, then is gone (hidden); in that frame
+  // a car crossing the view comes into it 1 m away, inside the gate. A
+  // pedestrian's track cannot hold a 4.5 m box: the car is a track of its
+  // own, and a car.
+  auto run_case = [](double class_gate_sigma, bool& car_class) {
+    Run r;
+    r.trk.class_gate_sigma = class_gate_sigma;
+    Target person, car;
+    person.box = {15.0, 0.0, 0.0, 0.5, 0.5, 1.7};
+    person.person = true;
+    person.t_off = 2.0;
+    car.box = {16.0, -11.0, kPi / 2, 4.5, 1.8, 1.5};
+    car.vy = 5.0;
+    car.t_on = 2.0;
+    run(r, {person, car}, 30, 21);
+    REQUIRE(r.frames[19].objects.size() == 1);
+    REQUIRE(r.frames[19].objects[0].object_class == rt::ObjectClass::kPedestrian);
+    const std::uint32_t pedestrian = r.frames[19].objects[0].id;
+    const auto* on_car = nearest(r.frames[29], 16.0, -11.0 + 5.0 * 2.9, 3.0);
+    REQUIRE(on_car != nullptr);
+    car_class = on_car->object_class == rt::ObjectClass::kCar;
+    return std::make_pair(pedestrian, on_car->id);
+  };
+  bool car_class = false;
+  const auto gated = run_case(3.0, car_class);
+  CHECK(gated.first != gated.second);
+  CHECK(car_class);
+  SECTION("control: without the class gate the car takes the pedestrian's track") {
+    bool control_class = false;
+    const auto open = run_case(0.0, control_class);
+    CHECK(open.first == open.second);
+  }
+}
+
 TEST_CASE("Tracker: two close crossing tracks keep their identities", "[track][tracker][association]") {
   // Two pedestrians in an X, passing with 1.0 m between their centres, and
   // two cars passing each other head-on in neighbouring lanes.

@@ -88,12 +88,12 @@ PER_SCENE = {  # every scene of the set (see the docstring)
 # the figure it had when it was listed. --check prints them as MISSED but does
 # not fail on them; remove an entry as soon as its target is met.
 PER_SCENE_OPEN = {
-    ("straight_road", "mota"): "0.790 on 2026-12-21",
-    ("straight_road", "pose_rmse_m"): "0.476 on 2026-12-21",
-    ("straight_road", "dimension_rmse_m"): "0.539 on 2026-12-21",
-    ("truck_hides_car", "mota"): "0.742 on 2026-12-21",
-    ("truck_hides_car", "pose_rmse_m"): "0.510 on 2026-12-21",
-    ("truck_hides_car", "dimension_rmse_m"): "0.726 on 2026-12-21",
+    ("straight_road", "mota"): "0.790 on 2026-12-22",
+    ("straight_road", "pose_rmse_m"): "0.427 on 2026-12-22",
+    ("straight_road", "dimension_rmse_m"): "0.466 on 2026-12-22",
+    ("truck_hides_car", "mota"): "0.815 on 2026-12-22",
+    ("truck_hides_car", "pose_rmse_m"): "0.463 on 2026-12-22",
+    ("truck_hides_car", "dimension_rmse_m"): "0.655 on 2026-12-22",
 }
 
 

@@ -81,6 +81,10 @@ SPINNING = {
     "pandar64": ("hesai", "Pandar64", "angle_correction.csv", 0.171),
 }
 SPINNING_SHARE = 1.0 / 3.0  # of the sensor draws
+# roadside-sim's Ouster presets look each beam up to 4.2 deg off its column's
+# azimuth (sim/sensor_model.cpp, as the metadata's beam_azimuth_angles say):
+# the rays of a window span this much more than the window.
+OUSTER_AZIMUTH_SPREAD_DEG = 8.4
 RANGE_M = 30.0
 GANTRY_MIN_HEIGHT_M = 5.5  # a gantry clears the trucks (3.8 m) below it
 LANE_W, BIKE_W, SIDEWALK_W, VERGE_W = 3.5, 1.5, 2.5, 1.2
@@ -280,6 +284,14 @@ def draw_sensor(rng, spinning=None):
     if spinning:
         return {"preset": spinning, "window_deg": 360}, 360
     return sensor, window
+
+
+def ray_span_deg(sensor, window):
+    """The azimuth the sensor's rays span: a windowed Ouster's window plus its
+    beams' azimuth spread (the site's preprocess.fov_deg: what the sensor sends)."""
+    if window < 360 and sensor["preset"].startswith("os"):
+        return float(window) + OUSTER_AZIMUTH_SPREAD_DEG
+    return float(window)
 
 
 def draw_mounting(rng):
@@ -640,7 +652,7 @@ def draw(seed, layout_try=0, attempt=0):
                     "shake": {"peak_accel": shake, "pitch_hz": 1.3, "roll_hz": 1.7}},
         "static": static,
         "site": {
-            "preprocess": {"max_range": RANGE_M, "fov_deg": float(window), "min_elevation_deg": min_el,
+            "preprocess": {"max_range": RANGE_M, "fov_deg": ray_span_deg(sensor, window), "min_elevation_deg": min_el,
                            "max_elevation_deg": max_el,
                            "beam_spacing_deg": SPINNING[sensor["preset"]][3] if sensor["preset"] in SPINNING else
                            round((max_el - min_el) / (beams - 1), 4)},

@@ -16,6 +16,12 @@ namespace {
 
 constexpr double kRadToDeg = 57.29577951308232;
 
+std::string text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
 std::string file_name(const std::string& path) { return std::filesystem::path(path).filename().string(); }
 
 SensorView ouster_view(const OusterMetadata& m, const std::string& from) {
@@ -24,6 +30,16 @@ SensorView ouster_view(const OusterMetadata& m, const std::string& from) {
     v.horizontal_deg = 360.0 * m.window_columns() / m.columns_per_frame;
     v.horizontal_from = from + " column window [" + std::to_string(m.column_window[0]) + ", " +
                         std::to_string(m.column_window[1]) + "] of " + std::to_string(m.columns_per_frame) + " columns";
+    // The window is the encoder's; each beam looks its beam_azimuth_angle
+    // off it, so the rays of a window reach that far beyond its edges.
+    if (v.horizontal_deg < 360.0 && !m.beam_azimuth_deg.empty()) {
+      const auto [lo, hi] = std::minmax_element(m.beam_azimuth_deg.begin(), m.beam_azimuth_deg.end());
+      const double spread = *hi - *lo;
+      if (spread > 0.0) {
+        v.horizontal_deg = std::min(360.0, v.horizontal_deg + spread);
+        v.horizontal_from += ", plus the beams' azimuth spread of " + text(spread) + " deg";
+      }
+    }
   }
   return v;
 }
@@ -34,12 +50,6 @@ void spin_window(const SourceConfig& c, SensorView& v) {
   const double w = span >= 360.0 || span == 0.0 ? 360.0 : std::fmod(span + 360.0, 360.0);
   v.horizontal_deg = w;
   v.horizontal_from = w >= 360.0 ? "a full turn" : "source.fov_min_deg .. fov_max_deg";
-}
-
-std::string text(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
-  return buf;
 }
 
 }  // namespace

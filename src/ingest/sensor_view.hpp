@@ -23,7 +23,7 @@ struct SensorView {
   double max_elevation_deg = 0.0;
   double beam_spacing_deg = 0.0;  // median angle between adjacent beams
   int beams = 0;
-  double horizontal_deg = 360.0;  // azimuth width the sensor sends
+  double horizontal_deg = 360.0;  // azimuth width the sensor's rays span (an Ouster window plus its beams' azimuth spread)
   std::string horizontal_from;    // what the horizontal window comes from
   bool known() const noexcept { return !from.empty(); }
 };

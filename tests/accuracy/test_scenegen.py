@@ -68,7 +68,9 @@ class SceneSets(unittest.TestCase):
                     self.assertIn(d["sensor"]["preset"], scenegen.PRESETS)
                     self.assertGreaterEqual(scenegen.tracks_seen(d), scenegen.MIN_TRACKS)
                     pre = d["site"]["preprocess"]
-                    self.assertEqual(pre["fov_deg"], float(d["sensor"].get("window_deg", 120)))
+                    window = float(d["sensor"].get("window_deg", 120))
+                    spread = scenegen.OUSTER_AZIMUTH_SPREAD_DEG if window < 360 and d["sensor"]["preset"].startswith("os") else 0.0
+                    self.assertEqual(pre["fov_deg"], window + spread)
                     _, lo, hi = scenegen.PRESETS[d["sensor"]["preset"]]
                     self.assertEqual((pre["min_elevation_deg"], pre["max_elevation_deg"]), (lo, hi))
                     if d["sensor"]["preset"] in scenegen.SPINNING:

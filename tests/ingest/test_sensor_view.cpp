@@ -78,8 +78,14 @@ TEST_CASE("view: Ouster metadata gives the beams' span, spacing and column windo
   const auto tmp = std::filesystem::temp_directory_path() / ("rt_view_" + std::to_string(::getpid()) + ".json");
   std::ofstream(tmp) << j.dump();
   const SensorView half = sensor_view(pcap_source(SensorFamily::kOuster, tmp));
-  CHECK(half.horizontal_deg == Approx(180.0));
+  // Its rays reach the beams' azimuth spread beyond the window's 180 degrees.
+  const Span az =
+      span_of(j.contains("beam_azimuth_angles") ? j["beam_azimuth_angles"].get<std::vector<double>>()
+                                                : j["beam_intrinsics"]["beam_azimuth_angles"].get<std::vector<double>>());
+  REQUIRE(az.hi - az.lo > 1.0);
+  CHECK(half.horizontal_deg == Approx(180.0 + az.hi - az.lo));
   CHECK(half.horizontal_from.find("[256, 767]") != std::string::npos);
+  CHECK(half.horizontal_from.find("azimuth spread") != std::string::npos);
   PreprocessConfig p;
   const ResolvedView r = apply_sensor_view(half, {}, p);
   CHECK(p.fov_deg == Approx(120.0));  // the default is narrower than the window: kept
@@ -87,7 +93,7 @@ TEST_CASE("view: Ouster metadata gives the beams' span, spacing and column windo
   const ResolvedView wide = apply_sensor_view(half, {"preprocess.fov_deg"}, p);
   CHECK(p.fov_deg == Approx(200.0));
   REQUIRE(wide.warnings.size() == 1);
-  CHECK_THAT(wide.warnings[0], Catch::Contains("preprocess.fov_deg") && Catch::Contains("wider than the 180"));
+  CHECK_THAT(wide.warnings[0], Catch::Contains("preprocess.fov_deg") && Catch::Contains("wider than the 18"));
   std::filesystem::remove(tmp);
 }
 

@@ -91,9 +91,8 @@ PER_SCENE_OPEN = {
     ("straight_road", "mota"): "0.790 on 2026-12-22",
     ("straight_road", "pose_rmse_m"): "0.427 on 2026-12-22",
     ("straight_road", "dimension_rmse_m"): "0.466 on 2026-12-22",
-    ("truck_hides_car", "mota"): "0.815 on 2026-12-22",
-    ("truck_hides_car", "pose_rmse_m"): "0.463 on 2026-12-22",
-    ("truck_hides_car", "dimension_rmse_m"): "0.655 on 2026-12-22",
+    ("truck_hides_car", "mota"): "0.871 on 2026-12-22",
+    ("truck_hides_car", "dimension_rmse_m"): "0.551 on 2026-12-22",
 }
 
 

@@ -267,6 +267,7 @@ Tracker::Measurement Tracker::measure(const Track& t, const Detection& d) const 
       merged = true;
     }
     bool held = false;
+    double length_fed = b.l;  // [m] the length the centre fed to the filter stands for
     for (int axis = 0; axis < 2; ++axis) {
       const EndCut end_pos = end_cut(b, d.height, axis, +1, moving), end_neg = end_cut(b, d.height, axis, -1, moving);
       bool cut_pos = end_pos != EndCut::kNone, cut_neg = end_neg != EndCut::kNone;
@@ -324,6 +325,7 @@ Tracker::Measurement Tracker::measure(const Track& t, const Detection& d) const 
       const double g = 0.5 * (known - side) * dir;  // observed end + known/2
       b.x += g * ux;
       b.y += g * uy;
+      if (axis == 0) length_fed = known;
       if (side > known) {
         grow_x += 0.5 * (side - known) * dir * ux;
         grow_y += 0.5 * (side - known) * dir * uy;
@@ -351,12 +353,21 @@ Tracker::Measurement Tracker::measure(const Track& t, const Detection& d) const 
         }
         b.x += g * c;
         b.y += g * s;
+        length_fed = l_est;
       }
       if (w_est > b.w) {
         const double g = 0.5 * (w_est - b.w) * (across >= 0.0 ? 1.0 : -1.0);
         b.x -= g * s;
         b.y += g * c;
       }
+    }
+    // The completion from the class prior has ended (the length is seen
+    // whole, or the view no longer cuts it): the box changes at the end that
+    // was hidden, the seen end stays, as while it was completed.
+    if (t.prior_length > 0.0 && prior_length <= 0.0) {
+      const double d_len = 0.5 * (length_fed - t.prior_length) * t.prior_dir;
+      shift_x += d_len * std::cos(b.yaw);
+      shift_y += d_len * std::sin(b.yaw);
     }
   }
   Measurement m;

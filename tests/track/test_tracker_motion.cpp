@@ -265,17 +265,23 @@ namespace {
 // beyond the 30 m range limit). Returns the mean centre error [m] over the
 // frames while less than 6 m of it is in range, its velocity trusted,
 // and counts the measurement model's class_length cases in `cases`.
-double truck_entering_centre_error(bool from_class, std::uint64_t& cases) {
+double truck_entering_centre_error(bool from_class, std::uint64_t& cases, double& worst_speed_error) {
   rt::TrackingConfig tc;
   tc.cut_length_from_class = from_class;
   PoleRig rig(tc, 57);
   double sum = 0.0;
   int n = 0;
   cases = 0;
-  for (int k = 0; k < 20; ++k) {
+  worst_speed_error = 0.0;
+  for (int k = 0; k < 30; ++k) {
     const double x = 34.0 - 0.7 * k;
     rig.step({x, 1.8, kPi, 10.0, 2.5, 3.6}, k);
     cases += rig.st.cases[static_cast<std::size_t>(rt::MeasurementCase::kClassLength)];
+    // From 0.5 s after the velocity is trusted, on through the frames in
+    // which the truck comes wholly into range and the completion ends.
+    if (k >= tc.heading_align_frames + 5 && rig.out.objects.size() == 1)
+      worst_speed_error =
+          std::max(worst_speed_error, std::abs(std::hypot(rig.out.objects[0].state[2], rig.out.objects[0].state[3]) - 7.0));
     const double in_range = 30.0 - (x - 5.0);
     // From the frame the velocity is trusted on (before, the fit's long side, the truck's width, is its axis).
     if (k < tc.heading_align_frames || in_range >= 6.0 || rig.pc.size() < 20 || rig.out.objects.size() != 1) continue;
@@ -290,12 +296,17 @@ double truck_entering_centre_error(bool from_class, std::uint64_t& cases) {
 TEST_CASE("Tracker: a truck coming into range is its seen front plus the class prior's length behind it",
           "[track][motion][dim]") {
   std::uint64_t cases = 0, control_cases = 0;
-  const double err = truck_entering_centre_error(true, cases);
-  INFO("mean centre error while less than 6 m of it is in range: " << err << " m; class_length cases " << cases);
+  double speed_error = 0.0, control_speed_error = 0.0;
+  const double err = truck_entering_centre_error(true, cases, speed_error);
+  INFO("mean centre error while less than 6 m of it is in range: " << err << " m; class_length cases " << cases
+                                                                   << "; worst speed error " << speed_error << " m/s");
   CHECK(err < 1.5);
   CHECK(cases >= 3);
+  // The prior's length changes, and its end when the truck is wholly in
+  // range, move the box at its hidden end: the speed does not jump.
+  CHECK(speed_error < 1.5);  // 2.7 m/s when the end of the completion moves the centre
   // Control: the part seen stands for the truck; its centre is metres short.
-  const double control = truck_entering_centre_error(false, control_cases);
+  const double control = truck_entering_centre_error(false, control_cases, control_speed_error);
   INFO("control: " << control << " m");
   CHECK(control > 2.5);
   CHECK(control_cases == 0);

@@ -79,7 +79,9 @@ ObjectClass argmax_class(const ClassVector& c) noexcept {
   return static_cast<ObjectClass>(best);
 }
 
-double expected_extent(const TrackingConfig& cfg, const ClassVector& c, int dim, double at_least) noexcept {
+double expected_extent(const TrackingConfig& cfg, const ClassVector& weights, int dim, double at_least) noexcept {
+  ClassVector c = weights;
+  normalise(c);
   double e = c[kOther] * at_least;
   for (int j = 0; j < kOther; ++j) {
     const ClassPrior& p = cfg.class_priors[static_cast<std::size_t>(j)];

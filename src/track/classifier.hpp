@@ -38,6 +38,7 @@ ObjectClass argmax_class(const ClassVector& c) noexcept;
 // the classes of `c`, the mean of each class's prior truncated below
 // at_least, E[D | D >= at_least] = mu + sigma phi(a) / (1 - Phi(a)),
 // a = (at_least - mu) / sigma; "other" (no prior) contributes what is seen.
-double expected_extent(const TrackingConfig& cfg, const ClassVector& c, int dim, double at_least) noexcept;
+// `weights` need not sum to 1 (they are normalised).
+double expected_extent(const TrackingConfig& cfg, const ClassVector& weights, int dim, double at_least) noexcept;
 
 }  // namespace rt

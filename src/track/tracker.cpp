@@ -203,7 +203,6 @@ double Tracker::class_length(const Track& t, const Detection& d, const Box2& b, 
   const double sd = tracking_.dim_meas_std;
   ClassVector p = classify(tracking_, b.l, sd, b.w, sd, -1.0, d.height, sd, true, false);
   for (std::size_t j = 0; j < p.size(); ++j) p[j] *= t.cls_smoothed[j];
-  smooth_classes(p, p, 0.0);  // renormalised
   return expected_extent(tracking_, p, 0, at_least);
 }
 
@@ -946,17 +945,23 @@ void Tracker::detect(const PointCloud& object_points, TrackerStats& stats) noexc
   stats.cases[static_cast<std::size_t>(MeasurementCase::kPersonGroup)] = ds.person_groups;
 }
 
-bool Tracker::class_admits(const Track& t, const Detection& d) const noexcept {
+Tracker::SizeLimit Tracker::size_limit(const Track& t) const noexcept {
   // A road user on foot or on a bike is no larger than its class: a box far
   // beyond its prior belongs to something else (a car passing the pedestrian).
-  if (tracking_.class_gate_sigma <= 0.0) return true;  // (a cylinder's l and w are its diameter)
+  SizeLimit lim;
+  if (tracking_.class_gate_sigma <= 0.0) return lim;
   const ObjectClass cls = argmax_class(t.cls_smoothed);
-  if (cls != ObjectClass::kPedestrian && cls != ObjectClass::kCyclist) return true;
-  if (t.cls_smoothed[static_cast<std::size_t>(cls)] < tracking_.class_gate_min_prob) return true;
+  if (cls != ObjectClass::kPedestrian && cls != ObjectClass::kCyclist) return lim;
+  if (t.cls_smoothed[static_cast<std::size_t>(cls)] < tracking_.class_gate_min_prob) return lim;
   const ClassPrior& p = tracking_.class_priors[static_cast<std::size_t>(cls)];
-  const double k = tracking_.class_gate_sigma;
-  const double l = std::max(d.box.l, d.box.w), w = std::min(d.box.l, d.box.w);
-  return l <= p.length_mean + k * p.length_std && w <= p.width_mean + k * p.width_std;
+  lim.longer = p.length_mean + tracking_.class_gate_sigma * p.length_std;
+  lim.shorter = p.width_mean + tracking_.class_gate_sigma * p.width_std;
+  return lim;
+}
+
+bool Tracker::SizeLimit::admits(const Detection& d) const noexcept {
+  // (A cylinder's l and w are its diameter.)
+  return std::max(d.box.l, d.box.w) <= longer && std::min(d.box.l, d.box.w) <= shorter;
 }
 
 void Tracker::associate(TrackerStats& stats) noexcept {
@@ -967,7 +972,7 @@ void Tracker::associate(TrackerStats& stats) noexcept {
   for (std::size_t j = 0; j < nd; ++j) {
     const std::int32_t ti = detections_[j].track;
     if (ti >= 0 && static_cast<std::size_t>(ti) < nt && track_det_[static_cast<std::size_t>(ti)] < 0 &&
-        class_admits(tracks_[static_cast<std::size_t>(ti)], detections_[j])) {
+        size_limit(tracks_[static_cast<std::size_t>(ti)]).admits(detections_[j])) {
       track_det_[static_cast<std::size_t>(ti)] = static_cast<std::int32_t>(j);
       det_track_[j] = ti;
       ++stats.associated_box;
@@ -996,10 +1001,11 @@ void Tracker::associate(TrackerStats& stats) noexcept {
       const double cy = std::cos(t.x(4)), sy = std::sin(t.x(4));
       // Where its detection is expected: the centre of the part that shows points.
       const Box2 seen = seen_box(box_of(t), t);
+      const SizeLimit limit = size_limit(t);
       for (std::size_t c = 0; c < cols_.size(); ++c) {
         const Box2& b = detections_[cols_[c]].box;
         const double dist = rt::norm2d(b.x - seen.x, b.y - seen.y);
-        bool ok = dist <= tracking_.gate_distance && class_admits(t, detections_[cols_[c]]);
+        bool ok = dist <= tracking_.gate_distance && limit.admits(detections_[cols_[c]]);
         if (ok && lateral_gate) ok = std::abs(-(b.x - seen.x) * sy + (b.y - seen.y) * cy) <= tracking_.young_lateral_gate;
         any = any || ok;
         cost_[r * cols_.size() + c] = ok ? dist : kGatedCost;

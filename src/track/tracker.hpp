@@ -17,6 +17,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "core/diagnostics.hpp"
@@ -198,8 +199,14 @@ class Tracker {
   // updated and returned to tracks_. False if none does.
   bool revive(const Detection& d, double now, TrackerStats& stats) noexcept;
   bool overlaps_track(const Box2& b) const noexcept;
-  // Whether t's class admits d's size (tracking.class_gate_sigma).
-  bool class_admits(const Track& t, const Detection& d) const noexcept;
+  // The largest box t's class admits (tracking.class_gate_sigma): the longer
+  // and the shorter side [m]; unbounded unless t is a confident pedestrian or cyclist.
+  struct SizeLimit {
+    double longer = std::numeric_limits<double>::infinity();
+    double shorter = std::numeric_limits<double>::infinity();
+    bool admits(const Detection& d) const noexcept;
+  };
+  SizeLimit size_limit(const Track& t) const noexcept;
   Box2 box_of(const Track& t) const noexcept;
   // The part of box b (a box of t) that can show points: without what a
   // length completed from the class prior adds beyond the view.
